@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(swarmplan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SWARMPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWARMPLAN_BENCH "Build Google Benchmark micro-benchmarks" ON)
+if(SWARMPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+# Git commit recorded in every result file.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SWARMPLAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SWARMPLAN_GIT_COMMIT)
+  set(SWARMPLAN_GIT_COMMIT "unknown")
+endif()
+
+file(GLOB_RECURSE SWARMPLAN_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/*.cc)
+add_library(swarmplan_core STATIC ${SWARMPLAN_CORE_SOURCES})
+target_include_directories(swarmplan_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(swarmplan_core PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(swarmplan_core PUBLIC SWARMPLAN_GIT_COMMIT="${SWARMPLAN_GIT_COMMIT}")
+target_link_libraries(swarmplan_core PUBLIC Eigen3::Eigen NLopt::nlopt yaml-cpp nlohmann_json::nlohmann_json
+                      fmt::fmt PkgConfig::CAIRO Threads::Threads)
+
+file(GLOB SWARMPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc)
+add_executable(swarmplan ${SWARMPLAN_APP_SOURCES})
+target_compile_options(swarmplan PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(swarmplan PRIVATE swarmplan_core)
+target_link_libraries(swarmplan PRIVATE CLI11::CLI11)
+
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB SWARMPLAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
+add_executable(swarmplan_tests ${SWARMPLAN_TEST_SOURCES})
+target_link_libraries(swarmplan_tests PRIVATE swarmplan_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>")
+add_dependencies(swarmplan_tests swarmplan)
+gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(SWARMPLAN_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB SWARMPLAN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cc)
+  if(SWARMPLAN_BENCH_SOURCES)
+    add_executable(swarmplan_bench ${SWARMPLAN_BENCH_SOURCES})
+    target_link_libraries(swarmplan_bench PRIVATE swarmplan_core benchmark::benchmark benchmark::benchmark_main)
+  endif()
+endif()

@@ -1,0 +1,45 @@
+# Thin wrapper: every target installs what is missing, configures and builds under build/.
+JOBS ?= $(shell nproc)
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+SCENARIO ?= configs/scenarios/paper_table1.yaml
+OUT ?= out
+
+.PHONY: all deps build run test test-asan bench format tidy clean
+
+all: build
+
+deps:
+	@./scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	./$(BUILD)/swarmplan run $(SCENARIO) --out $(OUT)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+$(ASAN_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSWARMPLAN_SANITIZE=ON -DSWARMPLAN_BENCH=OFF \
+	  -DCMAKE_CXX_FLAGS="-O1"
+
+test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && SWARMPLAN_TEST_SCALE=small ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	./$(BUILD)/swarmplan_bench --benchmark_min_time=0.2
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc')
+
+tidy: build
+	clang-tidy -p $(BUILD) --quiet $$(git ls-files 'src/*.cc' 'apps/*.cc')
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD)
