@@ -26,7 +26,8 @@ class OccupancyGrid {
     return idx.x() >= 0 && idx.y() >= 0 && idx.z() >= 0 && idx.x() < size_.x() &&
            idx.y() < size_.y() && idx.z() < size_.z();
   }
-  /// Voxel containing p (may lie outside the grid).
+  /// Voxel containing p (may lie outside the grid; a point on the max face maps to the last
+  /// voxel). When the extent is not a multiple of the resolution the last voxel overhangs max.
   [[nodiscard]] Vec3i toIndex(const Vec3& p) const;
   /// Centre of voxel idx.
   [[nodiscard]] Vec3 toCenter(const Vec3i& idx) const;
@@ -43,7 +44,9 @@ class OccupancyGrid {
     return !inside(idx) || occupied_[linear(idx)] != 0;
   }
   /// Occupancy at a point; true outside the bounds.
-  [[nodiscard]] bool occupiedAt(const Vec3& p) const { return occupied(toIndex(p)); }
+  [[nodiscard]] bool occupiedAt(const Vec3& p) const {
+    return !bounds_.contains(p) || occupied(toIndex(p));
+  }
   void set(const Vec3i& idx, bool occupied);
   void clear();
 
