@@ -57,10 +57,10 @@ QuadStateDerivative QuadrotorDynamics::derivative(const QuadState& s, const Quad
   return d;
 }
 
-QuadInput QuadrotorDynamics::saturate(const QuadInput& u) const {
+QuadInput saturate(const VehicleParams& params, const QuadInput& u) {
   QuadInput out;
-  out.thrust_n = std::clamp(u.thrust_n, params_.min_thrust_n, params_.max_thrust_n);
-  out.moment_nm = u.moment_nm.cwiseMax(-params_.max_moment_nm).cwiseMin(params_.max_moment_nm);
+  out.thrust_n = std::clamp(u.thrust_n, params.min_thrust_n, params.max_thrust_n);
+  out.moment_nm = u.moment_nm.cwiseMax(-params.max_moment_nm).cwiseMin(params.max_moment_nm);
   return out;
 }
 

@@ -51,6 +51,10 @@ struct QuadStateDerivative {
   Vec3 angular_velocity_dot = Vec3::Zero();
 };
 
+/// The input after actuator saturation: thrust into [min_thrust_n, max_thrust_n], each moment
+/// axis into [-max_moment_nm, max_moment_nm].
+[[nodiscard]] QuadInput saturate(const VehicleParams& params, const QuadInput& u);
+
 class QuadrotorDynamics {
  public:
   explicit QuadrotorDynamics(const VehicleParams& params = {});
@@ -60,9 +64,8 @@ class QuadrotorDynamics {
   /// Right-hand side of eq. (1), (2'), (3), (4) for the input as given (no saturation).
   [[nodiscard]] QuadStateDerivative derivative(const QuadState& s, const QuadInput& u) const;
 
-  /// The input after actuator saturation: thrust into [min, max], each moment axis into
-  /// [-max_moment, max_moment].
-  [[nodiscard]] QuadInput saturate(const QuadInput& u) const;
+  /// saturate(params(), u).
+  [[nodiscard]] QuadInput saturate(const QuadInput& u) const { return sim::saturate(params_, u); }
 
   /// One classical RK4 step of length dt_s with the saturated input held constant (zero-order
   /// hold). The result's rotation is projected back onto SO(3). Throws UsageError for dt_s <= 0.

@@ -25,7 +25,8 @@ void Se3ControllerOptions::validate() const {
 }
 
 Se3Controller::Se3Controller(const VehicleParams& params, const Se3ControllerOptions& options)
-    : params_(params), options_(options), saturation_(params) {
+    : params_(params), options_(options) {
+  params_.validate();
   options_.validate();
 }
 
@@ -96,7 +97,7 @@ Se3ControllerOutput Se3Controller::compute(const QuadState& state, const FlatRef
 
   out.unsaturated_input.thrust_n = thrust;
   out.unsaturated_input.moment_nm = moment;
-  out.input = saturation_.saturate(out.unsaturated_input);
+  out.input = saturate(params_, out.unsaturated_input);
   out.saturated = out.input.thrust_n != thrust || out.input.moment_nm != moment;
   return out;
 }

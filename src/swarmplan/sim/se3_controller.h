@@ -82,7 +82,6 @@ class Se3Controller {
  private:
   VehicleParams params_;
   Se3ControllerOptions options_;
-  QuadrotorDynamics saturation_;  // used only for its actuator limits
 };
 
 }  // namespace swarmplan::sim
