@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -100,8 +101,8 @@ TEST(SimNetwork, NormalJitterIsHalfNormalTruncatedAtThreeSigma) {
     if (d - 0.1 > 2.0 * sigma) ++beyond_two_sigma;
   }
   // Half-normal truncated at 3 sigma: mean = sigma sqrt(2/pi) (1 - e^-4.5) / erf(3/sqrt 2).
-  const double expected_mean =
-      sigma * std::sqrt(2.0 / M_PI) * (1.0 - std::exp(-4.5)) / std::erf(3.0 / std::sqrt(2.0));
+  const double expected_mean = sigma * std::sqrt(2.0 / std::numbers::pi) * (1.0 - std::exp(-4.5)) /
+                               std::erf(3.0 / std::sqrt(2.0));
   EXPECT_NEAR(mean, expected_mean, 0.02 * expected_mean);
   // P(2 sigma < |N| <= 3 sigma) / P(|N| <= 3 sigma) = 0.0428: the tail is really there.
   EXPECT_NEAR(beyond_two_sigma / static_cast<double>(n), 0.0428, 0.006);
