@@ -20,7 +20,14 @@ constexpr float kNoneLinear = 1e9f;
 // n values read from data[0], data[stride], ... and written back in place. f holds doubles, v/z
 // are scratch of size n and n + 1.
 void envelope1d(float* data, std::ptrdiff_t stride, int n, double* f, int* v, double* z) {
-  for (int q = 0; q < n; ++q) f[q] = data[q * stride];
+  bool constant = true;
+  for (int q = 0; q < n; ++q) {
+    f[q] = data[q * stride];
+    constant = constant && f[q] == f[0];
+  }
+  // A constant line is its own envelope (every voxel is its own minimiser). Common: free columns
+  // of the distance-to-free field, columns through full-height obstacles along z.
+  if (constant) return;
   int k = 0;
   v[0] = 0;
   z[0] = -std::numeric_limits<double>::infinity();
