@@ -152,6 +152,8 @@ TEST(Raycast, SegmentsLeavingTheGridAreBlocked) {
   EXPECT_TRUE(lineOfSight(grid, Vec3(-0.9, 0.6, 0.1), Vec3(1.9, 2.9, 1.4)));
   EXPECT_FALSE(lineOfSight(grid, Vec3(0.0, 1.0, 0.5), Vec3(0.0, 1.0, 1.6)));
   EXPECT_FALSE(lineOfSight(grid, Vec3(-1.5, 1.0, 0.5), Vec3(0.0, 1.0, 0.5)));
+  // Absurdly far endpoints saturate instead of overflowing; the first outside voxel stops it.
+  EXPECT_FALSE(lineOfSight(grid, Vec3(0.0, 1.0, 0.5), Vec3(1e12, -3e11, 7e13)));
 }
 
 TEST(Raycast, CastRayHitPoint) {

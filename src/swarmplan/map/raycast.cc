@@ -45,7 +45,9 @@ bool walk(const OccupancyGrid& grid, const Vec3& a, const Vec3& b, Visit&& visit
   }
 
   if (!visit(idx, 0.0)) return false;
-  while (remaining[0] + remaining[1] + remaining[2] > 0) {
+  // 64-bit: far-away endpoints saturate at +-1e9 voxels per axis.
+  for (long long left = static_cast<long long>(remaining[0]) + remaining[1] + remaining[2];
+       left > 0; --left) {
     int ax = -1;
     for (int c = 0; c < 3; ++c) {
       if (remaining[c] > 0 && (ax < 0 || t_max[c] < t_max[ax])) ax = c;
