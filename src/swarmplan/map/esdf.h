@@ -1,7 +1,8 @@
 // Euclidean signed distance field over an OccupancyGrid, built with exact 1-D lower-envelope
 // distance transforms along x, y and z (Felzenszwalb & Huttenlocher 2012).
 // Voxel values: for a free voxel, the distance from its centre to the nearest occupied voxel
-// centre; for an occupied voxel, minus the distance to the nearest free voxel centre. Queries
+// centre; for an occupied voxel, minus the distance to the nearest free voxel centre. Only voxels
+// of the grid count (no obstacle at all: about +1e5 voxels, large but finite). Queries
 // interpolate trilinearly between voxel centres and return the analytic gradient of that
 // interpolant. A query outside the grid is clamped to the nearest in-grid point (the gradient
 // component along a clamped axis is zero); leaving the bounds is policed by the occupancy grid.
