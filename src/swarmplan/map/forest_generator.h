@@ -18,8 +18,8 @@ struct ForestOptions {
   double box_side_max_m = 1.2;
   double cylinder_radius_min_m = 0.2;
   double cylinder_radius_max_m = 0.5;
-  double height_min_m =
-      -1.0;  ///< obstacle top above bounds.min.z, uniform in [min, max]; < 0: full height
+  /// Obstacle top above bounds.min.z, uniform in [min, max]; min < 0 means full height.
+  double height_min_m = -1.0;
   double height_max_m = -1.0;
   double clear_radius_m = 1.5;  ///< no obstacle within this horizontal distance of a clear point
   double min_gap_m = 0.6;       ///< minimum horizontal gap between obstacle footprints
