@@ -1,8 +1,42 @@
+// swarmplan command-line tool: one executable, one subcommand per task.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
+#include <exception>
+#include <vector>
+
+#include "commands.h"
+#include "swarmplan/common/check.h"
+#include "swarmplan/config/config_error.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmplan: decentralized drone swarm planner under communication delay"};
+  CLI::App app{
+      "swarmplan: decentralized, asynchronous trajectory planning for drone swarms that stays "
+      "safe under communication delay (topological front end, B-spline back end, Delay Check "
+      "with the CDD set).\nRun 'swarmplan SUBCOMMAND --help' for the options of each."};
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  std::vector<swarmplan::apps::Command> commands;
+  commands.push_back(swarmplan::apps::addMapCommand(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& run : commands) {
+      const int rc = run();
+      if (rc >= 0) return rc;
+    }
+  } catch (const swarmplan::config::ConfigError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const swarmplan::UsageError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
   return 0;
 }

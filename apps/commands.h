@@ -1,0 +1,14 @@
+// Subcommands of the swarmplan CLI. Each registers its options on the app and returns the
+// callback that runs it. Exit codes: 0 success, 1 runtime failure, 2 bad input (config, flags).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace swarmplan::apps {
+
+using Command = std::function<int()>;
+
+Command addMapCommand(CLI::App& app);
+
+}  // namespace swarmplan::apps

@@ -1,0 +1,97 @@
+// Typed scenario: everything a run needs, loaded from one YAML file (configs/scenarios/*.yaml).
+// Every section is optional and has documented defaults; see README.md "Scenario files".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmplan/common/types.h"
+#include "swarmplan/map/forest_generator.h"
+#include "swarmplan/map/obstacles.h"
+#include "swarmplan/swarm/delay_mode.h"
+
+namespace swarmplan::config {
+
+/// map.generator: the seeded forest.
+struct ForestGeneratorSpec {
+  std::uint64_t seed = 1;
+  map::ForestOptions forest;
+};
+
+struct MapSpec {
+  map::Bounds bounds;                            ///< map.bounds {min, max}, metres
+  double resolution_m = 0.2;                     ///< map.resolution_m, > 0
+  std::optional<ForestGeneratorSpec> generator;  ///< map.generator (absent: no random obstacles)
+  std::vector<map::Obstacle> obstacles;          ///< map.obstacles: explicit shapes
+};
+
+struct VehicleSpec {
+  double radius_m = 0.2;    ///< body radius used for collisions and inflation
+  double v_max_mps = 2.0;   ///< v_max
+  double a_max_mps2 = 2.0;  ///< a_max
+  double mass_kg = 0.98;    ///< m in eq. (2)
+  Vec3 inertia_kgm2 = Vec3(0.0025, 0.0021, 0.0043);  ///< diagonal of J in eq. (4)
+};
+
+struct AgentSpec {
+  int id = 0;
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+};
+
+enum class JitterKind { kNone, kUniform, kNormal };
+
+struct NetworkSpec {
+  double delay_ms = 0.0;   ///< fixed one-way delay
+  double jitter_ms = 0.0;  ///< bound of the random part added to the delay
+  JitterKind jitter = JitterKind::kUniform;
+  double loss_probability = 0.0;  ///< each delivery dropped with this probability, [0, 1)
+  std::uint64_t seed = 7;
+};
+
+using swarm::DelayCheckRule;
+using swarm::DelayMode;
+
+struct PlannerSpec {
+  DelayMode mode = DelayMode::kCdd;
+  DelayCheckRule failure_rule = DelayCheckRule::kConflict;
+  std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
+  std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: max delay
+  int max_topo_paths = 5;             ///< K topological candidates per replan
+  double horizon_m = 7.0;             ///< local goal distance along the global direction
+  double replan_period_s = 0.25;      ///< time between replans of one drone
+  double safety_margin_m = 0.1;       ///< extra separation beyond the sum of radii
+  std::uint64_t seed = 11;            ///< front-end sampling seed
+};
+
+enum class ComputeModel { kFixed, kMeasured };
+
+struct SimulationSpec {
+  double time_limit_s = 60.0;
+  double goal_tolerance_m = 0.3;
+  double control_rate_hz = 500.0;  ///< RK4 + controller rate
+  double log_rate_hz = 100.0;      ///< states.csv rate
+  ComputeModel compute_model = ComputeModel::kFixed;
+  double fixed_compute_ms = 10.0;  ///< charged per plan call under the fixed model
+  std::uint64_t seed = 1;
+};
+
+struct Scenario {
+  std::string name;         ///< scenario name (defaults to the file stem)
+  std::string source_file;  ///< where it was loaded from
+  MapSpec map;
+  VehicleSpec vehicle;
+  std::vector<AgentSpec> agents;
+  NetworkSpec network;
+  PlannerSpec planner;
+  SimulationSpec simulation;
+  /// The world built from `map` (generator + explicit obstacles), filled by loadScenario.
+  map::WorldMap world;
+};
+
+std::string toString(JitterKind kind);
+std::string toString(ComputeModel model);
+
+}  // namespace swarmplan::config

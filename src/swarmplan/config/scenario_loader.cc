@@ -1,0 +1,308 @@
+#include "swarmplan/config/scenario_loader.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "swarmplan/config/yaml_reader.h"
+#include "swarmplan/map/forest_generator.h"
+
+namespace swarmplan::config {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxAgents = 1000;
+
+map::Obstacle readObstacle(const YAML::Node& n, const std::string& file, const std::string& path) {
+  YamlReader r(n, file, path);
+  const std::string type = r.getChoice("type", "", {"box", "cylinder"});
+  if (type == "box") {
+    map::Box b;
+    b.min = r.requireVec3("min");
+    b.max = r.requireVec3("max");
+    if (!((b.max.array() > b.min.array()).all())) {
+      r.fail("max", "must be greater than min on every axis");
+    }
+    r.finish();
+    return b;
+  }
+  map::Cylinder c;
+  c.center = r.requireVec2("center");
+  c.radius_m = r.requireDouble("radius_m", 1e-3, kInf);
+  c.z_min_m = r.requireDouble("z_min_m", -kInf, kInf);
+  c.z_max_m = r.requireDouble("z_max_m", -kInf, kInf);
+  if (c.z_max_m <= c.z_min_m) r.fail("z_max_m", "must be greater than z_min_m");
+  r.finish();
+  return c;
+}
+
+MapSpec readMap(YamlReader r) {
+  MapSpec m;
+  if (r.has("bounds")) {
+    YamlReader b = r.child("bounds");
+    m.bounds.min = b.requireVec3("min");
+    m.bounds.max = b.requireVec3("max");
+    if (!((m.bounds.max.array() > m.bounds.min.array()).all())) {
+      b.fail("max", "must be greater than min on every axis");
+    }
+    b.finish();
+  } else {
+    (void)r.child("bounds");
+    m.bounds.min = Vec3(-20, -15, 0);
+    m.bounds.max = Vec3(20, 15, 2);
+  }
+  m.resolution_m = r.getDouble("resolution_m", 0.2, 0.01, 5.0);
+  if (r.has("generator")) {
+    YamlReader g = r.child("generator");
+    (void)g.getChoice("type", "forest", {"forest"});
+    ForestGeneratorSpec spec;
+    spec.seed = g.getSeed("seed", 1);
+    auto& f = spec.forest;
+    f.num_boxes = g.getInt("num_boxes", f.num_boxes, 0, 100000);
+    f.num_cylinders = g.getInt("num_cylinders", f.num_cylinders, 0, 100000);
+    f.box_side_min_m = g.getDouble("box_side_min_m", f.box_side_min_m, 0.01, 100);
+    f.box_side_max_m = g.getDouble("box_side_max_m", f.box_side_max_m, 0.01, 100);
+    f.cylinder_radius_min_m =
+        g.getDouble("cylinder_radius_min_m", f.cylinder_radius_min_m, 0.01, 50);
+    f.cylinder_radius_max_m =
+        g.getDouble("cylinder_radius_max_m", f.cylinder_radius_max_m, 0.01, 50);
+    f.clear_radius_m = g.getDouble("clear_radius_m", f.clear_radius_m, 0.0, 100);
+    f.min_gap_m = g.getDouble("min_gap_m", f.min_gap_m, 0.0, 100);
+    f.max_attempts_per_obstacle =
+        g.getInt("max_attempts_per_obstacle", f.max_attempts_per_obstacle, 1, 10000000);
+    if (f.box_side_max_m < f.box_side_min_m) g.fail("box_side_max_m", "must be >= box_side_min_m");
+    if (f.cylinder_radius_max_m < f.cylinder_radius_min_m) {
+      g.fail("cylinder_radius_max_m", "must be >= cylinder_radius_min_m");
+    }
+    g.finish();
+    m.generator = spec;
+  } else {
+    (void)r.child("generator");
+  }
+  const YAML::Node obs = r.node("obstacles");
+  if (obs.IsDefined() && !obs.IsNull()) {
+    if (!obs.IsSequence())
+      failAt(r.file(), obs, r.keyPath("obstacles"), "expected a list of shapes");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      m.obstacles.push_back(
+          readObstacle(obs[i], r.file(), fmt::format("{}[{}]", r.keyPath("obstacles"), i)));
+    }
+  }
+  r.finish();
+  return m;
+}
+
+VehicleSpec readVehicle(YamlReader r) {
+  VehicleSpec v;
+  v.radius_m = r.getDouble("radius_m", v.radius_m, 0.01, 5.0);
+  v.v_max_mps = r.getDouble("v_max_mps", v.v_max_mps, 0.05, 50.0);
+  v.a_max_mps2 = r.getDouble("a_max_mps2", v.a_max_mps2, 0.05, 50.0);
+  v.mass_kg = r.getDouble("mass_kg", v.mass_kg, 0.01, 100.0);
+  if (r.has("inertia_kgm2")) {
+    v.inertia_kgm2 = r.requireVec3("inertia_kgm2");
+    if ((v.inertia_kgm2.array() <= 0.0).any()) r.fail("inertia_kgm2", "every entry must be > 0");
+  } else {
+    (void)r.node("inertia_kgm2");
+  }
+  r.finish();
+  return v;
+}
+
+std::vector<AgentSpec> readAgents(const YAML::Node& n, const std::string& file) {
+  std::vector<AgentSpec> agents;
+  if (!n.IsDefined() || n.IsNull()) return agents;
+  if (n.IsSequence()) {
+    if (n.size() > static_cast<std::size_t>(kMaxAgents)) {
+      failAt(file, n, "agents",
+             fmt::format("{} agents (allowed: at most {})", n.size(), kMaxAgents));
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      YamlReader a(n[i], file, fmt::format("agents[{}]", i));
+      AgentSpec spec;
+      spec.id = static_cast<int>(i);
+      spec.start = a.requireVec3("start");
+      spec.goal = a.requireVec3("goal");
+      a.finish();
+      agents.push_back(spec);
+    }
+    return agents;
+  }
+  YamlReader r(n, file, "agents");
+  YamlReader c = r.child("circle");
+  if (!r.has("circle"))
+    r.fail("circle", "expected a list of {start, goal} or a 'circle' formation");
+  const int count = c.getInt("count", 10, 1, kMaxAgents);
+  const double radius = c.requireDouble("radius_m", 0.1, 1e4);
+  const double z = c.getDouble("z_m", 1.0, -kInf, kInf);
+  const Vec2 center = c.has("center") ? c.requireVec2("center") : Vec2::Zero();
+  if (!c.has("center")) (void)c.node("center");
+  c.finish();
+  r.finish();
+  for (int i = 0; i < count; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / count;
+    AgentSpec spec;
+    spec.id = i;
+    spec.start = Vec3(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a), z);
+    spec.goal = Vec3(center.x() - radius * std::cos(a), center.y() - radius * std::sin(a), z);
+    agents.push_back(spec);
+  }
+  return agents;
+}
+
+NetworkSpec readNetwork(YamlReader r) {
+  NetworkSpec s;
+  s.delay_ms = r.getDouble("delay_ms", s.delay_ms, 0.0, 10000.0);
+  s.jitter_ms = r.getDouble("jitter_ms", s.jitter_ms, 0.0, 10000.0);
+  const std::string kind = r.getChoice("jitter", "uniform", {"none", "uniform", "normal"});
+  s.jitter = kind == "none"     ? JitterKind::kNone
+             : kind == "normal" ? JitterKind::kNormal
+                                : JitterKind::kUniform;
+  s.loss_probability = r.getDouble("loss_probability", s.loss_probability, 0.0, 0.99);
+  s.seed = r.getSeed("seed", s.seed);
+  r.finish();
+  return s;
+}
+
+PlannerSpec readPlanner(YamlReader r) {
+  PlannerSpec p;
+  const std::string mode = r.getChoice("mode", "cdd", {"none", "all", "cdd"});
+  p.mode = mode == "none" ? DelayMode::kNone : mode == "all" ? DelayMode::kAll : DelayMode::kCdd;
+  const std::string rule = r.getChoice("failure_rule", "conflict", {"publication", "conflict"});
+  p.failure_rule = rule == "publication" ? DelayCheckRule::kPublication : DelayCheckRule::kConflict;
+  p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
+  p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
+  p.max_topo_paths = r.getInt("max_topo_paths", p.max_topo_paths, 1, 20);
+  p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
+  p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
+  p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
+  p.seed = r.getSeed("seed", p.seed);
+  r.finish();
+  return p;
+}
+
+SimulationSpec readSimulation(YamlReader r) {
+  SimulationSpec s;
+  s.time_limit_s = r.getDouble("time_limit_s", s.time_limit_s, 0.1, 36000.0);
+  s.goal_tolerance_m = r.getDouble("goal_tolerance_m", s.goal_tolerance_m, 0.01, 10.0);
+  s.control_rate_hz = r.getDouble("control_rate_hz", s.control_rate_hz, 100.0, 10000.0);
+  s.log_rate_hz = r.getDouble("log_rate_hz", s.log_rate_hz, 1.0, 1000.0);
+  const std::string model = r.getChoice("compute_model", "fixed", {"fixed", "measured"});
+  s.compute_model = model == "fixed" ? ComputeModel::kFixed : ComputeModel::kMeasured;
+  s.fixed_compute_ms = r.getDouble("fixed_compute_ms", s.fixed_compute_ms, 0.0, 10000.0);
+  s.seed = r.getSeed("seed", s.seed);
+  r.finish();
+  return s;
+}
+
+map::WorldMap buildWorld(const Scenario& s) {
+  map::WorldMap world;
+  world.bounds = s.map.bounds;
+  world.resolution_m = s.map.resolution_m;
+  if (s.map.generator) {
+    std::vector<Vec3> clear;
+    for (const auto& a : s.agents) {
+      clear.push_back(a.start);
+      clear.push_back(a.goal);
+    }
+    try {
+      world.obstacles =
+          map::generateForest(s.map.bounds, s.map.generator->forest, clear, s.map.generator->seed);
+    } catch (const std::exception& e) {
+      throw ConfigError(fmt::format("{}: map.generator: {}", s.source_file, e.what()));
+    }
+  }
+  world.obstacles.insert(world.obstacles.end(), s.map.obstacles.begin(), s.map.obstacles.end());
+  return world;
+}
+
+}  // namespace
+
+std::string toString(JitterKind kind) {
+  return kind == JitterKind::kNone ? "none" : kind == JitterKind::kNormal ? "normal" : "uniform";
+}
+std::string toString(ComputeModel model) {
+  return model == ComputeModel::kFixed ? "fixed" : "measured";
+}
+
+void validateScenario(const Scenario& s) {
+  const std::string& f = s.source_file;
+  if (s.agents.empty())
+    throw ConfigError(fmt::format("{}: agents: at least one agent is required", f));
+  const double r = s.vehicle.radius_m;
+  for (const auto& a : s.agents) {
+    for (const auto& [what, p] : {std::pair{"start", a.start}, std::pair{"goal", a.goal}}) {
+      const std::string key = fmt::format("agents[{}].{}", a.id, what);
+      if (!s.world.bounds.contains(p)) {
+        throw ConfigError(
+            fmt::format("{}: {}: [{}, {}, {}] is outside the map bounds [{}, {}, {}]..[{}, {}, {}]",
+                        f, key, p.x(), p.y(), p.z(), s.world.bounds.min.x(), s.world.bounds.min.y(),
+                        s.world.bounds.min.z(), s.world.bounds.max.x(), s.world.bounds.max.y(),
+                        s.world.bounds.max.z()));
+      }
+      const double d = map::signedDistance(s.world.obstacles, p);
+      if (d < r) {
+        throw ConfigError(fmt::format(
+            "{}: {}: [{}, {}, {}] is inside an obstacle or closer to one than the drone radius "
+            "(clearance {:.3f} m, allowed: >= vehicle.radius_m = {} m)",
+            f, key, p.x(), p.y(), p.z(), d, r));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
+      const double d = (s.agents[i].start - s.agents[j].start).norm();
+      if (d < 2.0 * r) {
+        throw ConfigError(fmt::format(
+            "{}: agents[{}].start and agents[{}].start are {:.3f} m apart (allowed: >= 2 x "
+            "vehicle.radius_m = {} m)",
+            f, i, j, d, 2.0 * r));
+      }
+      const double g = (s.agents[i].goal - s.agents[j].goal).norm();
+      if (g < 2.0 * r) {
+        throw ConfigError(fmt::format(
+            "{}: agents[{}].goal and agents[{}].goal are {:.3f} m apart (allowed: >= 2 x "
+            "vehicle.radius_m = {} m)",
+            f, i, j, g, 2.0 * r));
+      }
+    }
+  }
+}
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+  }
+  YamlReader r(root, source, "");
+  Scenario s;
+  s.source_file = source;
+  s.name = r.getString("name", std::filesystem::path(source).stem().string());
+  s.map = readMap(r.child("map"));
+  s.vehicle = readVehicle(r.child("vehicle"));
+  s.agents = readAgents(r.node("agents"), source);
+  s.network = readNetwork(r.child("network"));
+  s.planner = readPlanner(r.child("planner"));
+  s.simulation = readSimulation(r.child("simulation"));
+  r.finish();
+  s.world = buildWorld(s);
+  validateScenario(s);
+  return s;
+}
+
+Scenario loadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open the scenario file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScenario(ss.str(), path);
+}
+
+}  // namespace swarmplan::config

@@ -1,0 +1,62 @@
+// Checked reading of one YAML mapping: every value read is typed and range-checked, every key is
+// accounted for (finish() rejects the keys nobody read), and every error names file, line and key.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "swarmplan/common/types.h"
+#include "swarmplan/config/config_error.h"
+
+namespace swarmplan::config {
+
+class YamlReader {
+ public:
+  /// `node` must be a mapping (or null, meaning empty); `path` is its key path ("" at the root).
+  YamlReader(const YAML::Node& node, std::string file, std::string path);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  /// Child mapping reader (throws if present and not a mapping). Absent -> empty reader.
+  [[nodiscard]] YamlReader child(const std::string& key);
+  /// The raw node of a key (marks it read); an undefined node when absent.
+  [[nodiscard]] YAML::Node node(const std::string& key);
+
+  double getDouble(const std::string& key, double fallback, double lo, double hi);
+  std::optional<double> getOptionalDouble(const std::string& key, double lo, double hi);
+  double requireDouble(const std::string& key, double lo, double hi);
+  int getInt(const std::string& key, int fallback, int lo, int hi);
+  std::uint64_t getSeed(const std::string& key, std::uint64_t fallback);
+  std::string getString(const std::string& key, const std::string& fallback);
+  /// A string from a fixed set of choices.
+  std::string getChoice(const std::string& key, const std::string& fallback,
+                        const std::set<std::string>& choices);
+  Vec3 requireVec3(const std::string& key);
+  Vec2 requireVec2(const std::string& key);
+
+  /// Throws for every key present in the mapping that was never read.
+  void finish() const;
+
+  /// "FILE:LINE: PATH.KEY: message".
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] std::string keyPath(const std::string& key) const;
+
+ private:
+  [[nodiscard]] int lineOf(const std::string& key) const;
+  double toDouble(const YAML::Node& n, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  mutable std::set<std::string> read_;
+};
+
+/// "FILE:LINE: PATH: message" for a node that is not under a reader (list items).
+[[noreturn]] void failAt(const std::string& file, const YAML::Node& node, const std::string& path,
+                         const std::string& message);
+
+}  // namespace swarmplan::config

@@ -1,0 +1,187 @@
+#include "swarmplan/swarm/agent.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "swarmplan/common/check.h"
+#include "swarmplan/swarm/trajectory_conflict.h"
+
+namespace swarmplan::swarm {
+
+using traj::TrajectoryMsg;
+using traj::UniformBspline;
+
+Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::TrajectoryPlanner* planner,
+             ComputeTimeModel compute_time)
+    : options_(std::move(options)),
+      planner_(planner),
+      compute_time_(std::move(compute_time)),
+      peers_(options_.id, options_.peers) {
+  SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
+  SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
+  SP_CHECK(options_.delta_dc_s >= 0.0, "delta_dc {} must be >= 0", options_.delta_dc_s);
+  // Hover at the start: four equal control points are a spline at rest.
+  committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
+  next_replan_s_ = t0;
+}
+
+bool Agent::committedToGoal() const {
+  return (committed_.position(committed_.endTime()) - options_.goal).norm() <=
+         0.5 * options_.goal_tolerance_m;
+}
+
+bool Agent::inDangerSet(const UniformBspline& own, const UniformBspline& peer) const {
+  // Alg. 2: d = ||Φ_own(t_e) - Φ_peer(t_e)|| < 2 x_max, x_max = v_max · t_max.
+  const double x_max = options_.v_max_mps * options_.t_max_s;
+  const double d = (own.position(own.endTime()) - peer.position(peer.endTime())).norm();
+  return d < 2.0 * x_max;
+}
+
+std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg> inbox) {
+  std::vector<TrajectoryMsg> out;
+  peers_.expire(now);
+  for (const auto& msg : inbox) onMessage(msg, now);
+
+  if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
+    const double needed = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
+    if (now + needed > point_a_s_ + 1e-9) {
+      // Planning overran its budget: the new trajectory would start in the past.
+      ++stats_.late_plans;
+      phase_ = AgentPhase::kIdle;
+    } else if (options_.mode == DelayMode::kNone) {
+      commit(now);
+      out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+      phase_ = AgentPhase::kIdle;
+    } else {
+      out.push_back(makeMsg(pending_, TrajectoryMsg::Kind::kNew, now));
+      dc_end_s_ = now + options_.delta_dc_s;
+      phase_ = AgentPhase::kDelayCheck;
+    }
+  }
+  if (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) {
+    if (dc_conflict_) {
+      ++stats_.delay_check_failures;
+      next_replan_s_ = std::min(next_replan_s_, now);
+    } else {
+      commit(now);
+    }
+    // Alg. 3 line 11: publish the trajectory now executed, committed either way.
+    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+    phase_ = AgentPhase::kIdle;
+  }
+  if (phase_ == AgentPhase::kIdle && committedToGoal()) phase_ = AgentPhase::kDone;
+  if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) startPlan(now);
+  return out;
+}
+
+void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
+  if (peers_.insert(msg, now).has_value()) return;  // rejected and counted
+  const UniformBspline peer = msg.toBspline();
+  const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
+  if (watching && options_.mode != DelayMode::kNone) {
+    const bool checked = options_.mode == DelayMode::kAll || inDangerSet(pending_, peer);
+    if (checked) {
+      if (options_.failure_rule == DelayCheckRule::kPublication ||
+          conflicts(pending_, peer, now, options_.separation_m)) {
+        dc_conflict_ = true;
+      }
+    }
+  }
+  // A peer trajectory that conflicts with what this drone executes calls for a replan now.
+  if (phase_ != AgentPhase::kDone && conflicts(committed_, peer, now, options_.separation_m)) {
+    next_replan_s_ = std::min(next_replan_s_, now);
+  }
+  if (phase_ == AgentPhase::kDone && conflicts(committed_, peer, now, options_.separation_m)) {
+    phase_ = AgentPhase::kIdle;
+    next_replan_s_ = now;
+  }
+}
+
+void Agent::extendCommittedTo(TimeS t) {
+  if (committed_.endTime() >= t) return;
+  const int extra = static_cast<int>(std::ceil((t - committed_.endTime()) / committed_.knotSpan()));
+  Eigen::Matrix3Xd q(3, committed_.numControlPoints() + extra);
+  q.leftCols(committed_.numControlPoints()) = committed_.controlPoints();
+  const Vec3 last = committed_.controlPoint(committed_.numControlPoints() - 1);
+  for (int i = 0; i < extra; ++i) q.col(committed_.numControlPoints() + i) = last;
+  committed_.setControlPoints(q);
+}
+
+void Agent::trimHistory(TimeS now) {
+  const double dt = committed_.knotSpan();
+  const int drop =
+      static_cast<int>(std::floor((now - options_.history_s - committed_.startTime()) / dt));
+  const int keep_min = committed_.degree() + 1;
+  const int n = committed_.numControlPoints();
+  const int k = std::clamp(drop, 0, n - keep_min);
+  if (k <= 0) return;
+  const Eigen::Matrix3Xd q = committed_.controlPoints().rightCols(n - k);
+  const double t0 = committed_.startTime() + k * dt;
+  committed_ = UniformBspline(q, t0, dt, committed_.degree());
+}
+
+void Agent::startPlan(TimeS now) {
+  const double dt = committed_.knotSpan();
+  const double window = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
+  // Point A: the first knot of the committed trajectory after planning and the delay check end.
+  const double earliest = now + options_.plan_budget_s + window;
+  const double k = std::ceil((earliest - committed_.startTime()) / dt - 1e-9);
+  point_a_s_ = committed_.startTime() + k * dt;
+  extendCommittedTo(point_a_s_ + dt);
+
+  planner::PlanRequest req;
+  req.start_time_s = point_a_s_;
+  req.start.pos_m = committed_.position(point_a_s_);
+  req.start.vel_mps = committed_.velocity(point_a_s_);
+  req.start.acc_mps2 = committed_.acceleration(point_a_s_);
+  const Vec3 to_goal = options_.goal - req.start.pos_m;
+  req.local_goal = to_goal.norm() <= options_.horizon_m
+                       ? options_.goal
+                       : Vec3(req.start.pos_m + to_goal.normalized() * options_.horizon_m);
+  req.peers = peers_.trajectories();
+  req.seed = options_.seed * 1000003ULL + static_cast<std::uint64_t>(stats_.replans);
+
+  planner::PlanResult result = planner_->plan(req);
+  const double compute_s = std::max(0.0, compute_time_(result));
+  ++stats_.replans;
+  stats_.compute_ms.push_back(compute_s * 1e3);
+  next_replan_s_ = now + std::max(compute_s, options_.replan_period_s);
+  if (!result.ok()) {
+    ++stats_.plan_failures;
+    stats_.last_failure = std::string(planner::toString(result.status)) + ": " + result.reason;
+    // Retry as soon as this computation would have ended.
+    next_replan_s_ = now + std::max(compute_s, 0.5 * options_.replan_period_s);
+  } else if (std::abs(result.trajectory.knotSpan() - dt) > 1e-9 ||
+             std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
+    ++stats_.plan_failures;
+    stats_.last_failure = "planner returned a trajectory off the agent's knot grid";
+  } else {
+    pending_ = result.trajectory;
+    ready_s_ = now + compute_s;
+    dc_conflict_ = false;
+    phase_ = AgentPhase::kComputing;
+  }
+  last_plan_ = std::move(result);
+}
+
+void Agent::commit(TimeS now) {
+  // Splice: committed control points before A, then the new ones (which start with the
+  // committed control points at A, so the result is the same spline up to A).
+  const double dt = committed_.knotSpan();
+  const int j = static_cast<int>(std::lround((point_a_s_ - committed_.startTime()) / dt));
+  SP_CHECK(j >= 0 && j + 3 <= committed_.numControlPoints(),
+           "point A outside the committed spline");
+  Eigen::Matrix3Xd q(3, j + pending_.numControlPoints());
+  q.leftCols(j) = committed_.controlPoints().leftCols(j);
+  q.rightCols(pending_.numControlPoints()) = pending_.controlPoints();
+  committed_ = UniformBspline(q, committed_.startTime(), dt, committed_.degree());
+  trimHistory(now);
+  ++stats_.commits;
+}
+
+TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind kind, TimeS now) {
+  ++stats_.published;
+  return TrajectoryMsg::fromBspline(spline, options_.id, ++seq_, kind, now, options_.radius_m);
+}
+
+}  // namespace swarmplan::swarm

@@ -1,0 +1,123 @@
+// One drone's decentralized planning loop as a clock-free, transport-free state machine
+// (DESIGN.md §2): it is fed (time, received messages) and answers with the messages to publish;
+// the trajectory to track is committed(). The simulator drives it in simulated time, the DDS
+// runtime with the wall clock.
+//
+// Replanning (Algorithm 3): the new trajectory starts at a point A ahead on the committed one, on
+// one of its knots, far enough ahead that planning (plan_budget_s) and the delay check (δ_DC) end
+// before A is reached. Every trajectory of one agent shares the same knot span, so committing
+// splices the new control points onto the committed spline at A exactly (the first three control
+// points of the new spline are those of the committed one at A). Committed trajectories end at
+// rest: a drone whose replans keep failing comes to a safe stop.
+//
+//   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
+//   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
+//   delay check --conflict--> keep the committed trajectory, publish it again
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmplan/planner/plan_types.h"
+#include "swarmplan/swarm/delay_mode.h"
+#include "swarmplan/swarm/peer_store.h"
+#include "swarmplan/traj/trajectory_msg.h"
+#include "swarmplan/traj/uniform_bspline.h"
+
+namespace swarmplan::swarm {
+
+struct AgentOptions {
+  int id = 0;
+  Vec3 goal = Vec3::Zero();
+  double radius_m = 0.2;
+  double v_max_mps = 2.0;
+  DelayMode mode = DelayMode::kCdd;
+  DelayCheckRule failure_rule = DelayCheckRule::kConflict;
+  double delta_dc_s = 0.15;       ///< δ_DC: watch window after publishing `new`
+  double t_max_s = 3.5;           ///< t_max of Alg. 2: x_max = v_max · t_max
+  double replan_period_s = 0.25;  ///< time between the starts of two replans
+  double horizon_m = 7.0;         ///< local goal distance along the straight line to the goal
+  double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
+  double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
+  double goal_tolerance_m = 0.3;
+  double separation_m = 0.5;  ///< required centre distance in conflict checks
+  double history_s = 1.0;     ///< committed trajectory kept behind the current time
+  std::uint64_t seed = 1;
+  PeerStoreOptions peers;
+};
+
+/// Counters for the run summary.
+struct AgentStats {
+  int replans = 0;               ///< plan calls
+  int plan_failures = 0;         ///< plan calls without a trajectory (status != success)
+  int late_plans = 0;            ///< plans that finished too late to reach A in time
+  int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
+  int commits = 0;
+  int published = 0;
+  std::vector<double> compute_ms;  ///< charged compute time of every plan call
+  std::string last_failure;        ///< reason of the last failed plan
+};
+
+enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
+
+/// Charged planning time (seconds) for one plan call: fixed, or measured from PlanResult timing.
+using ComputeTimeModel = std::function<double(const planner::PlanResult&)>;
+
+class Agent {
+ public:
+  Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::TrajectoryPlanner* planner,
+        ComputeTimeModel compute_time);
+
+  /// Advances the state machine to `now` with the messages received since the last step.
+  /// Returns the messages to publish now. Plans (synchronously) when a replan is due.
+  std::vector<traj::TrajectoryMsg> step(TimeS now, std::span<const traj::TrajectoryMsg> inbox);
+
+  /// The trajectory to track (valid at every time; at rest after its end).
+  [[nodiscard]] const traj::UniformBspline& committed() const { return committed_; }
+  [[nodiscard]] AgentPhase phase() const { return phase_; }
+  [[nodiscard]] const AgentStats& stats() const { return stats_; }
+  [[nodiscard]] const PeerStore& peers() const { return peers_; }
+  [[nodiscard]] const AgentOptions& options() const { return options_; }
+  /// The last plan result (for pictures and logs); empty before the first plan.
+  [[nodiscard]] const std::optional<planner::PlanResult>& lastPlan() const { return last_plan_; }
+  /// True once the committed trajectory ends at the goal.
+  [[nodiscard]] bool committedToGoal() const;
+
+  /// Peers of the Communication Delay Danger set of a trajectory (Alg. 2): stored peers whose
+  /// trajectory end point is closer than 2 x_max to the end point of `own`.
+  [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
+                                 const traj::UniformBspline& peer) const;
+
+ private:
+  void onMessage(const traj::TrajectoryMsg& msg, TimeS now);
+  void startPlan(TimeS now);
+  void commit(TimeS now);
+  traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,
+                              TimeS now);
+  /// Appends rest control points so the committed spline covers t (knot-aligned).
+  void extendCommittedTo(TimeS t);
+  void trimHistory(TimeS now);
+
+  AgentOptions options_;
+  planner::TrajectoryPlanner* planner_;
+  ComputeTimeModel compute_time_;
+  PeerStore peers_;
+  traj::UniformBspline committed_;
+  AgentPhase phase_ = AgentPhase::kIdle;
+  TimeS next_replan_s_ = 0.0;
+  TimeS ready_s_ = 0.0;    // computing ends
+  TimeS dc_end_s_ = 0.0;   // delay check ends
+  TimeS point_a_s_ = 0.0;  // start time of the pending trajectory
+  traj::UniformBspline pending_;
+  bool dc_conflict_ = false;
+  std::uint64_t seq_ = 0;
+  AgentStats stats_;
+  std::optional<planner::PlanResult> last_plan_;
+};
+
+}  // namespace swarmplan::swarm

@@ -1,0 +1,27 @@
+#include "swarmplan/swarm/trajectory_conflict.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace swarmplan::swarm {
+
+double minDistance(const traj::UniformBspline& a, const traj::UniformBspline& b, double t_from,
+                   double t_to, double step_s) {
+  if (a.empty() || b.empty() || t_to < t_from) return std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
+  const int n = std::max(1, static_cast<int>(std::ceil((t_to - t_from) / step_s)));
+  for (int k = 0; k <= n; ++k) {
+    const double t = std::min(t_to, t_from + k * step_s);
+    best = std::min(best, (a.position(t) - b.position(t)).norm());
+  }
+  return best;
+}
+
+bool conflicts(const traj::UniformBspline& a, const traj::UniformBspline& b, double t_from,
+               double separation_m, double step_s) {
+  const double t_to = std::max({a.endTime(), b.endTime(), t_from});
+  return minDistance(a, b, t_from, t_to, step_s) < separation_m;
+}
+
+}  // namespace swarmplan::swarm

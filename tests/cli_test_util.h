@@ -1,0 +1,41 @@
+// Runs the swarmplan executable from tests and captures its output and exit status.
+#pragma once
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace swarmplan::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+inline CliResult runCli(const std::string& args) {
+  const std::string cmd = std::string(SWARMPLAN_CLI) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// A fresh, empty temporary directory for one test.
+inline std::string tempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarmplan_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::string sourcePath(const std::string& rel) {
+  return std::string(SWARMPLAN_SOURCE_DIR) + "/" + rel;
+}
+
+}  // namespace swarmplan::testing
