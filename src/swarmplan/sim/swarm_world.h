@@ -1,0 +1,75 @@
+// The swarm simulator: one explicit loop in simulated time that wires, for every drone, the
+// Agent state machine (planning), the simulated network (delay, jitter, loss) and the vehicle
+// (SE(3) controller + RK4 quadrotor dynamics), and measures the flight at the integration rate.
+//
+// Each control period at time t: (1) every drone receives the messages due by t, steps its
+// agent and broadcasts what it publishes; (2) every vehicle tracks its committed trajectory for
+// one period; (3) metrics see the states at t + h. States are logged at the log rate.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "swarmplan/analysis/flight_metrics.h"
+#include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/comm/sim_network.h"
+#include "swarmplan/sim/quadrotor_dynamics.h"
+#include "swarmplan/sim/se3_controller.h"
+#include "swarmplan/swarm/agent.h"
+
+namespace swarmplan::sim {
+
+struct SwarmWorldOptions {
+  double control_rate_hz = 500.0;  ///< controller + RK4 rate, also the metrics rate
+  double log_rate_hz = 100.0;      ///< states handed to the recorder
+  double time_limit_s = 60.0;
+  analysis::MetricsOptions metrics;
+  Se3ControllerOptions controller;
+};
+
+struct SwarmMember {
+  std::unique_ptr<swarm::Agent> agent;
+  VehicleParams vehicle;
+  Vec3 start = Vec3::Zero();
+};
+
+/// Receives what a run produces, as it happens.
+class SwarmRecorder {
+ public:
+  virtual ~SwarmRecorder() = default;
+  virtual void onState(const analysis::StateSample& sample) = 0;
+  virtual void onPublish(const traj::TrajectoryMsg& msg) = 0;
+};
+
+struct SwarmRunResult {
+  analysis::SwarmMetrics metrics;
+  double sim_time_s = 0.0;
+  std::int64_t steps = 0;
+  std::vector<double> jerk_integral_m2ps5;  ///< ∫||j_ref||² dt per drone
+  std::vector<double> max_tracking_error_m; ///< max ||x - x_ref|| per drone
+  comm::NetworkStats network;
+  double max_network_delay_s = 0.0;
+};
+
+class SwarmWorld {
+ public:
+  using MsgPtr = std::shared_ptr<const traj::TrajectoryMsg>;
+
+  SwarmWorld(SwarmWorldOptions options, const comm::SimNetworkOptions& network,
+             std::vector<SwarmMember> members, const std::vector<map::Obstacle>* obstacles);
+
+  /// Runs until every drone reached its goal or the time limit. `progress` (optional) is called
+  /// about once per simulated second with the current time.
+  SwarmRunResult run(SwarmRecorder* recorder, const std::function<void(double)>& progress = {});
+
+  [[nodiscard]] const std::vector<SwarmMember>& members() const { return members_; }
+
+ private:
+  SwarmWorldOptions options_;
+  comm::SimNetwork<MsgPtr> network_;
+  std::vector<SwarmMember> members_;
+  const std::vector<map::Obstacle>* obstacles_;
+};
+
+}  // namespace swarmplan::sim
