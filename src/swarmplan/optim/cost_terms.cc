@@ -1,0 +1,192 @@
+#include "swarmplan/optim/cost_terms.h"
+
+#include <cmath>
+
+#include "swarmplan/common/check.h"
+
+namespace swarmplan::optim {
+namespace {
+
+using traj::UniformBspline;
+
+void checkGrad(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd* grad) {
+  SP_CHECK(grad == nullptr || grad->cols() == q.cols(), "gradient has {} columns, expected {}",
+           grad ? grad->cols() : 0, q.cols());
+}
+
+/// Adds scale · g to the gradient of the control points that define the spline at local
+/// parameter u of segment s (position weights).
+void distribute(const UniformBspline& spline, int s, const UniformBspline::Weights& w,
+                const Vec3& g, Eigen::Matrix3Xd* grad) {
+  for (int j = 0; j <= spline.degree(); ++j) grad->col(s + j) += w[static_cast<size_t>(j)] * g;
+}
+
+}  // namespace
+
+double smoothnessCost(const Eigen::Matrix3Xd& q, double scale, Eigen::Matrix3Xd* grad) {
+  checkGrad(q, grad);
+  double cost = 0.0;
+  for (Eigen::Index i = 0; i + 3 < q.cols(); ++i) {
+    const Vec3 jerk = q.col(i + 3) - 3.0 * q.col(i + 2) + 3.0 * q.col(i + 1) - q.col(i);
+    cost += jerk.squaredNorm();
+    if (grad != nullptr) {
+      const Vec3 g = 2.0 * scale * jerk;
+      grad->col(i + 3) += g;
+      grad->col(i + 2) -= 3.0 * g;
+      grad->col(i + 1) += 3.0 * g;
+      grad->col(i) -= g;
+    }
+  }
+  return cost;
+}
+
+double obstacleCost(const UniformBspline& spline, const map::DistanceField& field,
+                    const CostOptions& options, double scale, Eigen::Matrix3Xd* grad) {
+  const Eigen::Matrix3Xd& q = spline.controlPoints();
+  checkGrad(q, grad);
+  const double d_safe = options.safe_distance_m;
+  double cost = 0.0;
+  Vec3 dgrad;
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    const double d = field.distanceAndGradient(q.col(i), &dgrad);
+    const double e = d_safe - d;
+    if (e <= 0.0) continue;
+    cost += e * e;
+    if (grad != nullptr) grad->col(i) -= 2.0 * scale * e * dgrad;
+  }
+  const int samples = options.obstacle_samples_per_segment;
+  if (samples > 0) {
+    UniformBspline::Weights w;
+    for (int s = 0; s < spline.numSegments(); ++s) {
+      for (int k = 1; k <= samples; ++k) {
+        const double u = static_cast<double>(k) / (samples + 1);
+        spline.basisWeights(u, 0, &w);
+        Vec3 p = Vec3::Zero();
+        for (int j = 0; j <= spline.degree(); ++j) p += w[static_cast<size_t>(j)] * q.col(s + j);
+        const double d = field.distanceAndGradient(p, &dgrad);
+        const double e = d_safe - d;
+        if (e <= 0.0) continue;
+        cost += e * e;
+        if (grad != nullptr) distribute(spline, s, w, -2.0 * scale * e * dgrad, grad);
+      }
+    }
+  }
+  return cost;
+}
+
+double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions& options,
+                       double scale, Eigen::Matrix3Xd* grad) {
+  checkGrad(q, grad);
+  SP_CHECK(dt_s > 0.0, "dt_s = {} must be positive", dt_s);
+  const double inv_dt = 1.0 / dt_s;
+  const double inv_dt2 = inv_dt * inv_dt;
+  const double v2_max = options.v_max_mps * options.v_max_mps;
+  const double a2_max = options.a_max_mps2 * options.a_max_mps2;
+  double cost = 0.0;
+  for (Eigen::Index i = 0; i + 1 < q.cols(); ++i) {
+    const Vec3 v = (q.col(i + 1) - q.col(i)) * inv_dt;
+    const double h = v.squaredNorm() - v2_max;
+    if (h <= 0.0) continue;
+    cost += h * h;
+    if (grad != nullptr) {
+      // d(h^2)/dv = 4 h v; dv/dq_{i+1} = 1/dt, dv/dq_i = -1/dt.
+      const Vec3 g = scale * 4.0 * h * inv_dt * v;
+      grad->col(i + 1) += g;
+      grad->col(i) -= g;
+    }
+  }
+  for (Eigen::Index i = 0; i + 2 < q.cols(); ++i) {
+    const Vec3 a = (q.col(i + 2) - 2.0 * q.col(i + 1) + q.col(i)) * inv_dt2;
+    const double h = a.squaredNorm() - a2_max;
+    if (h <= 0.0) continue;
+    cost += h * h;
+    if (grad != nullptr) {
+      const Vec3 g = scale * 4.0 * h * inv_dt2 * a;
+      grad->col(i + 2) += g;
+      grad->col(i + 1) -= 2.0 * g;
+      grad->col(i) += g;
+    }
+  }
+  return cost;
+}
+
+double swarmCost(const UniformBspline& spline, std::span<const traj::PeerTrajectory> peers,
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad) {
+  const Eigen::Matrix3Xd& q = spline.controlPoints();
+  checkGrad(q, grad);
+  if (peers.empty()) return 0.0;
+  const int per_segment = options.swarm_samples_per_segment;
+  SP_CHECK(per_segment >= 1, "swarm_samples_per_segment = {} must be >= 1", per_segment);
+  SP_CHECK(options.ellipsoid_c > 0.0, "ellipsoid_c = {} must be positive", options.ellipsoid_c);
+  // E^{1/2} = diag(1, 1, 1/sqrt(c)).
+  const double ez = 1.0 / std::sqrt(options.ellipsoid_c);
+  const double h = spline.knotSpan() / per_segment;
+  const int num_samples = spline.numSegments() * per_segment + 1;
+  const double t0 = spline.startTime();
+  double cost = 0.0;
+  UniformBspline::Weights w;
+  for (int j = 0; j < num_samples; ++j) {
+    const double t = t0 + j * h;
+    double u = 0.0;
+    const int s = spline.locate(t, &u);
+    spline.basisWeights(u, 0, &w);
+    Vec3 p = Vec3::Zero();
+    for (int m = 0; m <= spline.degree(); ++m) p += w[static_cast<size_t>(m)] * q.col(s + m);
+    for (const traj::PeerTrajectory& peer : peers) {
+      const double clearance = options.swarmClearance(peer.radius_m);  // C
+      const Vec3 diff = peer.traj.position(t) - p;
+      const Vec3 r(diff.x(), diff.y(), ez * diff.z());  // E^{1/2}(p_k - p)
+      const double norm = r.norm();
+      const double d = norm - clearance;
+      if (d >= 0.0) continue;
+      cost += h * d * d;
+      if (grad != nullptr && norm > 1e-12) {
+        // ∂d/∂p = -E^{1/2} r / ||r||.
+        const Vec3 dd_dp = -Vec3(r.x(), r.y(), ez * r.z()) / norm;
+        distribute(spline, s, w, scale * h * 2.0 * d * dd_dp, grad);
+      }
+    }
+  }
+  return cost;
+}
+
+double terminalCost(const UniformBspline& spline, const Vec3& goal, double scale,
+                    Eigen::Matrix3Xd* grad) {
+  const Eigen::Matrix3Xd& q = spline.controlPoints();
+  checkGrad(q, grad);
+  UniformBspline::Weights w;
+  spline.basisWeights(1.0, 0, &w);
+  const int s = spline.numSegments() - 1;
+  Vec3 p = Vec3::Zero();
+  for (int j = 0; j <= spline.degree(); ++j) p += w[static_cast<size_t>(j)] * q.col(s + j);
+  const Vec3 e = p - goal;
+  if (grad != nullptr) distribute(spline, s, w, 2.0 * scale * e, grad);
+  return e.squaredNorm();
+}
+
+double boundsCost(const Eigen::Matrix3Xd& q, const CostOptions& options, double scale,
+                  Eigen::Matrix3Xd* grad) {
+  checkGrad(q, grad);
+  if (!options.use_bounds) return 0.0;
+  const Vec3 lo = options.bounds_min_m + Vec3::Constant(options.bounds_margin_m);
+  const Vec3 hi = options.bounds_max_m - Vec3::Constant(options.bounds_margin_m);
+  double cost = 0.0;
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double x = q(a, i);
+      double e = 0.0;
+      if (x < lo[a]) {
+        e = x - lo[a];
+      } else if (x > hi[a]) {
+        e = x - hi[a];
+      } else {
+        continue;
+      }
+      cost += e * e;
+      if (grad != nullptr) (*grad)(a, i) += 2.0 * scale * e;
+    }
+  }
+  return cost;
+}
+
+}  // namespace swarmplan::optim

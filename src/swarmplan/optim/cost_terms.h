@@ -1,0 +1,53 @@
+// The individual terms of the back-end objective (paper eq. 5-7), each returning its value and
+// adding its analytic gradient with respect to the control points.
+//
+// Conventions shared by every term:
+//   - q is the 3 x n control-point matrix of a uniform cubic B-spline;
+//   - the return value is the unweighted term J_x;
+//   - when grad is not null (it must be 3 x n), scale·∂J_x/∂q is ADDED to it, so the caller
+//     passes its λ as scale and accumulates all terms into one gradient.
+// Every hinge is quadratic (h(x) = x^2 for x > 0), so values and gradients are continuous.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+
+#include "swarmplan/map/distance_field.h"
+#include "swarmplan/optim/cost_options.h"
+#include "swarmplan/traj/peer_trajectory.h"
+#include "swarmplan/traj/uniform_bspline.h"
+
+namespace swarmplan::optim {
+
+/// J_s = Σ_i ||q_{i+3} - 3 q_{i+2} + 3 q_{i+1} - q_i||^2 (jerk control points up to dt^3).
+double smoothnessCost(const Eigen::Matrix3Xd& q, double scale, Eigen::Matrix3Xd* grad);
+
+/// J_c = Σ_x max(0, d_safe - d(x))^2 over the control points x = q_i and, when
+/// options.obstacle_samples_per_segment > 0, that many interior samples per segment (their
+/// gradient is distributed to the control points by the basis weights). d from the field.
+double obstacleCost(const traj::UniformBspline& spline, const map::DistanceField& field,
+                    const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
+
+/// J_d = Σ_i max(0, ||v_i||^2 - v_max^2)^2 + Σ_i max(0, ||a_i||^2 - a_max^2)^2 with
+/// v_i = (q_{i+1} - q_i)/dt and a_i = (q_{i+2} - 2 q_{i+1} + q_i)/dt^2. Norm-based (rotation
+/// invariant, matches UniformBspline::maxVelocity), units (m/s)^4 and (m/s^2)^4.
+double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions& options,
+                       double scale, Eigen::Matrix3Xd* grad);
+
+/// J_w (eq. 6-7): Σ_k Σ_j h · max(0, -d_k(t_j))^2, d_k(t) = ||E^{1/2}(p_k(t) - p(t))|| - C_k,
+/// at t_j = t0 + j·h, h = dt / swarm_samples_per_segment, j = 0..(segments·samples) (rectangle
+/// rule for the integral over the own trajectory's span). Peers are evaluated in absolute time
+/// and are at rest at their end points beyond their span. C_k = options.swarmClearance(radius_k).
+double swarmCost(const traj::UniformBspline& spline, std::span<const traj::PeerTrajectory> peers,
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
+
+/// J_t = ||p(t_end) - goal||^2 with p(t_end) = (q_{n-3} + 4 q_{n-2} + q_{n-1}) / 6.
+double terminalCost(const traj::UniformBspline& spline, const Vec3& goal, double scale,
+                    Eigen::Matrix3Xd* grad);
+
+/// J_b = Σ_i Σ_axis max(0, lo - q)^2 + max(0, q - hi)^2 with lo/hi the map bounds shrunk by
+/// options.bounds_margin_m. Zero when !options.use_bounds.
+double boundsCost(const Eigen::Matrix3Xd& q, const CostOptions& options, double scale,
+                  Eigen::Matrix3Xd* grad);
+
+}  // namespace swarmplan::optim

@@ -1,0 +1,77 @@
+#include "swarmplan/optim/trajectory_checks.h"
+
+#include <cmath>
+#include <limits>
+
+#include "swarmplan/common/check.h"
+
+namespace swarmplan::optim {
+namespace {
+
+/// Calls f(t) at t0, t0 + step, ... and at the end time.
+template <typename F>
+void forEachSample(const traj::UniformBspline& spline, double step_s, F&& f) {
+  SP_CHECK(!spline.empty(), "checking an empty spline");
+  SP_CHECK(std::isfinite(step_s) && step_s > 0.0, "step_s = {} must be positive", step_s);
+  const int count = static_cast<int>(std::ceil(spline.duration() / step_s));
+  for (int i = 0; i < count; ++i) f(spline.startTime() + i * step_s);
+  f(spline.endTime());
+}
+
+}  // namespace
+
+ClearanceReport checkClearance(const traj::UniformBspline& spline, const map::DistanceField& field,
+                               double required_clearance_m, double step_s) {
+  ClearanceReport r;
+  r.min_clearance_m = std::numeric_limits<double>::infinity();
+  forEachSample(spline, step_s, [&](double t) {
+    const double d = field.distance(spline.position(t));
+    if (d < r.min_clearance_m) {
+      r.min_clearance_m = d;
+      r.time_s = t;
+    }
+  });
+  r.ok = r.min_clearance_m >= required_clearance_m;
+  return r;
+}
+
+LimitsReport checkLimits(const traj::UniformBspline& spline, double v_max_mps, double a_max_mps2,
+                         double tolerance, double step_s) {
+  LimitsReport r;
+  forEachSample(spline, step_s, [&](double t) {
+    r.max_velocity_mps = std::max(r.max_velocity_mps, spline.velocity(t).norm());
+    r.max_acceleration_mps2 = std::max(r.max_acceleration_mps2, spline.acceleration(t).norm());
+  });
+  r.ok = r.max_velocity_mps <= (1.0 + tolerance) * v_max_mps &&
+         r.max_acceleration_mps2 <= (1.0 + tolerance) * a_max_mps2;
+  return r;
+}
+
+SeparationReport checkSeparation(const traj::UniformBspline& spline,
+                                 std::span<const traj::PeerTrajectory> peers, double own_radius_m,
+                                 double margin_m, double clearance_m, double ellipsoid_c,
+                                 double tolerance_m, double step_s) {
+  SP_CHECK(ellipsoid_c > 0.0, "ellipsoid_c = {} must be positive", ellipsoid_c);
+  SeparationReport r;
+  r.min_margin_m = std::numeric_limits<double>::infinity();
+  r.min_distance_m = std::numeric_limits<double>::infinity();
+  const double ez = 1.0 / std::sqrt(ellipsoid_c);
+  forEachSample(spline, step_s, [&](double t) {
+    const Vec3 p = spline.position(t);
+    for (const traj::PeerTrajectory& peer : peers) {
+      const double c = clearance_m > 0.0 ? clearance_m : own_radius_m + peer.radius_m + margin_m;
+      const Vec3 diff = peer.traj.position(t) - p;
+      const double margin = Vec3(diff.x(), diff.y(), ez * diff.z()).norm() - c;
+      r.min_distance_m = std::min(r.min_distance_m, diff.norm());
+      if (margin < r.min_margin_m) {
+        r.min_margin_m = margin;
+        r.time_s = t;
+        r.agent_id = peer.agent_id;
+      }
+    }
+  });
+  r.ok = r.min_margin_m >= -tolerance_m;
+  return r;
+}
+
+}  // namespace swarmplan::optim
