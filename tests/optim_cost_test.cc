@@ -115,10 +115,13 @@ TEST(OptimCost, FeasibilityValueAndGradient) {
   CostOptions o;
   o.v_max_mps = 2.0;
   o.a_max_mps2 = 2.0;
-  // Straight line at 3 m/s: 4 velocity control points with (9 - 4)^2 each, no acceleration.
+  // Straight line at 3 m/s: 4 velocity control points with (3 - 2)^2 each, no acceleration.
   Eigen::Matrix3Xd q(3, 5);
   for (int i = 0; i < 5; ++i) q.col(i) = Vec3(0.3 * i, 0, 0);
-  EXPECT_NEAR(feasibilityCost(q, 0.1, o, 1.0, nullptr), 4 * 25.0, 1e-9);
+  EXPECT_NEAR(feasibilityCost(q, 0.1, o, 1.0, nullptr), 4 * 1.0, 1e-9);
+  // Constant acceleration 5 m/s^2 along y (and v below the limit): 3 points with (5 - 2)^2.
+  for (int i = 0; i < 5; ++i) q.col(i) = Vec3(0, 0.5 * 5.0 * 0.01 * i * i, 0);
+  EXPECT_NEAR(feasibilityCost(q, 0.1, o, 1.0, nullptr), 3 * 9.0, 1e-9);
   // Within limits: zero.
   EXPECT_EQ(feasibilityCost(q, 0.2, o, 1.0, nullptr), 0.0);
   Rng rng(13);

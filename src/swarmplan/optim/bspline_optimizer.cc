@@ -33,6 +33,8 @@ struct CallbackData {
   Eigen::Matrix3Xd q;
   Eigen::Matrix3Xd grad;
   nlopt::opt* opt = nullptr;
+  /// NLopt sees J / objective_scale (sets the length of L-BFGS's first, steepest-descent step).
+  double objective_scale = 1.0;
   int evaluations = 0;
   bool non_finite = false;
 };
@@ -49,10 +51,11 @@ double objective(unsigned n, const double* x, double* g, void* raw) {
     d->opt->force_stop();
     return HUGE_VAL;
   }
+  const double inv_scale = 1.0 / d->objective_scale;
   if (g != nullptr) {
-    Eigen::Map<Eigen::Matrix3Xd>(g, 3, free_cols) = d->grad.rightCols(free_cols);
+    Eigen::Map<Eigen::Matrix3Xd>(g, 3, free_cols) = inv_scale * d->grad.rightCols(free_cols);
   }
-  return f;
+  return f * inv_scale;
 }
 
 const char* nloptResultName(nlopt::result r) {
@@ -89,6 +92,14 @@ SolveOutcome solve(const TrajectoryCost& cost, const OptimizerOptions& options,
   data.grad.setZero(3, n);
   std::vector<double> x(dim);
   Eigen::Map<Eigen::Matrix3Xd>(x.data(), 3, free_cols) = data.q.rightCols(free_cols);
+  // NLopt's L-BFGS starts with the step -g: scale J so that this step is initial_step_m long.
+  // L-BFGS is scale invariant afterwards and ftol_rel is relative, so only that step changes.
+  cost.evaluate(*spline, &data.grad);
+  ++data.evaluations;
+  const double g0 = data.grad.rightCols(free_cols).norm();
+  if (std::isfinite(g0) && g0 > options.initial_step_m) {
+    data.objective_scale = g0 / options.initial_step_m;
+  }
   double f = 0.0;
   try {
     nlopt::opt opt(nlopt::LD_LBFGS, dim);
@@ -120,6 +131,7 @@ SolveOutcome solve(const TrajectoryCost& cost, const OptimizerOptions& options,
   if (out.status == SolveStatus::kConverged || out.status == SolveStatus::kMaxEvaluations) {
     Eigen::Matrix3Xd q = data.q;
     q.rightCols(free_cols) = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, free_cols);
+    f *= data.objective_scale;
     if (!q.allFinite() || !std::isfinite(f)) {
       out.status = SolveStatus::kDiverged;
       out.detail = "non-finite result";
@@ -182,6 +194,8 @@ const char* toString(OptimizeStatus status) {
 BsplineOptimizer::BsplineOptimizer(const OptimizerOptions& options) : options_(options) {
   SP_CHECK(options.max_evaluations > 0, "max_evaluations = {} must be positive",
            options.max_evaluations);
+  SP_CHECK(options.initial_step_m > 0.0, "initial_step_m = {} must be positive",
+           options.initial_step_m);
   SP_CHECK(options.max_time_reallocations >= 0, "max_time_reallocations = {} must be >= 0",
            options.max_time_reallocations);
   SP_CHECK(options.limit_tolerance >= 0.0, "limit_tolerance = {} must be >= 0",

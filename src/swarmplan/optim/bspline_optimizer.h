@@ -16,11 +16,16 @@ namespace swarmplan::optim {
 struct OptimizerOptions {
   CostOptions cost;
   /// NLopt maxeval per solve (objective + gradient evaluations; L-BFGS does ~1-2 per iteration).
+  /// J_s is badly conditioned (third differences), so on typical problems L-BFGS keeps making
+  /// small progress and this budget, not the tolerances, ends the solve (kMaxIterations, usable).
   int max_evaluations = 200;
   /// NLopt ftol_rel: stop when the cost changes by less than this fraction.
-  double relative_tolerance = 1e-5;
+  double relative_tolerance = 1e-4;
   /// NLopt xtol_rel on the decision vector.
   double x_relative_tolerance = 1e-6;
+  /// Length of L-BFGS's first (steepest-descent) step in metres of control-point motion, set by
+  /// scaling the objective (NLopt's first step is -gradient, far too long for stiff penalties).
+  double initial_step_m = 0.2;
   /// Stored L-BFGS corrections (NLopt vector storage; 0 = NLopt default).
   int lbfgs_memory = 10;
   /// Accepted relative violation of v_max / a_max after the solve (0.05 = 5 %).

@@ -80,28 +80,28 @@ double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions
   SP_CHECK(dt_s > 0.0, "dt_s = {} must be positive", dt_s);
   const double inv_dt = 1.0 / dt_s;
   const double inv_dt2 = inv_dt * inv_dt;
-  const double v2_max = options.v_max_mps * options.v_max_mps;
-  const double a2_max = options.a_max_mps2 * options.a_max_mps2;
   double cost = 0.0;
   for (Eigen::Index i = 0; i + 1 < q.cols(); ++i) {
     const Vec3 v = (q.col(i + 1) - q.col(i)) * inv_dt;
-    const double h = v.squaredNorm() - v2_max;
-    if (h <= 0.0) continue;
-    cost += h * h;
+    const double norm = v.norm();
+    const double e = norm - options.v_max_mps;
+    if (e <= 0.0) continue;
+    cost += e * e;
     if (grad != nullptr) {
-      // d(h^2)/dv = 4 h v; dv/dq_{i+1} = 1/dt, dv/dq_i = -1/dt.
-      const Vec3 g = scale * 4.0 * h * inv_dt * v;
+      // d(e^2)/dv = 2 e v/||v||; dv/dq_{i+1} = 1/dt, dv/dq_i = -1/dt.
+      const Vec3 g = (scale * 2.0 * e * inv_dt / norm) * v;
       grad->col(i + 1) += g;
       grad->col(i) -= g;
     }
   }
   for (Eigen::Index i = 0; i + 2 < q.cols(); ++i) {
     const Vec3 a = (q.col(i + 2) - 2.0 * q.col(i + 1) + q.col(i)) * inv_dt2;
-    const double h = a.squaredNorm() - a2_max;
-    if (h <= 0.0) continue;
-    cost += h * h;
+    const double norm = a.norm();
+    const double e = norm - options.a_max_mps2;
+    if (e <= 0.0) continue;
+    cost += e * e;
     if (grad != nullptr) {
-      const Vec3 g = scale * 4.0 * h * inv_dt2 * a;
+      const Vec3 g = (scale * 2.0 * e * inv_dt2 / norm) * a;
       grad->col(i + 2) += g;
       grad->col(i + 1) -= 2.0 * g;
       grad->col(i) += g;

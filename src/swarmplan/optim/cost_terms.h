@@ -28,9 +28,11 @@ double smoothnessCost(const Eigen::Matrix3Xd& q, double scale, Eigen::Matrix3Xd*
 double obstacleCost(const traj::UniformBspline& spline, const map::DistanceField& field,
                     const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
 
-/// J_d = Σ_i max(0, ||v_i||^2 - v_max^2)^2 + Σ_i max(0, ||a_i||^2 - a_max^2)^2 with
+/// J_d = Σ_i max(0, ||v_i|| - v_max)^2 + Σ_i max(0, ||a_i|| - a_max)^2 with
 /// v_i = (q_{i+1} - q_i)/dt and a_i = (q_{i+2} - 2 q_{i+1} + q_i)/dt^2. Norm-based (rotation
-/// invariant, matches UniformBspline::maxVelocity), units (m/s)^4 and (m/s^2)^4.
+/// invariant, matches UniformBspline::maxVelocity); the gradient is continuous (zero at the
+/// limit) and grows only linearly with the excess, unlike (||v||^2 - v_max^2)^2 whose quartic
+/// growth gives L-BFGS badly scaled first steps. Units (m/s)^2 and (m/s^2)^2.
 double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions& options,
                        double scale, Eigen::Matrix3Xd* grad);
 
