@@ -177,6 +177,16 @@ TEST(OptimCost, SwarmValueAndGradient) {
           return swarmCost(sp, peers, o, 1.0, g);
         },
         "J_w");
+    // The prepared sample grid gives the same value and gradient.
+    const SwarmSamples grid = prepareSwarmSamples(s, peers, o);
+    Eigen::Matrix3Xd g1 = Eigen::Matrix3Xd::Zero(3, s.numControlPoints());
+    Eigen::Matrix3Xd g2 = g1;
+    EXPECT_DOUBLE_EQ(swarmCost(s, peers, o, 1.0, &g1), swarmCost(s, grid, o, 1.0, &g2));
+    EXPECT_EQ(g1, g2);
+    UniformBspline stretched = s;
+    stretched.stretchTime(1.1);
+    EXPECT_FALSE(grid.matches(stretched));
+    EXPECT_THROW(swarmCost(stretched, grid, o, 1.0, nullptr), UsageError);
   }
 }
 

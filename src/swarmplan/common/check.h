@@ -17,10 +17,10 @@ class UsageError : public std::invalid_argument {
 }  // namespace swarmplan
 
 /// SP_CHECK(cond, "fmt {}", args...) throws swarmplan::UsageError naming file:line and values.
-#define SP_CHECK(cond, ...)                                                                    \
-  do {                                                                                         \
-    if (!(cond)) {                                                                             \
-      throw ::swarmplan::UsageError(fmt::format("{}:{}: check '{}' failed: {}", __FILE__,      \
+#define SP_CHECK(cond, ...)                                                                  \
+  do {                                                                                       \
+    if (!(cond)) {                                                                           \
+      throw ::swarmplan::UsageError(fmt::format("{}:{}: check '{}' failed: {}", __FILE__,    \
                                                 __LINE__, #cond, fmt::format(__VA_ARGS__))); \
-    }                                                                                          \
+    }                                                                                        \
   } while (false)

@@ -25,7 +25,9 @@ class Rng {
   /// True with probability p.
   bool bernoulli(double p) { return uniform01() < p; }
   /// A child generator for an independent stream (e.g. one per agent or per link).
-  Rng split(std::uint64_t stream) { return Rng(engine_() ^ (0x9E3779B97F4A7C15ULL * (stream + 1))); }
+  Rng split(std::uint64_t stream) {
+    return Rng(engine_() ^ (0x9E3779B97F4A7C15ULL * (stream + 1)));
+  }
 
  private:
   std::mt19937_64 engine_;

@@ -12,16 +12,16 @@
 namespace swarmplan::map {
 
 struct ForestOptions {
-  int num_boxes = 100;                ///< rectangular obstacles
-  int num_cylinders = 50;             ///< circular obstacles
-  double box_side_min_m = 0.4;        ///< box footprint side lengths, uniform in [min, max]
+  int num_boxes = 100;          ///< rectangular obstacles
+  int num_cylinders = 50;       ///< circular obstacles
+  double box_side_min_m = 0.4;  ///< box footprint side lengths, uniform in [min, max]
   double box_side_max_m = 1.2;
   double cylinder_radius_min_m = 0.2;
   double cylinder_radius_max_m = 0.5;
-  double height_min_m = -1.0;         ///< obstacle top; < 0 means "full height of the bounds"
+  double height_min_m = -1.0;  ///< obstacle top; < 0 means "full height of the bounds"
   double height_max_m = -1.0;
-  double clear_radius_m = 1.5;        ///< no obstacle within this horizontal distance of a clear point
-  double min_gap_m = 0.6;             ///< minimum horizontal gap between obstacle footprints
+  double clear_radius_m = 1.5;  ///< no obstacle within this horizontal distance of a clear point
+  double min_gap_m = 0.6;       ///< minimum horizontal gap between obstacle footprints
   int max_attempts_per_obstacle = 1000;  ///< rejection-sampling budget before giving up
 };
 

@@ -78,8 +78,8 @@ const char* nloptResultName(nlopt::result r) {
 }
 
 /// One L-BFGS solve over the free control points of *spline (modified in place to the result).
-SolveOutcome solve(const TrajectoryCost& cost, const OptimizerOptions& options,
-                   UniformBspline* spline) {
+SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, UniformBspline* spline) {
+  cost.prepare(*spline);
   constexpr int kFixed = BsplineOptimizer::kFixedControlPoints;
   SolveOutcome out;
   const int n = spline->numControlPoints();
@@ -220,7 +220,7 @@ OptimizeResult BsplineOptimizer::optimize(const UniformBspline& initial,
            initial.numControlPoints());
   SP_CHECK(initial.controlPoints().allFinite(), "initial control points are not finite");
   const CostOptions& co = options_.cost;
-  const TrajectoryCost cost(co, field, peers, goal);
+  TrajectoryCost cost(co, field, peers, goal);
   const double t0 = initial.startTime();
   const KinematicState start{initial.position(t0), initial.velocity(t0), initial.acceleration(t0)};
 

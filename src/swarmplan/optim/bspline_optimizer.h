@@ -18,7 +18,7 @@ struct OptimizerOptions {
   /// NLopt maxeval per solve (objective + gradient evaluations; L-BFGS does ~1-2 per iteration).
   /// J_s is badly conditioned (third differences), so on typical problems L-BFGS keeps making
   /// small progress and this budget, not the tolerances, ends the solve (kMaxIterations, usable).
-  int max_evaluations = 200;
+  int max_evaluations = 150;
   /// NLopt ftol_rel: stop when the cost changes by less than this fraction.
   double relative_tolerance = 1e-4;
   /// NLopt xtol_rel on the decision vector.
@@ -27,7 +27,7 @@ struct OptimizerOptions {
   /// scaling the objective (NLopt's first step is -gradient, far too long for stiff penalties).
   double initial_step_m = 0.2;
   /// Stored L-BFGS corrections (NLopt vector storage; 0 = NLopt default).
-  int lbfgs_memory = 10;
+  int lbfgs_memory = 6;
   /// Accepted relative violation of v_max / a_max after the solve (0.05 = 5 %).
   double limit_tolerance = 0.05;
   /// Maximum number of time reallocations (stretch dt, refit, re-solve).

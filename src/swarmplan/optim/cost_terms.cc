@@ -110,31 +110,62 @@ double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions
   return cost;
 }
 
-double swarmCost(const UniformBspline& spline, std::span<const traj::PeerTrajectory> peers,
+bool SwarmSamples::matches(const UniformBspline& spline) const {
+  return t0_s == spline.startTime() && dt_s == spline.knotSpan() &&
+         num_control_points == spline.numControlPoints();
+}
+
+SwarmSamples prepareSwarmSamples(const UniformBspline& spline,
+                                 std::span<const traj::PeerTrajectory> peers,
+                                 const CostOptions& options) {
+  const int per_segment = options.swarm_samples_per_segment;
+  SP_CHECK(per_segment >= 1, "swarm_samples_per_segment = {} must be >= 1", per_segment);
+  SwarmSamples out;
+  out.t0_s = spline.startTime();
+  out.dt_s = spline.knotSpan();
+  out.num_control_points = spline.numControlPoints();
+  out.h_s = spline.knotSpan() / per_segment;
+  out.num_peers = static_cast<int>(peers.size());
+  const int num_samples = spline.numSegments() * per_segment + 1;
+  out.segment.resize(static_cast<size_t>(num_samples));
+  out.weights.resize(static_cast<size_t>(num_samples));
+  out.peer_positions.resize(static_cast<size_t>(num_samples) * peers.size());
+  for (const traj::PeerTrajectory& peer : peers) {
+    out.clearance_m.push_back(options.swarmClearance(peer.radius_m));
+  }
+  for (int j = 0; j < num_samples; ++j) {
+    const double t = out.t0_s + j * out.h_s;
+    double u = 0.0;
+    const auto js = static_cast<size_t>(j);
+    out.segment[js] = spline.locate(t, &u);
+    spline.basisWeights(u, 0, &out.weights[js]);
+    for (size_t k = 0; k < peers.size(); ++k) {
+      out.peer_positions[js * peers.size() + k] = peers[k].traj.position(t);
+    }
+  }
+  return out;
+}
+
+double swarmCost(const UniformBspline& spline, const SwarmSamples& samples,
                  const CostOptions& options, double scale, Eigen::Matrix3Xd* grad) {
   const Eigen::Matrix3Xd& q = spline.controlPoints();
   checkGrad(q, grad);
-  if (peers.empty()) return 0.0;
-  const int per_segment = options.swarm_samples_per_segment;
-  SP_CHECK(per_segment >= 1, "swarm_samples_per_segment = {} must be >= 1", per_segment);
+  SP_CHECK(samples.matches(spline), "swarm samples were prepared for another timing");
   SP_CHECK(options.ellipsoid_c > 0.0, "ellipsoid_c = {} must be positive", options.ellipsoid_c);
+  if (samples.num_peers == 0) return 0.0;
   // E^{1/2} = diag(1, 1, 1/sqrt(c)).
   const double ez = 1.0 / std::sqrt(options.ellipsoid_c);
-  const double h = spline.knotSpan() / per_segment;
-  const int num_samples = spline.numSegments() * per_segment + 1;
-  const double t0 = spline.startTime();
+  const double h = samples.h_s;
+  const auto num_peers = static_cast<size_t>(samples.num_peers);
   double cost = 0.0;
-  UniformBspline::Weights w;
-  for (int j = 0; j < num_samples; ++j) {
-    const double t = t0 + j * h;
-    double u = 0.0;
-    const int s = spline.locate(t, &u);
-    spline.basisWeights(u, 0, &w);
+  for (size_t j = 0; j < samples.segment.size(); ++j) {
+    const int s = samples.segment[j];
+    const UniformBspline::Weights& w = samples.weights[j];
     Vec3 p = Vec3::Zero();
     for (int m = 0; m <= spline.degree(); ++m) p += w[static_cast<size_t>(m)] * q.col(s + m);
-    for (const traj::PeerTrajectory& peer : peers) {
-      const double clearance = options.swarmClearance(peer.radius_m);  // C
-      const Vec3 diff = peer.traj.position(t) - p;
+    for (size_t k = 0; k < num_peers; ++k) {
+      const double clearance = samples.clearance_m[k];  // C
+      const Vec3 diff = samples.peer_positions[j * num_peers + k] - p;
       const Vec3 r(diff.x(), diff.y(), ez * diff.z());  // E^{1/2}(p_k - p)
       const double norm = r.norm();
       const double d = norm - clearance;
@@ -148,6 +179,13 @@ double swarmCost(const UniformBspline& spline, std::span<const traj::PeerTraject
     }
   }
   return cost;
+}
+
+double swarmCost(const UniformBspline& spline, std::span<const traj::PeerTrajectory> peers,
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad) {
+  checkGrad(spline.controlPoints(), grad);
+  if (peers.empty()) return 0.0;
+  return swarmCost(spline, prepareSwarmSamples(spline, peers, options), options, scale, grad);
 }
 
 double terminalCost(const UniformBspline& spline, const Vec3& goal, double scale,

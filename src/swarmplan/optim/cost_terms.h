@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <vector>
 
 #include "swarmplan/map/distance_field.h"
 #include "swarmplan/optim/cost_options.h"
@@ -41,6 +42,35 @@ double feasibilityCost(const Eigen::Matrix3Xd& q, double dt_s, const CostOptions
 /// rule for the integral over the own trajectory's span). Peers are evaluated in absolute time
 /// and are at rest at their end points beyond their span. C_k = options.swarmClearance(radius_k).
 double swarmCost(const traj::UniformBspline& spline, std::span<const traj::PeerTrajectory> peers,
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
+
+/// The sample grid of J_w for one timing (t0, dt, number of control points): own basis weights,
+/// peer positions and C per peer. It does not depend on the control points, so the optimizer
+/// builds it once per solve instead of once per evaluation.
+struct SwarmSamples {
+  double t0_s = 0.0;
+  double dt_s = 0.0;
+  int num_control_points = 0;
+  /// Sample spacing h (the integration weight).
+  double h_s = 0.0;
+  int num_peers = 0;
+  std::vector<int> segment;
+  std::vector<traj::UniformBspline::Weights> weights;
+  /// peer_positions[j * num_peers + k] = p_k(t_j).
+  std::vector<Vec3> peer_positions;
+  /// C of each peer.
+  std::vector<double> clearance_m;
+
+  /// True when built for the timing of `spline`.
+  [[nodiscard]] bool matches(const traj::UniformBspline& spline) const;
+};
+
+SwarmSamples prepareSwarmSamples(const traj::UniformBspline& spline,
+                                 std::span<const traj::PeerTrajectory> peers,
+                                 const CostOptions& options);
+
+/// J_w from a prepared grid (samples.matches(spline) must hold; throws UsageError otherwise).
+double swarmCost(const traj::UniformBspline& spline, const SwarmSamples& samples,
                  const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
 
 /// J_t = ||p(t_end) - goal||^2 with p(t_end) = (q_{n-3} + 4 q_{n-2} + q_{n-1}) / 6.

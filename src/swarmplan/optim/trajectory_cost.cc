@@ -14,6 +14,10 @@ TrajectoryCost::TrajectoryCost(const CostOptions& options, const map::DistanceFi
            options.a_max_mps2);
 }
 
+void TrajectoryCost::prepare(const traj::UniformBspline& spline) {
+  swarm_samples_ = prepareSwarmSamples(spline, peers_, options_);
+}
+
 double TrajectoryCost::evaluate(const traj::UniformBspline& spline, Eigen::Matrix3Xd* grad,
                                 CostBreakdown* breakdown) const {
   const Eigen::Matrix3Xd& q = spline.controlPoints();
@@ -29,7 +33,9 @@ double TrajectoryCost::evaluate(const traj::UniformBspline& spline, Eigen::Matri
         o.lambda_feasibility * feasibilityCost(q, spline.knotSpan(), o, o.lambda_feasibility, grad);
   }
   if (!peers_.empty() && o.lambda_swarm != 0.0) {
-    b.swarm = o.lambda_swarm * swarmCost(spline, peers_, o, o.lambda_swarm, grad);
+    b.swarm = o.lambda_swarm * (swarm_samples_.matches(spline)
+                                    ? swarmCost(spline, swarm_samples_, o, o.lambda_swarm, grad)
+                                    : swarmCost(spline, peers_, o, o.lambda_swarm, grad));
   }
   if (o.lambda_terminal != 0.0) {
     b.terminal = o.lambda_terminal * terminalCost(spline, goal_, o.lambda_terminal, grad);

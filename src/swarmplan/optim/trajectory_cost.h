@@ -6,6 +6,7 @@
 
 #include "swarmplan/map/distance_field.h"
 #include "swarmplan/optim/cost_options.h"
+#include "swarmplan/optim/cost_terms.h"
 #include "swarmplan/traj/peer_trajectory.h"
 #include "swarmplan/traj/uniform_bspline.h"
 
@@ -23,6 +24,10 @@ class TrajectoryCost {
   double evaluate(const traj::UniformBspline& spline, Eigen::Matrix3Xd* grad,
                   CostBreakdown* breakdown = nullptr) const;
 
+  /// Precomputes the J_w sample grid for the timing (t0, dt, n) of `spline`. Optional: evaluate
+  /// gives the same values without it, just slower (it then builds the grid per call).
+  void prepare(const traj::UniformBspline& spline);
+
   [[nodiscard]] const CostOptions& options() const { return options_; }
 
  private:
@@ -30,6 +35,7 @@ class TrajectoryCost {
   const map::DistanceField* field_;
   std::span<const traj::PeerTrajectory> peers_;
   Vec3 goal_;
+  SwarmSamples swarm_samples_;
 };
 
 }  // namespace swarmplan::optim

@@ -33,6 +33,13 @@ UniformBspline::UniformBspline(Eigen::Matrix3Xd control_points, double t0_s, dou
   SP_CHECK(q_.cols() >= degree + 1, "{} control points given, degree {} needs at least {}",
            q_.cols(), degree, degree + 1);
   computeBasisMatrix();
+  computeInverseDtPowers();
+}
+
+void UniformBspline::computeInverseDtPowers() {
+  inv_dt_pow_[0] = 1.0;
+  for (int r = 1; r <= kMaxDegree; ++r)
+    inv_dt_pow_[static_cast<size_t>(r)] = inv_dt_pow_[static_cast<size_t>(r - 1)] / dt_;
 }
 
 UniformBspline::UniformBspline(const std::vector<Vec3>& control_points, double t0_s, double dt_s,
@@ -92,21 +99,20 @@ int UniformBspline::locate(double t, double* u) const {
 }
 
 void UniformBspline::basisWeights(double u, int order, Weights* w) const {
+  SP_CHECK(order >= 0, "derivative order {} must be >= 0", order);
   const int k = degree_ + 1;
+  w->fill(0.0);
+  if (order > degree_) return;
   // d^order/du^order of u^i is i!/(i-order)! u^(i-order).
   std::array<double, kMaxDegree + 1> powers{};
-  for (int i = 0; i < k; ++i) {
-    if (i < order) {
-      powers[static_cast<size_t>(i)] = 0.0;
-      continue;
-    }
+  double p = 1.0;
+  for (int i = order; i < k; ++i) {
     double c = 1.0;
     for (int f = i - order + 1; f <= i; ++f) c *= f;
-    double p = 1.0;
-    for (int e = 0; e < i - order; ++e) p *= u;
     powers[static_cast<size_t>(i)] = c * p;
+    p *= u;
   }
-  const double scale = 1.0 / std::pow(dt_, order);
+  const double scale = inv_dt_pow_[static_cast<size_t>(order)];
   for (int j = 0; j < k; ++j) {
     double acc = 0.0;
     for (int i = order; i < k; ++i) acc += powers[static_cast<size_t>(i)] * m_(i, j);
@@ -137,6 +143,7 @@ UniformBspline UniformBspline::derivative() const {
 void UniformBspline::stretchTime(double factor) {
   SP_CHECK(std::isfinite(factor) && factor > 0.0, "stretch factor {} must be positive", factor);
   dt_ *= factor;
+  computeInverseDtPowers();
 }
 
 double UniformBspline::maxDerivativeNorm(int order) const {

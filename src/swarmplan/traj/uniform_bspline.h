@@ -98,6 +98,7 @@ class UniformBspline {
   [[nodiscard]] double maxDerivativeNorm(int order) const;
   [[nodiscard]] double maxSampledNorm(int order, double step_s) const;
   void computeBasisMatrix();
+  void computeInverseDtPowers();
 
   int degree_ = 3;
   double t0_ = 0.0;
@@ -106,6 +107,8 @@ class UniformBspline {
   /// m_(i, j): coefficient of u^i in the basis function of q_{s+j}.
   Eigen::Matrix<double, kMaxDegree + 1, kMaxDegree + 1> m_ =
       Eigen::Matrix<double, kMaxDegree + 1, kMaxDegree + 1>::Zero();
+  /// inv_dt_pow_[r] = dt^-r (kept in sync with dt_).
+  std::array<double, kMaxDegree + 1> inv_dt_pow_{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 /// Options of pathToBspline.
