@@ -37,13 +37,36 @@ struct CallbackData {
   double objective_scale = 1.0;
   int evaluations = 0;
   bool non_finite = false;
+  /// End at rest: the last three control points are one decision variable (q_{N-2} = q_{N-1} =
+  /// q_N gives zero end velocity and acceleration).
+  bool tie_end = false;
 };
+
+/// Decision vector -> free control points (columns kFixed.. of q).
+void unpack(const double* x, Eigen::Index vars, bool tie_end, Eigen::Matrix3Xd* q) {
+  const Eigen::Index n = q->cols();
+  const Eigen::Map<const Eigen::Matrix3Xd> xv(x, 3, vars);
+  q->middleCols(n - (tie_end ? vars + 2 : vars), vars) = xv;
+  if (tie_end) {
+    q->col(n - 2) = xv.col(vars - 1);
+    q->col(n - 1) = xv.col(vars - 1);
+  }
+}
+
+/// Gradient w.r.t. q -> gradient w.r.t. the decision vector (tied columns summed).
+void packGradient(const Eigen::Matrix3Xd& grad, Eigen::Index vars, bool tie_end, double scale,
+                  double* g) {
+  const Eigen::Index n = grad.cols();
+  Eigen::Map<Eigen::Matrix3Xd> gv(g, 3, vars);
+  gv = scale * grad.middleCols(n - (tie_end ? vars + 2 : vars), vars);
+  if (tie_end) gv.col(vars - 1) += scale * (grad.col(n - 2) + grad.col(n - 1));
+}
 
 double objective(unsigned n, const double* x, double* g, void* raw) {
   auto* d = static_cast<CallbackData*>(raw);
   ++d->evaluations;
-  const Eigen::Index free_cols = static_cast<Eigen::Index>(n / 3);
-  d->q.rightCols(free_cols) = Eigen::Map<const Eigen::Matrix3Xd>(x, 3, free_cols);
+  const Eigen::Index vars = static_cast<Eigen::Index>(n / 3);
+  unpack(x, vars, d->tie_end, &d->q);
   d->spline->setControlPoints(d->q);
   const double f = d->cost->evaluate(*d->spline, g != nullptr ? &d->grad : nullptr);
   if (!std::isfinite(f) || (g != nullptr && !d->grad.allFinite())) {
@@ -52,9 +75,7 @@ double objective(unsigned n, const double* x, double* g, void* raw) {
     return HUGE_VAL;
   }
   const double inv_scale = 1.0 / d->objective_scale;
-  if (g != nullptr) {
-    Eigen::Map<Eigen::Matrix3Xd>(g, 3, free_cols) = inv_scale * d->grad.rightCols(free_cols);
-  }
+  if (g != nullptr) packGradient(d->grad, vars, d->tie_end, inv_scale, g);
   return f * inv_scale;
 }
 
@@ -83,20 +104,30 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   constexpr int kFixed = BsplineOptimizer::kFixedControlPoints;
   SolveOutcome out;
   const int n = spline->numControlPoints();
+  const bool tie_end = options.end_at_rest && n >= kFixed + 3;
   const int free_cols = n - kFixed;
-  const auto dim = static_cast<unsigned>(3 * free_cols);
+  const int vars = tie_end ? free_cols - 2 : free_cols;
+  const auto dim = static_cast<unsigned>(3 * vars);
   CallbackData data;
   data.cost = &cost;
   data.spline = spline;
+  data.tie_end = tie_end;
   data.q = spline->controlPoints();
+  if (tie_end) {
+    data.q.col(n - 2) = data.q.col(n - 3);
+    data.q.col(n - 1) = data.q.col(n - 3);
+    spline->setControlPoints(data.q);
+  }
   data.grad.setZero(3, n);
   std::vector<double> x(dim);
-  Eigen::Map<Eigen::Matrix3Xd>(x.data(), 3, free_cols) = data.q.rightCols(free_cols);
+  Eigen::Map<Eigen::Matrix3Xd>(x.data(), 3, vars) = data.q.middleCols(kFixed, vars);
   // NLopt's L-BFGS starts with the step -g: scale J so that this step is initial_step_m long.
   // L-BFGS is scale invariant afterwards and ftol_rel is relative, so only that step changes.
   cost.evaluate(*spline, &data.grad);
   ++data.evaluations;
-  const double g0 = data.grad.rightCols(free_cols).norm();
+  std::vector<double> g0v(dim);
+  packGradient(data.grad, vars, tie_end, 1.0, g0v.data());
+  const double g0 = Eigen::Map<const Eigen::VectorXd>(g0v.data(), dim).norm();
   if (std::isfinite(g0) && g0 > options.initial_step_m) {
     data.objective_scale = g0 / options.initial_step_m;
   }
@@ -130,7 +161,7 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   out.evaluations = data.evaluations;
   if (out.status == SolveStatus::kConverged || out.status == SolveStatus::kMaxEvaluations) {
     Eigen::Matrix3Xd q = data.q;
-    q.rightCols(free_cols) = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, free_cols);
+    unpack(x.data(), vars, tie_end, &q);
     f *= data.objective_scale;
     if (!q.allFinite() || !std::isfinite(f)) {
       out.status = SolveStatus::kDiverged;

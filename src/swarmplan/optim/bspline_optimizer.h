@@ -34,6 +34,9 @@ struct OptimizerOptions {
   int max_time_reallocations = 3;
   /// Extra stretch on top of the measured violation ratio (1.03 = 3 %) so one step suffices.
   double reallocation_safety_factor = 1.03;
+  /// Keep the trajectory ending at rest: the last three control points move as one (needs >= 6
+  /// control points; shorter splines keep their last points free).
+  bool end_at_rest = true;
   /// Sampling step of the limit check, as a fraction of dt.
   double check_step_fraction = 0.1;
 };
