@@ -1,0 +1,243 @@
+#include "swarmplan/frontend/astar.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <queue>
+#include <unordered_map>
+#include <vector>
+
+#include "swarmplan/common/check.h"
+#include "swarmplan/frontend/path_utils.h"
+#include "swarmplan/frontend/visibility.h"
+
+namespace swarmplan::frontend {
+
+const char* toString(AStarStatus status) {
+  switch (status) {
+    case AStarStatus::kSuccess:
+      return "success";
+    case AStarStatus::kStartOutsideMap:
+      return "start outside map";
+    case AStarStatus::kGoalOutsideMap:
+      return "goal outside map";
+    case AStarStatus::kStartInCollision:
+      return "start in collision";
+    case AStarStatus::kGoalInCollision:
+      return "goal in collision";
+    case AStarStatus::kNoPath:
+      return "no path";
+    case AStarStatus::kExpansionLimit:
+      return "expansion limit";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// Nearest free voxel to idx within radius (idx itself first); false when none.
+bool snapToFree(const map::OccupancyGrid& grid, const Vec3i& idx, int radius, Vec3i* out) {
+  if (!grid.occupied(idx)) {
+    *out = idx;
+    return true;
+  }
+  int best_d2 = -1;
+  for (int dz = -radius; dz <= radius; ++dz) {
+    for (int dy = -radius; dy <= radius; ++dy) {
+      for (int dx = -radius; dx <= radius; ++dx) {
+        const int d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 == 0 || d2 > radius * radius) continue;
+        if (best_d2 >= 0 && d2 >= best_d2) continue;
+        const Vec3i c = idx + Vec3i(dx, dy, dz);
+        if (grid.occupied(c)) continue;
+        best_d2 = d2;
+        *out = c;
+      }
+    }
+  }
+  return best_d2 >= 0;
+}
+
+/// 3-D octile distance between voxels, in voxels (sorted deltas a >= b >= c).
+double octile(const Vec3i& a, const Vec3i& b) {
+  int d[3] = {std::abs(a.x() - b.x()), std::abs(a.y() - b.y()), std::abs(a.z() - b.z())};
+  std::sort(d, d + 3);
+  constexpr double kS2 = 1.4142135623730951;
+  constexpr double kS3 = 1.7320508075688772;
+  return kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]);
+}
+
+struct NodeRecord {
+  Vec3i idx;
+  double g;
+  int parent;
+  bool closed;
+};
+
+struct OpenEntry {
+  double f;
+  double g;
+  int node;
+};
+
+struct OpenGreater {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;  // prefer deeper nodes on ties
+    return a.node > b.node;
+  }
+};
+
+}  // namespace
+
+AStar::AStar(AStarOptions options) : options_(options) {
+  SP_CHECK(options_.max_expansions >= 1, "max_expansions = {} must be >= 1",
+           options_.max_expansions);
+  SP_CHECK(options_.snap_radius_voxels >= 0, "snap_radius_voxels = {} must be >= 0",
+           options_.snap_radius_voxels);
+  SP_CHECK(options_.heuristic_weight >= 1.0, "heuristic_weight = {} must be >= 1",
+           options_.heuristic_weight);
+}
+
+AStarResult AStar::search(const Vec3& start, const Vec3& goal,
+                          const map::OccupancyGrid& grid) const {
+  AStarResult r;
+  const map::Bounds& bounds = grid.bounds();
+  if (!start.allFinite() || !bounds.contains(start)) {
+    r.status = AStarStatus::kStartOutsideMap;
+    r.reason = fmt::format("start ({:.3f}, {:.3f}, {:.3f}) is outside the map", start.x(),
+                           start.y(), start.z());
+    return r;
+  }
+  if (!goal.allFinite() || !bounds.contains(goal)) {
+    r.status = AStarStatus::kGoalOutsideMap;
+    r.reason = fmt::format("goal ({:.3f}, {:.3f}, {:.3f}) is outside the map", goal.x(), goal.y(),
+                           goal.z());
+    return r;
+  }
+  const Vec3i start_raw = grid.toIndex(start);
+  const Vec3i goal_raw = grid.toIndex(goal);
+  Vec3i s_idx;
+  Vec3i g_idx;
+  if (!snapToFree(grid, start_raw, options_.snap_radius_voxels, &s_idx)) {
+    r.status = AStarStatus::kStartInCollision;
+    r.reason =
+        fmt::format("start voxel ({}, {}, {}) is occupied and no free voxel is within {}",
+                    start_raw.x(), start_raw.y(), start_raw.z(), options_.snap_radius_voxels);
+    return r;
+  }
+  if (!snapToFree(grid, goal_raw, options_.snap_radius_voxels, &g_idx)) {
+    r.status = AStarStatus::kGoalInCollision;
+    r.reason = fmt::format("goal voxel ({}, {}, {}) is occupied and no free voxel is within {}",
+                           goal_raw.x(), goal_raw.y(), goal_raw.z(), options_.snap_radius_voxels);
+    return r;
+  }
+  r.start_snapped = s_idx != start_raw;
+  r.goal_snapped = g_idx != goal_raw;
+  const Vec3 start_point = r.start_snapped ? grid.toCenter(s_idx) : start;
+  const Vec3 goal_point = r.goal_snapped ? grid.toCenter(g_idx) : goal;
+
+  if (s_idx == g_idx) {
+    r.status = AStarStatus::kSuccess;
+    r.reason = "start and goal share a voxel";
+    r.path = {start_point, goal_point};
+    return r;
+  }
+
+  const double res = grid.resolution();
+  const double w = options_.heuristic_weight;
+  std::vector<NodeRecord> nodes;
+  std::unordered_map<std::size_t, int> index_of;
+  const std::size_t reserve = static_cast<std::size_t>(std::min(options_.max_expansions, 1 << 16));
+  nodes.reserve(reserve);
+  index_of.reserve(reserve);
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenGreater> open;
+
+  nodes.push_back({s_idx, 0.0, -1, false});
+  index_of.emplace(grid.linear(s_idx), 0);
+  open.push({w * octile(s_idx, g_idx), 0.0, 0});
+
+  int goal_node = -1;
+  while (!open.empty()) {
+    const OpenEntry top = open.top();
+    open.pop();
+    NodeRecord& cur = nodes[top.node];
+    if (cur.closed || top.g > cur.g) continue;
+    cur.closed = true;
+    if (cur.idx == g_idx) {
+      goal_node = top.node;
+      break;
+    }
+    if (r.expansions >= options_.max_expansions) {
+      r.status = AStarStatus::kExpansionLimit;
+      r.reason = fmt::format("expansion limit {} reached", options_.max_expansions);
+      return r;
+    }
+    ++r.expansions;
+    const Vec3i cidx = cur.idx;
+    const double cg = cur.g;  // `cur` may dangle once nodes grows
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Vec3i n = cidx + Vec3i(dx, dy, dz);
+          if (grid.occupied(n)) continue;
+          // No corner cutting: every voxel of the block spanned by the move must be free.
+          bool blocked = false;
+          for (int m = 1; m < 7 && !blocked; ++m) {
+            const Vec3i sub((m & 1) ? dx : 0, (m & 2) ? dy : 0, (m & 4) ? dz : 0);
+            if (sub == Vec3i(dx, dy, dz) || sub.isZero()) continue;
+            blocked = grid.occupied(cidx + sub);
+          }
+          if (blocked) continue;
+          const int axes = (dx != 0) + (dy != 0) + (dz != 0);
+          const double step =
+              axes == 1 ? 1.0 : (axes == 2 ? 1.4142135623730951 : 1.7320508075688772);
+          const double ng = cg + step;
+          const std::size_t key = grid.linear(n);
+          auto [it, inserted] = index_of.try_emplace(key, static_cast<int>(nodes.size()));
+          if (inserted) {
+            nodes.push_back({n, ng, top.node, false});
+          } else {
+            NodeRecord& rec = nodes[it->second];
+            if (rec.closed || ng >= rec.g) continue;
+            rec.g = ng;
+            rec.parent = top.node;
+          }
+          open.push({ng + w * octile(n, g_idx), ng, it->second});
+        }
+      }
+    }
+  }
+  if (goal_node < 0) {
+    r.status = AStarStatus::kNoPath;
+    r.reason = fmt::format("goal unreachable from start ({} voxels expanded)", r.expansions);
+    return r;
+  }
+
+  std::vector<Vec3i> voxels;
+  for (int n = goal_node; n >= 0; n = nodes[n].parent) voxels.push_back(nodes[n].idx);
+  std::reverse(voxels.begin(), voxels.end());
+  r.grid_cost_m = nodes[goal_node].g * res;
+  Path path;
+  path.reserve(voxels.size());
+  path.push_back(start_point);
+  for (std::size_t i = 1; i + 1 < voxels.size(); ++i) path.push_back(grid.toCenter(voxels[i]));
+  path.push_back(goal_point);
+  if (options_.simplify) {
+    const VisibilityChecker vis(grid);
+    ShortcutOptions sc;
+    sc.push_clearance_m = 0.0;
+    sc.step_m = 1e9;  // candidates are the voxel centres themselves
+    sc.max_points = 0;
+    path = shortcutPath(path, vis, nullptr, sc);
+  }
+  r.path = std::move(path);
+  r.status = AStarStatus::kSuccess;
+  r.reason = fmt::format("{} waypoints, {} expansions", r.path.size(), r.expansions);
+  return r;
+}
+
+}  // namespace swarmplan::frontend

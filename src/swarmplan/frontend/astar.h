@@ -1,0 +1,71 @@
+// Grid A* on the inflated occupancy grid: the fallback front end when Topo-PRM finds nothing.
+//
+// 26-connected moves between voxel centres, Euclidean step costs and the (consistent) 3-D octile
+// heuristic. Diagonal moves may not cut corners: every voxel of the 2x2(x2) block a move spans
+// must be free, so each returned segment is collision-free whatever the tie rule of the
+// line-of-sight traversal. Work and memory are bounded by max_expansions (nodes live in a hash
+// map, so huge maps cost nothing up front).
+//
+// Start/goal in an occupied voxel: snapped to the nearest free voxel centre within
+// snap_radius_voxels (Euclidean voxel distance, ties broken by index), reported through
+// start_snapped / goal_snapped; the path then begins (ends) at that voxel centre instead of the
+// requested point. Without a free voxel in reach: kStartInCollision / kGoalInCollision.
+#pragma once
+
+#include <string>
+
+#include "swarmplan/common/types.h"
+#include "swarmplan/map/occupancy_grid.h"
+
+namespace swarmplan::frontend {
+
+struct AStarOptions {
+  /// Node expansions before giving up with kExpansionLimit.
+  int max_expansions = 200000;
+  /// Search radius for snapping an occupied start/goal to a free voxel, voxels (0: no snapping).
+  int snap_radius_voxels = 2;
+  /// Weight on the heuristic (1: optimal on the grid; > 1: greedier, faster, suboptimal).
+  double heuristic_weight = 1.0;
+  /// Shortcut the voxel path by visibility (otherwise every voxel centre is returned).
+  bool simplify = true;
+};
+
+enum class AStarStatus {
+  kSuccess,
+  kStartOutsideMap,
+  kGoalOutsideMap,
+  kStartInCollision,
+  kGoalInCollision,
+  kNoPath,
+  kExpansionLimit,
+};
+const char* toString(AStarStatus status);
+
+struct AStarResult {
+  AStarStatus status = AStarStatus::kNoPath;
+  std::string reason;
+  /// Metres: start (or snapped start), voxel centres, goal (or snapped goal); simplified when
+  /// options.simplify. Empty unless kSuccess.
+  Path path;
+  int expansions = 0;
+  bool start_snapped = false;
+  bool goal_snapped = false;
+  double grid_cost_m = 0.0;  ///< A* cost of the voxel path (centre to centre)
+  [[nodiscard]] bool ok() const { return status == AStarStatus::kSuccess; }
+};
+
+class AStar {
+ public:
+  /// SP_CHECKs the options.
+  explicit AStar(AStarOptions options = {});
+  [[nodiscard]] const AStarOptions& options() const { return options_; }
+
+  /// Never throws for any start/goal (expected failures are statuses).
+  AStarResult search(const Vec3& start, const Vec3& goal,
+                     const map::OccupancyGrid& inflated_grid) const;
+
+ private:
+  AStarOptions options_;
+};
+
+}  // namespace swarmplan::frontend

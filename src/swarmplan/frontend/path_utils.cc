@@ -1,0 +1,124 @@
+#include "swarmplan/frontend/path_utils.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "swarmplan/common/check.h"
+
+namespace swarmplan::frontend {
+
+double pathLength(const Path& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  return length;
+}
+
+Vec3 ArcLengthCursor::at(double s) {
+  const Path& p = *path_;
+  if (p.size() == 1 || s <= 0.0) return p.front();
+  while (segment_ + 1 < p.size()) {
+    const double seg_len = (p[segment_ + 1] - p[segment_]).norm();
+    if (s <= segment_start_s_ + seg_len || segment_ + 2 == p.size()) {
+      if (seg_len <= 0.0) return p[segment_ + 1];
+      const double u = std::clamp((s - segment_start_s_) / seg_len, 0.0, 1.0);
+      return p[segment_] + u * (p[segment_ + 1] - p[segment_]);
+    }
+    segment_start_s_ += seg_len;
+    ++segment_;
+  }
+  return p.back();
+}
+
+Path resampleByArcLength(const Path& path, int num_points) {
+  SP_CHECK(!path.empty(), "cannot resample an empty path");
+  SP_CHECK(num_points >= 2, "num_points = {} must be >= 2", num_points);
+  Path out;
+  out.reserve(static_cast<std::size_t>(num_points));
+  const double length = pathLength(path);
+  ArcLengthCursor cursor(path);
+  for (int i = 0; i < num_points; ++i) {
+    out.push_back(cursor.at(length * static_cast<double>(i) / (num_points - 1)));
+  }
+  out.back() = path.back();
+  return out;
+}
+
+Path discretize(const Path& path, double step_m) {
+  SP_CHECK(step_m > 0.0, "step_m = {} must be positive", step_m);
+  Path out;
+  if (path.empty()) return out;
+  out.push_back(path.front());
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Vec3 d = path[i] - path[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / step_m)));
+    for (int k = 1; k < n; ++k) out.push_back(path[i - 1] + d * (static_cast<double>(k) / n));
+    out.push_back(path[i]);
+  }
+  return out;
+}
+
+Path removeRedundantVertices(const Path& path, const VisibilityChecker& visibility) {
+  if (path.size() <= 2) return path;
+  Path out;
+  out.push_back(path.front());
+  std::size_t anchor = 0;
+  while (anchor + 1 < path.size()) {
+    // Farthest vertex visible from the anchor; the next vertex always is (input segments).
+    std::size_t next = anchor + 1;
+    for (std::size_t j = path.size() - 1; j > anchor + 1; --j) {
+      if (visibility.visible(path[anchor], path[j])) {
+        next = j;
+        break;
+      }
+    }
+    out.push_back(path[next]);
+    anchor = next;
+  }
+  return out;
+}
+
+Path shortcutPath(const Path& path, const VisibilityChecker& visibility,
+                  const map::DistanceField* field, const ShortcutOptions& options) {
+  if (path.size() <= 2) return path;
+  const double length = pathLength(path);
+  double step = options.step_m > 0.0 ? options.step_m : visibility.resolution();
+  if (options.max_points > 1) step = std::max(step, length / options.max_points);
+  if (!(step > 0.0)) return path;
+  const Path dense = discretize(path, step);
+  const std::size_t n = dense.size();
+
+  Path out;
+  out.push_back(dense.front());
+  Vec3 anchor = dense.front();
+  std::size_t i = 1;
+  while (i < n) {
+    std::size_t j = i;
+    while (j < n && visibility.visible(anchor, dense[j])) ++j;
+    if (j == n) {
+      out.push_back(dense.back());
+      break;
+    }
+    if (j == i) {
+      // Cannot happen when the input segments are visible; keep the input rather than guess.
+      return path;
+    }
+    Vec3 keep = dense[j - 1];
+    if (field != nullptr && options.push_clearance_m > 0.0) {
+      Vec3 grad;
+      const double d = field->distanceAndGradient(keep, &grad);
+      const double gn = grad.norm();
+      if (d < options.push_clearance_m && gn > 1e-9) {
+        const Vec3 pushed = keep + grad * ((options.push_clearance_m - d) / gn);
+        if (visibility.visible(anchor, pushed) && visibility.visible(pushed, dense[j])) {
+          keep = pushed;
+        }
+      }
+    }
+    out.push_back(keep);
+    anchor = keep;
+    i = j;
+  }
+  return removeRedundantVertices(out, visibility);
+}
+
+}  // namespace swarmplan::frontend
