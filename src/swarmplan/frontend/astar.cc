@@ -69,11 +69,69 @@ double octile(const Vec3i& a, const Vec3i& b) {
   return kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]);
 }
 
+/// One of the 26 moves: offset, cost in voxels, and the cells of the 3x3x3 neighbourhood (bit
+/// (dx+1) + 3(dy+1) + 9(dz+1)) that must be free: every non-zero sub-offset of the move.
+struct Move {
+  Vec3i delta;
+  double cost;
+  std::uint32_t required_free;
+};
+
+std::vector<Move> makeMoves() {
+  std::vector<Move> moves;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int axes = (dx != 0) + (dy != 0) + (dz != 0);
+        if (axes == 0) continue;
+        Move m{Vec3i(dx, dy, dz), std::sqrt(static_cast<double>(axes)), 0};
+        for (int sub = 1; sub < 8; ++sub) {
+          const int sx = (sub & 1) ? dx : 0, sy = (sub & 2) ? dy : 0, sz = (sub & 4) ? dz : 0;
+          if (sx == 0 && sy == 0 && sz == 0) continue;
+          m.required_free |= 1u << ((sx + 1) + 3 * (sy + 1) + 9 * (sz + 1));
+        }
+        moves.push_back(m);
+      }
+    }
+  }
+  return moves;
+}
+
 struct NodeRecord {
   Vec3i idx;
   double g;
   int parent;
   bool closed;
+};
+
+/// Voxel -> node index: a dense table for grids up to max_dense_voxels, a hash map beyond (so
+/// memory stays bounded by the expansions on huge maps).
+class NodeIndex {
+ public:
+  NodeIndex(std::size_t voxels, std::size_t max_dense, std::size_t reserve) {
+    dense_ = voxels <= max_dense;
+    if (dense_) {
+      slots_.assign(voxels, -1);
+    } else {
+      map_.reserve(reserve);
+    }
+  }
+  /// Index stored for key, inserting `value` first when absent; second = inserted.
+  std::pair<int, bool> tryEmplace(std::size_t key, int value) {
+    if (dense_) {
+      int& slot = slots_[key];
+      if (slot >= 0) return {slot, false};
+      slot = value;
+      return {value, true};
+    }
+    auto [it, inserted] = map_.try_emplace(key, value);
+    return {it->second, inserted};
+  }
+
+ private:
+  bool dense_ = true;
+  std::vector<int> slots_;
+  std::unordered_map<std::size_t, int> map_;
 };
 
 struct OpenEntry {
@@ -149,14 +207,14 @@ AStarResult AStar::search(const Vec3& start, const Vec3& goal,
   const double res = grid.resolution();
   const double w = options_.heuristic_weight;
   std::vector<NodeRecord> nodes;
-  std::unordered_map<std::size_t, int> index_of;
   const std::size_t reserve = static_cast<std::size_t>(std::min(options_.max_expansions, 1 << 16));
+  NodeIndex index_of(grid.voxelCount(), options_.max_dense_voxels, reserve);
   nodes.reserve(reserve);
-  index_of.reserve(reserve);
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenGreater> open;
+  const std::vector<Move> moves = makeMoves();
 
   nodes.push_back({s_idx, 0.0, -1, false});
-  index_of.emplace(grid.linear(s_idx), 0);
+  index_of.tryEmplace(grid.linear(s_idx), 0);
   open.push({w * octile(s_idx, g_idx), 0.0, 0});
 
   int goal_node = -1;
@@ -178,37 +236,28 @@ AStarResult AStar::search(const Vec3& start, const Vec3& goal,
     ++r.expansions;
     const Vec3i cidx = cur.idx;
     const double cg = cur.g;  // `cur` may dangle once nodes grows
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const Vec3i n = cidx + Vec3i(dx, dy, dz);
-          if (grid.occupied(n)) continue;
-          // No corner cutting: every voxel of the block spanned by the move must be free.
-          bool blocked = false;
-          for (int m = 1; m < 7 && !blocked; ++m) {
-            const Vec3i sub((m & 1) ? dx : 0, (m & 2) ? dy : 0, (m & 4) ? dz : 0);
-            if (sub == Vec3i(dx, dy, dz) || sub.isZero()) continue;
-            blocked = grid.occupied(cidx + sub);
-          }
-          if (blocked) continue;
-          const int axes = (dx != 0) + (dy != 0) + (dz != 0);
-          const double step =
-              axes == 1 ? 1.0 : (axes == 2 ? 1.4142135623730951 : 1.7320508075688772);
-          const double ng = cg + step;
-          const std::size_t key = grid.linear(n);
-          auto [it, inserted] = index_of.try_emplace(key, static_cast<int>(nodes.size()));
-          if (inserted) {
-            nodes.push_back({n, ng, top.node, false});
-          } else {
-            NodeRecord& rec = nodes[it->second];
-            if (rec.closed || ng >= rec.g) continue;
-            rec.g = ng;
-            rec.parent = top.node;
-          }
-          open.push({ng + w * octile(n, g_idx), ng, it->second});
-        }
+    // Occupancy of the 3x3x3 neighbourhood as a bit mask, read once per expansion.
+    std::uint32_t occupied_mask = 0;
+    for (int c = 0; c < 27; ++c) {
+      const Vec3i n = cidx + Vec3i(c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1);
+      if (grid.occupied(n)) occupied_mask |= 1u << c;
+    }
+    for (const Move& move : moves) {
+      // No corner cutting: every voxel of the block spanned by the move must be free.
+      if ((occupied_mask & move.required_free) != 0) continue;
+      const Vec3i n = cidx + move.delta;
+      const double ng = cg + move.cost;
+      const auto [node, inserted] =
+          index_of.tryEmplace(grid.linear(n), static_cast<int>(nodes.size()));
+      if (inserted) {
+        nodes.push_back({n, ng, top.node, false});
+      } else {
+        NodeRecord& rec = nodes[node];
+        if (rec.closed || ng >= rec.g) continue;
+        rec.g = ng;
+        rec.parent = top.node;
       }
+      open.push({ng + w * octile(n, g_idx), ng, node});
     }
   }
   if (goal_node < 0) {

@@ -3,8 +3,8 @@
 // 26-connected moves between voxel centres, Euclidean step costs and the (consistent) 3-D octile
 // heuristic. Diagonal moves may not cut corners: every voxel of the 2x2(x2) block a move spans
 // must be free, so each returned segment is collision-free whatever the tie rule of the
-// line-of-sight traversal. Work and memory are bounded by max_expansions (nodes live in a hash
-// map, so huge maps cost nothing up front).
+// line-of-sight traversal. Work is bounded by max_expansions; memory by max_dense_voxels (dense
+// node table) or, on bigger grids, by the expansions (hash map).
 //
 // Start/goal in an occupied voxel: snapped to the nearest free voxel centre within
 // snap_radius_voxels (Euclidean voxel distance, ties broken by index), reported through
@@ -12,6 +12,7 @@
 // requested point. Without a free voxel in reach: kStartInCollision / kGoalInCollision.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "swarmplan/common/types.h"
@@ -26,6 +27,9 @@ struct AStarOptions {
   int snap_radius_voxels = 2;
   /// Weight on the heuristic (1: optimal on the grid; > 1: greedier, faster, suboptimal).
   double heuristic_weight = 1.0;
+  /// Grids with at most this many voxels index nodes with a dense table (4 bytes per voxel,
+  /// allocated per search); larger grids use a hash map bounded by the expansions.
+  std::size_t max_dense_voxels = 4'000'000;
   /// Shortcut the voxel path by visibility (otherwise every voxel centre is returned).
   bool simplify = true;
 };

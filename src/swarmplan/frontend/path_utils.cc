@@ -57,26 +57,6 @@ Path discretize(const Path& path, double step_m) {
   return out;
 }
 
-Path removeRedundantVertices(const Path& path, const VisibilityChecker& visibility) {
-  if (path.size() <= 2) return path;
-  Path out;
-  out.push_back(path.front());
-  std::size_t anchor = 0;
-  while (anchor + 1 < path.size()) {
-    // Farthest vertex visible from the anchor; the next vertex always is (input segments).
-    std::size_t next = anchor + 1;
-    for (std::size_t j = path.size() - 1; j > anchor + 1; --j) {
-      if (visibility.visible(path[anchor], path[j])) {
-        next = j;
-        break;
-      }
-    }
-    out.push_back(path[next]);
-    anchor = next;
-  }
-  return out;
-}
-
 Path shortcutPath(const Path& path, const VisibilityChecker& visibility,
                   const map::DistanceField* field, const ShortcutOptions& options) {
   if (path.size() <= 2) return path;
@@ -118,7 +98,7 @@ Path shortcutPath(const Path& path, const VisibilityChecker& visibility,
     anchor = keep;
     i = j;
   }
-  return removeRedundantVertices(out, visibility);
+  return out;
 }
 
 }  // namespace swarmplan::frontend

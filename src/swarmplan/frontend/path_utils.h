@@ -48,14 +48,13 @@ struct ShortcutOptions {
   int max_points = 2000;
 };
 
-/// Greedy visibility shortcutting: from the last kept point, keep the farthest consecutive
-/// candidate point that is still visible, push it off obstacles when it is too close (only when
-/// the pushed point keeps every needed visibility), and repeat. Every segment of the result is
-/// visible when every segment of the input is. Paths with <= 2 points are returned unchanged.
+/// Greedy visibility shortcutting: from the last kept point, scan the candidate points in order
+/// and keep the one before the first that is not visible (stopping at the first invisible one,
+/// rather than jumping to the farthest visible one, keeps the path in its homotopy class), push it
+/// off obstacles when it is too close (only when the pushed point keeps every needed visibility),
+/// and repeat. Every segment of the result is visible when every segment of the input is. Paths
+/// with <= 2 points are returned unchanged.
 Path shortcutPath(const Path& path, const VisibilityChecker& visibility,
                   const map::DistanceField* field, const ShortcutOptions& options = {});
-
-/// Drops intermediate vertices whose neighbours see each other (no resampling, no pushing).
-Path removeRedundantVertices(const Path& path, const VisibilityChecker& visibility);
 
 }  // namespace swarmplan::frontend

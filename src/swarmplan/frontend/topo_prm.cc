@@ -1,6 +1,7 @@
 #include "swarmplan/frontend/topo_prm.h"
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
