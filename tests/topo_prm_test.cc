@@ -221,12 +221,21 @@ TEST(TopoPrm, HugeMapIsBoundedBySamples) {
   const TestWorld w({Vec3(-200, -200, 0), Vec3(200, 200, 20)}, 1.0, obstacles);
   TopoPrmOptions o;
   o.max_samples = 1000;
+  o.max_idle_samples = 0;  // draw exactly max_samples
   const Vec3 s(-190, 0, 1), g(190, 0, 19);
   const TopoResult r = TopoPrm(o).search(s, g, w.inflated, w.field, 9);
   EXPECT_EQ(r.stats.samples_drawn, 1000);
+  EXPECT_FALSE(r.stats.converged);
   EXPECT_LE(static_cast<int>(r.graph.positions.size()), 1002);
   ASSERT_EQ(r.status, TopoStatus::kSuccess) << r.reason;
   for (const Path& p : r.paths) EXPECT_TRUE(validPath(p, s, g, w.inflated));
+
+  // Default options: the idle-sample rule ends the sampling before max_samples.
+  const TopoResult d = TopoPrm().search(s, g, w.inflated, w.field, 9);
+  EXPECT_TRUE(d.stats.converged);
+  EXPECT_LT(d.stats.samples_drawn, TopoPrmOptions{}.max_samples);
+  ASSERT_EQ(d.status, TopoStatus::kSuccess) << d.reason;
+  for (const Path& p : d.paths) EXPECT_TRUE(validPath(p, s, g, w.inflated));
 }
 
 TEST(TopoPrm, InvalidOptionsThrow) {

@@ -92,6 +92,8 @@ TopoPrm::TopoPrm(TopoPrmOptions options) : options_(std::move(options)) {
       o.inflation_along_m >= 0.0 && o.inflation_lateral_m >= 0.0 && o.inflation_vertical_m >= 0.0,
       "sampling inflations must be >= 0 (got {}, {}, {})", o.inflation_along_m,
       o.inflation_lateral_m, o.inflation_vertical_m);
+  SP_CHECK(o.max_guard_distance_per_length >= 0.0,
+           "max_guard_distance_per_length = {} must be >= 0", o.max_guard_distance_per_length);
   SP_CHECK(o.min_clearance_m >= 0.0, "min_clearance_m = {} must be >= 0", o.min_clearance_m);
   SP_CHECK(o.max_samples >= 0, "max_samples = {} must be >= 0", o.max_samples);
   SP_CHECK(o.max_raw_paths >= 1, "max_raw_paths = {} must be >= 1", o.max_raw_paths);
@@ -99,12 +101,16 @@ TopoPrm::TopoPrm(TopoPrmOptions options) : options_(std::move(options)) {
   SP_CHECK(o.max_short_paths >= 1, "max_short_paths = {} must be >= 1", o.max_short_paths);
   SP_CHECK(o.max_paths >= 1, "max_paths = {} must be >= 1", o.max_paths);
   SP_CHECK(o.max_length_ratio >= 1.0, "max_length_ratio = {} must be >= 1", o.max_length_ratio);
+  SP_CHECK(o.shortcut_step_voxels > 0.0, "shortcut_step_voxels = {} must be > 0",
+           o.shortcut_step_voxels);
   SP_CHECK(o.push_clearance_m >= 0.0, "push_clearance_m = {} must be >= 0", o.push_clearance_m);
   SP_CHECK(o.same_point_tolerance_m >= 0.0, "same_point_tolerance_m = {} must be >= 0",
            o.same_point_tolerance_m);
-  SP_CHECK(o.uvd.max_points >= 2 && o.uvd.points_per_resolution > 0.0,
-           "uvd.max_points = {} must be >= 2 and uvd.points_per_resolution = {} > 0",
-           o.uvd.max_points, o.uvd.points_per_resolution);
+  for (const UvdOptions* u : {&o.uvd, &o.connector_uvd}) {
+    SP_CHECK(u->max_points >= 2 && u->points_per_resolution > 0.0,
+             "UVD max_points = {} must be >= 2 and points_per_resolution = {} > 0", u->max_points,
+             u->points_per_resolution);
+  }
 }
 
 TopoResult TopoPrm::search(const Vec3& start, const Vec3& goal,
@@ -167,10 +173,19 @@ TopoResult TopoPrm::search(const Vec3& start, const Vec3& goal,
   std::vector<Connector> connectors;
 
   const SamplingBox box = makeSamplingBox(start, goal, o);
-  const double max_guard_d2 =
-      o.max_guard_distance_m > 0.0 ? o.max_guard_distance_m * o.max_guard_distance_m : -1.0;
+  const double guard_r = o.max_guard_distance_m > 0.0
+                             ? std::max(o.max_guard_distance_m,
+                                        o.max_guard_distance_per_length * (goal - start).norm())
+                             : -1.0;
+  const double max_guard_d2 = guard_r > 0.0 ? guard_r * guard_r : -1.0;
+  int idle = 0;  // consecutive draws that added no guard
   for (int s = 0; s < o.max_samples; ++s) {
+    if (o.max_idle_samples > 0 && idle >= o.max_idle_samples) {
+      stats.converged = true;
+      break;
+    }
     ++stats.samples_drawn;
+    ++idle;
     const Vec3 u(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
     const Vec3 p = box.center + box.axes * u.cwiseProduct(box.half_extents);
     if (!bounds.contains(p) || !vis.free(p) || field.distance(p) < o.min_clearance_m) {
@@ -186,6 +201,7 @@ TopoResult TopoPrm::search(const Vec3& start, const Vec3& goal,
       if (++num_seen > 2) break;
     }
     if (num_seen == 0) {
+      idle = 0;
       guards.push_back(static_cast<int>(pos.size()));
       pos.push_back(p);
       kind.push_back(TopoNodeKind::kGuard);
@@ -199,7 +215,7 @@ TopoResult TopoPrm::search(const Vec3& start, const Vec3& goal,
     for (const Connector& c : connectors) {
       if (c.g1 != g1 || c.g2 != g2) continue;
       const Path existing = {pos[g1], pos[c.node], pos[g2]};
-      if (uvdEquivalent(candidate, existing, vis, o.uvd)) {
+      if (uvdEquivalent(candidate, existing, vis, o.connector_uvd)) {
         redundant = true;
         if (polylineLength3(pos[g1], p, pos[g2]) < polylineLength3(pos[g1], pos[c.node], pos[g2])) {
           pos[c.node] = p;
@@ -362,7 +378,7 @@ TopoResult TopoPrm::search(const Vec3& start, const Vec3& goal,
 
   // ---- Shortcut, then drop UVD-equivalent candidates (shortest of each class survives). ----
   ShortcutOptions sc;
-  sc.step_m = o.shortcut_step_m;
+  sc.step_m = o.shortcut_step_voxels * inflated_grid.resolution();
   sc.push_clearance_m = o.push_clearance_m;
   std::vector<Path> shortcut;
   std::vector<double> lengths;

@@ -35,11 +35,18 @@ struct TopoPrmOptions {
   double inflation_vertical_m = 1.0;  ///< third axis (vertical unless goal is above start)
   /// Samples closer than this to an obstacle (distance field) are dropped, metres.
   double min_clearance_m = 0.3;
-  /// Random draws in the box, counting rejected ones (the only bound on sampling work).
+  /// Random draws in the box, counting rejected ones (the hard bound on sampling work).
   int max_samples = 2000;
-  /// A guard farther than this from a sample counts as not visible from it, metres (<= 0: no
-  /// limit). Bounds the visibility checks per sample; more guards appear in open space.
-  double max_guard_distance_m = 0.0;
+  /// Visibility-PRM stopping rule (Simeon, Laumond & Nissoux 2000): stop once this many
+  /// consecutive draws added no guard; the guards then see about 1 - 1/M of the free box.
+  /// Deterministic (a count, not a clock). <= 0: always draw max_samples.
+  int max_idle_samples = 200;
+  /// A guard farther than R from a sample counts as not visible from it, which bounds the
+  /// visibility checks per sample (more guards appear in open space instead). R = max(
+  /// max_guard_distance_m, max_guard_distance_per_length * |goal - start|), so long queries keep
+  /// a roadmap that max_samples can fill. max_guard_distance_m <= 0: no limit.
+  double max_guard_distance_m = 5.0;
+  double max_guard_distance_per_length = 0.25;
   /// Start->goal path enumeration: stop after this many paths...
   int max_raw_paths = 300;
   /// ...or after this many DFS node expansions (guards against exponential blow-up).
@@ -50,11 +57,15 @@ struct TopoPrmOptions {
   int max_paths = 5;
   /// Paths longer than this ratio times the shortest are dropped.
   double max_length_ratio = 5.5;
-  /// Shortcutting of every candidate (push_clearance_m: push-off distance along the gradient).
-  double shortcut_step_m = 0.0;  ///< <= 0: grid resolution
+  /// Spacing of the candidate points of the shortcutting, in voxels of the grid.
+  double shortcut_step_voxels = 2.0;
+  /// Shortcut points closer than this to an obstacle are pushed along the distance gradient, m.
   double push_clearance_m = 0.3;
-  /// UVD equivalence test parameters (connector redundancy and final pruning).
+  /// UVD test of the final pruning: one point pair per voxel of the longer path, capped.
   UvdOptions uvd;
+  /// UVD test deciding whether a new connector is redundant (run for most samples, so coarser:
+  /// one pair per two voxels; a false "distinct" only adds a connector the final pruning drops).
+  UvdOptions connector_uvd{0.5, 100};
   /// |goal - start| at or below this is kStartEqualsGoal, metres.
   double same_point_tolerance_m = 1e-3;
 };
@@ -81,6 +92,7 @@ struct TopoGraph {
 
 struct TopoStats {
   int samples_drawn = 0;     ///< random draws (<= max_samples)
+  bool converged = false;    ///< sampling stopped early by max_idle_samples
   int samples_rejected = 0;  ///< outside bounds, occupied, or below min_clearance
   int guards = 0;            ///< including start and goal
   int connectors = 0;
