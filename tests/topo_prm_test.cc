@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "frontend_test_util.h"
@@ -10,6 +11,7 @@
 #include "swarmplan/common/rng.h"
 #include "swarmplan/frontend/path_utils.h"
 #include "swarmplan/frontend/uvd.h"
+#include "swarmplan/frontend/visibility.h"
 #include "swarmplan/map/raycast.h"
 
 namespace swarmplan::frontend {
@@ -57,6 +59,35 @@ TEST(Uvd, CoarseResamplingCapStillSeesTheObstacle) {
   UvdOptions o;
   o.max_points = 3;  // start, middle, goal
   EXPECT_FALSE(uvdEquivalent(Path{s, Vec3(0, 2, 1), g}, Path{s, Vec3(0, -2, 1), g}, w.inflated, o));
+}
+
+// The planners' visibility walk must answer exactly as map::lineOfSight (the tests and the final
+// verification use the latter): random segments, axis-aligned ones and ones on voxel faces.
+TEST(Visibility, AgreesWithMapLineOfSight) {
+  std::vector<map::Obstacle> obstacles;
+  Rng rng(5);
+  for (int i = 0; i < 30; ++i) {
+    const Vec3 c(rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(0, 2));
+    obstacles.push_back(box(c, c + Vec3(rng.uniform(0.1, 1), rng.uniform(0.1, 1), 1)));
+  }
+  const TestWorld w({Vec3(-5, -5, 0), Vec3(5, 5, 2)}, 0.2, obstacles);
+  const VisibilityChecker vis(w.inflated);
+  int visible = 0;
+  auto randomPoint = [&](bool snapped) {
+    Vec3 p(rng.uniform(-5.5, 5.5), rng.uniform(-5.5, 5.5), rng.uniform(-0.5, 2.5));
+    if (snapped) p = (p / 0.2).array().round().matrix() * 0.2;  // on voxel faces and corners
+    return p;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 a = randomPoint(i % 3 == 0);
+    Vec3 b = randomPoint(i % 3 == 0);
+    if (i % 5 == 1) b = Vec3(b.x(), a.y(), a.z());  // axis-aligned
+    const bool expected = map::lineOfSight(w.inflated, a, b);
+    ASSERT_EQ(vis.visible(a, b), expected) << a.transpose() << " -> " << b.transpose();
+    visible += expected;
+  }
+  EXPECT_GT(visible, 1000);
+  EXPECT_FALSE(vis.visible(Vec3(std::nan(""), 0, 1), Vec3(0, 0, 1)));
 }
 
 TEST(PathUtils, ResampleAndLength) {

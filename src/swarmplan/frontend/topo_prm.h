@@ -1,9 +1,21 @@
 // Topological PRM with UVD equivalence (after Zhou et al., ICRA 2020): finds several
 // topologically distinct collision-free paths from start to goal.
 //
+// Steps: (1) draw samples uniformly in a box aligned with start->goal (a sample outside the map
+// bounds, in an occupied voxel or with clearance < min_clearance_m is rejected, so the box is
+// effectively clipped to the map); a sample that sees no guard becomes a guard, one that sees
+// exactly two guards becomes a connector between them unless an existing connector of the same
+// two guards gives a UVD-equivalent path (then the shorter of the two is kept). Start and goal
+// are guards. (2) Prune dead ends (guards with <= 1 connector, repeatedly). (3) Enumerate simple
+// start->goal paths by a capped DFS (neighbours nearest the goal first). (4) Keep the
+// max_short_paths with fewest nodes, plus the straight line when start sees goal; shortcut
+// each; drop UVD-equivalent ones (the shorter survives); return up to max_paths, shortest first,
+// no longer than max_length_ratio times the shortest.
+//
 // The search is clock-free and deterministic for a given Rng state: its work is bounded by
-// max_samples (sampling), max_dfs_expansions / max_raw_paths (path enumeration) and the caps of
-// the post-processing, never by wall time. Timing is the caller's business.
+// max_samples / max_idle_samples (sampling), max_dfs_expansions / max_raw_paths (enumeration)
+// and the caps of the post-processing, never by wall time; memory by max_samples. Timing is the
+// caller's business.
 //
 // Outcomes (TopoStatus):
 //  - kSuccess: 1..max_paths paths, shortest first, each starting exactly at start and ending
@@ -40,7 +52,7 @@ struct TopoPrmOptions {
   /// Visibility-PRM stopping rule (Simeon, Laumond & Nissoux 2000): stop once this many
   /// consecutive draws added no guard; the guards then see about 1 - 1/M of the free box.
   /// Deterministic (a count, not a clock). <= 0: always draw max_samples.
-  int max_idle_samples = 200;
+  int max_idle_samples = 300;
   /// A guard farther than R from a sample counts as not visible from it, which bounds the
   /// visibility checks per sample (more guards appear in open space instead). R = max(
   /// max_guard_distance_m, max_guard_distance_per_length * |goal - start|), so long queries keep
@@ -63,8 +75,9 @@ struct TopoPrmOptions {
   double push_clearance_m = 0.3;
   /// UVD test of the final pruning: one point pair per voxel of the longer path, capped.
   UvdOptions uvd;
-  /// UVD test deciding whether a new connector is redundant (run for most samples, so coarser:
-  /// one pair per two voxels; a false "distinct" only adds a connector the final pruning drops).
+  /// UVD test deciding whether a new connector is redundant. It runs for most samples, so it is
+  /// coarser (one pair per two voxels): only an obstacle narrower than ~2 voxels plus the
+  /// inflation could slip between two pair segments and merge two classes.
   UvdOptions connector_uvd{0.5, 100};
   /// |goal - start| at or below this is kStartEqualsGoal, metres.
   double same_point_tolerance_m = 1e-3;
