@@ -52,7 +52,7 @@ struct TopoPrmOptions {
   /// Visibility-PRM stopping rule (Simeon, Laumond & Nissoux 2000): stop once this many
   /// consecutive draws added no guard; the guards then see about 1 - 1/M of the free box.
   /// Deterministic (a count, not a clock). <= 0: always draw max_samples.
-  int max_idle_samples = 300;
+  int max_idle_samples = 200;
   /// A guard farther than R from a sample counts as not visible from it, which bounds the
   /// visibility checks per sample (more guards appear in open space instead). R = max(
   /// max_guard_distance_m, max_guard_distance_per_length * |goal - start|), so long queries keep
