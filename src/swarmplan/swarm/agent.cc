@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "swarmplan/common/check.h"
-#include "swarmplan/swarm/trajectory_conflict.h"
+#include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
 
@@ -82,16 +82,16 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
     const bool checked = options_.mode == DelayMode::kAll || inDangerSet(pending_, peer);
     if (checked) {
       if (options_.failure_rule == DelayCheckRule::kPublication ||
-          conflicts(pending_, peer, now, options_.separation_m)) {
+          traj::conflicts(pending_, peer, now, options_.separation_m)) {
         dc_conflict_ = true;
       }
     }
   }
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
-  if (phase_ != AgentPhase::kDone && conflicts(committed_, peer, now, options_.separation_m)) {
+  if (phase_ != AgentPhase::kDone && traj::conflicts(committed_, peer, now, options_.separation_m)) {
     next_replan_s_ = std::min(next_replan_s_, now);
   }
-  if (phase_ == AgentPhase::kDone && conflicts(committed_, peer, now, options_.separation_m)) {
+  if (phase_ == AgentPhase::kDone && traj::conflicts(committed_, peer, now, options_.separation_m)) {
     phase_ = AgentPhase::kIdle;
     next_replan_s_ = now;
   }

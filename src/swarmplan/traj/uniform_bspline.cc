@@ -344,11 +344,15 @@ UniformBspline pathToBspline(const Path& path, const KinematicState& start, doub
   }
   const SpeedProfile profile(length, std::min(v0, options.nominal_speed_mps),
                              options.nominal_speed_mps, options.nominal_acceleration_mps2);
-  const double nominal_dt = options.control_point_spacing_m / options.nominal_speed_mps;
+  const double nominal_dt = options.knot_span_s > 0.0
+                                ? options.knot_span_s
+                                : options.control_point_spacing_m / options.nominal_speed_mps;
   const int intervals =
       std::max(3, static_cast<int>(std::ceil(profile.totalTime() / nominal_dt - 1e-9)));
-  const double dt =
-      profile.totalTime() > 0.0 ? std::max(profile.totalTime() / intervals, 1e-3) : nominal_dt;
+  // A fixed knot span keeps dt exact (the last samples then rest at the path end).
+  const double dt = options.knot_span_s > 0.0 ? options.knot_span_s
+                    : profile.totalTime() > 0.0 ? std::max(profile.totalTime() / intervals, 1e-3)
+                                                : nominal_dt;
   std::vector<Vec3> samples;
   samples.reserve(static_cast<size_t>(intervals) + 1);
   for (int k = 0; k <= intervals; ++k) {

@@ -119,6 +119,9 @@ struct PathFitOptions {
   double nominal_acceleration_mps2 = 1.0;
   /// Target spacing of samples (and so of control points) along the path.
   double control_point_spacing_m = 0.35;
+  /// When > 0, the knot span dt exactly (replaces control_point_spacing_m / nominal_speed_mps),
+  /// so every trajectory of one agent shares its knot grid.
+  double knot_span_s = 0.0;
 };
 
 /// Initial spline from a front-end polyline: times the path with a trapezoidal speed profile

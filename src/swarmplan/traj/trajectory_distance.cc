@@ -1,12 +1,12 @@
-#include "swarmplan/swarm/trajectory_conflict.h"
+#include "swarmplan/traj/trajectory_distance.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace swarmplan::swarm {
+namespace swarmplan::traj {
 
-double minDistance(const traj::UniformBspline& a, const traj::UniformBspline& b, double t_from,
+double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from,
                    double t_to, double step_s) {
   if (a.empty() || b.empty() || t_to < t_from) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
@@ -18,10 +18,10 @@ double minDistance(const traj::UniformBspline& a, const traj::UniformBspline& b,
   return best;
 }
 
-bool conflicts(const traj::UniformBspline& a, const traj::UniformBspline& b, double t_from,
+bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from,
                double separation_m, double step_s) {
   const double t_to = std::max({a.endTime(), b.endTime(), t_from});
   return minDistance(a, b, t_from, t_to, step_s) < separation_m;
 }
 
-}  // namespace swarmplan::swarm
+}  // namespace swarmplan::traj
