@@ -19,7 +19,8 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 run: build
-	./$(BUILD)/swarmplan map $(SCENARIO) --out $(OUT)
+	./$(BUILD)/swarmplan map $(SCENARIO) --out $(OUT)/map
+	./$(BUILD)/swarmplan sim $(SCENARIO) --mode cdd --delay-ms 50 --out $(OUT)/sim
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

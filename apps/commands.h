@@ -10,5 +10,6 @@ namespace swarmplan::apps {
 using Command = std::function<int()>;
 
 Command addMapCommand(CLI::App& app);
+Command addSimCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

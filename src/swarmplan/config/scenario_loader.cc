@@ -200,6 +200,8 @@ SimulationSpec readSimulation(YamlReader r) {
   return s;
 }
 
+}  // namespace
+
 map::WorldMap buildWorld(const Scenario& s) {
   map::WorldMap world;
   world.bounds = s.map.bounds;
@@ -220,8 +222,6 @@ map::WorldMap buildWorld(const Scenario& s) {
   world.obstacles.insert(world.obstacles.end(), s.map.obstacles.begin(), s.map.obstacles.end());
   return world;
 }
-
-}  // namespace
 
 std::string toString(JitterKind kind) {
   return kind == JitterKind::kNone ? "none" : kind == JitterKind::kNormal ? "normal" : "uniform";

@@ -13,6 +13,9 @@ namespace swarmplan::config {
 Scenario loadScenario(const std::string& path);
 /// Same from YAML text; `source` names it in messages.
 Scenario parseScenario(const std::string& yaml_text, const std::string& source);
+/// Builds the world of `scenario.map` (seeded generator + explicit obstacles). Throws ConfigError
+/// when the generator cannot satisfy the request.
+map::WorldMap buildWorld(const Scenario& scenario);
 /// Checks that starts/goals are inside the bounds, out of obstacles and apart. Throws ConfigError.
 void validateScenario(const Scenario& scenario);
 

@@ -9,7 +9,8 @@
 namespace swarmplan::sim {
 
 SwarmWorld::SwarmWorld(SwarmWorldOptions options, const comm::SimNetworkOptions& network,
-                       std::vector<SwarmMember> members, const std::vector<map::Obstacle>* obstacles)
+                       std::vector<SwarmMember> members,
+                       const std::vector<map::Obstacle>* obstacles)
     : options_(options), network_(network), members_(std::move(members)), obstacles_(obstacles) {
   SP_CHECK(!members_.empty(), "a swarm needs at least one drone");
   for (std::size_t i = 0; i < members_.size(); ++i) {
@@ -19,7 +20,8 @@ SwarmWorld::SwarmWorld(SwarmWorldOptions options, const comm::SimNetworkOptions&
   }
 }
 
-SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder, const std::function<void(double)>& progress) {
+SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
+                               const std::function<void(double)>& progress) {
   const std::size_t n = members_.size();
   const double h = 1.0 / options_.control_rate_hz;
   const auto log_every =
@@ -59,7 +61,10 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder, const std::function<void
     metrics.add(t, sample.positions, sample.velocities);
     if (recorder != nullptr && k % log_every == 0) recorder->onState(sample);
     const analysis::SwarmMetrics& now_metrics = metrics.result();
-    if (now_metrics.allReachedGoal() || k >= max_steps) break;
+    if (now_metrics.allReachedGoal() || k >= max_steps) {
+      if (recorder != nullptr && k % log_every != 0) recorder->onState(sample);  // the last state
+      break;
+    }
     if (progress && k % static_cast<std::int64_t>(options_.control_rate_hz) == 0) progress(t);
 
     for (std::size_t i = 0; i < n; ++i) {
@@ -67,7 +72,8 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder, const std::function<void
       for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
       for (auto& msg : members_[i].agent->step(t, inbox)) {
         if (recorder != nullptr) recorder->onPublish(msg);
-        network_.send(static_cast<int>(i), t, std::make_shared<const traj::TrajectoryMsg>(std::move(msg)));
+        network_.send(static_cast<int>(i), t,
+                      std::make_shared<const traj::TrajectoryMsg>(std::move(msg)));
       }
     }
     for (std::size_t i = 0; i < n; ++i) {

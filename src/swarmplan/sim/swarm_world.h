@@ -46,8 +46,8 @@ struct SwarmRunResult {
   analysis::SwarmMetrics metrics;
   double sim_time_s = 0.0;
   std::int64_t steps = 0;
-  std::vector<double> jerk_integral_m2ps5;  ///< ∫||j_ref||² dt per drone
-  std::vector<double> max_tracking_error_m; ///< max ||x - x_ref|| per drone
+  std::vector<double> jerk_integral_m2ps5;   ///< ∫||j_ref||² dt per drone
+  std::vector<double> max_tracking_error_m;  ///< max ||x - x_ref|| per drone
   comm::NetworkStats network;
   double max_network_delay_s = 0.0;
 };

@@ -88,10 +88,12 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
     }
   }
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
-  if (phase_ != AgentPhase::kDone && traj::conflicts(committed_, peer, now, options_.separation_m)) {
+  if (phase_ != AgentPhase::kDone &&
+      traj::conflicts(committed_, peer, now, options_.separation_m)) {
     next_replan_s_ = std::min(next_replan_s_, now);
   }
-  if (phase_ == AgentPhase::kDone && traj::conflicts(committed_, peer, now, options_.separation_m)) {
+  if (phase_ == AgentPhase::kDone &&
+      traj::conflicts(committed_, peer, now, options_.separation_m)) {
     phase_ = AgentPhase::kIdle;
     next_replan_s_ = now;
   }

@@ -6,8 +6,8 @@
 
 namespace swarmplan::traj {
 
-double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from,
-                   double t_to, double step_s) {
+double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from, double t_to,
+                   double step_s) {
   if (a.empty() || b.empty() || t_to < t_from) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   const int n = std::max(1, static_cast<int>(std::ceil((t_to - t_from) / step_s)));
@@ -18,8 +18,8 @@ double minDistance(const UniformBspline& a, const UniformBspline& b, double t_fr
   return best;
 }
 
-bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from,
-               double separation_m, double step_s) {
+bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from, double separation_m,
+               double step_s) {
   const double t_to = std::max({a.endTime(), b.endTime(), t_from});
   return minDistance(a, b, t_from, t_to, step_s) < separation_m;
 }

@@ -9,11 +9,11 @@ namespace swarmplan::traj {
 
 /// Minimum centre distance between a and b over [t_from, t_to], sampled every step_s (and at
 /// both ends). +infinity for an empty interval.
-double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from,
-                   double t_to, double step_s = 0.02);
+double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from, double t_to,
+                   double step_s = 0.02);
 
 /// True when a and b come closer than separation_m anywhere from t_from until both have ended.
-bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from,
-               double separation_m, double step_s = 0.02);
+bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from, double separation_m,
+               double step_s = 0.02);
 
 }  // namespace swarmplan::traj

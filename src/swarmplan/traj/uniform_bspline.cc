@@ -350,7 +350,7 @@ UniformBspline pathToBspline(const Path& path, const KinematicState& start, doub
   const int intervals =
       std::max(3, static_cast<int>(std::ceil(profile.totalTime() / nominal_dt - 1e-9)));
   // A fixed knot span keeps dt exact (the last samples then rest at the path end).
-  const double dt = options.knot_span_s > 0.0 ? options.knot_span_s
+  const double dt = options.knot_span_s > 0.0   ? options.knot_span_s
                     : profile.totalTime() > 0.0 ? std::max(profile.totalTime() / intervals, 1e-3)
                                                 : nominal_dt;
   std::vector<Vec3> samples;

@@ -1,0 +1,126 @@
+// swarmplan sim SCENARIO.yaml [--mode none|all|cdd] [--delay-ms X] [--seed S] --out DIR
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "output_dir.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/scenario_run.h"
+
+namespace swarmplan::apps {
+namespace {
+
+struct SimArgs {
+  std::string scenario;
+  std::string out = "out/sim";
+  std::string mode;
+  std::optional<double> delay_ms;
+  std::optional<double> jitter_ms;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> map_seed;
+  std::string compute;
+  std::optional<double> time_limit_s;
+  bool no_states = false;
+  bool quiet = false;
+};
+
+}  // namespace
+
+/// Applies command-line overrides to a loaded scenario and re-validates it.
+void applySimOverrides(config::Scenario& s, const std::string& mode, std::optional<double> delay_ms,
+                       std::optional<double> jitter_ms, std::optional<std::uint64_t> seed,
+                       std::optional<std::uint64_t> map_seed, const std::string& compute,
+                       std::optional<double> time_limit_s) {
+  if (!mode.empty()) {
+    s.planner.mode = mode == "none"  ? swarm::DelayMode::kNone
+                     : mode == "all" ? swarm::DelayMode::kAll
+                                     : swarm::DelayMode::kCdd;
+  }
+  if (delay_ms) s.network.delay_ms = *delay_ms;
+  if (jitter_ms) s.network.jitter_ms = *jitter_ms;
+  if (seed) s.simulation.seed = *seed;
+  if (!compute.empty()) {
+    s.simulation.compute_model =
+        compute == "fixed" ? config::ComputeModel::kFixed : config::ComputeModel::kMeasured;
+  }
+  if (time_limit_s) s.simulation.time_limit_s = *time_limit_s;
+  if (map_seed && s.map.generator) {
+    s.map.generator->seed = *map_seed;
+    s.world = config::buildWorld(s);
+    config::validateScenario(s);
+  }
+}
+
+Command addSimCommand(CLI::App& app) {
+  auto a = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim",
+      "Fly a scenario's swarm in simulation: every drone plans alone (Topo-PRM + B-spline "
+      "optimization), broadcasts over a simulated network with delay, and is flown by an SE(3) "
+      "controller on quadrotor dynamics. Writes DIR/summary.json, states.csv, "
+      "trajectories.jsonl, map.json and flight.png");
+  cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
+  cmd->add_option("--mode", a->mode,
+                  "Delay handling: none (EGO-Swarm-like), all (RMADER-like), cdd (the paper); "
+                  "default: the scenario's planner.mode")
+      ->check(CLI::IsMember({"none", "all", "cdd"}));
+  cmd->add_option("--delay-ms", a->delay_ms, "Fixed one-way network delay (ms)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--jitter-ms", a->jitter_ms, "Network jitter bound (ms)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--seed", a->seed, "Simulation seed (network and planner streams)");
+  cmd->add_option("--map-seed", a->map_seed, "Forest generator seed (default: the scenario's)");
+  cmd->add_option("--compute", a->compute,
+                  "Planning time charged to simulated time: fixed (deterministic) or measured "
+                  "(wall time of each plan call)")
+      ->check(CLI::IsMember({"fixed", "measured"}));
+  cmd->add_option("--time-limit-s", a->time_limit_s, "Simulated time limit (s)")
+      ->check(CLI::Range(0.1, 36000.0));
+  cmd->add_flag("--no-states", a->no_states, "Do not write states.csv");
+  cmd->add_flag("--quiet", a->quiet, "Only print errors");
+  return [cmd, a]() {
+    if (!cmd->parsed()) return -1;
+    config::Scenario s = config::loadScenario(a->scenario);
+    applySimOverrides(s, a->mode, a->delay_ms, a->jitter_ms, a->seed, a->map_seed, a->compute,
+                      a->time_limit_s);
+    makeOutputDir(a->out);
+    run::RunOptions ro;
+    ro.out_dir = a->out;
+    ro.write_states = !a->no_states;
+    ro.progress = !a->quiet;
+    if (!a->quiet) {
+      fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}\n", s.name,
+                 s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+                 s.simulation.seed, config::toString(s.simulation.compute_model));
+    }
+    const run::RunOutcome r = run::runSimulation(s, ro);
+    const auto& j = r.summary;
+    if (!a->quiet) {
+      fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
+                 j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
+                 j["all_reached_goal"].get<bool>());
+      fmt::print(
+          "  min inter-drone distance {:.3f} m  mean travel time {:.2f} s  mean stops {:.2f}\n",
+          j["min_inter_agent_distance_m"].is_null() ? -1.0
+                                                    : j["min_inter_agent_distance_m"].get<double>(),
+          j["mean_travel_time_s"].get<double>(), j["mean_stops"].get<double>());
+      fmt::print(
+          "  replan compute median {:.2f} ms p99 {:.2f} ms  simulated {:.1f} s in {:.1f} s wall "
+          "({:.1f}x real time)\n",
+          j["compute_ms"]["median"].get<double>(), j["compute_ms"]["p99"].get<double>(),
+          j["sim_time_s"].get<double>(), j["wall_time_s"].get<double>(),
+          j["real_time_factor"].get<double>());
+      fmt::print(
+          "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
+          "{0}/flight.png\n",
+          a->out);
+    }
+    return 0;
+  };
+}
+
+}  // namespace swarmplan::apps

@@ -1,0 +1,62 @@
+// The complete planner of one drone (paper Sec. III): topological front end (UVD Topo-PRM, A*
+// fallback), Algorithm 1 ("Pure") against the peers' trajectories, one B-spline optimization
+// per surviving candidate (eq. 5-7, NLopt L-BFGS), CHECK of every result, lowest feasible cost
+// wins. Clock-free: timings are recorded only through an injected clock.
+#pragma once
+
+#include <functional>
+
+#include "swarmplan/frontend/astar.h"
+#include "swarmplan/frontend/topo_prm.h"
+#include "swarmplan/map/distance_field.h"
+#include "swarmplan/map/occupancy_grid.h"
+#include "swarmplan/optim/bspline_optimizer.h"
+#include "swarmplan/planner/plan_types.h"
+
+namespace swarmplan::planner {
+
+struct PlannerOptions {
+  frontend::TopoPrmOptions topo;
+  frontend::AStarOptions astar;
+  optim::OptimizerOptions optimizer;
+  double radius_m = 0.2;           ///< own body radius
+  double knot_span_s = 0.15;       ///< dt of every trajectory (the agent's knot grid)
+  double nominal_speed_mps = 1.7;  ///< timing of the initial spline of a candidate path
+  double nominal_accel_mps2 = 1.2;
+  double safety_margin_m = 0.1;     ///< CHECK: peers farther than r_i + r_k + margin
+  double obstacle_margin_m = 0.02;  ///< CHECK: ESDF distance >= radius + margin
+  int max_speed_reductions = 2;     ///< re-time a too-fast candidate this many times
+  double speed_reduction = 0.75;    ///< nominal speed factor per reduction
+  double pure_step_s = 0.05;        ///< Algorithm 1 sampling step
+  double check_step_s = 0.02;       ///< CHECK sampling step
+};
+
+/// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
+using Clock = std::function<double()>;
+
+class Planner final : public TrajectoryPlanner {
+ public:
+  /// The maps must outlive the planner. `inflated` is the occupancy inflated by the radius (+
+  /// margin) for the front end; `field` the ESDF of the obstacles for optimization and CHECK.
+  Planner(PlannerOptions options, const map::OccupancyGrid* inflated,
+          const map::DistanceField* field, Clock clock = {});
+
+  PlanResult plan(const PlanRequest& request) override;
+  [[nodiscard]] const PlannerOptions& options() const { return options_; }
+
+ private:
+  [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
+  /// Algorithm 1: does `path`, flown at the nominal speed from the request start, collide with
+  /// any peer trajectory?
+  [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
+  CandidateOutcome optimizeCandidate(const Path& path, const PlanRequest& request) const;
+
+  PlannerOptions options_;
+  const map::OccupancyGrid* inflated_;
+  const map::DistanceField* field_;
+  Clock clock_;
+  frontend::TopoPrm topo_;
+  frontend::AStar astar_;
+};
+
+}  // namespace swarmplan::planner

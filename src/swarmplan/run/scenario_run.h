@@ -1,0 +1,60 @@
+// From a loaded Scenario to a finished simulation run: builds the maps, one Planner and Agent
+// per drone, the network and the SwarmWorld, runs it and writes the run directory
+// (summary.json, states.csv, trajectories.jsonl, map.json, flight.png). Used by `swarmplan sim`
+// and by the benchmark runner.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "swarmplan/config/scenario.h"
+#include "swarmplan/map/esdf.h"
+#include "swarmplan/map/occupancy_grid.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/sim/swarm_world.h"
+#include "swarmplan/swarm/agent.h"
+
+namespace swarmplan::run {
+
+/// The maps every planner of a run shares (ground truth).
+struct WorldMaps {
+  std::unique_ptr<map::OccupancyGrid> inflated;  ///< obstacles inflated by radius + margin
+  std::unique_ptr<map::Esdf> esdf;               ///< ESDF of the obstacles (not inflated)
+};
+WorldMaps buildMaps(const map::WorldMap& world, double inflation_m);
+
+/// Largest one-way delay the scenario's network can produce, seconds.
+double maxNetworkDelayS(const config::NetworkSpec& net);
+/// δ_DC actually used: planner.delta_dc_ms, or max delay + 50 ms (0 in mode none).
+double deltaDcS(const config::Scenario& s);
+/// t_max actually used: planner.t_max_ms, or horizon_m / v_max (see README "CDD").
+double tMaxS(const config::Scenario& s);
+
+planner::PlannerOptions plannerOptions(const config::Scenario& s);
+swarm::AgentOptions agentOptions(const config::Scenario& s, int id);
+
+struct RunOptions {
+  std::string out_dir;       ///< empty: write nothing
+  bool write_states = true;  ///< states.csv (large for long runs)
+  bool write_trajectories = true;
+  bool write_picture = true;
+  bool progress = false;  ///< one line per simulated 5 s on stderr
+};
+
+struct RunOutcome {
+  nlohmann::json summary;  ///< what summary.json holds
+  sim::SwarmRunResult result;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the scenario as configured (mode, delay and seeds from the scenario). Throws
+/// std::runtime_error when outputs cannot be written.
+RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options);
+
+/// Recomputes the flight metrics from a run directory's states.csv and map.json with the
+/// scenario's goals and radius: the same figures summary.json reports, from the written states.
+nlohmann::json recomputeFromStates(const std::string& run_dir, const config::Scenario& s);
+
+}  // namespace swarmplan::run
