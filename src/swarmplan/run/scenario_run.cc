@@ -131,7 +131,15 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
   p.optimizer.cost.own_radius_m = s.vehicle.radius_m;
-  p.nominal_speed_mps = 0.85 * s.vehicle.v_max_mps;
+  auto& c = p.optimizer.cost;
+  c.lambda_smooth = s.planner.lambda_smooth;
+  c.lambda_obstacle = s.planner.lambda_obstacle;
+  c.lambda_feasibility = s.planner.lambda_feasibility;
+  c.lambda_swarm = s.planner.lambda_swarm;
+  c.lambda_terminal = s.planner.lambda_terminal;
+  c.safe_distance_m = s.planner.obstacle_safe_distance_m;
+  c.swarm_margin_m = s.planner.swarm_margin_m;
+  p.nominal_speed_mps = s.planner.nominal_speed_fraction * s.vehicle.v_max_mps;
   p.nominal_accel_mps2 = 0.6 * s.vehicle.a_max_mps2;
   return p;
 }
@@ -153,7 +161,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.plan_budget_s = fixed ? s.simulation.fixed_compute_ms * 1e-3 + 1e-3 : 0.05;
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
-  a.seed = s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id);
+  a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
   return a;
 }
 
