@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<swarmplan::apps::Command> commands;
   commands.push_back(swarmplan::apps::addMapCommand(app));
+  commands.push_back(swarmplan::apps::addPlanCommand(app));
   commands.push_back(swarmplan::apps::addSimCommand(app));
   try {
     app.parse(argc, argv);
