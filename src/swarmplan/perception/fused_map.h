@@ -1,0 +1,138 @@
+// Per-drone map fused from its own depth frames: log-odds occupancy, a binary view of it, the
+// ESDF of that binary view (updated locally) and an inflated copy for the front end.
+//
+// Per frame every voxel gets at most one update: a hit if any ray ended in it, else a miss if any
+// ray passed through it (hits win, as in OctoMap). A ray (map::traverse) marks the voxels from the
+// camera up to its hit as missed and the voxel the ray enters at the hit point as hit; a ray
+// without a hit (or whose noisy range exceeds max range) marks misses up to max range. Rays are
+// clipped to the bounds; a hit outside the grid (the floor plane at bounds.min.z) is not stored.
+// Two safety-first departures from plain log-odds (both options): a hit on a voxel believed free
+// restarts it from 0, and a voxel believed occupied is cleared only by rays passing close to its
+// centre. Together they keep every observed voxel whose centre lies deeper than
+// occupied_clear_radius_m inside an obstacle occupied (the ground truth marks voxels by their
+// centres; a grazing ray through the free sliver of such a voxel is no evidence against it).
+//
+// Voxel states: unknown (never updated), occupied (log-odds >= occupied threshold) or free.
+// The binary view marks occupied voxels plus, with UnknownPolicy::kOccupied, unknown ones.
+//
+// ESDF exactness (see map::Esdf::updateBox): after a frame the field is recomputed only on the
+// box of voxels whose binary state changed, grown by the margin. Inside that box a value is exact
+// when its true magnitude is at most the margin; larger values may be overestimated, never
+// underestimated. The inflated grid is recomputed on the changed box grown by the inflation
+// radius and is exact everywhere (the margin is raised to at least twice the inflation).
+//
+// Clock-free: the caller measures time.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "swarmplan/common/types.h"
+#include "swarmplan/map/esdf.h"
+#include "swarmplan/map/obstacles.h"
+#include "swarmplan/map/occupancy_grid.h"
+#include "swarmplan/perception/depth_camera.h"
+
+namespace swarmplan::perception {
+
+/// How voxels never observed appear in the binary view, the ESDF and the inflated grid.
+enum class UnknownPolicy {
+  kFree,      ///< optimistic (EGO-Swarm default)
+  kOccupied,  ///< cautious: only observed-free space is free
+};
+
+enum class VoxelState { kUnknown, kFree, kOccupied };
+
+struct FusedMapOptions {
+  double hit_log_odds = 0.85;   ///< added to a voxel a ray ended in (p = 0.70)
+  double miss_log_odds = -0.4;  ///< added to a voxel a ray passed through (p = 0.40)
+  double min_log_odds = -2.0;   ///< clamp (p = 0.12)
+  double max_log_odds = 3.5;    ///< clamp (p = 0.97)
+  /// Occupied when log-odds >= this (p = 0.69). Below hit_log_odds, so one hit on an unknown
+  /// voxel makes it occupied and one miss on a once-hit voxel frees it again.
+  double occupied_threshold_log_odds = 0.8;
+  /// A hit on a voxel with negative log-odds restarts it from 0, so a newly seen surface is
+  /// occupied at once instead of after outvoting earlier misses (grazing rays, moved obstacles).
+  bool hit_overrides_free = true;
+  /// A ray clears a voxel believed occupied only when it passes within this distance of the
+  /// voxel centre, so grazing rays through the free part of a surface voxel do not erode it.
+  /// Values >= resolution * sqrt(3) / 2 disable the rule.
+  double occupied_clear_radius_m = 0.02;
+  UnknownPolicy unknown_policy = UnknownPolicy::kFree;
+  int pixel_stride = 1;        ///< integrate every stride-th pixel along both image axes
+  double esdf_margin_m = 1.0;  ///< growth of the changed box for the local ESDF update
+  double inflation_m = 0.2;    ///< drone radius: inflated = occupied voxel centre within this
+};
+
+/// Counters since construction.
+struct FusedMapStats {
+  std::uint64_t frames = 0;
+  std::uint64_t rays = 0;            ///< rays integrated
+  std::uint64_t voxel_visits = 0;    ///< voxels visited by the traversals (with repeats)
+  std::uint64_t voxel_updates = 0;   ///< log-odds updates (at most one per voxel and frame)
+  std::uint64_t voxels_changed = 0;  ///< binary state flips
+  std::uint64_t esdf_updates = 0;    ///< local ESDF recomputations
+  std::uint64_t esdf_voxels = 0;     ///< voxels recomputed by them (grown boxes)
+};
+
+/// Inclusive voxel box.
+struct VoxelBox {
+  Vec3i lo = Vec3i::Zero();
+  Vec3i hi = Vec3i::Zero();
+};
+
+class FusedMap {
+ public:
+  /// Empty map (every voxel unknown) over the same bounds and resolution as the ground truth.
+  /// Throws UsageError on inconsistent options.
+  FusedMap(const map::Bounds& bounds, double resolution_m, const FusedMapOptions& options = {});
+
+  /// fuseFrame() followed by updateDistanceField().
+  void integrate(const DepthImage& image);
+  /// Updates log-odds and the binary view from one frame; the ESDF and the inflated grid are
+  /// stale until updateDistanceField().
+  void fuseFrame(const DepthImage& image);
+  /// Brings the ESDF and the inflated grid up to date with every frame fused since the last call
+  /// (one local update over the union of the changed boxes). No-op when nothing changed.
+  void updateDistanceField();
+
+  /// Binary occupancy (unknown per policy; outside the bounds occupied).
+  [[nodiscard]] const map::OccupancyGrid& occupancy() const { return esdf_.grid(); }
+  /// Signed distance field of occupancy(), for the optimizer.
+  [[nodiscard]] const map::Esdf& esdf() const { return esdf_; }
+  /// occupancy() inflated by inflation_m, for the front end.
+  [[nodiscard]] const map::OccupancyGrid& inflated() const { return inflated_; }
+
+  [[nodiscard]] VoxelState state(const Vec3i& idx) const;
+  /// State at a point; outside the bounds: kOccupied.
+  [[nodiscard]] VoxelState stateAt(const Vec3& p) const;
+  [[nodiscard]] bool known(const Vec3i& idx) const { return state(idx) != VoxelState::kUnknown; }
+  /// Log-odds of a voxel inside the grid (0 when unknown).
+  [[nodiscard]] double logOdds(const Vec3i& idx) const;
+
+  /// Changed box (before growth) of the last local ESDF update, if there was one.
+  [[nodiscard]] const std::optional<VoxelBox>& lastUpdateBox() const { return last_box_; }
+  /// Margin actually used by updateBox: max(ceil(esdf_margin_m / res), 2 * inflation voxels).
+  [[nodiscard]] int esdfMarginVoxels() const { return margin_voxels_; }
+  [[nodiscard]] const FusedMapStats& stats() const { return stats_; }
+  [[nodiscard]] const FusedMapOptions& options() const { return options_; }
+
+ private:
+  void markVoxel(std::size_t linear, std::uint8_t bit);
+  void refreshInflated(const Vec3i& lo, const Vec3i& hi);
+
+  FusedMapOptions options_;
+  map::Esdf esdf_;
+  map::OccupancyGrid inflated_;
+  std::vector<float> log_odds_;          // one per voxel, OccupancyGrid::linear order
+  std::vector<std::uint8_t> flags_;      // kObserved | per-frame kHit / kMiss bits
+  std::vector<std::uint32_t> touched_;   // voxels with a per-frame bit set
+  std::optional<VoxelBox> pending_box_;  // changed since the last updateDistanceField()
+  std::optional<VoxelBox> last_box_;
+  int margin_voxels_ = 0;
+  int inflation_voxels_ = 0;
+  FusedMapStats stats_;
+};
+
+}  // namespace swarmplan::perception

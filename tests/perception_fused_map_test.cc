@@ -1,0 +1,312 @@
+#include "swarmplan/perception/fused_map.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "swarmplan/common/check.h"
+#include "swarmplan/common/rng.h"
+#include "swarmplan/map/esdf.h"
+#include "swarmplan/map/forest_generator.h"
+#include "swarmplan/perception/depth_camera.h"
+
+namespace swarmplan::perception {
+namespace {
+
+bool smallScale() {
+  const char* s = std::getenv("SWARMPLAN_TEST_SCALE");
+  return s != nullptr && std::strcmp(s, "small") == 0;
+}
+
+map::Bounds bounds(const Vec3& lo, const Vec3& hi) {
+  map::Bounds b;
+  b.min = lo;
+  b.max = hi;
+  return b;
+}
+
+map::Box box(const Vec3& lo, const Vec3& hi) {
+  map::Box b;
+  b.min = lo;
+  b.max = hi;
+  return b;
+}
+
+template <typename F>
+void forEachVoxel(const map::OccupancyGrid& g, F&& f) {
+  for (int k = 0; k < g.size().z(); ++k)
+    for (int j = 0; j < g.size().y(); ++j)
+      for (int i = 0; i < g.size().x(); ++i) f(Vec3i(i, j, k));
+}
+
+// Wall face at x = 3.05, 5 cm inside voxel column x in [3.0, 3.2) (centre 3.1).
+struct WallScene {
+  map::Bounds b = bounds(Vec3(-1, -6, 0), Vec3(7, 6, 2));
+  double res = 0.2;
+  std::vector<map::Obstacle> wall = {box(Vec3(3.05, -5.5, 0.0), Vec3(3.45, 5.5, 2.0))};
+  Vec3 eye = Vec3(0.0, 0.0, 1.0);
+
+  DepthImage frame() const {
+    Rng rng(1);
+    return DepthCamera().render(eye, cameraRotation(0.0), wall, b, rng);
+  }
+};
+
+TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
+  const WallScene s;
+  FusedMap fm(s.b, s.res);
+  fm.integrate(s.frame());
+  const auto& g = fm.occupancy();
+  int face = 0, carved = 0, behind = 0, outside = 0, occupied = 0;
+  forEachVoxel(g, [&](const Vec3i& idx) {
+    const Vec3 c = g.toCenter(idx);
+    const double x = c.x(), ay = std::abs(c.y()), az = std::abs(c.z() - 1.0);
+    const VoxelState st = fm.state(idx);
+    if (st == VoxelState::kOccupied) {
+      ASSERT_NEAR(x, 3.1, 1e-9) << "only the wall's face layer is hit";
+      ++occupied;
+    }
+    if (std::abs(x - 3.1) < 1e-9 && ay <= 2.75) {
+      // Visible face, inside the 90 deg horizontal fov (|y| < 3 at the wall).
+      ASSERT_EQ(st, VoxelState::kOccupied) << c.transpose();
+      ASSERT_TRUE(g.occupied(idx));
+      ++face;
+    } else if (x >= 0.3 && x <= 2.95 && ay <= x - 0.3 && az <= 0.75 * x - 0.3) {
+      // Strictly inside the frustum in front of the wall.
+      ASSERT_EQ(st, VoxelState::kFree) << c.transpose();
+      ASSERT_FALSE(g.occupied(idx));
+      ++carved;
+    } else if (x >= 3.2) {
+      ASSERT_EQ(st, VoxelState::kUnknown) << c.transpose();  // inside and behind the wall
+      ++behind;
+    } else if (x < -0.2 || (x <= 2.95 && ay >= x + 0.4)) {
+      ASSERT_EQ(st, VoxelState::kUnknown) << c.transpose();  // outside the fov
+      ++outside;
+    }
+  });
+  EXPECT_EQ(face, 28 * 10);  // |y| <= 2.7: 28 columns, 10 layers
+  EXPECT_GT(carved, 1000);
+  EXPECT_GT(behind, 5000);
+  EXPECT_GT(outside, 1000);
+
+  // ESDF and inflation from the fused face: 1 m in front of the face on the axis.
+  EXPECT_NEAR(fm.esdf().voxelDistance(g.toIndex(Vec3(2.1, 0.1, 1.1))), 1.0, 1e-5);
+  EXPECT_TRUE(fm.inflated().occupiedAt(Vec3(2.9, 0.1, 1.1)));   // 0.2 m from the face voxels
+  EXPECT_FALSE(fm.inflated().occupiedAt(Vec3(2.7, 0.1, 1.1)));  // 0.4 m
+  EXPECT_FALSE(fm.inflated().occupiedAt(Vec3(4.5, 0.1, 1.1)));  // unknown counts as free
+
+  const FusedMapStats& st = fm.stats();
+  EXPECT_EQ(st.frames, 1u);
+  EXPECT_EQ(st.rays, 160u * 120u);
+  EXPECT_GT(st.voxel_visits, st.voxel_updates);
+  EXPECT_EQ(st.voxels_changed, static_cast<std::uint64_t>(occupied));  // unknown-as-free
+  EXPECT_EQ(st.esdf_updates, 1u);
+  ASSERT_TRUE(fm.lastUpdateBox().has_value());
+  EXPECT_EQ(fm.lastUpdateBox()->lo.x(), 20);
+  EXPECT_EQ(fm.lastUpdateBox()->hi.x(), 20);
+}
+
+TEST(PerceptionFusedMap, UnknownPolicy) {
+  const WallScene s;
+  FusedMapOptions cautious;
+  cautious.unknown_policy = UnknownPolicy::kOccupied;
+  FusedMap occ(s.b, s.res, cautious);
+  FusedMap free(s.b, s.res);
+  const Vec3 unseen(5.0, 0.1, 1.1);  // behind the wall
+  const Vec3 carved(1.5, 0.1, 1.1);  // in view, in front of the wall
+  EXPECT_TRUE(occ.occupancy().occupiedAt(unseen));
+  EXPECT_TRUE(occ.occupancy().occupiedAt(carved));
+  EXPECT_TRUE(occ.inflated().occupiedAt(carved));
+  EXPECT_LT(occ.esdf().distance(carved), 0.0);
+  EXPECT_FALSE(free.occupancy().occupiedAt(unseen));
+  EXPECT_EQ(occ.stateAt(unseen), VoxelState::kUnknown);
+  EXPECT_EQ(free.stateAt(unseen), VoxelState::kUnknown);
+
+  const DepthImage img = s.frame();
+  occ.integrate(img);
+  free.integrate(img);
+  EXPECT_TRUE(occ.occupancy().occupiedAt(unseen));
+  EXPECT_FALSE(free.occupancy().occupiedAt(unseen));
+  EXPECT_FALSE(occ.occupancy().occupiedAt(carved));
+  EXPECT_FALSE(occ.inflated().occupiedAt(carved));
+  EXPECT_EQ(occ.stateAt(carved), VoxelState::kFree);
+  // The carved frustum is surrounded by unknown (occupied) space: 1.5 m ahead on the axis the
+  // nearest is the wall face 1.6 m away, or the frustum's side, whichever the field says is
+  // nearer; it must agree with a full rebuild there.
+  const map::Esdf full(occ.occupancy());
+  EXPECT_NEAR(occ.esdf().distance(carved), full.distance(carved), 1e-5);
+  EXPECT_GT(occ.esdf().distance(carved), 0.5);
+  // Identical occupied faces.
+  forEachVoxel(occ.occupancy(), [&](const Vec3i& idx) {
+    if (occ.state(idx) == VoxelState::kOccupied) ASSERT_EQ(free.state(idx), VoxelState::kOccupied);
+  });
+}
+
+TEST(PerceptionFusedMap, HitsWinAndMissesClearOverFrames) {
+  const WallScene s;
+  FusedMap fm(s.b, s.res);
+  const DepthImage with_wall = s.frame();
+  Rng rng(1);
+  const DepthImage empty = DepthCamera().render(s.eye, cameraRotation(0.0), {}, s.b, rng);
+  const Vec3i face = fm.occupancy().toIndex(Vec3(3.1, 0.1, 1.1));
+  fm.integrate(with_wall);
+  EXPECT_NEAR(fm.logOdds(face), 0.85, 1e-6);
+  fm.integrate(with_wall);
+  EXPECT_NEAR(fm.logOdds(face), 1.7, 1e-6);
+  // The wall is gone: misses bring it back below the threshold after three frames.
+  fm.integrate(empty);
+  fm.integrate(empty);
+  EXPECT_EQ(fm.state(face), VoxelState::kOccupied);
+  fm.integrate(empty);
+  EXPECT_EQ(fm.state(face), VoxelState::kFree);
+  EXPECT_FALSE(fm.occupancy().occupied(face));
+  for (int i = 0; i < 10; ++i) fm.integrate(empty);
+  EXPECT_NEAR(fm.logOdds(face), -2.0, 1e-6);  // clamped
+}
+
+TEST(PerceptionFusedMap, StrideAndBatchedDistanceUpdate) {
+  const WallScene s;
+  FusedMapOptions opt;
+  opt.pixel_stride = 4;
+  FusedMap fm(s.b, s.res, opt);
+  const DepthImage img = s.frame();
+  fm.fuseFrame(img);
+  EXPECT_EQ(fm.stats().rays, 40u * 30u);
+  // Binary view updated, distance field not yet.
+  const Vec3 face(3.1, 0.1, 1.1);
+  EXPECT_TRUE(fm.occupancy().occupiedAt(face));
+  EXPECT_GT(fm.esdf().distance(face), 0.0);
+  EXPECT_FALSE(fm.inflated().occupiedAt(face));
+  fm.updateDistanceField();
+  EXPECT_LT(fm.esdf().distance(face), 0.0);
+  EXPECT_TRUE(fm.inflated().occupiedAt(face));
+  EXPECT_EQ(fm.stats().esdf_updates, 1u);
+  fm.updateDistanceField();  // nothing pending
+  EXPECT_EQ(fm.stats().esdf_updates, 1u);
+}
+
+TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) {
+  const map::Bounds b = bounds(Vec3(-6, -4, 0), Vec3(6, 4, 2));
+  const double res = 0.2;
+  std::vector<Vec3> path_clear;
+  for (double x = -5.0; x <= 5.0; x += 1.0) path_clear.emplace_back(x, 0.0, 1.0);
+  map::ForestOptions fo;
+  fo.num_boxes = 14;
+  fo.num_cylinders = 8;
+  fo.clear_radius_m = 1.0;
+  const std::vector<map::Obstacle> obstacles = map::generateForest(b, fo, path_clear, 11);
+  map::WorldMap world;
+  world.bounds = b;
+  world.resolution_m = res;
+  world.obstacles = obstacles;
+  const map::OccupancyGrid truth = map::rasterize(world, 0.0);
+
+  FusedMap fm(b, res);
+  const DepthCamera cam;
+  Rng rng(3);
+  const int frames = smallScale() ? 8 : 20;
+  // Ground-truth obstacle voxels in view within range: those a pixel ray enters where it meets
+  // the surface. Only centres deeper than occupied_clear_radius_m inside are guaranteed (closer
+  // to the surface a grazing ray may legitimately pass next to the centre in free space).
+  std::vector<std::uint8_t> seen(truth.voxelCount(), 0);
+  const double margin = fm.esdfMarginVoxels() * res;
+  int esdf_compared = 0;
+  for (int f = 0; f < frames; ++f) {
+    const double s = static_cast<double>(f) / (frames - 1);
+    const Vec3 eye(-5.0 + 9.0 * s, 0.2 * std::sin(6.0 * s), 1.0);
+    const double yaw = 0.6 * std::sin(9.0 * s);
+    const DepthImage img = cam.render(eye, cameraRotation(yaw), obstacles, b, rng);
+    for (int v = 0; v < img.height_px; ++v) {
+      for (int u = 0; u < img.width_px; ++u) {
+        const double d = img.depth(u, v);
+        if (!std::isfinite(d)) continue;
+        const Vec3 dir = img.rayWorld(u, v);
+        const Vec3 p = eye + (d + 1e-6) * dir;
+        if (!b.contains(p)) continue;
+        const Vec3i idx = truth.toIndex(p);
+        if (truth.occupied(idx)) seen[truth.linear(idx)] = 1;
+      }
+    }
+    fm.integrate(img);
+
+    // Local ESDF vs a full rebuild of the fused grid inside this frame's update box: values up
+    // to the margin are exact, larger ones may only be overestimated.
+    if (!fm.lastUpdateBox().has_value() || fm.stats().esdf_updates != static_cast<unsigned>(f + 1))
+      continue;
+    const VoxelBox ub = *fm.lastUpdateBox();
+    const map::Esdf full(fm.occupancy());
+    for (int k = ub.lo.z(); k <= ub.hi.z(); ++k)
+      for (int j = ub.lo.y(); j <= ub.hi.y(); ++j)
+        for (int i = ub.lo.x(); i <= ub.hi.x(); ++i) {
+          const Vec3i idx(i, j, k);
+          const double local = fm.esdf().voxelDistance(idx);
+          const double ref = full.voxelDistance(idx);
+          if (std::abs(ref) <= margin) {
+            ASSERT_NEAR(local, ref, 1e-5) << "frame " << f << " voxel " << idx.transpose();
+            ++esdf_compared;
+          } else {
+            ASSERT_GE(std::abs(local), std::abs(ref) - 1e-5) << idx.transpose();
+            ASSERT_EQ(local > 0, ref > 0);
+          }
+        }
+    // The inflated grid is exact everywhere.
+    forEachVoxel(truth, [&](const Vec3i& idx) {
+      ASSERT_EQ(fm.inflated().occupied(idx), full.voxelDistance(idx) <= 0.2 + 1e-5)
+          << "frame " << f << " voxel " << idx.transpose();
+    });
+  }
+  EXPECT_GT(esdf_compared, 1000);
+
+  const double clear_r = fm.options().occupied_clear_radius_m;
+  int seen_count = 0, missed = 0, shallow = 0, shallow_missed = 0, fused_occupied = 0;
+  forEachVoxel(truth, [&](const Vec3i& idx) {
+    const Vec3 c = truth.toCenter(idx);
+    const bool occupied = fm.state(idx) == VoxelState::kOccupied;
+    if (seen[truth.linear(idx)] != 0) {
+      if (map::signedDistance(obstacles, c) > -clear_r) {
+        ++shallow;
+        if (!occupied) ++shallow_missed;
+      } else {
+        ++seen_count;
+        if (!occupied) ++missed;
+      }
+    }
+    // No phantom obstacles: an occupied voxel holds a piece of obstacle surface.
+    if (occupied) {
+      ++fused_occupied;
+      ASSERT_LE(map::signedDistance(obstacles, c), 0.5 * std::sqrt(3.0) * res + 1e-9)
+          << c.transpose();
+    }
+  });
+  EXPECT_GT(seen_count, 300);
+  EXPECT_EQ(missed, 0) << "of " << seen_count << " seen ground-truth obstacle voxels";
+  // Shallow ones mostly survive too.
+  EXPECT_LE(shallow_missed, shallow / 10) << "of " << shallow;
+  EXPECT_GE(fused_occupied, seen_count);
+  EXPECT_EQ(fm.stats().frames, static_cast<unsigned>(frames));
+}
+
+TEST(PerceptionFusedMap, RejectsMisuse) {
+  const map::Bounds b = bounds(Vec3(0, 0, 0), Vec3(2, 2, 2));
+  FusedMapOptions o;
+  o.hit_log_odds = -1.0;
+  EXPECT_THROW(FusedMap(b, 0.2, o), UsageError);
+  o = {};
+  o.occupied_threshold_log_odds = 5.0;
+  EXPECT_THROW(FusedMap(b, 0.2, o), UsageError);
+  o = {};
+  o.pixel_stride = 0;
+  EXPECT_THROW(FusedMap(b, 0.2, o), UsageError);
+  FusedMap fm(b, 0.2);
+  DepthImage bad;
+  EXPECT_THROW(fm.fuseFrame(bad), UsageError);
+  EXPECT_THROW((void)fm.logOdds(Vec3i(-1, 0, 0)), UsageError);
+  EXPECT_EQ(fm.stateAt(Vec3(-1, 0, 0)), VoxelState::kOccupied);
+}
+
+}  // namespace
+}  // namespace swarmplan::perception
