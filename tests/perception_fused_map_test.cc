@@ -101,7 +101,7 @@ TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
 
   const FusedMapStats& st = fm.stats();
   EXPECT_EQ(st.frames, 1u);
-  EXPECT_EQ(st.rays, 160u * 120u);
+  EXPECT_EQ(st.rays, 80u * 60u);  // default stride 2
   EXPECT_GT(st.voxel_visits, st.voxel_updates);
   EXPECT_EQ(st.voxels_changed, static_cast<std::uint64_t>(occupied));  // unknown-as-free
   EXPECT_EQ(st.esdf_updates, 1u);
@@ -148,7 +148,9 @@ TEST(PerceptionFusedMap, UnknownPolicy) {
 
 TEST(PerceptionFusedMap, HitsWinAndMissesClearOverFrames) {
   const WallScene s;
-  FusedMap fm(s.b, s.res);
+  FusedMapOptions opt;
+  opt.pixel_stride = 1;  // a ray passes within occupied_clear_radius_m of the face voxel centre
+  FusedMap fm(s.b, s.res, opt);
   const DepthImage with_wall = s.frame();
   Rng rng(1);
   const DepthImage empty = DepthCamera().render(s.eye, cameraRotation(0.0), {}, s.b, rng);
@@ -189,7 +191,7 @@ TEST(PerceptionFusedMap, StrideAndBatchedDistanceUpdate) {
   EXPECT_EQ(fm.stats().esdf_updates, 1u);
 }
 
-TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) {
+void forestFlight(const FusedMapOptions& options) {
   const map::Bounds b = bounds(Vec3(-6, -4, 0), Vec3(6, 4, 2));
   const double res = 0.2;
   std::vector<Vec3> path_clear;
@@ -205,7 +207,7 @@ TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) {
   world.obstacles = obstacles;
   const map::OccupancyGrid truth = map::rasterize(world, 0.0);
 
-  FusedMap fm(b, res);
+  FusedMap fm(b, res, options);
   const DepthCamera cam;
   Rng rng(3);
   const int frames = smallScale() ? 8 : 20;
@@ -220,8 +222,9 @@ TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) {
     const Vec3 eye(-5.0 + 9.0 * s, 0.2 * std::sin(6.0 * s), 1.0);
     const double yaw = 0.6 * std::sin(9.0 * s);
     const DepthImage img = cam.render(eye, cameraRotation(yaw), obstacles, b, rng);
-    for (int v = 0; v < img.height_px; ++v) {
-      for (int u = 0; u < img.width_px; ++u) {
+    const int stride = fm.options().pixel_stride;
+    for (int v = 0; v < img.height_px; v += stride) {
+      for (int u = 0; u < img.width_px; u += stride) {
         const double d = img.depth(u, v);
         if (!std::isfinite(d)) continue;
         const Vec3 dir = img.rayWorld(u, v);
@@ -288,6 +291,15 @@ TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) {
   EXPECT_LE(shallow_missed, shallow / 10) << "of " << shallow;
   EXPECT_GE(fused_occupied, seen_count);
   EXPECT_EQ(fm.stats().frames, static_cast<unsigned>(frames));
+}
+
+TEST(PerceptionFusedMap, ForestFlightMatchesGroundTruthAndFullRebuild) { forestFlight({}); }
+
+TEST(PerceptionFusedMap, ForestFlightEveryPixelUnknownOccupied) {
+  FusedMapOptions o;
+  o.pixel_stride = 1;
+  o.unknown_policy = UnknownPolicy::kOccupied;
+  forestFlight(o);
 }
 
 TEST(PerceptionFusedMap, RejectsMisuse) {

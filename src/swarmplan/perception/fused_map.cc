@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/map/raycast.h"
@@ -125,6 +126,8 @@ void FusedMap::fuseFrame(const DepthImage& image) {
     ++visits;
     if (!grid.inside(idx)) return true;
     const std::size_t lin = grid.linear(idx);
+    // Most visits repeat a voxel an earlier ray of this frame already marked (hits win anyway).
+    if ((flags_[lin] & (kHit | kMiss)) != 0) return true;
     if (log_odds_[lin] >= occ_thr) {
       // Believed occupied: only a ray through the centre's neighbourhood counts as a miss.
       const Vec3 rel = grid.toCenter(idx) - o;
@@ -134,6 +137,8 @@ void FusedMap::fuseFrame(const DepthImage& image) {
     markVoxel(lin, kMiss);
     return true;
   };
+  // One std::function for all rays (a temporary per call would allocate per ray).
+  const std::function<bool(const Vec3i&)> visit_fn = visit;
 
   for (int v = 0; v < image.height_px; v += stride) {
     for (int u = 0; u < image.width_px; u += stride) {
@@ -145,7 +150,7 @@ void FusedMap::fuseFrame(const DepthImage& image) {
       const double free_len = hit ? len - eps : len;
       Vec3 a, b;
       if (free_len > 0.0 && clipSegment(bounds, o, o + free_len * dir, &a, &b)) {
-        map::traverse(grid, a, b, visit);
+        map::traverse(grid, a, b, visit_fn);
       }
       if (hit) {
         const Vec3 p = o + (len + eps) * dir;

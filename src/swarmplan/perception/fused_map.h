@@ -11,6 +11,8 @@
 // centre. Together they keep every observed voxel whose centre lies deeper than
 // occupied_clear_radius_m inside an obstacle occupied (the ground truth marks voxels by their
 // centres; a grazing ray through the free sliver of such a voxel is no evidence against it).
+// The price: an occupied voxel (e.g. a noise phantom) is cleared only once some ray passes that
+// close to its centre, which a moving camera soon provides but a static one may never.
 //
 // Voxel states: unknown (never updated), occupied (log-odds >= occupied threshold) or free.
 // The binary view marks occupied voxels plus, with UnknownPolicy::kOccupied, unknown ones.
@@ -60,7 +62,10 @@ struct FusedMapOptions {
   /// Values >= resolution * sqrt(3) / 2 disable the rule.
   double occupied_clear_radius_m = 0.02;
   UnknownPolicy unknown_policy = UnknownPolicy::kFree;
-  int pixel_stride = 1;        ///< integrate every stride-th pixel along both image axes
+  /// Integrate every stride-th pixel along both image axes. 2 (a quarter of the rays) keeps the
+  /// ray spacing at 5 m (0.125 m with 160 px over 90 deg) below a 0.2 m voxel and costs a
+  /// quarter of the traversal time; 1 uses every pixel.
+  int pixel_stride = 2;
   double esdf_margin_m = 1.0;  ///< growth of the changed box for the local ESDF update
   double inflation_m = 0.2;    ///< drone radius: inflated = occupied voxel centre within this
 };
