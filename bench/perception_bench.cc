@@ -1,5 +1,6 @@
 // Per-frame perception cost on the paper map: render one 160x120 depth frame, fuse it into a
-// drone's map, update the ESDF locally; separately and in total.
+// drone's map, update the ESDF locally; separately and in total. Fusion runs with the default
+// pixel stride 2 and with every pixel (stride:1).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -43,9 +44,16 @@ std::vector<Pose> poses() {
   return out;
 }
 
-const FusedMap& emptyMap() {
-  static const FusedMap m(paperWorld().bounds, paperWorld().resolution_m);
-  return m;
+// Empty map with the given pixel stride (1 or 2; 2 is the default).
+const FusedMap& emptyMap(int stride) {
+  static const auto make = [](int s) {
+    FusedMapOptions o;
+    o.pixel_stride = s;
+    return FusedMap(paperWorld().bounds, paperWorld().resolution_m, o);
+  };
+  static const FusedMap every = make(1);
+  static const FusedMap half = make(2);
+  return stride == 1 ? every : half;
 }
 
 std::vector<DepthImage> frames() {
@@ -71,17 +79,21 @@ void BM_PerceptionRender(benchmark::State& state) {
     benchmark::DoNotOptimize(img.depth_m.data());
   }
 }
-BENCHMARK(BM_PerceptionRender)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionRender)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // Fusing a frame into a map that has not seen the area yet (worst case: everything new).
 void BM_PerceptionFuse(benchmark::State& state) {
   const std::vector<DepthImage> imgs = frames();
   std::size_t n = 0;
   double visits = 0, updates = 0;
-  FusedMap fm = emptyMap();  // reset by copy-assignment: reuses the storage, no page faults
+  FusedMap fm = emptyMap(static_cast<int>(
+      state.range(0)));  // reset by copy-assignment: reuses the storage, no page faults
   for (auto _ : state) {
     state.PauseTiming();
-    fm = emptyMap();
+    fm = emptyMap(static_cast<int>(state.range(0)));
     state.ResumeTiming();
     fm.fuseFrame(imgs[n++ % imgs.size()]);
     benchmark::ClobberMemory();
@@ -91,16 +103,22 @@ void BM_PerceptionFuse(benchmark::State& state) {
   state.counters["visits"] = benchmark::Counter(visits, benchmark::Counter::kAvgIterations);
   state.counters["updates"] = benchmark::Counter(updates, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_PerceptionFuse)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionFuse)
+    ->ArgName("stride")
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 void BM_PerceptionEsdfUpdate(benchmark::State& state) {
   const std::vector<DepthImage> imgs = frames();
   std::size_t n = 0;
   double voxels = 0;
-  FusedMap fm = emptyMap();
+  FusedMap fm = emptyMap(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     state.PauseTiming();
-    fm = emptyMap();
+    fm = emptyMap(static_cast<int>(state.range(0)));
     fm.fuseFrame(imgs[n++ % imgs.size()]);
     state.ResumeTiming();
     fm.updateDistanceField();
@@ -109,17 +127,24 @@ void BM_PerceptionEsdfUpdate(benchmark::State& state) {
   }
   state.counters["box_voxels"] = benchmark::Counter(voxels, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_PerceptionEsdfUpdate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionEsdfUpdate)
+    ->ArgName("stride")
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 void BM_PerceptionFrameTotal(benchmark::State& state) {
   const DepthCamera cam;
   const std::vector<Pose> ps = poses();
   Rng rng(1);
   std::size_t n = 0;
-  FusedMap fm = emptyMap();  // reset by copy-assignment: reuses the storage, no page faults
+  FusedMap fm = emptyMap(static_cast<int>(
+      state.range(0)));  // reset by copy-assignment: reuses the storage, no page faults
   for (auto _ : state) {
     state.PauseTiming();
-    fm = emptyMap();
+    fm = emptyMap(static_cast<int>(state.range(0)));
     state.ResumeTiming();
     const Pose& p = ps[n++ % ps.size()];
     fm.integrate(cam.render(p.position, cameraRotation(p.yaw_rad), paperWorld().obstacles,
@@ -127,7 +152,13 @@ void BM_PerceptionFrameTotal(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_PerceptionFrameTotal)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionFrameTotal)
+    ->ArgName("stride")
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // Steady state in flight: 2 m/s at 15 Hz (0.133 m per frame) along a straight line, the map
 // accumulating; restarted (untimed) every 60 frames.
@@ -140,12 +171,12 @@ void BM_PerceptionFrameInFlight(benchmark::State& state) {
     const Vec3 p(-18.0 + i * 2.0 / 15.0, 0.0, 1.0);
     if (map::signedDistance(paperWorld().obstacles, p) > 0.3) line.push_back(p);
   }
-  FusedMap fm = emptyMap();
+  FusedMap fm = emptyMap(static_cast<int>(state.range(0)));
   int k = 0;
   for (auto _ : state) {
     if (k == 60) {
       state.PauseTiming();
-      fm = emptyMap();
+      fm = emptyMap(static_cast<int>(state.range(0)));
       k = 0;
       state.ResumeTiming();
     }
@@ -156,7 +187,13 @@ void BM_PerceptionFrameInFlight(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_PerceptionFrameInFlight)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionFrameInFlight)
+    ->ArgName("stride")
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace swarmplan::perception

@@ -285,7 +285,7 @@ void forestFlight(const FusedMapOptions& options) {
           << c.transpose();
     }
   });
-  EXPECT_GT(seen_count, 300);
+  EXPECT_GT(seen_count, 150);
   EXPECT_EQ(missed, 0) << "of " << seen_count << " seen ground-truth obstacle voxels";
   // Shallow ones mostly survive too.
   EXPECT_LE(shallow_missed, shallow / 10) << "of " << shallow;

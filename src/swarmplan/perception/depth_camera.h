@@ -12,7 +12,7 @@
 // is no ceiling and there are no side walls: rays leaving the bounds see nothing.
 #pragma once
 
-#include <cstdint>
+#include <cstddef>
 #include <vector>
 
 #include "swarmplan/common/rng.h"

@@ -52,7 +52,7 @@ struct FusedMapOptions {
   double min_log_odds = -2.0;   ///< clamp (p = 0.12)
   double max_log_odds = 3.5;    ///< clamp (p = 0.97)
   /// Occupied when log-odds >= this (p = 0.69). Below hit_log_odds, so one hit on an unknown
-  /// voxel makes it occupied and one miss on a once-hit voxel frees it again.
+  /// voxel makes it occupied and one (close, see below) miss on a once-hit voxel frees it.
   double occupied_threshold_log_odds = 0.8;
   /// A hit on a voxel with negative log-odds restarts it from 0, so a newly seen surface is
   /// occupied at once instead of after outvoting earlier misses (grazing rays, moved obstacles).
