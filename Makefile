@@ -31,7 +31,7 @@ $(ASAN_BUILD)/CMakeCache.txt: | deps
 
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && SWARMPLAN_TEST_SCALE=small ctest --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && SWARMPLAN_TEST_SCALE=small LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --output-on-failure -j $(JOBS)
 
 bench: build
 	./$(BUILD)/swarmplan_bench --benchmark_min_time=0.2

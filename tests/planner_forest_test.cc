@@ -1,0 +1,91 @@
+// The single-drone planner on seeded forests of the paper's density (issue: planned trajectories
+// are collision-free with clearance >= the drone radius, within v_max and a_max (+5%), and reach
+// the goal).
+#include <gtest/gtest.h>
+
+#include "cli_test_util.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/run/single_flight.h"
+#include "test_scale.h"
+
+namespace swarmplan {
+namespace {
+
+config::Scenario paperWithSeed(std::uint64_t map_seed) {
+  config::Scenario s =
+      config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
+  s.map.generator->seed = map_seed;
+  s.world = config::buildWorld(s);
+  config::validateScenario(s);
+  return s;
+}
+
+TEST(PlannerForest, SeededForestsSafeFeasibleAndReachGoal) {
+  const int forests = testing::scaled(50, 4);
+  int reached = 0;
+  for (int seed = 1; seed <= forests; ++seed) {
+    const config::Scenario s = paperWithSeed(static_cast<std::uint64_t>(seed));
+    const int agent = seed % 3;
+    const run::SingleFlight f = run::flySingle(s, agent);
+    SCOPED_TRACE(::testing::Message() << "map seed " << seed << " agent " << agent);
+    EXPECT_GE(f.min_clearance_m, s.vehicle.radius_m);
+    EXPECT_LE(f.max_speed_mps, 1.05 * s.vehicle.v_max_mps);
+    EXPECT_LE(f.max_acceleration_mps2, 1.05 * s.vehicle.a_max_mps2);
+    EXPECT_TRUE(f.reached_goal) << "travel " << f.travel_time_s << " s";
+    reached += f.reached_goal ? 1 : 0;
+  }
+  EXPECT_EQ(reached, forests);
+}
+
+TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
+  const config::Scenario s = paperWithSeed(3);
+  const run::WorldMaps maps = run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
+  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  planner::PlanRequest req;
+  req.start.pos_m = s.agents[0].start;
+  req.start_time_s = 2.0;
+  req.local_goal = s.agents[0].start + Vec3(7.0, 0.0, 0.0);
+  const planner::PlanResult r = planner.plan(req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_GE(r.chosen, 0);
+  EXPECT_GE(r.candidates.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.trajectory.startTime(), 2.0);
+  EXPECT_NEAR(r.trajectory.knotSpan(), run::plannerOptions(s).knot_span_s, 1e-12);
+  const double te = r.trajectory.endTime();
+  EXPECT_LT(r.trajectory.velocity(te).norm(), 1e-9);
+  EXPECT_LT(r.trajectory.acceleration(te).norm(), 1e-9);
+  EXPECT_LT((r.trajectory.position(2.0) - req.start.pos_m).norm(), 1e-9);
+  for (const auto& c : r.candidates) {
+    if (c.feasible) EXPECT_LE(r.candidates[static_cast<std::size_t>(r.chosen)].cost, c.cost + 1e-9);
+  }
+}
+
+TEST(PlannerForest, FailuresAreStatusesNotExceptions) {
+  const config::Scenario s = paperWithSeed(3);
+  const run::WorldMaps maps = run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
+  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  planner::PlanRequest nan_req;
+  nan_req.start.pos_m = Vec3(std::nan(""), 0, 1);
+  EXPECT_EQ(planner.plan(nan_req).status, planner::PlanStatus::kInvalidRequest);
+  // Start inside an obstacle.
+  const auto& box = std::get<map::Box>(s.world.obstacles.front());
+  planner::PlanRequest in_obstacle;
+  in_obstacle.start.pos_m = 0.5 * (box.min + box.max);
+  in_obstacle.local_goal = s.agents[0].goal;
+  const planner::PlanResult r = planner.plan(in_obstacle);
+  EXPECT_FALSE(r.ok());
+  EXPECT_FALSE(r.reason.empty());
+  // Start equal to the goal: a trajectory at rest.
+  planner::PlanRequest same;
+  same.start.pos_m = s.agents[0].start;
+  same.local_goal = s.agents[0].start;
+  const planner::PlanResult rs = planner.plan(same);
+  if (rs.ok()) {
+    EXPECT_LT((rs.trajectory.position(rs.trajectory.endTime()) - same.start.pos_m).norm(), 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace swarmplan

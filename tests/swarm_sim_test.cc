@@ -1,0 +1,143 @@
+// The swarm under communication delay: Delay Check keeps drones apart where the EGO-Swarm-like
+// mode does not, zero collisions over seeded runs, and the summary agrees with its states.csv.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli_test_util.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/scenario_run.h"
+#include "test_scale.h"
+
+namespace swarmplan {
+namespace {
+
+config::Scenario load(const std::string& rel) {
+  return config::loadScenario(testing::sourcePath(rel));
+}
+
+run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms,
+                    std::uint64_t seed, const std::string& out = "") {
+  s.planner.mode = mode;
+  s.network.delay_ms = delay_ms;
+  s.simulation.seed = seed;
+  s.simulation.compute_model = config::ComputeModel::kFixed;
+  run::RunOptions o;
+  o.out_dir = out;
+  return run::runSimulation(s, o);
+}
+
+// Two drones head-on in free space, 100 ms delay.
+const char* kHeadOn = R"(
+name: head_on
+map: {bounds: {min: [-8, -4, 0], max: [8, 4, 2]}}
+agents:
+  - {start: [-6, 0, 1], goal: [6, 0, 1]}
+  - {start: [6, 0.05, 1], goal: [-6, 0.05, 1]}
+network: {delay_ms: 100}
+simulation: {time_limit_s: 30}
+)";
+
+TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
+  const config::Scenario s = config::parseScenario(kHeadOn, "head_on.yaml");
+  for (auto mode : {swarm::DelayMode::kAll, swarm::DelayMode::kCdd}) {
+    const auto r = fly(s, mode, 100.0, 1);
+    SCOPED_TRACE(swarm::toString(mode));
+    EXPECT_TRUE(r.result.metrics.collisionFree());
+    EXPECT_GE(r.result.metrics.min_inter_agent_distance_m, 2 * s.vehicle.radius_m + 0.05);
+    EXPECT_TRUE(r.result.metrics.allReachedGoal());
+  }
+}
+
+TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
+  // circle10 at 100 ms: without the delay check (EGO-Swarm-like) drones act on stale plans.
+  const config::Scenario s = load("configs/scenarios/circle10.yaml");
+  const auto none = fly(s, swarm::DelayMode::kNone, 100.0, 1);
+  const auto cdd = fly(s, swarm::DelayMode::kCdd, 100.0, 1);
+  EXPECT_FALSE(none.result.metrics.collisionFree())
+      << "min distance " << none.result.metrics.min_inter_agent_distance_m;
+  EXPECT_TRUE(cdd.result.metrics.collisionFree());
+  EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m, none.result.metrics.min_inter_agent_distance_m);
+}
+
+TEST(SwarmSim, CddZeroCollisionsOnPaperForests) {
+  config::Scenario s = load("configs/scenarios/paper_table1.yaml");
+  const int runs = testing::scaled(20, 2);
+  for (int i = 1; i <= runs; ++i) {
+    s.map.generator->seed = static_cast<std::uint64_t>(i);
+    s.world = config::buildWorld(s);
+    const auto r = fly(s, swarm::DelayMode::kCdd, 100.0, static_cast<std::uint64_t>(i));
+    SCOPED_TRACE(::testing::Message() << "map seed " << i);
+    EXPECT_TRUE(r.result.metrics.collisionFree())
+        << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+    EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+  }
+}
+
+TEST(SwarmSim, CddZeroCollisionsOnCircle10) {
+  config::Scenario s = load("configs/scenarios/circle10.yaml");
+  s.network.jitter_ms = 20.0;  // seeds differ through the jitter
+  const int runs = testing::scaled(20, 1);
+  for (int i = 1; i <= runs; ++i) {
+    const auto r = fly(s, swarm::DelayMode::kCdd, 100.0, static_cast<std::uint64_t>(i));
+    SCOPED_TRACE(::testing::Message() << "seed " << i);
+    EXPECT_TRUE(r.result.metrics.collisionFree())
+        << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+  }
+}
+
+TEST(SwarmSim, FixedComputeIsDeterministic) {
+  const config::Scenario s = config::parseScenario(kHeadOn, "head_on.yaml");
+  const auto a = fly(s, swarm::DelayMode::kCdd, 50.0, 3);
+  const auto b = fly(s, swarm::DelayMode::kCdd, 50.0, 3);
+  EXPECT_EQ(a.result.steps, b.result.steps);
+  EXPECT_DOUBLE_EQ(a.result.metrics.min_inter_agent_distance_m, b.result.metrics.min_inter_agent_distance_m);
+  EXPECT_DOUBLE_EQ(a.result.metrics.meanTravelTime(), b.result.metrics.meanTravelTime());
+}
+
+TEST(SwarmSim, SummaryAgreesWithItsStates) {
+  const config::Scenario s = config::parseScenario(kHeadOn, "head_on.yaml");
+  const std::string dir = testing::tempDir("summary_states");
+  const auto r = fly(s, swarm::DelayMode::kCdd, 50.0, 2, dir);
+  std::ifstream in(dir + "/summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  const auto again = run::recomputeFromStates(dir, s);
+  EXPECT_EQ(summary["collision_free"], again["collision_free"]);
+  EXPECT_EQ(summary["all_reached_goal"], again["all_reached_goal"]);
+  // The summary samples at the integration rate, states.csv at 100 Hz: the logged minimum can
+  // only be larger, and by little.
+  const double online = summary["min_inter_agent_distance_m"].get<double>();
+  const double logged = again["min_inter_agent_distance_m"].get<double>();
+  EXPECT_LE(online, logged + 1e-4);
+  EXPECT_NEAR(online, logged, 0.05);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(summary["agents"][i]["travel_time_s"].get<double>(),
+                again["agents"][i]["travel_time_s"].get<double>(), 0.011);
+    EXPECT_EQ(summary["agents"][i]["stops"], again["agents"][i]["stops"]);
+    EXPECT_NEAR(summary["agents"][i]["path_length_m"].get<double>(),
+                again["agents"][i]["path_length_m"].get<double>(), 0.05);
+  }
+  std::ifstream states(dir + "/states.csv");
+  std::string header;
+  std::getline(states, header);
+  EXPECT_EQ(header, "t,agent,x,y,z,vx,vy,vz");
+  EXPECT_TRUE(summary.contains("git_commit"));
+  EXPECT_EQ(summary["seed"], 2);
+}
+
+TEST(SwarmSim, CliSimWritesEveryOutputAndRejectsBadFlags) {
+  const std::string dir = testing::tempDir("cli_sim");
+  const std::string scen = dir + "/head_on.yaml";
+  std::ofstream(scen) << kHeadOn;
+  const auto r = testing::runCli("sim " + scen + " --mode all --delay-ms 20 --seed 4 --out " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"summary.json", "states.csv", "trajectories.jsonl", "map.json", "flight.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
+  }
+  EXPECT_EQ(testing::runCli("sim " + scen + " --mode fast --out " + dir + "/x").exit_code, 2);
+  EXPECT_EQ(testing::runCli("sim " + scen + " --delay-ms -5 --out " + dir + "/x").exit_code, 2);
+  EXPECT_EQ(testing::runCli("sim --help").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace swarmplan
