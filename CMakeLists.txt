@@ -34,6 +34,30 @@ if(NOT SWARMPLAN_GIT_COMMIT)
 endif()
 
 file(GLOB_RECURSE SWARMPLAN_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/*.cc)
+# --- DDS ---
+# Distributed runtime transport over Cyclone DDS 0.10 (src/swarmplan/dds/, types in idl/):
+# a separate library swarmplan_dds so that swarmplan_core never depends on DDS. It is linked
+# into the CLI, the tests and the benchmarks at the end of this file (deferred: those targets
+# are defined further down).
+list(FILTER SWARMPLAN_CORE_SOURCES EXCLUDE REGEX "/src/swarmplan/dds/")
+find_package(CycloneDDS 0.10 REQUIRED)
+enable_language(C)  # idlc generates C
+idlc_generate(TARGET swarmplan_dds_idl BASE_DIR ${CMAKE_SOURCE_DIR}
+              FILES ${CMAKE_SOURCE_DIR}/idl/swarmplan_msgs.idl)  # -> build/idl/swarmplan_msgs.h
+file(GLOB_RECURSE SWARMPLAN_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/dds/*.cc)
+add_library(swarmplan_dds STATIC ${SWARMPLAN_DDS_SOURCES})
+target_include_directories(swarmplan_dds PUBLIC ${CMAKE_CURRENT_BINARY_DIR})  # generated header
+target_compile_options(swarmplan_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+target_link_libraries(swarmplan_dds PUBLIC swarmplan_core CycloneDDS::ddsc PRIVATE swarmplan_dds_idl)
+function(swarmplan_link_dds)
+  foreach(target swarmplan swarmplan_tests swarmplan_bench)
+    if(TARGET ${target})
+      target_link_libraries(${target} PRIVATE swarmplan_dds)
+    endif()
+  endforeach()
+endfunction()
+cmake_language(DEFER CALL swarmplan_link_dds)
+# --- end DDS ---
 add_library(swarmplan_core STATIC ${SWARMPLAN_CORE_SOURCES})
 target_include_directories(swarmplan_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(swarmplan_core PRIVATE -Wall -Wextra -Wpedantic)
