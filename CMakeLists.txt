@@ -55,6 +55,10 @@ function(swarmplan_link_dds)
       target_link_libraries(${target} PRIVATE swarmplan_dds)
     endif()
   endforeach()
+  if(TARGET swarmplan_bench)
+    target_compile_definitions(swarmplan_bench PRIVATE
+                               SWARMPLAN_DDS_LOOPBACK_XML="${CMAKE_SOURCE_DIR}/configs/dds/loopback.xml")
+  endif()
 endfunction()
 cmake_language(DEFER CALL swarmplan_link_dds)
 # --- end DDS ---
