@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "output_dir.h"
 #include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/overrides.h"
 #include "swarmplan/run/scenario_run.h"
 
 namespace swarmplan::apps {
@@ -28,31 +29,6 @@ struct SimArgs {
 };
 
 }  // namespace
-
-/// Applies command-line overrides to a loaded scenario and re-validates it.
-void applySimOverrides(config::Scenario& s, const std::string& mode, std::optional<double> delay_ms,
-                       std::optional<double> jitter_ms, std::optional<std::uint64_t> seed,
-                       std::optional<std::uint64_t> map_seed, const std::string& compute,
-                       std::optional<double> time_limit_s) {
-  if (!mode.empty()) {
-    s.planner.mode = mode == "none"  ? swarm::DelayMode::kNone
-                     : mode == "all" ? swarm::DelayMode::kAll
-                                     : swarm::DelayMode::kCdd;
-  }
-  if (delay_ms) s.network.delay_ms = *delay_ms;
-  if (jitter_ms) s.network.jitter_ms = *jitter_ms;
-  if (seed) s.simulation.seed = *seed;
-  if (!compute.empty()) {
-    s.simulation.compute_model =
-        compute == "fixed" ? config::ComputeModel::kFixed : config::ComputeModel::kMeasured;
-  }
-  if (time_limit_s) s.simulation.time_limit_s = *time_limit_s;
-  if (map_seed && s.map.generator) {
-    s.map.generator->seed = *map_seed;
-    s.world = config::buildWorld(s);
-    config::validateScenario(s);
-  }
-}
 
 Command addSimCommand(CLI::App& app) {
   auto a = std::make_shared<SimArgs>();
@@ -85,8 +61,15 @@ Command addSimCommand(CLI::App& app) {
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
     config::Scenario s = config::loadScenario(a->scenario);
-    applySimOverrides(s, a->mode, a->delay_ms, a->jitter_ms, a->seed, a->map_seed, a->compute,
-                      a->time_limit_s);
+    run::RunOverrides o;
+    if (!a->mode.empty()) o.mode = run::parseDelayMode(a->mode);
+    o.delay_ms = a->delay_ms;
+    o.jitter_ms = a->jitter_ms;
+    o.seed = a->seed;
+    o.map_seed = a->map_seed;
+    if (!a->compute.empty()) o.compute = run::parseComputeModel(a->compute);
+    o.time_limit_s = a->time_limit_s;
+    run::applyOverrides(s, o);
     makeOutputDir(a->out);
     run::RunOptions ro;
     ro.out_dir = a->out;

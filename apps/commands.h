@@ -11,5 +11,6 @@ using Command = std::function<int()>;
 
 Command addMapCommand(CLI::App& app);
 Command addSimCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::vector<swarmplan::apps::Command> commands;
   commands.push_back(swarmplan::apps::addMapCommand(app));
   commands.push_back(swarmplan::apps::addSimCommand(app));
+  commands.push_back(swarmplan::apps::addBenchCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

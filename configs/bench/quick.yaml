@@ -1,0 +1,14 @@
+# Smoke benchmark, a few trials of each shipped suite's scenario (< 5 min on 2 cores, see
+# README.md): the paper forest, RMADER's circle and the 10-drone scale forest, every mode, a low
+# and a high delay. δ_DC follows the scenario rule (delay + 50 ms) for all three.
+name: quick
+scenarios:
+  - ../scenarios/paper_table1.yaml
+  - ../scenarios/circle10.yaml
+  - ../scenarios/scale_10.yaml
+modes: [none, all, cdd]
+delays_ms: [20, 100]
+trials: 2
+vary_map_seed: true
+compute: measured
+write_states: sample

@@ -1,0 +1,126 @@
+#include "swarmplan/bench/aggregate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+#include "swarmplan/common/stats.h"
+
+namespace swarmplan::bench {
+namespace {
+
+CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
+  CellAggregate c;
+  const RunRecord& first = *runs.front();
+  c.scenario = first.scenario;
+  c.delay_ms = first.delay_ms;
+  c.mode = first.mode;
+  c.delta_dc_ms = first.delta_dc_ms;
+  c.num_agents = first.num_agents;
+  c.n = static_cast<int>(runs.size());
+  int obstacle_free = 0, reached = 0;
+  std::vector<double> stops, travel, p99, rtf;
+  double dc = 0.0;
+  for (const RunRecord* r : runs) {
+    c.collision_free += r->collision_free ? 1 : 0;
+    obstacle_free += r->obstacle_collision_free ? 1 : 0;
+    reached += r->all_reached_goal ? 1 : 0;
+    stops.push_back(r->mean_stops);
+    travel.push_back(r->mean_travel_time_s);
+    c.compute_ms_run_medians.push_back(r->compute_ms_median);
+    p99.push_back(r->compute_ms_p99);
+    rtf.push_back(r->real_time_factor);
+    dc += static_cast<double>(r->delay_check_failures);
+    if (r->min_inter_agent_distance_m) {
+      c.min_distance_m = std::min(c.min_distance_m.value_or(1e300), *r->min_inter_agent_distance_m);
+    }
+    if (r->peak_rss_mb)
+      c.peak_rss_mb_max = std::max(c.peak_rss_mb_max.value_or(0.0), *r->peak_rss_mb);
+  }
+  c.collision_free_rate = wilsonInterval(c.collision_free, c.n);
+  c.obstacle_free_rate = wilsonInterval(obstacle_free, c.n);
+  c.reached_rate = wilsonInterval(reached, c.n);
+  c.stops = meanInterval(stops);
+  c.travel_time_s = meanInterval(travel);
+  c.compute_ms_median = median(c.compute_ms_run_medians);
+  c.compute_ms_p99 = median(p99);
+  c.delay_check_failures_mean = dc / c.n;
+  c.real_time_factor_mean = meanInterval(rtf).estimate;
+  return c;
+}
+
+std::string pct(const Interval& i) {
+  return fmt::format("{:.0f} [{:.0f}, {:.0f}]", 100 * i.estimate, 100 * i.lo, 100 * i.hi);
+}
+
+std::string meanCi(const Interval& i, int digits) {
+  return fmt::format("{:.{}f} ± {:.{}f}", i.estimate, digits, (i.hi - i.lo) / 2, digits);
+}
+
+}  // namespace
+
+std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records) {
+  std::vector<CellAggregate> cells;
+  std::vector<const RunRecord*> group;
+  for (const RunRecord& r : records) {
+    if (!group.empty() &&
+        !(r.scenario == group.front()->scenario && r.delay_ms == group.front()->delay_ms &&
+          r.mode == group.front()->mode)) {
+      cells.push_back(finishCell(group));
+      group.clear();
+    }
+    group.push_back(&r);
+  }
+  if (!group.empty()) cells.push_back(finishCell(group));
+  return cells;
+}
+
+void writeTableMd(const std::string& path, const std::string& title,
+                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  std::set<std::string> commits, models;
+  for (const auto& r : records) {
+    commits.insert(r.git_commit);
+    models.insert(r.compute_model);
+  }
+  const auto join = [](const std::set<std::string>& s) {
+    std::string o;
+    for (const auto& x : s) o += (o.empty() ? "" : ", ") + x;
+    return o;
+  };
+  out << fmt::format("# {}\n\n", title);
+  out << fmt::format("{} runs; git commit(s): {}; compute model(s): {}.\n\n", records.size(),
+                     join(commits), join(models));
+  out << "Collision-free: runs with no two drones closer than the sum of their radii at any "
+         "sampled instant, % with a 95% Wilson interval. Stops and travel time: mean over runs of "
+         "the per-run mean over drones, ± half-width of the 95% Student-t interval. Compute: "
+         "median over runs of the per-run median (and p99) replan time. Obstacle-free and at-goal: "
+         "% of runs without an obstacle collision / with every drone at its goal.\n";
+  std::string scenario;
+  for (const auto& c : cells) {
+    if (c.scenario != scenario) {
+      scenario = c.scenario;
+      out << fmt::format("\n## {} ({} drones)\n\n", c.scenario, c.num_agents);
+      out << "| delay ms | mode | δ_DC ms | n | collision-free % [95% CI] | stops | travel time s "
+             "| "
+             "compute median ms | compute p99 ms | obstacle-free % | at goal % | min dist m | "
+             "DC failures/run | RTF | peak RSS MB |\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    }
+    out << fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | {:.1f} | "
+        "{:.2f} | {} |\n",
+        c.delay_ms, c.mode, c.delta_dc_ms, c.n, pct(c.collision_free_rate), meanCi(c.stops, 3),
+        meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
+        100 * c.obstacle_free_rate.estimate, 100 * c.reached_rate.estimate,
+        c.min_distance_m ? fmt::format("{:.3f}", *c.min_distance_m) : "-",
+        c.delay_check_failures_mean, c.real_time_factor_mean,
+        c.peak_rss_mb_max ? fmt::format("{:.0f}", *c.peak_rss_mb_max) : "-");
+  }
+  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+}
+
+}  // namespace swarmplan::bench

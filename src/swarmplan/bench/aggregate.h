@@ -1,0 +1,44 @@
+// Aggregates per (scenario, delay, mode) cell, in the shape of the paper's Table I, and the
+// Markdown table DIR/table.md.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmplan/bench/confidence.h"
+#include "swarmplan/bench/results.h"
+
+namespace swarmplan::bench {
+
+struct CellAggregate {
+  std::string scenario;
+  double delay_ms = 0.0;
+  std::string mode;
+  double delta_dc_ms = 0.0;  ///< δ_DC of the cell's first run
+  int num_agents = 0;
+  int n = 0;                       ///< runs
+  int collision_free = 0;          ///< runs without an inter-drone collision
+  Interval collision_free_rate;    ///< Wilson 95%
+  Interval obstacle_free_rate;     ///< Wilson 95%
+  Interval reached_rate;           ///< all drones reached the goal, Wilson 95%
+  Interval stops;                  ///< mean over runs of the per-run mean stops, t 95%
+  Interval travel_time_s;          ///< mean over runs of the per-run mean travel time, t 95%
+  double compute_ms_median = 0.0;  ///< median over runs of the per-run replan median
+  double compute_ms_p99 = 0.0;     ///< median over runs of the per-run replan p99
+  std::vector<double> compute_ms_run_medians;  ///< per-run medians (box plots)
+  std::optional<double> min_distance_m;        ///< smallest inter-drone distance of any run
+  double delay_check_failures_mean = 0.0;      ///< per run, summed over drones
+  double real_time_factor_mean = 0.0;
+  std::optional<double> peak_rss_mb_max;
+};
+
+/// Groups `records` (sorted as collectRuns returns them) into cells, in the same order.
+std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records);
+
+/// Writes table.md: one table per scenario, rows per (delay, mode); `title` heads the file.
+/// Throws std::runtime_error when the file cannot be written.
+void writeTableMd(const std::string& path, const std::string& title,
+                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records);
+
+}  // namespace swarmplan::bench

@@ -1,0 +1,102 @@
+#include "swarmplan/bench/plots.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include "swarmplan/bench/results.h"
+#include "swarmplan/viz/chart.h"
+
+namespace swarmplan::bench {
+namespace {
+
+viz::Rgb modeColor(const std::string& mode) {
+  if (mode == "none") return {0.84, 0.15, 0.16};
+  if (mode == "all") return {0.12, 0.47, 0.71};
+  if (mode == "cdd") return {0.17, 0.63, 0.17};
+  return {0.5, 0.5, 0.5};
+}
+
+using Metric = std::function<Interval(const CellAggregate&)>;
+
+/// One series per mode of the scenario's cells: metric against delay.
+std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& cells,
+                                      const Metric& metric) {
+  std::map<std::pair<int, std::string>, viz::Series> by_mode;
+  for (const CellAggregate* c : cells) {
+    auto& s = by_mode[{modeRank(c->mode), c->mode}];
+    s.label = c->mode;
+    s.color = modeColor(c->mode);
+    const Interval i = metric(*c);
+    s.x.push_back(c->delay_ms);
+    s.y.push_back(i.estimate);
+    s.lo.push_back(i.lo);
+    s.hi.push_back(i.hi);
+  }
+  std::vector<viz::Series> out;
+  for (auto& [key, s] : by_mode) out.push_back(std::move(s));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> writePlots(const std::string& plot_dir,
+                                    const std::vector<CellAggregate>& cells) {
+  std::filesystem::create_directories(plot_dir);
+  std::map<std::string, std::vector<const CellAggregate*>> by_scenario;
+  for (const auto& c : cells) by_scenario[c.scenario].push_back(&c);
+  std::vector<std::string> files;
+  for (const auto& [scenario, sc] : by_scenario) {
+    const std::string base = (std::filesystem::path(plot_dir) / scenario).string();
+    const int runs = sc.front()->n;
+    viz::ChartOptions o;
+    o.x_label = "one-way network delay (ms)";
+
+    o.title = fmt::format("{}: collision-free runs (95% Wilson interval, n = {} per point)",
+                          scenario, runs);
+    o.y_label = "collision-free runs (%)";
+    o.y_min = 0.0;
+    o.y_max = 100.0;
+    viz::saveLineChart(base + "_collision_free.png", o, seriesByMode(sc, [](const auto& c) {
+                         const Interval i = c.collision_free_rate;
+                         return Interval{100 * i.estimate, 100 * i.lo, 100 * i.hi};
+                       }));
+    files.push_back(base + "_collision_free.png");
+
+    o.y_min.reset();
+    o.y_max.reset();
+    o.title = fmt::format("{}: stops per drone (mean, 95% t interval)", scenario);
+    o.y_label = "stops per drone";
+    viz::saveLineChart(base + "_stops.png", o,
+                       seriesByMode(sc, [](const auto& c) { return c.stops; }));
+    files.push_back(base + "_stops.png");
+
+    o.title = fmt::format("{}: travel time (mean, 95% t interval)", scenario);
+    o.y_label = "mean travel time (s)";
+    viz::saveLineChart(base + "_travel_time.png", o,
+                       seriesByMode(sc, [](const auto& c) { return c.travel_time_s; }));
+    files.push_back(base + "_travel_time.png");
+
+    std::vector<const CellAggregate*> ordered = sc;
+    std::stable_sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) {
+      return std::make_pair(modeRank(a->mode), a->delay_ms) <
+             std::make_pair(modeRank(b->mode), b->delay_ms);
+    });
+    std::vector<viz::Box> boxes;
+    for (const CellAggregate* c : ordered) {
+      boxes.push_back(viz::boxOf(fmt::format("{} {}ms", c->mode, c->delay_ms), c->mode,
+                                 modeColor(c->mode), c->compute_ms_run_medians));
+    }
+    o.title = fmt::format("{}: replan compute time, per-run median (min/quartiles/max)", scenario);
+    o.x_label = "mode and delay";
+    o.y_label = "replan compute median (ms)";
+    o.width_px = std::max(800, 70 * static_cast<int>(boxes.size()) + 120);
+    viz::saveBoxPlot(base + "_compute.png", o, boxes);
+    files.push_back(base + "_compute.png");
+  }
+  return files;
+}
+
+}  // namespace swarmplan::bench

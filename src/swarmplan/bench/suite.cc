@@ -1,0 +1,163 @@
+#include "swarmplan/bench/suite.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "swarmplan/config/yaml_reader.h"
+
+namespace swarmplan::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using config::failAt;
+using config::YamlReader;
+
+/// The list under `key`; fails when it is absent, not a list or empty.
+YAML::Node requireList(YamlReader& r, const std::string& key, const std::string& what) {
+  const YAML::Node n = r.node(key);
+  if (!n.IsDefined() || n.IsNull())
+    r.fail(key, fmt::format("required list of {} is missing", what));
+  if (!n.IsSequence()) r.fail(key, fmt::format("expected a list of {}", what));
+  if (n.size() == 0) r.fail(key, fmt::format("must list at least one of {}", what));
+  return n;
+}
+
+std::string scalarAt(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (!n.IsScalar()) failAt(file, n, path, "expected a string");
+  return n.Scalar();
+}
+
+double numberAt(const YAML::Node& n, const std::string& file, const std::string& path, double lo,
+                double hi) {
+  double v = 0.0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    failAt(file, n, path, "expected a number");
+  }
+  if (!(v >= lo && v <= hi)) {
+    failAt(file, n, path, fmt::format("{} is out of range (allowed: [{}, {}])", v, lo, hi));
+  }
+  return v;
+}
+
+std::string resolveScenario(const std::string& rel, const std::string& suite_file,
+                            const YAML::Node& n, const std::string& path) {
+  const fs::path p(rel);
+  if (p.is_absolute()) {
+    if (!fs::exists(p)) failAt(suite_file, n, path, fmt::format("'{}' does not exist", rel));
+    return rel;
+  }
+  const fs::path beside = fs::path(suite_file).parent_path() / p;
+  if (fs::exists(beside)) return beside.lexically_normal().string();
+  if (fs::exists(p)) return p.lexically_normal().string();
+  failAt(suite_file, n, path,
+         fmt::format("'{}' found neither beside the suite file ({}) nor from the current "
+                     "directory (run from the repository root)",
+                     rel, beside.string()));
+}
+
+}  // namespace
+
+std::string toString(StatesPolicy policy) {
+  switch (policy) {
+    case StatesPolicy::kSample:
+      return "sample";
+    case StatesPolicy::kAll:
+      return "all";
+    case StatesPolicy::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+Suite parseSuite(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw config::ConfigError(
+        fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    throw config::ConfigError(fmt::format("{}: empty suite file", source));
+  }
+  YamlReader r(root, source, "");
+  Suite s;
+  s.source_file = source;
+  s.name = r.getString("name", fs::path(source).stem().string());
+
+  const YAML::Node scen = requireList(r, "scenarios", "scenario files");
+  for (std::size_t i = 0; i < scen.size(); ++i) {
+    const std::string path = fmt::format("scenarios[{}]", i);
+    s.scenario_files.push_back(
+        resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
+  }
+  const YAML::Node modes = requireList(r, "modes", "delay modes (none, all, cdd)");
+  std::set<std::string> seen_modes;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string path = fmt::format("modes[{}]", i);
+    const std::string m = scalarAt(modes[i], source, path);
+    if (m != "none" && m != "all" && m != "cdd") {
+      failAt(source, modes[i], path,
+             fmt::format("'{}' is not allowed (allowed: none, all, cdd)", m));
+    }
+    if (!seen_modes.insert(m).second) failAt(source, modes[i], path, fmt::format("'{}' twice", m));
+    s.modes.push_back(m == "none"  ? swarm::DelayMode::kNone
+                      : m == "all" ? swarm::DelayMode::kAll
+                                   : swarm::DelayMode::kCdd);
+  }
+  const YAML::Node delays = requireList(r, "delays_ms", "one-way delays in ms");
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    s.delays_ms.push_back(numberAt(delays[i], source, fmt::format("delays_ms[{}]", i), 0, 10000));
+  }
+  const YAML::Node dc = r.node("delta_dc_ms");
+  if (dc.IsDefined() && !dc.IsNull()) {
+    if (!dc.IsSequence()) r.fail("delta_dc_ms", "expected a list parallel to delays_ms");
+    if (dc.size() != delays.size()) {
+      r.fail("delta_dc_ms", fmt::format("has {} entries but delays_ms has {} (must be parallel)",
+                                        dc.size(), delays.size()));
+    }
+    for (std::size_t i = 0; i < dc.size(); ++i) {
+      s.delta_dc_ms.push_back(
+          numberAt(dc[i], source, fmt::format("delta_dc_ms[{}]", i), 0, 100000));
+    }
+  }
+  s.trials = r.getInt("trials", s.trials, 1, 100000);
+  if (r.has("vary_map_seed")) {
+    const YAML::Node v = r.node("vary_map_seed");
+    try {
+      s.vary_map_seed = v.as<bool>();
+    } catch (const YAML::Exception&) {
+      r.fail("vary_map_seed", fmt::format("expected true or false, got '{}'", v.Scalar()));
+    }
+  } else {
+    (void)r.node("vary_map_seed");
+  }
+  s.compute = r.getChoice("compute", "measured", {"fixed", "measured"}) == "fixed"
+                  ? config::ComputeModel::kFixed
+                  : config::ComputeModel::kMeasured;
+  s.time_limit_s = r.getOptionalDouble("time_limit_s", 0.1, 36000.0);
+  const std::string states = r.getChoice("write_states", "sample", {"sample", "all", "none"});
+  s.write_states = states == "all"    ? StatesPolicy::kAll
+                   : states == "none" ? StatesPolicy::kNone
+                                      : StatesPolicy::kSample;
+  r.finish();
+  return s;
+}
+
+Suite loadSuite(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw config::ConfigError(fmt::format("{}: cannot open the suite file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseSuite(ss.str(), path);
+}
+
+}  // namespace swarmplan::bench

@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_test_util.h"
+
+namespace swarmplan {
+namespace {
+
+using testing::runCli;
+using testing::tempDir;
+
+int lineCount(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+/// A 2-drone circle swap (no obstacles) and a suite flying it in 2 modes x 2 delays x 2 trials.
+std::string writeTinySuite(const std::string& dir) {
+  std::ofstream(dir + "/tiny_circle.yaml")
+      << "name: tiny_circle\n"
+         "map: {bounds: {min: [-4, -4, 0], max: [4, 4, 2]}, resolution_m: 0.2}\n"
+         "agents: {circle: {count: 2, radius_m: 2.5, z_m: 1.0}}\n"
+         "simulation: {time_limit_s: 12, compute_model: fixed, log_rate_hz: 20}\n";
+  std::ofstream(dir + "/tiny.yaml") << "name: tiny\n"
+                                       "scenarios: [tiny_circle.yaml]\n"
+                                       "modes: [none, cdd]\n"
+                                       "delays_ms: [0, 50]\n"
+                                       "trials: 2\n"
+                                       "compute: fixed\n";
+  return dir + "/tiny.yaml";
+}
+
+TEST(BenchCli, TinySuiteRunsResumesAndAggregates) {
+  const std::string dir = tempDir("bench_cli");
+  const std::string suite = writeTinySuite(dir);
+  const std::string out = dir + "/out";
+  const auto first = runCli("bench " + suite + " --out " + out + " --jobs 2");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("[8/8]"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("tiny tiny_circle cdd 50ms trial 1"), std::string::npos)
+      << first.output;
+  EXPECT_EQ(lineCount(out + "/results.csv"), 1 + 8);
+  EXPECT_TRUE(
+      std::filesystem::exists(out + "/runs/tiny_circle/cdd/delay_50ms/trial_1/summary.json"));
+  // write_states: sample -> states.csv for trial 0 of each cell only.
+  EXPECT_TRUE(std::filesystem::exists(out + "/runs/tiny_circle/cdd/delay_50ms/trial_0/states.csv"));
+  EXPECT_FALSE(
+      std::filesystem::exists(out + "/runs/tiny_circle/cdd/delay_50ms/trial_1/states.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/suite.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/table.md"));
+  for (const char* p : {"collision_free", "stops", "travel_time", "compute"}) {
+    EXPECT_GT(std::filesystem::file_size(out + "/plots/tiny_circle_" + p + ".png"), 1000u) << p;
+  }
+  std::ifstream t(out + "/table.md");
+  std::stringstream table;
+  table << t.rdbuf();
+  EXPECT_NE(table.str().find("| 50 | cdd |"), std::string::npos) << table.str();
+
+  // Second invocation with one more trial: the 8 finished runs are skipped, 4 new ones flown,
+  // and the aggregate counts all 12.
+  const auto second = runCli("bench " + suite + " --out " + out + " --jobs 2 --trials 3");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("8 of 12 runs already on disk"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("flew 4 runs, skipped 8"), std::string::npos) << second.output;
+  EXPECT_EQ(lineCount(out + "/results.csv"), 1 + 12);
+
+  // --aggregate-only rebuilds the CSV from the run directories alone.
+  std::filesystem::remove(out + "/results.csv");
+  const auto agg = runCli("bench --aggregate-only " + out);
+  ASSERT_EQ(agg.exit_code, 0) << agg.output;
+  EXPECT_EQ(lineCount(out + "/results.csv"), 1 + 12);
+}
+
+TEST(BenchCli, BadSuiteExitsTwoNamingFileAndKey) {
+  const std::string dir = tempDir("bench_cli_bad");
+  std::ofstream(dir + "/bad.yaml") << "scenarios: []\nmodes: [cdd]\ndelays_ms: [50]\n";
+  const auto r = runCli("bench " + dir + "/bad.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("scenarios"), std::string::npos) << r.output;
+  EXPECT_EQ(runCli("bench --out " + dir + "/out").exit_code, 2);
+  EXPECT_EQ(runCli("bench --aggregate-only " + dir + "/missing").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace swarmplan

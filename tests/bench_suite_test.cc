@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cli_test_util.h"
+#include "swarmplan/bench/grid.h"
+#include "swarmplan/bench/suite.h"
+#include "swarmplan/config/scenario_loader.h"
+
+namespace swarmplan::bench {
+namespace {
+
+using testing::sourcePath;
+
+std::string scenarioLine() {
+  return "scenarios: [" + sourcePath("configs/scenarios/paper_table1.yaml") + "]\n";
+}
+
+/// The ConfigError message of parsing `text`, or "" when it parses.
+std::string errorOf(const std::string& text) {
+  try {
+    (void)parseSuite(text, "suite_x.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BenchSuite, ParsesAFullSuite) {
+  const Suite s = parseSuite("name: t\n" + scenarioLine() +
+                                 "modes: [none, cdd]\ndelays_ms: [0, 50]\ndelta_dc_ms: [75, 125]\n"
+                                 "trials: 3\nvary_map_seed: false\ncompute: fixed\n"
+                                 "time_limit_s: 20\nwrite_states: none\n",
+                             "suite_x.yaml");
+  EXPECT_EQ(s.name, "t");
+  ASSERT_EQ(s.modes.size(), 2u);
+  EXPECT_EQ(s.modes[1], swarm::DelayMode::kCdd);
+  EXPECT_EQ(s.delays_ms, (std::vector<double>{0, 50}));
+  EXPECT_EQ(s.delta_dc_ms, (std::vector<double>{75, 125}));
+  EXPECT_EQ(s.trials, 3);
+  EXPECT_FALSE(s.vary_map_seed);
+  EXPECT_EQ(s.compute, config::ComputeModel::kFixed);
+  EXPECT_EQ(s.time_limit_s, 20.0);
+  EXPECT_EQ(s.write_states, StatesPolicy::kNone);
+}
+
+TEST(BenchSuite, DefaultsAndNameFromFile) {
+  const Suite s = parseSuite(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\n", "dir/quick.yaml");
+  EXPECT_EQ(s.name, "quick");
+  EXPECT_EQ(s.compute, config::ComputeModel::kMeasured);
+  EXPECT_TRUE(s.vary_map_seed);
+  EXPECT_EQ(s.write_states, StatesPolicy::kSample);
+  EXPECT_TRUE(s.delta_dc_ms.empty());
+}
+
+TEST(BenchSuite, UnknownKeyNamesFileLineAndKey) {
+  const std::string e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\ntrails: 3\n");
+  EXPECT_NE(e.find("suite_x.yaml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("trails"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(BenchSuite, EmptyAndMissingListsAreErrors) {
+  std::string e = errorOf(scenarioLine() + "modes: []\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("suite_x.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("modes"), std::string::npos) << e;
+  EXPECT_NE(e.find("at least one"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\n");
+  EXPECT_NE(e.find("delays_ms"), std::string::npos) << e;
+  e = errorOf("modes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios"), std::string::npos) << e;
+}
+
+TEST(BenchSuite, BadValuesNameTheEntry) {
+  std::string e = errorOf(scenarioLine() + "modes: [cdd, fast]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("modes[1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: none, all, cdd"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50, -1]\n");
+  EXPECT_NE(e.find("delays_ms[1]"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [0, 50]\ndelta_dc_ms: [75]\n");
+  EXPECT_NE(e.find("delta_dc_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("parallel"), std::string::npos) << e;
+  e = errorOf("scenarios: [no/such/file.yaml]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("no/such/file.yaml"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\ncompute: exact\n");
+  EXPECT_NE(e.find("compute"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\ntrials: 0\n");
+  EXPECT_NE(e.find("trials"), std::string::npos) << e;
+}
+
+TEST(BenchSuite, GridSeedsAndDirectories) {
+  const Suite s = parseSuite(scenarioLine() +
+                                 "modes: [none, cdd]\ndelays_ms: [0, 50]\ndelta_dc_ms: [75, 125]\n"
+                                 "trials: 3\n",
+                             "suite_x.yaml");
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0])};
+  const auto runs = expandGrid(s, sc, "/tmp/b", 0);
+  ASSERT_EQ(runs.size(), 12u);
+  const RunSpec& r = runs[3 * 2 + 2];  // delay 50, mode none, trial 2
+  EXPECT_EQ(r.delay_ms, 50.0);
+  EXPECT_EQ(r.mode, swarm::DelayMode::kNone);
+  EXPECT_EQ(r.trial, 2);
+  EXPECT_EQ(*r.overrides.seed, 2u);
+  EXPECT_EQ(*r.overrides.map_seed, 3u);  // scenario forest seed 1 + trial 2
+  EXPECT_EQ(*r.overrides.delta_dc_ms, 125.0);
+  EXPECT_EQ(r.run_dir, "/tmp/b/runs/paper_table1/none/delay_50ms/trial_2");
+  EXPECT_FALSE(r.full_outputs);
+  EXPECT_TRUE(runs[0].full_outputs);
+  EXPECT_EQ(expandGrid(s, sc, "/tmp/b", 1).size(), 4u);
+}
+
+}  // namespace
+}  // namespace swarmplan::bench
