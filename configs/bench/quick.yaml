@@ -1,13 +1,15 @@
 # Smoke benchmark, a few trials of each shipped suite's scenario (< 5 min on 2 cores, see
-# README.md): the paper forest, RMADER's circle and the 10-drone scale forest, every mode, a low
-# and a high delay. δ_DC follows the scenario rule (delay + 50 ms) for all three.
+# README.md): the paper forest, RMADER's circle and the 10-drone scale forest, every mode, at
+# 100 ms delay, with the simulated time limit cut to 25 s (runs that deadlock otherwise fly the
+# scenarios' full 60 s). δ_DC follows the scenario rule (delay + 50 ms).
 name: quick
 scenarios:
   - ../scenarios/paper_table1.yaml
   - ../scenarios/circle10.yaml
   - ../scenarios/scale_10.yaml
 modes: [none, all, cdd]
-delays_ms: [20, 100]
+delays_ms: [100]
+time_limit_s: 25
 trials: 2
 vary_map_seed: true
 compute: measured

@@ -98,7 +98,8 @@ void writeTableMd(const std::string& path, const std::string& title,
          "sampled instant, % with a 95% Wilson interval. Stops and travel time: mean over runs of "
          "the per-run mean over drones, ± half-width of the 95% Student-t interval. Compute: "
          "median over runs of the per-run median (and p99) replan time. Obstacle-free and at-goal: "
-         "% of runs without an obstacle collision / with every drone at its goal.\n";
+         "% of runs without an obstacle collision / with every drone at its goal. A drone that "
+         "never reaches its goal counts with travel time = the simulated time limit.\n";
   std::string scenario;
   for (const auto& c : cells) {
     if (c.scenario != scenario) {
@@ -111,7 +112,8 @@ void writeTableMd(const std::string& path, const std::string& title,
       out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     out << fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | {:.1f} | "
+        "| {:g} | {} | {:g} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | {:.1f} "
+        "| "
         "{:.2f} | {} |\n",
         c.delay_ms, c.mode, c.delta_dc_ms, c.n, pct(c.collision_free_rate), meanCi(c.stops, 3),
         meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
