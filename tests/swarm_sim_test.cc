@@ -33,7 +33,7 @@ name: head_on
 map: {bounds: {min: [-8, -4, 0], max: [8, 4, 2]}}
 agents:
   - {start: [-6, 0, 1], goal: [6, 0, 1]}
-  - {start: [6, 0.05, 1], goal: [-6, 0.05, 1]}
+  - {start: [6, 0.3, 1], goal: [-6, 0.3, 1]}
 network: {delay_ms: 100}
 simulation: {time_limit_s: 30}
 )";

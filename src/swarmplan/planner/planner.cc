@@ -104,7 +104,8 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
     const auto& co = options_.optimizer.cost;
     const auto limits =
         optim::checkLimits(c.trajectory, co.v_max_mps, co.a_max_mps2,
-                           options_.optimizer.limit_tolerance, options_.check_step_s);
+                           0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
+                           0.5 * options_.check_step_s);
     const auto clear =
         optim::checkClearance(c.trajectory, *field_, options_.radius_m + options_.obstacle_margin_m,
                               options_.check_step_s);
@@ -175,7 +176,15 @@ PlanResult Planner::plan(const PlanRequest& req) {
     if (topo.ok()) {
       paths = std::move(topo.paths);
     } else {
+      // A goal in a pocket enclosed by inflated obstacles is unreachable: fall back to A*
+      // towards goals stepped back along the line to the start.
       frontend::AStarResult a = astar_.search(req.start.pos_m, goal, *inflated_);
+      for (int k = 1; k <= 4 && !a.ok() && k * options_.goal_backoff_m < back_len; ++k) {
+        const Vec3 g = goal + back.normalized() * (k * options_.goal_backoff_m);
+        if (inflated_->occupiedAt(g)) continue;
+        a = astar_.search(req.start.pos_m, g, *inflated_);
+        if (a.ok()) request.local_goal = g;
+      }
       if (a.ok()) {
         a.path.front() = req.start.pos_m;
         paths.push_back(std::move(a.path));

@@ -128,6 +128,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.radius_m = s.vehicle.radius_m;
   p.safety_margin_m = s.planner.safety_margin_m;
   p.topo.max_paths = s.planner.max_topo_paths;
+  p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
   p.optimizer.cost.own_radius_m = s.vehicle.radius_m;
