@@ -10,10 +10,10 @@
 #include "commands.h"
 #include "output_dir.h"
 #include "swarmplan/common/stats.h"
+#include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/map/map_json.h"
 #include "swarmplan/run/single_flight.h"
-#include "swarmplan/config/config_error.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/viz/top_view.h"
 
@@ -35,8 +35,11 @@ Path sampled(const traj::UniformBspline& s, double from, double step) {
 }
 
 nlohmann::json stats(const std::vector<double>& v) {
-  return {{"median", median(v)}, {"p90", quantile(v, 0.9)}, {"p99", quantile(v, 0.99)},
-          {"max", quantile(v, 1.0)}, {"count", v.size()}};
+  return {{"median", median(v)},
+          {"p90", quantile(v, 0.9)},
+          {"p99", quantile(v, 0.99)},
+          {"max", quantile(v, 1.0)},
+          {"count", v.size()}};
 }
 
 }  // namespace
@@ -84,23 +87,35 @@ Command addPlanCommand(CLI::App& app) {
       nlohmann::json cands = nlohmann::json::array();
       for (const auto& c : p.candidates) {
         if (c.optimized) per_opt.push_back(c.optimize_ms);
-        cands.push_back({{"pruned_by_peers", c.pruned_by_peers}, {"feasible", c.feasible},
-                         {"cost", c.cost}, {"optimize_ms", c.optimize_ms}, {"note", c.note}});
+        cands.push_back({{"pruned_by_peers", c.pruned_by_peers},
+                         {"feasible", c.feasible},
+                         {"cost", c.cost},
+                         {"optimize_ms", c.optimize_ms},
+                         {"note", c.note}});
       }
-      replans.push_back({{"status", planner::toString(p.status)}, {"topo_paths", p.topo_paths},
-                         {"used_astar", p.used_astar}, {"chosen", p.chosen},
-                         {"frontend_ms", p.timing.frontend_ms}, {"prune_ms", p.timing.prune_ms},
-                         {"optimize_ms", p.timing.optimize_ms}, {"check_ms", p.timing.check_ms},
-                         {"total_ms", p.timing.total_ms}, {"candidates", cands}});
+      replans.push_back({{"status", planner::toString(p.status)},
+                         {"topo_paths", p.topo_paths},
+                         {"used_astar", p.used_astar},
+                         {"chosen", p.chosen},
+                         {"frontend_ms", p.timing.frontend_ms},
+                         {"prune_ms", p.timing.prune_ms},
+                         {"optimize_ms", p.timing.optimize_ms},
+                         {"check_ms", p.timing.check_ms},
+                         {"total_ms", p.timing.total_ms},
+                         {"candidates", cands}});
     }
-    nlohmann::json timing = {{"scenario", s.name}, {"agent", a->agent},
+    nlohmann::json timing = {{"scenario", s.name},
+                             {"agent", a->agent},
                              {"git_commit", SWARMPLAN_GIT_COMMIT},
-                             {"reached_goal", f.reached_goal}, {"travel_time_s", f.travel_time_s},
+                             {"reached_goal", f.reached_goal},
+                             {"travel_time_s", f.travel_time_s},
                              {"min_clearance_m", f.min_clearance_m},
                              {"max_speed_mps", f.max_speed_mps},
                              {"max_acceleration_mps2", f.max_acceleration_mps2},
-                             {"total_ms", stats(total)}, {"frontend_ms", stats(front)},
-                             {"optimize_all_ms", stats(opt)}, {"optimize_each_ms", stats(per_opt)},
+                             {"total_ms", stats(total)},
+                             {"frontend_ms", stats(front)},
+                             {"optimize_all_ms", stats(opt)},
+                             {"optimize_each_ms", stats(per_opt)},
                              {"replans", replans}};
     writeJson(a->out, "timing.json", timing);
     viz::TopView view(s.world.bounds, 25.0);
@@ -116,14 +131,15 @@ Command addPlanCommand(CLI::App& app) {
     view.drawStart(s.agents[a->agent].start, viz::agentColor(a->agent), std::to_string(a->agent));
     view.drawGoal(s.agents[a->agent].goal, viz::agentColor(a->agent));
     view.drawScaleBar();
-    view.drawTitle(fmt::format("{} agent {}: {} replans, reached {}, {:.1f} s, min clearance {:.2f} m",
-                               s.name, a->agent, f.plans.size(), f.reached_goal ? "yes" : "NO",
-                               f.travel_time_s, f.min_clearance_m));
+    view.drawTitle(fmt::format(
+        "{} agent {}: {} replans, reached {}, {:.1f} s, min clearance {:.2f} m", s.name, a->agent,
+        f.plans.size(), f.reached_goal ? "yes" : "NO", f.travel_time_s, f.min_clearance_m));
     view.save(a->out + "/plan.png");
     fmt::print("plan: agent {} {} in {:.1f} s, {} replans, replan median {:.2f} ms p99 {:.2f} ms\n",
                a->agent, f.reached_goal ? "reached its goal" : "did NOT reach its goal",
                f.travel_time_s, f.plans.size(), median(total), quantile(total, 0.99));
-    fmt::print("  wrote {0}/map.json {0}/trajectories.jsonl {0}/plan.png {0}/timing.json\n", a->out);
+    fmt::print("  wrote {0}/map.json {0}/trajectories.jsonl {0}/plan.png {0}/timing.json\n",
+               a->out);
     return f.reached_goal ? 0 : 1;
   };
 }

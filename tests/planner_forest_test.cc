@@ -41,7 +41,8 @@ TEST(PlannerForest, SeededForestsSafeFeasibleAndReachGoal) {
 
 TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
   const config::Scenario s = paperWithSeed(3);
-  const run::WorldMaps maps = run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
+  const run::WorldMaps maps =
+      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
   planner::PlanRequest req;
   req.start.pos_m = s.agents[0].start;
@@ -64,7 +65,8 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
 
 TEST(PlannerForest, FailuresAreStatusesNotExceptions) {
   const config::Scenario s = paperWithSeed(3);
-  const run::WorldMaps maps = run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
+  const run::WorldMaps maps =
+      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
   planner::PlanRequest nan_req;
   nan_req.start.pos_m = Vec3(std::nan(""), 0, 1);

@@ -16,8 +16,8 @@ config::Scenario load(const std::string& rel) {
   return config::loadScenario(testing::sourcePath(rel));
 }
 
-run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms,
-                    std::uint64_t seed, const std::string& out = "") {
+run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms, std::uint64_t seed,
+                    const std::string& out = "") {
   s.planner.mode = mode;
   s.network.delay_ms = delay_ms;
   s.simulation.seed = seed;
@@ -57,7 +57,8 @@ TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
   EXPECT_FALSE(none.result.metrics.collisionFree())
       << "min distance " << none.result.metrics.min_inter_agent_distance_m;
   EXPECT_TRUE(cdd.result.metrics.collisionFree());
-  EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m, none.result.metrics.min_inter_agent_distance_m);
+  EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m,
+            none.result.metrics.min_inter_agent_distance_m);
 }
 
 TEST(SwarmSim, CddZeroCollisionsOnPaperForests) {
@@ -91,7 +92,8 @@ TEST(SwarmSim, FixedComputeIsDeterministic) {
   const auto a = fly(s, swarm::DelayMode::kCdd, 50.0, 3);
   const auto b = fly(s, swarm::DelayMode::kCdd, 50.0, 3);
   EXPECT_EQ(a.result.steps, b.result.steps);
-  EXPECT_DOUBLE_EQ(a.result.metrics.min_inter_agent_distance_m, b.result.metrics.min_inter_agent_distance_m);
+  EXPECT_DOUBLE_EQ(a.result.metrics.min_inter_agent_distance_m,
+                   b.result.metrics.min_inter_agent_distance_m);
   EXPECT_DOUBLE_EQ(a.result.metrics.meanTravelTime(), b.result.metrics.meanTravelTime());
 }
 
@@ -129,9 +131,11 @@ TEST(SwarmSim, CliSimWritesEveryOutputAndRejectsBadFlags) {
   const std::string dir = testing::tempDir("cli_sim");
   const std::string scen = dir + "/head_on.yaml";
   std::ofstream(scen) << kHeadOn;
-  const auto r = testing::runCli("sim " + scen + " --mode all --delay-ms 20 --seed 4 --out " + dir + "/run");
+  const auto r =
+      testing::runCli("sim " + scen + " --mode all --delay-ms 20 --seed 4 --out " + dir + "/run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"summary.json", "states.csv", "trajectories.jsonl", "map.json", "flight.png"}) {
+  for (const char* f :
+       {"summary.json", "states.csv", "trajectories.jsonl", "map.json", "flight.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
   }
   EXPECT_EQ(testing::runCli("sim " + scen + " --mode fast --out " + dir + "/x").exit_code, 2);

@@ -25,7 +25,7 @@ struct PlannerOptions {
   double nominal_accel_mps2 = 1.2;
   double safety_margin_m = 0.1;     ///< CHECK: peers farther than r_i + r_k + margin
   double obstacle_margin_m = 0.02;  ///< CHECK: ESDF distance >= radius + margin
-  double goal_backoff_m = 1.0;       ///< step of the local-goal fallback when no path exists
+  double goal_backoff_m = 1.0;      ///< step of the local-goal fallback when no path exists
   int max_speed_reductions = 2;     ///< re-time a too-fast candidate this many times
   double speed_reduction = 0.75;    ///< nominal speed factor per reduction
   double pure_step_s = 0.05;        ///< Algorithm 1 sampling step

@@ -51,7 +51,8 @@ SingleFlight flySingle(const config::Scenario& s, int agent_index, double step_s
     SingleFlightSample sample{t, c.position(t), c.velocity(t), c.acceleration(t)};
     flight.samples.push_back(sample);
     flight.max_speed_mps = std::max(flight.max_speed_mps, sample.velocity.norm());
-    flight.max_acceleration_mps2 = std::max(flight.max_acceleration_mps2, sample.acceleration.norm());
+    flight.max_acceleration_mps2 =
+        std::max(flight.max_acceleration_mps2, sample.acceleration.norm());
     if (!s.world.obstacles.empty()) {
       flight.min_clearance_m =
           std::min(flight.min_clearance_m, map::signedDistance(s.world.obstacles, sample.position));

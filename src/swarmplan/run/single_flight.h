@@ -19,12 +19,12 @@ struct SingleFlightSample {
 };
 
 struct SingleFlight {
-  std::vector<SingleFlightSample> samples;       ///< the executed trajectory, every step_s
-  std::vector<traj::UniformBspline> committed;   ///< every trajectory the drone committed
-  std::vector<planner::PlanResult> plans;        ///< every plan call (candidates, timing)
+  std::vector<SingleFlightSample> samples;      ///< the executed trajectory, every step_s
+  std::vector<traj::UniformBspline> committed;  ///< every trajectory the drone committed
+  std::vector<planner::PlanResult> plans;       ///< every plan call (candidates, timing)
   bool reached_goal = false;
   double travel_time_s = 0.0;
-  double min_clearance_m = 0.0;                  ///< exact, centre to obstacle surface
+  double min_clearance_m = 0.0;  ///< exact, centre to obstacle surface
   double max_speed_mps = 0.0;
   double max_acceleration_mps2 = 0.0;
 };

@@ -1,0 +1,160 @@
+// The Agent state machine with a scripted planner: publication protocol per mode, delay-check
+// failure, and hostile messages that are rejected, counted and never disturb the drone.
+#include "swarmplan/swarm/agent.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace swarmplan::swarm {
+namespace {
+
+/// Plans a straight line to the local goal at 1 m/s on the agent's knot grid, at rest at the end.
+class StraightPlanner final : public planner::TrajectoryPlanner {
+ public:
+  explicit StraightPlanner(double dt) : dt_(dt) {}
+  planner::PlanResult plan(const planner::PlanRequest& req) override {
+    ++calls;
+    planner::PlanResult r;
+    traj::PathFitOptions fit;
+    fit.nominal_speed_mps = 1.0;
+    fit.knot_span_s = dt_;
+    r.trajectory =
+        traj::pathToBspline({req.start.pos_m, req.local_goal}, req.start, req.start_time_s, fit);
+    r.status = planner::PlanStatus::kSuccess;
+    return r;
+  }
+  int calls = 0;
+
+ private:
+  double dt_;
+};
+
+AgentOptions options(DelayMode mode) {
+  AgentOptions o;
+  o.id = 0;
+  o.goal = Vec3(10, 0, 1);
+  o.mode = mode;
+  o.delta_dc_s = 0.15;
+  o.knot_span_s = 0.15;
+  return o;
+}
+
+traj::TrajectoryMsg peerMsg(int id, std::uint64_t seq, double stamp, const Vec3& at) {
+  const traj::UniformBspline s(std::vector<Vec3>(4, at), stamp, 0.15);
+  return traj::TrajectoryMsg::fromBspline(s, id, seq, traj::TrajectoryMsg::Kind::kCommitted, stamp,
+                                          0.2);
+}
+
+const auto kFixed = [](const planner::PlanResult&) { return 0.01; };
+
+TEST(Agent, NoneModeCommitsInOneStep) {
+  StraightPlanner planner(0.15);
+  Agent agent(options(DelayMode::kNone), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  std::vector<traj::TrajectoryMsg> all;
+  for (int k = 0; k <= 20; ++k) {
+    for (auto& m : agent.step(k * 0.01, {})) all.push_back(m);
+  }
+  ASSERT_FALSE(all.empty());
+  for (const auto& m : all) EXPECT_EQ(m.kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_GE(agent.stats().commits, 1);
+}
+
+TEST(Agent, DelayCheckPublishesNewThenCommitted) {
+  StraightPlanner planner(0.15);
+  Agent agent(options(DelayMode::kAll), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  std::vector<traj::TrajectoryMsg> all;
+  for (int k = 0; k <= 40; ++k) {
+    for (auto& m : agent.step(k * 0.01, {})) all.push_back(m);
+  }
+  ASSERT_GE(all.size(), 2u);
+  EXPECT_EQ(all[0].kind, traj::TrajectoryMsg::Kind::kNew);
+  EXPECT_EQ(all[1].kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_NEAR(all[1].stamp_s - all[0].stamp_s, 0.15, 0.011);  // δ_DC later
+  EXPECT_EQ(agent.stats().delay_check_failures, 0);
+  // The committed trajectory is continuous at point A: it still starts where the drone was.
+  EXPECT_LT((agent.committed().position(0.0) - Vec3(0, 0, 1)).norm(), 1e-9);
+}
+
+TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishes) {
+  StraightPlanner planner(0.15);
+  AgentOptions o = options(DelayMode::kAll);
+  o.failure_rule = DelayCheckRule::kPublication;
+  Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  agent.step(0.0, {});  // plans
+  const traj::TrajectoryMsg far = peerMsg(1, 1, 0.05, Vec3(0, 8, 1));
+  agent.step(0.05, std::vector<traj::TrajectoryMsg>{far});
+  for (int k = 6; k <= 40; ++k) agent.step(k * 0.01, {});
+  EXPECT_EQ(agent.stats().delay_check_failures, 1);
+}
+
+TEST(Agent, ConflictRuleFailsOnlyOnARealConflict) {
+  StraightPlanner planner(0.15);
+  Agent agent(options(DelayMode::kAll), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  agent.step(0.0, {});
+  // A far peer does not fail the check; a peer parked on the path does.
+  agent.step(0.02, std::vector<traj::TrajectoryMsg>{peerMsg(1, 1, 0.02, Vec3(0, 8, 1))});
+  agent.step(0.03, std::vector<traj::TrajectoryMsg>{peerMsg(2, 1, 0.03, Vec3(2, 0, 1))});
+  for (int k = 4; k <= 40; ++k) agent.step(k * 0.01, {});
+  EXPECT_EQ(agent.stats().delay_check_failures, 1);
+}
+
+TEST(Agent, HostileMessagesAreRejectedCountedAndHarmless) {
+  StraightPlanner planner(0.15);
+  Agent agent(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  for (int k = 0; k <= 50; ++k) agent.step(k * 0.01, {});
+  const traj::UniformBspline before = agent.committed();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<traj::TrajectoryMsg> hostile;
+  auto nan_msg = peerMsg(1, 1, 0.5, Vec3(1, 0, 1));
+  nan_msg.control_points[2] = Vec3(nan, 0, 1);
+  hostile.push_back(nan_msg);
+  auto inf_msg = peerMsg(1, 2, 0.5, Vec3(1, 0, 1));
+  inf_msg.radius_m = std::numeric_limits<double>::infinity();
+  hostile.push_back(inf_msg);
+  auto huge = peerMsg(1, 3, 0.5, Vec3(1, 0, 1));
+  huge.control_points.assign(100000, Vec3(1, 0, 1));
+  hostile.push_back(huge);
+  auto degree = peerMsg(1, 4, 0.5, Vec3(1, 0, 1));
+  degree.degree = 7;
+  hostile.push_back(degree);
+  hostile.push_back(peerMsg(0, 5, 0.5, Vec3(1, 0, 1)));     // own id
+  hostile.push_back(peerMsg(-4, 6, 0.5, Vec3(1, 0, 1)));    // impossible id
+  hostile.push_back(peerMsg(1, 7, 1000.0, Vec3(1, 0, 1)));  // stamp far in the future
+  auto zero_dt = peerMsg(1, 8, 0.5, Vec3(1, 0, 1));
+  zero_dt.dt_s = 0.0;
+  hostile.push_back(zero_dt);
+  hostile.push_back(peerMsg(3, 10, 0.5, Vec3(0, 9, 1)));  // valid
+  hostile.push_back(peerMsg(3, 9, 0.5, Vec3(0, 9, 1)));   // stale (older sequence)
+  agent.step(0.51, hostile);
+  EXPECT_EQ(agent.peers().rejected(), 9);
+  EXPECT_EQ(agent.peers().accepted(), 1);
+  EXPECT_EQ(agent.peers().peerIds(), std::vector<int>{3});
+  // The drone keeps flying the trajectory it had.
+  for (double t = 0.5; t < 3.0; t += 0.1) {
+    EXPECT_LT((agent.committed().position(t) - before.position(t)).norm(), 1e-9);
+  }
+  EXPECT_TRUE(agent.committed().controlPoints().allFinite());
+}
+
+TEST(Agent, FailingPlannerKeepsASafeStop) {
+  class Failing final : public planner::TrajectoryPlanner {
+   public:
+    planner::PlanResult plan(const planner::PlanRequest&) override {
+      planner::PlanResult r;
+      r.status = planner::PlanStatus::kNoPath;
+      r.reason = "scripted failure";
+      return r;
+    }
+  } failing;
+  Agent agent(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, &failing, kFixed);
+  for (int k = 0; k <= 100; ++k) agent.step(k * 0.01, {});
+  EXPECT_GT(agent.stats().plan_failures, 0);
+  EXPECT_NE(agent.stats().last_failure.find("scripted failure"), std::string::npos);
+  EXPECT_LT(agent.committed().velocity(1.0).norm(), 1e-12);  // at rest where it started
+  EXPECT_LT((agent.committed().position(1.0) - Vec3(0, 0, 1)).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace swarmplan::swarm
