@@ -50,10 +50,11 @@ TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
 }
 
 TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
-  // circle10 at 100 ms: without the delay check (EGO-Swarm-like) drones act on stale plans.
+  // circle10 at 300 ms (RMADER's largest delay): without the delay check (EGO-Swarm-like)
+  // drones act on stale plans and two of them collide; with it (δ_DC 350 ms) none do.
   const config::Scenario s = load("configs/scenarios/circle10.yaml");
-  const auto none = fly(s, swarm::DelayMode::kNone, 100.0, 1);
-  const auto cdd = fly(s, swarm::DelayMode::kCdd, 100.0, 1);
+  const auto none = fly(s, swarm::DelayMode::kNone, 300.0, 1);
+  const auto cdd = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
   EXPECT_FALSE(none.result.metrics.collisionFree())
       << "min distance " << none.result.metrics.min_inter_agent_distance_m;
   EXPECT_TRUE(cdd.result.metrics.collisionFree());
