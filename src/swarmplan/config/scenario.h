@@ -65,14 +65,14 @@ struct PlannerSpec {
   double safety_margin_m = 0.1;       ///< extra separation beyond the sum of radii
   std::uint64_t seed = 11;            ///< front-end sampling seed
   // Back-end weights of eq. (5) and thresholds (defaults: see optim/cost_options.h).
-  double lambda_smooth = 1.0;         ///< λ_s
-  double lambda_obstacle = 100.0;     ///< λ_c
-  double lambda_feasibility = 50.0;   ///< λ_d
-  double lambda_swarm = 1000.0;       ///< λ_w
+  double lambda_smooth = 1.0;        ///< λ_s
+  double lambda_obstacle = 100.0;    ///< λ_c
+  double lambda_feasibility = 50.0;  ///< λ_d
+  double lambda_swarm = 1000.0;      ///< λ_w
   double lambda_terminal = 10.0;
   double obstacle_safe_distance_m = 0.5;  ///< J_c acts below this ESDF distance
-  double swarm_margin_m = 0.6;        ///< J_w threshold C = r_i + r_k + swarm_margin_m
-  double nominal_speed_fraction = 0.85;  ///< initial timing speed as a fraction of v_max
+  double swarm_margin_m = 0.6;            ///< J_w threshold C = r_i + r_k + swarm_margin_m
+  double nominal_speed_fraction = 0.85;   ///< initial timing speed as a fraction of v_max
 };
 
 enum class ComputeModel { kFixed, kMeasured };
