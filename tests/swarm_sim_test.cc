@@ -52,7 +52,8 @@ TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
 TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
   // circle10 at 300 ms (RMADER's largest delay): without the delay check (EGO-Swarm-like)
   // drones act on stale plans and two of them collide; with it (δ_DC 350 ms) none do.
-  const config::Scenario s = load("configs/scenarios/circle10.yaml");
+  config::Scenario s = load("configs/scenarios/circle10.yaml");
+  s.simulation.time_limit_s = 20.0;  // the crossing at the centre happens within 10 s
   const auto none = fly(s, swarm::DelayMode::kNone, 300.0, 1);
   const auto cdd = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
   EXPECT_FALSE(none.result.metrics.collisionFree())
