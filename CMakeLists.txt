@@ -26,12 +26,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
 
-# Git commit recorded in every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SWARMPLAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SWARMPLAN_GIT_COMMIT)
-  set(SWARMPLAN_GIT_COMMIT "unknown")
-endif()
+# Git commit recorded in every result file (swarmplan::gitCommit()), regenerated at every build.
+set(SWARMPLAN_GIT_COMMIT_CC ${CMAKE_BINARY_DIR}/generated/git_commit.cc)
+set(SWARMPLAN_GIT_COMMIT_CMD ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${SWARMPLAN_GIT_COMMIT_CC}
+    -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake)
+execute_process(COMMAND ${SWARMPLAN_GIT_COMMIT_CMD})
+add_custom_target(swarmplan_git_commit ALL COMMAND ${SWARMPLAN_GIT_COMMIT_CMD}
+                  BYPRODUCTS ${SWARMPLAN_GIT_COMMIT_CC} COMMENT "Recording the git commit")
 
 file(GLOB_RECURSE SWARMPLAN_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/*.cc)
 # --- DDS ---
@@ -62,10 +63,10 @@ function(swarmplan_link_dds)
 endfunction()
 cmake_language(DEFER CALL swarmplan_link_dds)
 # --- end DDS ---
-add_library(swarmplan_core STATIC ${SWARMPLAN_CORE_SOURCES})
+add_library(swarmplan_core STATIC ${SWARMPLAN_CORE_SOURCES} ${SWARMPLAN_GIT_COMMIT_CC})
+add_dependencies(swarmplan_core swarmplan_git_commit)
 target_include_directories(swarmplan_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(swarmplan_core PRIVATE -Wall -Wextra -Wpedantic)
-target_compile_definitions(swarmplan_core PUBLIC SWARMPLAN_GIT_COMMIT="${SWARMPLAN_GIT_COMMIT}")
 target_link_libraries(swarmplan_core PUBLIC Eigen3::Eigen NLopt::nlopt yaml-cpp nlohmann_json::nlohmann_json
                       fmt::fmt PkgConfig::CAIRO Threads::Threads)
 
@@ -92,5 +93,6 @@ if(SWARMPLAN_BENCH)
   if(SWARMPLAN_BENCH_SOURCES)
     add_executable(swarmplan_bench ${SWARMPLAN_BENCH_SOURCES})
     target_link_libraries(swarmplan_bench PRIVATE swarmplan_core benchmark::benchmark benchmark::benchmark_main)
+    target_compile_definitions(swarmplan_bench PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()

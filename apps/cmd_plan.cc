@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "output_dir.h"
 #include "swarmplan/common/stats.h"
+#include "swarmplan/common/version.h"
 #include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/map/map_json.h"
@@ -106,7 +107,7 @@ Command addPlanCommand(CLI::App& app) {
     }
     nlohmann::json timing = {{"scenario", s.name},
                              {"agent", a->agent},
-                             {"git_commit", SWARMPLAN_GIT_COMMIT},
+                             {"git_commit", gitCommit()},
                              {"reached_goal", f.reached_goal},
                              {"travel_time_s", f.travel_time_s},
                              {"min_clearance_m", f.min_clearance_m},

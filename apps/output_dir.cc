@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "swarmplan/common/version.h"
+
 namespace swarmplan::apps {
 
 void makeOutputDir(const std::string& dir) {
@@ -30,7 +32,7 @@ nlohmann::json runInfo(const std::string& command, const std::string& scenario_f
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   return {{"command", command},
           {"scenario_file", scenario_file},
-          {"git_commit", SWARMPLAN_GIT_COMMIT},
+          {"git_commit", gitCommit()},
           {"created_utc", buf}};
 }
 

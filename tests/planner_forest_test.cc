@@ -44,6 +44,7 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
   const run::WorldMaps maps =
       run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  planner.setCheckField(maps.exact.get());
   planner::PlanRequest req;
   req.start.pos_m = s.agents[0].start;
   req.start_time_s = 2.0;
@@ -68,6 +69,7 @@ TEST(PlannerForest, FailuresAreStatusesNotExceptions) {
   const run::WorldMaps maps =
       run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  planner.setCheckField(maps.exact.get());
   planner::PlanRequest nan_req;
   nan_req.start.pos_m = Vec3(std::nan(""), 0, 1);
   EXPECT_EQ(planner.plan(nan_req).status, planner::PlanStatus::kInvalidRequest);

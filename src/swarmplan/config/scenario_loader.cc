@@ -178,6 +178,7 @@ PlannerSpec readPlanner(YamlReader r) {
   p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
   p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
   p.max_topo_paths = r.getInt("max_topo_paths", p.max_topo_paths, 1, 20);
+  p.stop_after_feasible = r.getInt("stop_after_feasible", p.stop_after_feasible, 0, 20);
   p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
   p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
   p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);

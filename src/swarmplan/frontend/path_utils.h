@@ -1,39 +1,16 @@
-// Polyline helpers shared by the Topo-PRM and A* front ends: length, arc-length resampling and
-// visibility shortcutting (with an optional push away from obstacles).
+// Polyline helpers of the Topo-PRM and A* front ends: discretization and visibility
+// shortcutting (with an optional push away from obstacles). Length and arc-length resampling:
+// common/polyline.h.
 #pragma once
 
 #include <cstddef>
 
+#include "swarmplan/common/polyline.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/frontend/visibility.h"
 #include "swarmplan/map/distance_field.h"
 
 namespace swarmplan::frontend {
-
-/// Sum of segment lengths in metres (0 for fewer than two points).
-double pathLength(const Path& path);
-
-/// Walks a polyline by increasing arc length without allocating. Queries must be non-decreasing
-/// between calls to reset().
-class ArcLengthCursor {
- public:
-  explicit ArcLengthCursor(const Path& path) : path_(&path) {}
-  void reset() {
-    segment_ = 0;
-    segment_start_s_ = 0.0;
-  }
-  /// Point at arc length s (clamped to [0, length]).
-  Vec3 at(double s);
-
- private:
-  const Path* path_;
-  std::size_t segment_ = 0;
-  double segment_start_s_ = 0.0;
-};
-
-/// `num_points` (>= 2) points evenly spaced by arc length, first and last equal to the path's end
-/// points. A single-point path is repeated. SP_CHECKs a non-empty path.
-Path resampleByArcLength(const Path& path, int num_points);
 
 /// Points along the polyline at most `step_m` apart, keeping every original vertex.
 Path discretize(const Path& path, double step_m);

@@ -40,6 +40,7 @@ struct CandidateOutcome {
   double cost = 0.0;      ///< final J (eq. 5)
   std::string note;       ///< optimizer status / why it was rejected
   double optimize_ms = 0.0;
+  int evaluations = 0;  ///< optimizer evaluations, summed over the slower retries
   traj::UniformBspline trajectory;
 };
 

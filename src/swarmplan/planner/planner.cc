@@ -59,10 +59,10 @@ Planner::Planner(PlannerOptions options, const map::OccupancyGrid* inflated,
 }
 
 bool Planner::collidesWithPeers(const Path& path, const PlanRequest& req) const {
-  const double length = frontend::pathLength(path);
+  const double length = pathLength(path);
   const double v = options_.nominal_speed_mps;
   const double duration = length / v;
-  frontend::ArcLengthCursor cursor(path);
+  ArcLengthCursor cursor(path);
   for (double s = 0.0; s <= duration + 1e-9; s += options_.pure_step_s) {
     const Vec3 p = cursor.at(std::min(length, s * v));
     const double t = req.start_time_s + s;
@@ -74,13 +74,18 @@ bool Planner::collidesWithPeers(const Path& path, const PlanRequest& req) const 
   return false;
 }
 
-CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest& req) const {
+CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest& req,
+                                            int evaluation_budget) const {
   CandidateOutcome c;
   c.path = path;
   const double t_begin = now();
   optim::BsplineOptimizer optimizer(options_.optimizer);
   double speed = options_.nominal_speed_mps;
   for (int attempt = 0; attempt <= options_.max_speed_reductions; ++attempt) {
+    if (attempt > 0 && c.evaluations >= evaluation_budget) {
+      c.note += "; no slower retry: evaluation budget of the replan spent";
+      break;
+    }
     traj::PathFitOptions fit;
     fit.nominal_speed_mps = speed;
     fit.nominal_acceleration_mps2 = options_.nominal_accel_mps2;
@@ -95,6 +100,7 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
     c.optimized = true;
     c.cost = r.cost.total;
     c.trajectory = r.spline;
+    c.evaluations += r.evaluations;
     c.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
     if (r.usable()) break;
     if (r.status != optim::OptimizeStatus::kInfeasible) break;
@@ -106,9 +112,10 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
         optim::checkLimits(c.trajectory, co.v_max_mps, co.a_max_mps2,
                            0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
                            0.5 * options_.check_step_s);
-    const auto clear =
-        optim::checkClearance(c.trajectory, *field_, options_.radius_m + options_.obstacle_margin_m,
-                              options_.check_step_s);
+    const auto clear = optim::checkClearance(
+        c.trajectory, check_field_ != nullptr ? *check_field_ : *field_,
+        options_.radius_m + options_.obstacle_margin_m + options_.check_field_error_m,
+        options_.check_step_s);
     double min_peer = std::numeric_limits<double>::infinity();
     double min_sep_violation = std::numeric_limits<double>::infinity();
     for (const auto& peer : req.peers) {
@@ -218,8 +225,20 @@ PlanResult Planner::plan(const PlanRequest& req) {
   // Back end: one optimization per surviving candidate; lowest feasible cost wins.
   const double t_opt = now();
   double best = std::numeric_limits<double>::infinity();
-  int peer_failures = 0, obstacle_failures = 0;
+  int peer_failures = 0, obstacle_failures = 0, feasible = 0, evaluations = 0;
   for (std::size_t i = 0; i < paths.size(); ++i) {
+    const bool enough =
+        options_.stop_after_feasible > 0 && feasible >= options_.stop_after_feasible;
+    const bool spent =
+        options_.max_evaluations_per_plan > 0 && evaluations >= options_.max_evaluations_per_plan;
+    if (enough || spent) {
+      CandidateOutcome c;
+      c.path = paths[i];
+      c.note = enough ? fmt::format("skipped: {} shorter candidates are feasible", feasible)
+                      : fmt::format("skipped: evaluation budget spent ({} evals)", evaluations);
+      result.candidates.push_back(std::move(c));
+      continue;
+    }
     if (pruned[i]) {
       CandidateOutcome c;
       c.path = paths[i];
@@ -228,9 +247,14 @@ PlanResult Planner::plan(const PlanRequest& req) {
       result.candidates.push_back(std::move(c));
       continue;
     }
-    CandidateOutcome c = optimizeCandidate(paths[i], request);
+    const int budget = options_.max_evaluations_per_plan > 0
+                           ? options_.max_evaluations_per_plan - evaluations
+                           : std::numeric_limits<int>::max();
+    CandidateOutcome c = optimizeCandidate(paths[i], request, budget);
+    evaluations += c.evaluations;
     if (c.note.find("CHECK: peer") != std::string::npos) ++peer_failures;
     if (c.note.find("CHECK: obstacle") != std::string::npos) ++obstacle_failures;
+    if (c.feasible) ++feasible;
     if (c.feasible && c.cost < best) {
       best = c.cost;
       result.chosen = static_cast<int>(result.candidates.size());

@@ -23,13 +23,25 @@ struct PlannerOptions {
   double knot_span_s = 0.15;       ///< dt of every trajectory (the agent's knot grid)
   double nominal_speed_mps = 1.7;  ///< timing of the initial spline of a candidate path
   double nominal_accel_mps2 = 1.2;
-  double safety_margin_m = 0.1;     ///< CHECK: peers farther than r_i + r_k + margin
-  double obstacle_margin_m = 0.02;  ///< CHECK: ESDF distance >= radius + margin
-  double goal_backoff_m = 1.0;      ///< step of the local-goal fallback when no path exists
-  int max_speed_reductions = 2;     ///< re-time a too-fast candidate this many times
-  double speed_reduction = 0.75;    ///< nominal speed factor per reduction
-  double pure_step_s = 0.05;        ///< Algorithm 1 sampling step
-  double check_step_s = 0.02;       ///< CHECK sampling step
+  double safety_margin_m = 0.1;  ///< CHECK: peers farther than r_i + r_k + margin
+  /// CHECK: obstacle clearance (in the check field) >= radius + margin + check_field_error_m.
+  /// Covers the tracking error of the controller (a few cm) and the chord between check samples.
+  double obstacle_margin_m = 0.05;
+  /// By how much the check field may overestimate the true clearance: 0 for the exact
+  /// map::ObstacleField; for a voxel ESDF (distances between voxel centres, e.g. a drone's own
+  /// fused map) up to resolution * sqrt(3) (measured: 0.24 m at 0.2 m, map_obstacle_field_test).
+  double check_field_error_m = 0.0;
+  double goal_backoff_m = 1.0;   ///< step of the local-goal fallback when no path exists
+  int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
+  /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize
+  /// every candidate, as the paper's parallel back end does). The rest are recorded as skipped.
+  int stop_after_feasible = 2;
+  /// Optimizer evaluations (summed over candidates and retries) after which a replan starts no
+  /// further optimization: bounds the latency of a failing replan (0: no bound).
+  int max_evaluations_per_plan = 900;
+  double speed_reduction = 0.75;  ///< nominal speed factor per reduction
+  double pure_step_s = 0.05;      ///< Algorithm 1 sampling step
+  double check_step_s = 0.02;     ///< CHECK sampling step
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -43,6 +55,10 @@ class Planner final : public TrajectoryPlanner {
           const map::DistanceField* field, Clock clock = {});
 
   PlanResult plan(const PlanRequest& request) override;
+  /// CHECK measures obstacle clearance in `field` (must outlive the planner) instead of the
+  /// optimizer's field: the exact map::ObstacleField when the obstacle shapes are known.
+  /// nullptr restores the optimizer's field.
+  void setCheckField(const map::DistanceField* field) { check_field_ = field; }
   [[nodiscard]] const PlannerOptions& options() const { return options_; }
 
  private:
@@ -50,11 +66,15 @@ class Planner final : public TrajectoryPlanner {
   /// Algorithm 1: does `path`, flown at the nominal speed from the request start, collide with
   /// any peer trajectory?
   [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
-  CandidateOutcome optimizeCandidate(const Path& path, const PlanRequest& request) const;
+  /// Optimizes one candidate, re-timing it slower while it is infeasible and evaluations of the
+  /// replan's budget remain (the first attempt always runs).
+  CandidateOutcome optimizeCandidate(const Path& path, const PlanRequest& request,
+                                     int evaluation_budget) const;
 
   PlannerOptions options_;
   const map::OccupancyGrid* inflated_;
   const map::DistanceField* field_;
+  const map::DistanceField* check_field_ = nullptr;
   Clock clock_;
   frontend::TopoPrm topo_;
   frontend::AStar astar_;

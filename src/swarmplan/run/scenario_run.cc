@@ -10,7 +10,9 @@
 #include "swarmplan/analysis/flight_metrics.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/stats.h"
+#include "swarmplan/common/version.h"
 #include "swarmplan/map/map_json.h"
+#include "swarmplan/planner/recording_planner.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/viz/top_view.h"
 
@@ -102,6 +104,7 @@ WorldMaps buildMaps(const map::WorldMap& world, double inflation_m) {
   WorldMaps m;
   m.inflated = std::make_unique<map::OccupancyGrid>(map::rasterize(world, inflation_m));
   m.esdf = std::make_unique<map::Esdf>(map::rasterize(world, 0.0));
+  m.exact = std::make_unique<map::ObstacleField>(world.obstacles, world.bounds);
   return m;
 }
 
@@ -128,6 +131,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.radius_m = s.vehicle.radius_m;
   p.safety_margin_m = s.planner.safety_margin_m;
   p.topo.max_paths = s.planner.max_topo_paths;
+  p.stop_after_feasible = s.planner.stop_after_feasible;
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
@@ -176,14 +180,18 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   };
   const planner::PlannerOptions popt = plannerOptions(s);
   std::vector<std::unique_ptr<planner::Planner>> planners;
+  std::vector<std::unique_ptr<planner::RecordingPlanner>> recorders;
   std::vector<sim::SwarmMember> members;
   for (const auto& spec : s.agents) {
     planners.push_back(
         std::make_unique<planner::Planner>(popt, maps.inflated.get(), maps.esdf.get(),
                                            fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
+    planners.back()->setCheckField(maps.exact.get());
+    recorders.push_back(std::make_unique<planner::RecordingPlanner>(
+        planners.back().get(), options.plan_requests, nullptr));
     sim::SwarmMember m;
     m.agent = std::make_unique<swarm::Agent>(agentOptions(s, spec.id), spec.start, 0.0,
-                                             planners.back().get(), compute);
+                                             recorders.back().get(), compute);
     m.vehicle.mass_kg = s.vehicle.mass_kg;
     m.vehicle.inertia_kgm2 = s.vehicle.inertia_kgm2;
     m.start = spec.start;
@@ -252,7 +260,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   summary["delta_dc_ms"] = deltaDcS(s) * 1e3;
   summary["t_max_ms"] = tMaxS(s) * 1e3;
   summary["compute_model"] = config::toString(s.simulation.compute_model);
-  summary["git_commit"] = SWARMPLAN_GIT_COMMIT;
+  summary["git_commit"] = gitCommit();
   summary["num_agents"] = s.agents.size();
   summary["compute_ms"] = {{"median", median(compute_ms)},
                            {"p90", quantile(compute_ms, 0.9)},

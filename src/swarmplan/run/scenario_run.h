@@ -11,6 +11,7 @@
 
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/map/esdf.h"
+#include "swarmplan/map/obstacle_field.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/sim/swarm_world.h"
@@ -22,6 +23,7 @@ namespace swarmplan::run {
 struct WorldMaps {
   std::unique_ptr<map::OccupancyGrid> inflated;  ///< obstacles inflated by radius + margin
   std::unique_ptr<map::Esdf> esdf;               ///< ESDF of the obstacles (not inflated)
+  std::unique_ptr<map::ObstacleField> exact;     ///< exact distance to the shapes, for CHECK
 };
 WorldMaps buildMaps(const map::WorldMap& world, double inflation_m);
 
@@ -41,6 +43,8 @@ struct RunOptions {
   bool write_trajectories = true;
   bool write_picture = true;
   bool progress = false;  ///< one line per simulated 5 s on stderr
+  /// If set, every plan request of every drone is appended here (benchmarks replay them).
+  std::vector<planner::PlanRequest>* plan_requests = nullptr;
 };
 
 struct RunOutcome {

@@ -4,36 +4,18 @@
 #include <limits>
 
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/planner/recording_planner.h"
 #include "swarmplan/run/scenario_run.h"
 #include "swarmplan/swarm/agent.h"
 
 namespace swarmplan::run {
-namespace {
-
-/// Records every plan of the wrapped planner.
-class RecordingPlanner final : public planner::TrajectoryPlanner {
- public:
-  RecordingPlanner(planner::TrajectoryPlanner* inner, std::vector<planner::PlanResult>* log)
-      : inner_(inner), log_(log) {}
-  planner::PlanResult plan(const planner::PlanRequest& request) override {
-    planner::PlanResult r = inner_->plan(request);
-    log_->push_back(r);
-    return r;
-  }
-
- private:
-  planner::TrajectoryPlanner* inner_;
-  std::vector<planner::PlanResult>* log_;
-};
-
-}  // namespace
-
 SingleFlight flySingle(const config::Scenario& s, int agent_index, double step_s,
                        const std::function<double()>& clock) {
   const WorldMaps maps = buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(plannerOptions(s), maps.inflated.get(), maps.esdf.get(), clock);
+  planner.setCheckField(maps.exact.get());
   SingleFlight flight;
-  RecordingPlanner recording(&planner, &flight.plans);
+  planner::RecordingPlanner recording(&planner, nullptr, &flight.plans);
   swarm::AgentOptions ao = agentOptions(s, agent_index);
   ao.mode = swarm::DelayMode::kNone;
   ao.delta_dc_s = 0.0;

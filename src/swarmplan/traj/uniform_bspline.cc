@@ -224,52 +224,6 @@ UniformBspline UniformBspline::fit(const std::vector<Vec3>& samples, double t0_s
   return UniformBspline(std::move(q), t0_s, dt_s, kDegree);
 }
 
-double pathLength(const Path& path) {
-  double len = 0.0;
-  for (size_t i = 1; i < path.size(); ++i) len += (path[i] - path[i - 1]).norm();
-  return len;
-}
-
-Path resampleByArcLength(const Path& path, int num_points) {
-  SP_CHECK(!path.empty(), "cannot resample an empty path");
-  SP_CHECK(num_points >= 2, "num_points {} must be >= 2", num_points);
-  const double total = pathLength(path);
-  Path out;
-  out.reserve(static_cast<size_t>(num_points));
-  if (total <= 0.0) {
-    out.assign(static_cast<size_t>(num_points), path.front());
-    return out;
-  }
-  size_t seg = 0;
-  double seg_start = 0.0;  // arc length at path[seg]
-  for (int k = 0; k < num_points; ++k) {
-    const double s = total * k / (num_points - 1);
-    while (seg + 1 < path.size() - 1 && seg_start + (path[seg + 1] - path[seg]).norm() < s) {
-      seg_start += (path[seg + 1] - path[seg]).norm();
-      ++seg;
-    }
-    const double len = (path[seg + 1] - path[seg]).norm();
-    const double f = len > 0.0 ? std::clamp((s - seg_start) / len, 0.0, 1.0) : 0.0;
-    out.push_back(path[seg] + f * (path[seg + 1] - path[seg]));
-  }
-  out.back() = path.back();
-  return out;
-}
-
-Vec3 pointAtArcLength(const Path& path, double s) {
-  SP_CHECK(!path.empty(), "pointAtArcLength: empty path");
-  double acc = 0.0;
-  for (size_t i = 1; i < path.size(); ++i) {
-    const double len = (path[i] - path[i - 1]).norm();
-    if (acc + len >= s && len > 0.0) {
-      const double f = std::clamp((s - acc) / len, 0.0, 1.0);
-      return path[i - 1] + f * (path[i] - path[i - 1]);
-    }
-    acc += len;
-  }
-  return s <= 0.0 ? path.front() : path.back();
-}
-
 namespace {
 
 /// Trapezoidal speed profile along a path of length L: from speed v0 accelerate at a to v, cruise,

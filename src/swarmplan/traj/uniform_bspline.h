@@ -16,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "swarmplan/common/polyline.h"
 #include "swarmplan/common/types.h"
 
 namespace swarmplan::traj {
@@ -133,13 +134,5 @@ struct PathFitOptions {
 /// Throws UsageError for an empty path, non-positive options or non-finite points.
 UniformBspline pathToBspline(const Path& path, const KinematicState& start, double t0_s,
                              const PathFitOptions& options = {});
-
-/// Points at arc-length spacing along a polyline: num_points >= 2, first and last are the path
-/// ends. Degenerate (zero-length) paths give num_points copies of the first point.
-Path resampleByArcLength(const Path& path, int num_points);
-/// The point at arc length s along a polyline (clamped to its ends).
-Vec3 pointAtArcLength(const Path& path, double s);
-/// Total length of a polyline in metres.
-double pathLength(const Path& path);
 
 }  // namespace swarmplan::traj

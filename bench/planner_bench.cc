@@ -1,0 +1,77 @@
+// One whole replan (Planner::plan: Topo-PRM, Algorithm 1, candidate optimizations, CHECK) as the
+// swarm simulator calls it: the requests are recorded from a simulated run of paper_table1 (cdd,
+// 100 ms delay, fixed compute model) and replayed round-robin, with their peers. The per-call
+// quantiles are thread CPU times, so they hold on a loaded machine.
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+#include <vector>
+
+#include "swarmplan/common/stats.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/run/scenario_run.h"
+
+namespace swarmplan {
+namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+struct RecordedReplans {
+  config::Scenario scenario;
+  run::WorldMaps maps;
+  std::vector<planner::PlanRequest> requests;
+
+  RecordedReplans()
+      : scenario(config::loadScenario(SWARMPLAN_SOURCE_DIR "/configs/scenarios/paper_table1.yaml")),
+        maps(run::buildMaps(scenario.world,
+                            scenario.vehicle.radius_m + scenario.planner.safety_margin_m)) {
+    config::Scenario s = scenario;
+    s.network.delay_ms = 100.0;
+    s.simulation.compute_model = config::ComputeModel::kFixed;
+    run::RunOptions ro;
+    ro.plan_requests = &requests;
+    run::runSimulation(s, ro);
+  }
+};
+
+void BM_ReplanPaperTable1(benchmark::State& state) {
+  static const RecordedReplans recorded;
+  planner::PlannerOptions popt = run::plannerOptions(recorded.scenario);
+  popt.stop_after_feasible = static_cast<int>(state.range(0));       // 0: every candidate
+  popt.max_evaluations_per_plan = static_cast<int>(state.range(1));  // 0: no bound
+  planner::Planner planner(popt, recorded.maps.inflated.get(), recorded.maps.esdf.get());
+  planner.setCheckField(recorded.maps.exact.get());
+  std::vector<double> cpu_ms;
+  std::size_t i = 0, ok = 0, optimized = 0;
+  for (auto _ : state) {
+    const planner::PlanRequest& r = recorded.requests[i++ % recorded.requests.size()];
+    const double t0 = threadCpuMs();
+    planner::PlanResult res = planner.plan(r);
+    cpu_ms.push_back(threadCpuMs() - t0);
+    ok += res.ok() ? 1 : 0;
+    for (const auto& c : res.candidates) optimized += c.optimized ? 1 : 0;
+    benchmark::DoNotOptimize(res);
+  }
+  const auto n = static_cast<double>(cpu_ms.size());
+  state.counters["median_ms"] = quantile(cpu_ms, 0.5);
+  state.counters["p99_ms"] = quantile(cpu_ms, 0.99);
+  state.counters["success"] = static_cast<double>(ok) / n;
+  state.counters["optimized"] = static_cast<double>(optimized) / n;
+  state.counters["requests"] = static_cast<double>(recorded.requests.size());
+}
+BENCHMARK(BM_ReplanPaperTable1)
+    ->ArgNames({"stop_after_feasible", "max_evals"})
+    ->Args({0, 0})  // the paper's back end: every candidate, no bound
+    ->Args({0, 900})
+    ->Args({2, 900})  // the default
+    ->Args({1, 900})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(400);
+
+}  // namespace
+}  // namespace swarmplan
