@@ -13,5 +13,7 @@ Command addMapCommand(CLI::App& app);
 Command addSimCommand(CLI::App& app);
 Command addPlanCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addAgentCommand(CLI::App& app);
+Command addLaunchCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

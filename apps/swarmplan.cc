@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   commands.push_back(swarmplan::apps::addPlanCommand(app));
   commands.push_back(swarmplan::apps::addSimCommand(app));
   commands.push_back(swarmplan::apps::addBenchCommand(app));
+  commands.push_back(swarmplan::apps::addAgentCommand(app));
+  commands.push_back(swarmplan::apps::addLaunchCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

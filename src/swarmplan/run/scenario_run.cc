@@ -54,6 +54,8 @@ class FileRecorder final : public sim::SwarmRecorder {
   std::ofstream trajs_;
 };
 
+}  // namespace
+
 nlohmann::json metricsJson(const analysis::SwarmMetrics& m) {
   nlohmann::json agents = nlohmann::json::array();
   for (const auto& a : m.agents) {
@@ -95,8 +97,6 @@ void drawFlight(const config::Scenario& s, const std::vector<Path>& paths, const
   view.drawTitle(title);
   view.save(file);
 }
-
-}  // namespace
 
 WorldMaps buildMaps(const map::WorldMap& world, double inflation_m) {
   WorldMaps m;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "swarmplan/analysis/flight_metrics.h"
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/map/esdf.h"
 #include "swarmplan/map/occupancy_grid.h"
@@ -52,6 +53,12 @@ struct RunOutcome {
 /// Runs the scenario as configured (mode, delay and seeds from the scenario). Throws
 /// std::runtime_error when outputs cannot be written.
 RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options);
+
+/// The flight metrics as summary.json reports them (shared with the DDS launcher).
+nlohmann::json metricsJson(const analysis::SwarmMetrics& m);
+/// flight.png: the world, the flown paths, starts and goals, with a title line.
+void drawFlight(const config::Scenario& s, const std::vector<Path>& paths, const std::string& file,
+                const std::string& title);
 
 /// Recomputes the flight metrics from a run directory's states.csv and map.json with the
 /// scenario's goals and radius: the same figures summary.json reports, from the written states.

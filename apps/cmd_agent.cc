@@ -1,0 +1,137 @@
+// swarmplan agent SCENARIO.yaml --id I: one drone of the scenario as its own process, in real
+// time over Cyclone DDS (dds/drone_runtime.h).
+#include <fmt/format.h>
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "dds_config.h"
+#include "swarmplan/common/check.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/run/overrides.h"
+#include "swarmplan/runtime/stop_signal.h"
+
+namespace swarmplan::apps {
+namespace {
+
+struct AgentArgs {
+  std::string scenario;
+  int id = -1;
+  int domain = 0;
+  std::string dds_config;
+  std::optional<double> timeout_s;
+  double linger_s = 1.0;
+  double epoch_s = 0.0;
+  double plan_budget_ms = 100.0;
+  double state_rate_hz = 100.0;
+  double peer_timeout_s = 1.0;
+  double wait_peers_s = 3.0;
+  std::string mode;
+  std::optional<double> delay_ms;
+  std::optional<double> jitter_ms;
+  std::string out;
+  bool quiet = false;
+};
+
+}  // namespace
+
+Command addAgentCommand(CLI::App& app) {
+  auto a = std::make_shared<AgentArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "agent",
+      "Fly ONE drone of a scenario in real time as its own process: the simulated vehicle "
+      "(SE(3) controller + quadrotor dynamics) at the control rate, planning on its own thread, "
+      "trajectories and states over Cyclone DDS (topics rt/swarmplan/*). Start one per drone "
+      "(in any order, on one or several hosts), or use 'swarmplan launch'. Ends at the goal (after "
+      "a linger), on timeout or on SIGINT/SIGTERM, and prints its counters as JSON");
+  cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--id", a->id, "Drone id: index into the scenario's agents")
+      ->required()
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--domain", a->domain, "DDS domain id (every drone of a swarm uses the same)")
+      ->check(CLI::Range(0, 230))
+      ->capture_default_str();
+  cmd->add_option("--dds-config", a->dds_config,
+                  "Cyclone DDS XML file (or file:// URI); default: $CYCLONEDDS_URI if set, else "
+                  "configs/dds/loopback.xml (one host). configs/dds/multi_host.xml: several hosts");
+  cmd->add_option("--timeout-s", a->timeout_s,
+                  "Give up after this many wall seconds (default: simulation.time_limit_s + 10)")
+      ->check(CLI::Range(0.1, 36000.0));
+  cmd->add_option("--linger-s", a->linger_s,
+                  "Stay this long at the goal so the others still see this drone")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--epoch-s", a->epoch_s,
+                  "Time origin (wall-clock seconds since 1970) shared by every drone of a run; "
+                  "0: plain wall clock")
+      ->check(CLI::Range(0.0, 1e11))
+      ->capture_default_str();
+  cmd->add_option("--plan-budget-ms", a->plan_budget_ms,
+                  "Planning time reserved ahead of the replanning point A")
+      ->check(CLI::Range(1.0, 5000.0))
+      ->capture_default_str();
+  cmd->add_option("--state-rate-hz", a->state_rate_hz, "DroneState publication rate")
+      ->check(CLI::Range(20.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--peer-timeout-s", a->peer_timeout_s,
+                  "State silence after which a peer counts as lost")
+      ->check(CLI::Range(0.05, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--wait-peers-s", a->wait_peers_s,
+                  "Wait at most this long to hear every other drone before flying")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--mode", a->mode, "Delay handling: none, all, cdd (default: the scenario's)")
+      ->check(CLI::IsMember({"none", "all", "cdd"}));
+  cmd->add_option("--delay-ms", a->delay_ms, "Injected one-way delay (ms), default: the scenario's")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--out", a->out, "Also write the counters (JSON) to this file");
+  cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  return [cmd, a]() {
+    if (!cmd->parsed()) return -1;
+    config::Scenario s = config::loadScenario(a->scenario);
+    run::RunOverrides ov;
+    if (!a->mode.empty()) ov.mode = run::parseDelayMode(a->mode);
+    ov.delay_ms = a->delay_ms;
+    ov.jitter_ms = a->jitter_ms;
+    run::applyOverrides(s, ov);
+    if (a->id >= static_cast<int>(s.agents.size())) {
+      throw UsageError(
+          fmt::format("--id {}: {} has drones 0..{}", a->id, a->scenario, s.agents.size() - 1));
+    }
+    dds::DroneRuntimeOptions o;
+    o.id = a->id;
+    o.participant.domain_id = a->domain;
+    o.participant.config = resolveDdsConfig(a->dds_config);
+    o.epoch_s = a->epoch_s;
+    o.timeout_s = a->timeout_s.value_or(s.simulation.time_limit_s + 10.0);
+    o.linger_s = a->linger_s;
+    o.plan_budget_s = a->plan_budget_ms * 1e-3;
+    o.state_rate_hz = std::min(a->state_rate_hz, s.simulation.control_rate_hz);
+    o.peer_timeout_s = a->peer_timeout_s;
+    o.wait_peers_s = a->wait_peers_s;
+    o.verbose = !a->quiet;
+    runtime::installStopHandlers();
+    nlohmann::json j = dds::runDrone(s, o);
+    j["scenario"] = s.name;
+    j["scenario_file"] = s.source_file;
+    j["runtime"] = "dds";
+    j["domain"] = a->domain;
+    j["git_commit"] = SWARMPLAN_GIT_COMMIT;
+    if (!a->out.empty()) {
+      std::ofstream f(a->out);
+      f << j.dump(2) << '\n';
+      if (!f) throw std::runtime_error(fmt::format("cannot write {}", a->out));
+    }
+    if (!a->quiet) fmt::print("{}\n", j.dump(2));
+    return 0;
+  };
+}
+
+}  // namespace swarmplan::apps

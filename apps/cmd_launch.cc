@@ -1,0 +1,285 @@
+// swarmplan launch SCENARIO.yaml --out DIR: one `swarmplan agent` process per drone (fork/exec
+// of this binary) plus a recorder thread listening on DDS; writes the same run directory as
+// `swarmplan sim`.
+#include <fmt/format.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "commands.h"
+#include "dds_config.h"
+#include "launch_summary.h"
+#include "output_dir.h"
+#include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/common/check.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/dds/clock.h"
+#include "swarmplan/dds/swarm_recorder.h"
+#include "swarmplan/map/map_json.h"
+#include "swarmplan/run/overrides.h"
+#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/runtime/child_process.h"
+#include "swarmplan/runtime/stop_signal.h"
+
+namespace swarmplan::apps {
+namespace {
+
+struct LaunchArgs {
+  std::string scenario;
+  std::string out = "out/launch";
+  std::optional<double> timeout_s;
+  int domain = 0;
+  std::string dds_config;
+  std::optional<int> kill_agent;
+  double kill_after_s = 5.0;
+  double plan_budget_ms = 100.0;
+  double linger_s = 1.0;
+  std::string mode;
+  std::optional<double> delay_ms;
+  std::optional<double> jitter_ms;
+  bool quiet = false;
+};
+
+constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+int runLaunch(const LaunchArgs& a) {
+  config::Scenario s = config::loadScenario(a.scenario);
+  run::RunOverrides ov;
+  if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
+  ov.delay_ms = a.delay_ms;
+  ov.jitter_ms = a.jitter_ms;
+  run::applyOverrides(s, ov);
+  const int n = static_cast<int>(s.agents.size());
+  if (a.kill_agent && *a.kill_agent >= n) {
+    throw UsageError(
+        fmt::format("--kill-agent {}: {} has drones 0..{}", *a.kill_agent, a.scenario, n - 1));
+  }
+  const std::string dds_config = resolveDdsConfig(a.dds_config);
+  const double timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 20.0);
+  makeOutputDir(a.out);
+  makeOutputDir(a.out + "/agents");
+  runtime::installStopHandlers();
+
+  const double epoch = dds::wallClockS();
+  auto clock = [epoch] { return dds::wallClockS() - epoch; };
+  std::vector<Vec3> starts;
+  for (const auto& spec : s.agents) starts.push_back(spec.start);
+  dds::ParticipantOptions popt;
+  popt.domain_id = a.domain;
+  popt.config = dds_config;
+  dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
+  recorder.start();
+  if (!a.quiet) {
+    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
+               s.name, n, swarm::toString(s.planner.mode), s.network.delay_ms, a.domain, timeout_s);
+  }
+
+  const std::string exe = runtime::selfExecutable();
+  std::vector<runtime::ChildProcess> children;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::string> args = {"agent",
+                                     std::filesystem::absolute(a.scenario).string(),
+                                     "--id",
+                                     std::to_string(i),
+                                     "--domain",
+                                     std::to_string(a.domain),
+                                     "--epoch-s",
+                                     fmt::format("{:.6f}", epoch),
+                                     "--timeout-s",
+                                     num(timeout_s),
+                                     "--linger-s",
+                                     num(a.linger_s),
+                                     "--plan-budget-ms",
+                                     num(a.plan_budget_ms),
+                                     "--out",
+                                     fmt::format("{}/agents/agent_{}.json", a.out, i)};
+    if (!dds_config.empty()) {
+      args.push_back("--dds-config");
+      args.push_back(dds_config);
+    }
+    if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
+    if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
+    if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
+    children.emplace_back(exe, args, fmt::format("{}/agents/agent_{}.log", a.out, i));
+  }
+
+  std::vector<bool> killed(static_cast<std::size_t>(n), false);
+  std::string stopped_by;
+  double kill_all_at = -1.0;  // SIGKILL what still runs then (after SIGTERM)
+  double next_progress = 5.0;
+  for (;;) {
+    const double now = clock();
+    int running = 0;
+    for (auto& c : children) running += c.poll() ? 0 : 1;
+    if (running == 0) break;
+    if (a.kill_agent && now >= a.kill_after_s && !killed[static_cast<std::size_t>(*a.kill_agent)]) {
+      auto& victim = children[static_cast<std::size_t>(*a.kill_agent)];
+      if (victim.running()) {
+        victim.signal(SIGKILL);
+        killed[static_cast<std::size_t>(*a.kill_agent)] = true;
+        if (!a.quiet)
+          fmt::print("  t = {:.1f} s: killed agent {} (fault injection)\n", now, *a.kill_agent);
+      }
+    }
+    if (stopped_by.empty() && (runtime::stopRequested() || now > timeout_s + 2.0)) {
+      stopped_by = runtime::stopRequested() ? fmt::format("signal {}", runtime::stopSignal())
+                                            : std::string("timeout");
+      if (!a.quiet) fmt::print("  {}: stopping the drones (SIGTERM)\n", stopped_by);
+      for (auto& c : children) c.signal(SIGTERM);
+      kill_all_at = now + kGraceS;
+    }
+    if (kill_all_at >= 0.0 && now > kill_all_at) {
+      for (auto& c : children) c.signal(SIGKILL);
+      kill_all_at = -1.0;
+    }
+    if (!a.quiet && now >= next_progress) {
+      fmt::print("  t = {:.0f} s: {} of {} drones flying\n", now, running, n);
+      next_progress += 5.0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last states in flight
+  recorder.stop();
+  const double wall = clock();
+
+  // states.csv on the common grid (log rate), from the launch epoch to the last state heard.
+  const runtime::StateResampler states = recorder.states();
+  const double rate = s.simulation.log_rate_hz;
+  const auto grid = states.resample(0.0, states.lastStampS(0.0), rate);
+  std::vector<Path> paths(static_cast<std::size_t>(n));
+  {
+    std::ofstream csv(a.out + "/states.csv");
+    analysis::writeStatesHeader(csv);
+    for (const auto& sample : grid) {
+      analysis::writeStates(csv, sample);
+      for (std::size_t i = 0; i < sample.positions.size(); ++i) {
+        if (paths[i].empty() || (paths[i].back() - sample.positions[i]).norm() > 0.02) {
+          paths[i].push_back(sample.positions[i]);
+        }
+      }
+    }
+    if (!csv) throw std::runtime_error(fmt::format("cannot write {}/states.csv", a.out));
+  }
+  std::ofstream(a.out + "/map.json") << map::toJson(s.world).dump(1) << '\n';
+
+  std::vector<AgentProcessReport> reports;
+  bool all_ok = true;
+  for (int i = 0; i < n; ++i) {
+    AgentProcessReport r;
+    r.id = i;
+    r.exit = children[static_cast<std::size_t>(i)].exit();
+    r.killed_by_launcher = killed[static_cast<std::size_t>(i)];
+    std::ifstream in(fmt::format("{}/agents/agent_{}.json", a.out, i));
+    if (in) {
+      try {
+        r.counters = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception&) {
+        r.counters = nullptr;
+      }
+    }
+    if (!r.killed_by_launcher && (!r.exit || r.exit->exit_code != 0)) {
+      all_ok = false;
+      fmt::print(stderr, "agent {} failed: {} (see {}/agents/agent_{}.log)\n", i,
+                 r.exit ? r.exit->describe() : "not reaped", a.out, i);
+    }
+    reports.push_back(std::move(r));
+  }
+  const dds::RecorderCounts counts = recorder.counts();
+  LaunchFigures f;
+  f.wall_time_s = wall;
+  f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
+  const auto lat = recorder.trajectoryLatency();
+  f.latency_p50_ms = lat.p50_s * 1e3;
+  f.latency_p99_ms = lat.p99_s * 1e3;
+  f.latency_count = lat.count;
+  const auto slat = recorder.stateLatency();
+  f.state_latency_p50_ms = slat.p50_s * 1e3;
+  f.state_latency_p99_ms = slat.p99_s * 1e3;
+  f.states_recorded = counts.states;
+  f.states_ignored = counts.states_ignored;
+  f.trajectories_recorded = counts.trajectories;
+  f.rejected = counts.rejected;
+  f.stopped_by = stopped_by;
+  f.domain = a.domain;
+  const nlohmann::json j = launchSummary(a.out, s, reports, f);
+  writeJson(a.out, "summary.json", j);
+  run::drawFlight(s, paths, a.out + "/flight.png",
+                  fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
+                              s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
+                              j["collision_free"].get<bool>() ? "yes" : "NO"));
+  if (!a.quiet) {
+    fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
+               j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
+               j["all_reached_goal"].get<bool>());
+    fmt::print("  min inter-drone distance {}  mean travel time {:.2f} s\n",
+               j["min_inter_agent_distance_m"].dump(), j["mean_travel_time_s"].get<double>());
+    fmt::print(
+        "  DDS one-way latency p50 {:.3f} ms p99 {:.3f} ms  CPU per drone {:.2f} s "
+        "({:.0f}% of a core)  wall {:.1f} s\n",
+        j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
+        j["cpu_s"]["mean_per_agent"].get<double>(),
+        100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall);
+    fmt::print(
+        "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
+        "{0}/flight.png {0}/agents/\n",
+        a.out);
+  }
+  return all_ok ? 0 : 1;
+}
+
+}  // namespace
+
+Command addLaunchCommand(CLI::App& app) {
+  auto a = std::make_shared<LaunchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "launch",
+      "Fly a scenario's swarm in real time with one 'swarmplan agent' process per drone over "
+      "Cyclone DDS, recording the flight. Writes the same DIR/summary.json, states.csv, "
+      "trajectories.jsonl, map.json and flight.png as 'swarmplan sim' (plus agents/: each "
+      "drone's counters and log). Ctrl-C stops every drone and still writes what was recorded");
+  cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
+  cmd->add_option("--timeout-s", a->timeout_s,
+                  "Wall seconds before the drones are stopped (default: time_limit_s + 20)")
+      ->check(CLI::Range(0.1, 36000.0));
+  cmd->add_option("--domain", a->domain, "DDS domain id")
+      ->check(CLI::Range(0, 230))
+      ->capture_default_str();
+  cmd->add_option("--dds-config", a->dds_config,
+                  "Cyclone DDS XML file; default: $CYCLONEDDS_URI if set, else "
+                  "configs/dds/loopback.xml");
+  cmd->add_option("--kill-agent", a->kill_agent,
+                  "Fault injection: SIGKILL this drone's process after --kill-after-s")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--kill-after-s", a->kill_after_s, "When to kill --kill-agent (wall s)")
+      ->check(CLI::Range(0.0, 36000.0))
+      ->capture_default_str();
+  cmd->add_option("--plan-budget-ms", a->plan_budget_ms,
+                  "Planning time each drone reserves ahead of its replanning point")
+      ->check(CLI::Range(1.0, 5000.0))
+      ->capture_default_str();
+  cmd->add_option("--linger-s", a->linger_s, "Drones stay this long at their goal")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--mode", a->mode, "Delay handling: none, all, cdd (default: the scenario's)")
+      ->check(CLI::IsMember({"none", "all", "cdd"}));
+  cmd->add_option("--delay-ms", a->delay_ms, "Injected one-way delay (ms)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_flag("--quiet", a->quiet, "Only print errors");
+  return [cmd, a]() {
+    if (!cmd->parsed()) return -1;
+    return runLaunch(*a);
+  };
+}
+
+}  // namespace swarmplan::apps

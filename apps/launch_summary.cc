@@ -1,0 +1,113 @@
+#include "launch_summary.h"
+
+#include <algorithm>
+
+#include "swarmplan/common/stats.h"
+#include "swarmplan/run/scenario_run.h"
+
+namespace swarmplan::apps {
+namespace {
+
+nlohmann::json orNull(const nlohmann::json& j, const char* key) {
+  return j.is_object() && j.contains(key) ? j[key] : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
+                             const std::vector<AgentProcessReport>& agents,
+                             const LaunchFigures& f) {
+  nlohmann::json summary = run::recomputeFromStates(run_dir, s);
+  std::vector<double> compute_ms, cpu_s, cpu_per_s, p50s, p99s;
+  int peers_lost = 0;
+  for (const auto& a : agents) {
+    auto& j = summary["agents"][static_cast<std::size_t>(a.id)];
+    const nlohmann::json& c = a.counters;
+    for (const char* key :
+         {"replans", "plan_failures", "late_plans", "delay_check_failures", "commits",
+          "messages_rejected", "jerk_integral_m2ps5", "max_tracking_error_m", "last_plan_failure",
+          "exit_reason", "peers_lost", "lost_peer_ids", "latency_ms", "state_latency_ms",
+          "publish_lag_ms", "max_control_lag_ms", "flight_start_s", "reached_s"}) {
+      j[key] = orNull(c, key);
+    }
+    if (c.is_object() && c.contains("compute_ms_samples")) {
+      for (double v : c["compute_ms_samples"]) compute_ms.push_back(v);
+    }
+    if (c.is_object() && c.contains("latency_ms") && c["latency_ms"]["count"].get<int>() > 0) {
+      p50s.push_back(c["latency_ms"]["p50"].get<double>());
+      p99s.push_back(c["latency_ms"]["p99"].get<double>());
+    }
+    if (c.is_object() && c.contains("peers_lost")) peers_lost += c["peers_lost"].get<int>();
+    j["killed_by_launcher"] = a.killed_by_launcher;
+    if (a.exit) {
+      j["process_exit"] = a.exit->describe();
+      j["cpu_s"] = a.exit->cpuS();
+      j["cpu_user_s"] = a.exit->user_cpu_s;
+      j["cpu_system_s"] = a.exit->system_cpu_s;
+      j["max_rss_mb"] = a.exit->max_rss_mb;
+      cpu_s.push_back(a.exit->cpuS());
+      const double wall = c.is_object() && c.contains("wall_time_s")
+                              ? c["wall_time_s"].get<double>()
+                              : f.wall_time_s;
+      j["cpu_s_per_wall_s"] = a.exit->cpuS() / std::max(wall, 1e-9);
+      cpu_per_s.push_back(a.exit->cpuS() / std::max(wall, 1e-9));
+    } else {
+      j["process_exit"] = nullptr;
+      j["cpu_s"] = nullptr;
+    }
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
+  summary["runtime"] = "dds";
+  summary["scenario"] = s.name;
+  summary["scenario_file"] = s.source_file;
+  summary["mode"] = swarm::toString(s.planner.mode);
+  summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
+  summary["seed"] = s.simulation.seed;
+  summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
+  summary["network_seed"] = s.network.seed;
+  summary["planner_seed"] = s.planner.seed;
+  summary["delay_ms"] = s.network.delay_ms;
+  summary["jitter_ms"] = s.network.jitter_ms;
+  summary["loss_probability"] = s.network.loss_probability;
+  summary["delta_dc_ms"] = run::deltaDcS(s) * 1e3;
+  summary["t_max_ms"] = run::tMaxS(s) * 1e3;
+  summary["compute_model"] = "measured";
+  summary["git_commit"] = SWARMPLAN_GIT_COMMIT;
+  summary["num_agents"] = s.agents.size();
+  summary["compute_ms"] = {{"median", median(compute_ms)},
+                           {"p90", quantile(compute_ms, 0.9)},
+                           {"p99", quantile(compute_ms, 0.99)},
+                           {"count", compute_ms.size()}};
+  summary["sim_time_s"] = f.recorded_s;
+  summary["wall_time_s"] = f.wall_time_s;
+  summary["real_time_factor"] = f.recorded_s / std::max(f.wall_time_s, 1e-9);
+  summary["metrics_rate_hz"] = s.simulation.log_rate_hz;
+  // One-way DDS latency of trajectory messages (receive - stamp, before the injected delay):
+  // every drone's p50 / p99, summarized over the drones, and the recorder's own view.
+  summary["latency_ms"] = {
+      {"p50", median(p50s)},
+      {"p99", p99s.empty() ? 0.0 : *std::max_element(p99s.begin(), p99s.end())},
+      {"note", "p50: median of the drones' p50, p99: max of the drones' p99"},
+      {"recorder",
+       {{"p50", f.latency_p50_ms}, {"p99", f.latency_p99_ms}, {"count", f.latency_count}}},
+      {"states_recorder", {{"p50", f.state_latency_p50_ms}, {"p99", f.state_latency_p99_ms}}}};
+  summary["cpu_s"] = {
+      {"mean_per_agent", mean(cpu_s)},
+      {"max_per_agent", cpu_s.empty() ? 0.0 : *std::max_element(cpu_s.begin(), cpu_s.end())},
+      {"total", mean(cpu_s) * static_cast<double>(cpu_s.size())},
+      {"mean_per_agent_per_wall_s", mean(cpu_per_s)}};
+  summary["peers_lost"] = peers_lost;
+  summary["recorder"] = {{"states", f.states_recorded},
+                         {"states_ignored", f.states_ignored},
+                         {"trajectories", f.trajectories_recorded},
+                         {"rejected", f.rejected}};
+  summary["stopped_by"] = f.stopped_by;
+  summary["dds_domain"] = f.domain;
+  return summary;
+}
+
+}  // namespace swarmplan::apps

@@ -1,0 +1,40 @@
+// summary.json of `swarmplan launch`: the flight metrics recomputed from the written states.csv
+// (the same code as for `swarmplan sim`), each drone's counters from its process, and what the
+// launcher measured itself (CPU time of every child from wait4, the recorder's latency).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmplan/config/scenario.h"
+#include "swarmplan/runtime/child_process.h"
+
+namespace swarmplan::apps {
+
+struct AgentProcessReport {
+  int id = 0;
+  std::optional<runtime::ChildExit> exit;  ///< empty: never reaped (should not happen)
+  bool killed_by_launcher = false;         ///< fault injection (--kill-agent)
+  nlohmann::json counters;                 ///< the agent's --out JSON, null when missing
+};
+
+struct LaunchFigures {
+  double wall_time_s = 0.0;
+  double recorded_s = 0.0;                            ///< length of the states.csv grid
+  double latency_p50_ms = 0.0, latency_p99_ms = 0.0;  ///< recorder's view of trajectories
+  std::uint64_t latency_count = 0;
+  double state_latency_p50_ms = 0.0, state_latency_p99_ms = 0.0;
+  std::uint64_t states_recorded = 0, states_ignored = 0, trajectories_recorded = 0;
+  std::uint64_t rejected = 0;
+  std::string stopped_by;  ///< "", "timeout" or "signal N"
+  int domain = 0;
+};
+
+/// Reads run_dir/states.csv and map.json (recomputeFromStates) and merges the rest in.
+nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
+                             const std::vector<AgentProcessReport>& agents,
+                             const LaunchFigures& figures);
+
+}  // namespace swarmplan::apps

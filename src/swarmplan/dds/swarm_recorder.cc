@@ -1,0 +1,90 @@
+#include "swarmplan/dds/swarm_recorder.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace swarmplan::dds {
+namespace {
+
+DdsTransportOptions listenerOptions() {
+  DdsTransportOptions o;
+  o.agent_id = o.limits.max_agent_id;  // no drone has it; the recorder never publishes
+  o.trajectory_depth = 64;             // take bursts of every drone without losing any
+  return o;
+}
+
+}  // namespace
+
+SwarmRecorder::SwarmRecorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
+                             const std::string& trajectories_jsonl, std::function<double()> clock)
+    : clock_(std::move(clock)),
+      participant_(participant),
+      transport_(participant_, listenerOptions()),
+      resampler_(std::move(starts)) {
+  if (!trajectories_jsonl.empty()) {
+    trajs_.open(trajectories_jsonl);
+    if (!trajs_) throw std::runtime_error(fmt::format("cannot write {}", trajectories_jsonl));
+  }
+}
+
+SwarmRecorder::~SwarmRecorder() { stop(); }
+
+void SwarmRecorder::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { loop(); });
+}
+
+void SwarmRecorder::stop() {
+  quit_.store(true);
+  if (thread_.joinable()) thread_.join();
+  if (trajs_.is_open()) trajs_.flush();
+}
+
+void SwarmRecorder::loop() {
+  while (!quit_.load()) {
+    transport_.waitForData(0.01);
+    const double now = clock_();
+    auto states = transport_.pollStates(now);
+    auto msgs = transport_.poll(now);
+    for (const auto& m : msgs) {
+      if (trajs_.is_open()) trajs_ << traj::toJsonString(m) << '\n';
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const DroneStateMsg& s : states) {
+      if (resampler_.add(s.agent_id, s.stamp_s, s.position_m, s.velocity_mps)) {
+        ++counts_.states;
+      } else {
+        ++counts_.states_ignored;
+      }
+      if (s.agent_id >= 0 && static_cast<std::size_t>(s.agent_id) < resampler_.agents()) {
+        counts_.last_status[s.agent_id] = s.status;
+      }
+    }
+    counts_.trajectories += msgs.size();
+    counts_.rejected = transport_.counters().rejected() + transport_.counters().states_rejected;
+    state_latency_ = transport_.stateLatency();
+    traj_latency_ = transport_.trajectoryLatency();
+  }
+}
+
+runtime::StateResampler SwarmRecorder::states() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return resampler_;
+}
+
+RecorderCounts SwarmRecorder::counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counts_;
+}
+
+LatencySummary SwarmRecorder::stateLatency() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return state_latency_;
+}
+
+LatencySummary SwarmRecorder::trajectoryLatency() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return traj_latency_;
+}
+
+}  // namespace swarmplan::dds

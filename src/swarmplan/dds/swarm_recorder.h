@@ -1,0 +1,62 @@
+// The launcher's recorder: a listener on the swarm's topics (its own participant, an id no drone
+// has, it never publishes). On its own thread it takes every DroneState into a StateResampler
+// (states.csv later) and appends every trajectory message to trajectories.jsonl as it arrives,
+// like the simulator's recorder does on publication.
+#pragma once
+
+#include <atomic>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "swarmplan/dds/dds_transport.h"
+#include "swarmplan/dds/participant.h"
+#include "swarmplan/runtime/state_resampler.h"
+
+namespace swarmplan::dds {
+
+struct RecorderCounts {
+  std::uint64_t states = 0;                          ///< states accepted into the resampler
+  std::uint64_t states_ignored = 0;                  ///< out of order, duplicates, unknown drones
+  std::uint64_t trajectories = 0;                    ///< messages written to trajectories.jsonl
+  std::uint64_t rejected = 0;                        ///< samples the transport rejected
+  std::map<int, DroneStateMsg::Status> last_status;  ///< per drone
+};
+
+class SwarmRecorder {
+ public:
+  /// clock: the runtime time of the run (the drones' stamps use the same base).
+  SwarmRecorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
+                const std::string& trajectories_jsonl, std::function<double()> clock);
+  ~SwarmRecorder();  ///< stops the thread
+
+  void start();
+  void stop();
+
+  /// Copies under the lock (call after stop() for the final figures, or any time for progress).
+  [[nodiscard]] runtime::StateResampler states() const;
+  [[nodiscard]] RecorderCounts counts() const;
+  [[nodiscard]] LatencySummary stateLatency() const;
+  [[nodiscard]] LatencySummary trajectoryLatency() const;
+
+ private:
+  void loop();
+
+  std::function<double()> clock_;
+  Participant participant_;
+  DdsTransport transport_;
+  std::ofstream trajs_;
+  mutable std::mutex mutex_;
+  runtime::StateResampler resampler_;
+  RecorderCounts counts_;
+  LatencySummary state_latency_;
+  LatencySummary traj_latency_;
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+}  // namespace swarmplan::dds

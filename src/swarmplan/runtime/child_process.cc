@@ -1,0 +1,100 @@
+#include "swarmplan/runtime/child_process.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace swarmplan::runtime {
+
+std::string selfExecutable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+std::string ChildExit::describe() const {
+  if (term_signal != 0)
+    return fmt::format("killed by signal {} ({})", term_signal, strsignal(term_signal));
+  return fmt::format("exit code {}", exit_code);
+}
+
+ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
+                           const std::string& log_file) {
+  std::vector<std::string> argv_s;
+  argv_s.push_back(program);
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int log_fd = -1;
+  if (!log_file.empty()) {
+    log_fd = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (log_fd < 0) {
+      throw std::runtime_error(fmt::format("cannot open {}: {}", log_file, std::strerror(errno)));
+    }
+  }
+  pid_ = ::fork();
+  if (pid_ < 0) {
+    if (log_fd >= 0) ::close(log_fd);
+    throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  }
+  if (pid_ == 0) {
+    // Child: only async-signal-safe calls until exec. Default signal dispositions (the launcher's
+    // handlers are replaced by exec anyway; the mask is inherited, so clear it).
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (log_fd >= 0) {
+      ::dup2(log_fd, STDOUT_FILENO);
+      ::dup2(log_fd, STDERR_FILENO);
+    }
+    ::execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  if (log_fd >= 0) ::close(log_fd);
+}
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(other.pid_), exit_(std::move(other.exit_)) {
+  other.pid_ = -1;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0 && !exit_) {
+    ::kill(pid_, SIGKILL);
+    reap(0);
+  }
+}
+
+void ChildProcess::signal(int sig) const {
+  if (pid_ > 0 && !exit_) ::kill(pid_, sig);
+}
+
+bool ChildProcess::reap(int options) {
+  int status = 0;
+  struct rusage ru {};
+  pid_t r;
+  do {
+    r = ::wait4(pid_, &status, options, &ru);
+  } while (r < 0 && errno == EINTR);
+  if (r != pid_) return false;
+  ChildExit e;
+  if (WIFEXITED(status)) e.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) e.term_signal = WTERMSIG(status);
+  e.user_cpu_s = static_cast<double>(ru.ru_utime.tv_sec) + ru.ru_utime.tv_usec * 1e-6;
+  e.system_cpu_s = static_cast<double>(ru.ru_stime.tv_sec) + ru.ru_stime.tv_usec * 1e-6;
+  e.max_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  exit_ = e;
+  return true;
+}
+
+const std::optional<ChildExit>& ChildProcess::poll() {
+  if (pid_ > 0 && !exit_) reap(WNOHANG);
+  return exit_;
+}
+
+}  // namespace swarmplan::runtime

@@ -1,0 +1,52 @@
+// The launcher's children: fork/exec of a program (the swarmplan binary itself), signals, and
+// non-blocking reaping with the child's resource usage (wait4), so the CPU time of every drone
+// process is measured by the kernel, not by the drone.
+#pragma once
+
+#include <sys/types.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmplan::runtime {
+
+/// The running program (readlink /proc/self/exe).
+[[nodiscard]] std::string selfExecutable();
+
+struct ChildExit {
+  int exit_code = -1;   ///< when exited normally, else -1
+  int term_signal = 0;  ///< signal that killed it, 0 when exited normally
+  double user_cpu_s = 0.0;
+  double system_cpu_s = 0.0;
+  double max_rss_mb = 0.0;
+  [[nodiscard]] double cpuS() const { return user_cpu_s + system_cpu_s; }
+  [[nodiscard]] std::string describe() const;
+};
+
+class ChildProcess {
+ public:
+  /// Starts `program` with `args` (argv[1..]); stdout/stderr inherited, or stderr/stdout
+  /// redirected to log_file (appended) when not empty. Throws std::runtime_error when fork fails.
+  ChildProcess(const std::string& program, const std::vector<std::string>& args,
+               const std::string& log_file = {});
+  ChildProcess(ChildProcess&&) noexcept;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ChildProcess(const ChildProcess&) = delete;
+  ~ChildProcess();  ///< kills (SIGKILL) and reaps a child still running
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+  /// Sends sig while the child runs (no-op after it was reaped).
+  void signal(int sig) const;
+  /// Reaps the child if it has exited (never blocks); the exit once reaped.
+  const std::optional<ChildExit>& poll();
+  [[nodiscard]] bool running() const { return !exit_.has_value(); }
+  [[nodiscard]] const std::optional<ChildExit>& exit() const { return exit_; }
+
+ private:
+  bool reap(int options);
+  pid_t pid_ = -1;
+  std::optional<ChildExit> exit_;
+};
+
+}  // namespace swarmplan::runtime

@@ -1,0 +1,134 @@
+// The distributed runtime end to end: `swarmplan launch` starts one `swarmplan agent` process per
+// drone over Cyclone DDS on loopback (own domain per test process), records the flight and
+// writes the run directory of `swarmplan sim`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+#include "dds_test_util.h"
+#include "swarmplan/analysis/flight_metrics.h"
+#include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/scenario_run.h"
+#include "test_scale.h"
+
+namespace swarmplan::testing {
+namespace {
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+std::string launchArgs(const std::string& out, int domain) {
+  return fmt::format(
+      "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
+      "--linger-s 0.5 --quiet",
+      sourcePath("configs/scenarios/launch3.yaml"), out, domain,
+      sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400));
+}
+
+TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
+  const std::string out = tempDir("launch3");
+  const int domain = useLoopbackDomain();
+  const CliResult r = runCli(launchArgs(out, domain));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"summary.json", "states.csv", "trajectories.jsonl", "map.json",
+                        "flight.png", "agents/agent_0.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  const nlohmann::json j = readJson(out + "/summary.json");
+  EXPECT_EQ(j["runtime"], "dds");
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(j["obstacle_collision_free"].get<bool>());
+  EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
+  ASSERT_EQ(j["agents"].size(), 3u);
+  for (const auto& a : j["agents"]) {
+    EXPECT_EQ(a["exit_reason"], "reached_goal");
+    EXPECT_GT(a["cpu_s"].get<double>(), 0.0);
+    EXPECT_GT(a["replans"].get<int>(), 0);
+    EXPECT_EQ(a["messages_rejected"].get<int>(), 0);
+    EXPECT_GT(a["latency_ms"]["count"].get<int>(), 0);
+  }
+  EXPECT_GT(j["latency_ms"]["p99"].get<double>(), 0.0);
+  EXPECT_GE(j["latency_ms"]["p99"].get<double>(), j["latency_ms"]["p50"].get<double>());
+
+  // The summary's metrics are those of the written states.
+  const config::Scenario s = config::loadScenario(sourcePath("configs/scenarios/launch3.yaml"));
+  const nlohmann::json re = run::recomputeFromStates(out, s);
+  for (const char* key :
+       {"collision_free", "collision_pairs", "obstacle_collision_free", "all_reached_goal",
+        "min_inter_agent_distance_m", "mean_travel_time_s", "mean_stops"}) {
+    EXPECT_EQ(j[key], re[key]) << key;
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(j["agents"][i]["travel_time_s"], re["agents"][i]["travel_time_s"]);
+    EXPECT_EQ(j["agents"][i]["path_length_m"], re["agents"][i]["path_length_m"]);
+  }
+  // Every drone at the same instants, on a 100 Hz grid.
+  const auto states = analysis::readStatesCsv(out + "/states.csv");
+  ASSERT_GT(states.size(), 200u);
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    ASSERT_EQ(states[k].positions.size(), 3u);
+    ASSERT_NEAR(states[k].t_s - states[k - 1].t_s, 0.01, 1e-6) << k;
+  }
+  std::ifstream csv(out + "/states.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,agent,x,y,z,vx,vy,vz");
+}
+
+TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
+  if (smallScale()) {
+    GTEST_SKIP() << "real-time fault test: under sanitizers planning misses its real-time "
+                    "deadlines, so the timing of the kill relative to the flight is meaningless";
+  }
+  const std::string out = tempDir("launch3_kill");
+  const int domain = useLoopbackDomain();
+  const CliResult r = runCli(launchArgs(out, domain) + " --kill-agent 1 --kill-after-s 2.5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = readJson(out + "/summary.json");
+  ASSERT_EQ(j["agents"].size(), 3u);
+  EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>());
+  EXPECT_NE(j["agents"][1]["process_exit"].get<std::string>().find("signal 9"), std::string::npos);
+  for (int i : {0, 2}) {
+    const auto& a = j["agents"][static_cast<std::size_t>(i)];
+    EXPECT_EQ(a["process_exit"], "exit code 0") << i;  // no crash
+    EXPECT_GE(a["peers_lost"].get<int>(), 1) << i;     // the silence was noticed
+    EXPECT_FALSE(a["obstacle_collision"].get<bool>()) << i;
+    const std::string reason = a["exit_reason"];
+    EXPECT_TRUE(reason == "reached_goal" || reason == "timeout") << reason;
+  }
+  // No collision between the survivors (their recorded states).
+  const config::Scenario s = config::loadScenario(sourcePath("configs/scenarios/launch3.yaml"));
+  analysis::MetricsAccumulator acc({s.agents[0].goal, s.agents[2].goal},
+                                   {s.vehicle.radius_m, s.vehicle.radius_m}, &s.world.obstacles,
+                                   {});
+  for (const auto& st : analysis::readStatesCsv(out + "/states.csv")) {
+    acc.add(st.t_s, {st.positions[0], st.positions[2]}, {st.velocities[0], st.velocities[2]});
+  }
+  EXPECT_TRUE(acc.result().collisionFree());
+  EXPECT_TRUE(acc.result().obstacleCollisionFree());
+}
+
+TEST(RuntimeCli, BadOptionsExitTwo) {
+  const std::string scen = sourcePath("configs/scenarios/launch3.yaml");
+  EXPECT_EQ(runCli("agent " + scen + " --id 7").exit_code, 2);
+  EXPECT_EQ(runCli("agent " + scen).exit_code, 2);  // --id required
+  EXPECT_EQ(runCli("agent " + scen + " --id 0 --domain 999").exit_code, 2);
+  EXPECT_EQ(runCli("agent " + scen + " --id 0 --dds-config /nonexistent.xml").exit_code, 2);
+  const CliResult k =
+      runCli("launch " + scen + " --out " + tempDir("launch_bad") + " --kill-agent 5");
+  EXPECT_EQ(k.exit_code, 2);
+  EXPECT_NE(k.output.find("--kill-agent 5"), std::string::npos) << k.output;
+  EXPECT_EQ(runCli("launch " + scen + " --timeout-s -1").exit_code, 2);
+  EXPECT_EQ(runCli("agent --help").exit_code, 0);
+  EXPECT_EQ(runCli("launch --help").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace swarmplan::testing
