@@ -151,9 +151,31 @@ int runLaunch(const LaunchArgs& a) {
   const double wall = clock();
 
   // states.csv on the common grid (log rate), from the launch epoch to the last state heard.
-  const runtime::StateResampler states = recorder.states();
+  runtime::StateResampler states = recorder.states();
+  const dds::RecorderCounts counts = recorder.counts();
+  // A drone whose process died mid-flight (its stream ended without `done`) is taken to fly its
+  // last committed trajectory, as the others assume (see StateResampler).
+  std::vector<bool> continued(static_cast<std::size_t>(n), false);
+  for (int i = 0; i < n; ++i) {
+    const auto st = counts.last_status.find(i);
+    const auto lc = counts.last_committed.find(i);
+    const bool finished =
+        st != counts.last_status.end() && st->second == dds::DroneStateMsg::Status::kDone;
+    if (!finished && lc != counts.last_committed.end() &&
+        children[static_cast<std::size_t>(i)].exit() &&
+        children[static_cast<std::size_t>(i)].exit()->term_signal != 0) {
+      states.setContinuation(i, lc->second.toBspline());
+      continued[static_cast<std::size_t>(i)] = true;
+    }
+  }
   const double rate = s.simulation.log_rate_hz;
-  const auto grid = states.resample(0.0, states.lastStampS(0.0), rate);
+  double end_s = states.lastStampS(0.0);
+  for (int i = 0; i < n; ++i) {
+    if (continued[static_cast<std::size_t>(i)]) {
+      end_s = std::max(end_s, std::min(wall, counts.last_committed.at(i).toBspline().endTime()));
+    }
+  }
+  const auto grid = states.resample(0.0, end_s, rate);
   std::vector<Path> paths(static_cast<std::size_t>(n));
   {
     std::ofstream csv(a.out + "/states.csv");
@@ -177,6 +199,7 @@ int runLaunch(const LaunchArgs& a) {
     r.id = i;
     r.exit = children[static_cast<std::size_t>(i)].exit();
     r.killed_by_launcher = killed[static_cast<std::size_t>(i)];
+    r.continued_on_committed = continued[static_cast<std::size_t>(i)];
     std::ifstream in(fmt::format("{}/agents/agent_{}.json", a.out, i));
     if (in) {
       try {
@@ -192,7 +215,6 @@ int runLaunch(const LaunchArgs& a) {
     }
     reports.push_back(std::move(r));
   }
-  const dds::RecorderCounts counts = recorder.counts();
   LaunchFigures f;
   f.wall_time_s = wall;
   f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;

@@ -20,6 +20,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   nlohmann::json summary = run::recomputeFromStates(run_dir, s);
   std::vector<double> compute_ms, cpu_s, cpu_per_s, p50s, p99s;
   int peers_lost = 0;
+  nlohmann::json died = nlohmann::json::array();
   for (const auto& a : agents) {
     auto& j = summary["agents"][static_cast<std::size_t>(a.id)];
     const nlohmann::json& c = a.counters;
@@ -39,6 +40,8 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
     }
     if (c.is_object() && c.contains("peers_lost")) peers_lost += c["peers_lost"].get<int>();
     j["killed_by_launcher"] = a.killed_by_launcher;
+    if (a.exit && a.exit->term_signal != 0) died.push_back(a.id);
+    j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
     if (a.exit) {
       j["process_exit"] = a.exit->describe();
       j["cpu_s"] = a.exit->cpuS();
@@ -100,7 +103,8 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
       {"max_per_agent", cpu_s.empty() ? 0.0 : *std::max_element(cpu_s.begin(), cpu_s.end())},
       {"total", mean(cpu_s) * static_cast<double>(cpu_s.size())},
       {"mean_per_agent_per_wall_s", mean(cpu_per_s)}};
-  summary["peers_lost"] = peers_lost;
+  summary["peers_lost"] = peers_lost;  // sum over the drones of the peers each noticed lost
+  summary["agents_died"] = died;       // processes ended by a signal (killed, crashed)
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},
                          {"trajectories", f.trajectories_recorded},

@@ -17,6 +17,8 @@ struct AgentProcessReport {
   int id = 0;
   std::optional<runtime::ChildExit> exit;  ///< empty: never reaped (should not happen)
   bool killed_by_launcher = false;         ///< fault injection (--kill-agent)
+  bool continued_on_committed = false;     ///< died mid-flight: states after that follow its
+                                           ///< last committed trajectory
   nlohmann::json counters;                 ///< the agent's --out JSON, null when missing
 };
 

@@ -95,6 +95,10 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   ASSERT_EQ(j["agents"].size(), 3u);
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>());
   EXPECT_NE(j["agents"][1]["process_exit"].get<std::string>().find("signal 9"), std::string::npos);
+  // After its death the killed drone is recorded flying its last committed trajectory (what the
+  // others keep as an obstacle): nobody came closer to it, or to each other, than the radii.
+  EXPECT_EQ(j["agents"][1]["states_after_death"], "last committed trajectory");
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j["min_inter_agent_distance_m"];
   for (int i : {0, 2}) {
     const auto& a = j["agents"][static_cast<std::size_t>(i)];
     EXPECT_EQ(a["process_exit"], "exit code 0") << i;  // no crash

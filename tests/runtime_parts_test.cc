@@ -35,6 +35,21 @@ TEST(StateResampler, InterpolatesHoldsStartBeforeAndRestsAfter) {
   EXPECT_TRUE(r.resample(1.0, 0.5, 100.0).empty());
 }
 
+TEST(StateResampler, DeadDroneFollowsItsLastCommittedTrajectory) {
+  StateResampler r({Vec3(0, 0, 1)});
+  ASSERT_TRUE(r.add(0, 0.0, Vec3(0, 0, 1), Vec3::Zero()));
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(0.1 * i, 0.0, 1.0);
+  const traj::UniformBspline committed(pts, 0.0, 0.1);
+  r.setContinuation(0, committed);
+  const auto g = r.resample(0.0, 1.0, 10.0);
+  ASSERT_EQ(g.size(), 11u);
+  EXPECT_TRUE(g[0].positions[0].isApprox(Vec3(0, 0, 1)));  // the sample itself
+  EXPECT_TRUE(g[3].positions[0].isApprox(committed.position(0.3)));
+  EXPECT_TRUE(g[3].velocities[0].isApprox(committed.velocity(0.3)));
+  EXPECT_TRUE(g[10].positions[0].isApprox(committed.position(committed.endTime())));
+}
+
 TEST(PeerLiveness, SilentPeerIsLostOnceDonePeerIsNot) {
   PeerLiveness l(1.0);
   l.onState(1, 0.0, false);
@@ -62,7 +77,7 @@ TEST(TrackedVehicle, FollowsTheClockAndHovers) {
   EXPECT_NEAR(v.time(), 10.1, 1e-9);
   EXPECT_EQ(v.advanceTo(11.1, rest, 100), 100);  // bounded catch-up
   EXPECT_GT(v.maxLagS(), 0.5);
-  EXPECT_EQ(v.advanceTo(11.1, rest), 300);
+  EXPECT_EQ(v.advanceTo(11.1, rest), 400);
   EXPECT_LT((v.position() - start).norm(), 1e-3);
   EXPECT_LT(v.maxTrackingError(), 1e-3);
 }

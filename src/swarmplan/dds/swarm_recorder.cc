@@ -61,6 +61,14 @@ void SwarmRecorder::loop() {
       }
     }
     counts_.trajectories += msgs.size();
+    for (auto& m : msgs) {
+      if (m.kind == traj::TrajectoryMsg::Kind::kCommitted) {
+        auto it = counts_.last_committed.find(m.agent_id);
+        if (it == counts_.last_committed.end() || it->second.seq < m.seq) {
+          counts_.last_committed[m.agent_id] = std::move(m);
+        }
+      }
+    }
     counts_.rejected = transport_.counters().rejected() + transport_.counters().states_rejected;
     state_latency_ = transport_.stateLatency();
     traj_latency_ = transport_.trajectoryLatency();

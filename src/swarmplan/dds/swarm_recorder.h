@@ -20,11 +20,12 @@
 namespace swarmplan::dds {
 
 struct RecorderCounts {
-  std::uint64_t states = 0;                          ///< states accepted into the resampler
-  std::uint64_t states_ignored = 0;                  ///< out of order, duplicates, unknown drones
-  std::uint64_t trajectories = 0;                    ///< messages written to trajectories.jsonl
-  std::uint64_t rejected = 0;                        ///< samples the transport rejected
-  std::map<int, DroneStateMsg::Status> last_status;  ///< per drone
+  std::uint64_t states = 0;                           ///< states accepted into the resampler
+  std::uint64_t states_ignored = 0;                   ///< out of order, duplicates, unknown drones
+  std::uint64_t trajectories = 0;                     ///< messages written to trajectories.jsonl
+  std::uint64_t rejected = 0;                         ///< samples the transport rejected
+  std::map<int, DroneStateMsg::Status> last_status;   ///< per drone
+  std::map<int, traj::TrajectoryMsg> last_committed;  ///< per drone
 };
 
 class SwarmRecorder {

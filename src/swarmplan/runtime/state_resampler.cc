@@ -8,7 +8,11 @@
 namespace swarmplan::runtime {
 
 StateResampler::StateResampler(std::vector<Vec3> starts)
-    : starts_(std::move(starts)), tracks_(starts_.size()) {}
+    : starts_(std::move(starts)), tracks_(starts_.size()), continuations_(starts_.size()) {}
+
+void StateResampler::setContinuation(int agent, traj::UniformBspline spline) {
+  continuations_.at(static_cast<std::size_t>(agent)) = std::move(spline);
+}
 
 bool StateResampler::add(int agent, double t_s, const Vec3& position, const Vec3& velocity) {
   if (agent < 0 || static_cast<std::size_t>(agent) >= tracks_.size()) return false;
@@ -37,6 +41,11 @@ void StateResampler::at(std::size_t agent, double t_s, std::size_t* cursor, Vec3
   if (track.empty() || t_s < track.front().t_s) {
     *p = starts_[agent];
     v->setZero();
+    return;
+  }
+  if (t_s > track.back().t_s && continuations_[agent]) {
+    *p = continuations_[agent]->position(t_s);
+    *v = continuations_[agent]->velocity(t_s);
     return;
   }
   if (t_s >= track.back().t_s) {
