@@ -254,6 +254,7 @@ int runLaunch(const LaunchArgs& a) {
         "{0}/flight.png {0}/agents/\n",
         a.out);
   }
+  if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return all_ok ? 0 : 1;
 }
 
