@@ -168,7 +168,7 @@ int runLaunch(const LaunchArgs& a) {
       continued[static_cast<std::size_t>(i)] = true;
     }
   }
-  const double rate = s.simulation.log_rate_hz;
+  const double rate = std::max(100.0, s.simulation.log_rate_hz);  // states.csv: >= 100 Hz
   double end_s = states.lastStampS(0.0);
   for (int i = 0; i < n; ++i) {
     if (continued[static_cast<std::size_t>(i)]) {

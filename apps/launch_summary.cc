@@ -24,11 +24,26 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   for (const auto& a : agents) {
     auto& j = summary["agents"][static_cast<std::size_t>(a.id)];
     const nlohmann::json& c = a.counters;
-    for (const char* key :
-         {"replans", "plan_failures", "late_plans", "delay_check_failures", "commits",
-          "messages_rejected", "jerk_integral_m2ps5", "max_tracking_error_m", "last_plan_failure",
-          "exit_reason", "peers_lost", "lost_peer_ids", "latency_ms", "state_latency_ms",
-          "publish_lag_ms", "max_control_lag_ms", "flight_start_s", "reached_s"}) {
+    for (const char* key : {"replans",
+                            "plan_failures",
+                            "late_plans",
+                            "delay_check_failures",
+                            "commits",
+                            "messages_rejected",
+                            "messages_rejected_by_transport",
+                            "messages_rejected_by_reason",
+                            "jerk_integral_m2ps5",
+                            "max_tracking_error_m",
+                            "last_plan_failure",
+                            "exit_reason",
+                            "peers_lost",
+                            "lost_peer_ids",
+                            "latency_ms",
+                            "state_latency_ms",
+                            "publish_lag_ms",
+                            "max_control_lag_ms",
+                            "flight_start_s",
+                            "reached_s"}) {
       j[key] = orNull(c, key);
     }
     if (c.is_object() && c.contains("compute_ms_samples")) {
@@ -88,7 +103,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["sim_time_s"] = f.recorded_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.recorded_s / std::max(f.wall_time_s, 1e-9);
-  summary["metrics_rate_hz"] = s.simulation.log_rate_hz;
+  summary["metrics_rate_hz"] = std::max(100.0, s.simulation.log_rate_hz);  // the states.csv grid
   // One-way DDS latency of trajectory messages (receive - stamp, before the injected delay):
   // every drone's p50 / p99, summarized over the drones, and the recorder's own view.
   summary["latency_ms"] = {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
@@ -51,7 +52,9 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
     EXPECT_EQ(a["exit_reason"], "reached_goal");
     EXPECT_GT(a["cpu_s"].get<double>(), 0.0);
     EXPECT_GT(a["replans"].get<int>(), 0);
-    EXPECT_EQ(a["messages_rejected"].get<int>(), 0);
+    // Malformed samples: none. (The agent's PeerStore may drop a stale committed copy that a
+    // late-joining reader gets after a newer message; that is correct and not asserted.)
+    EXPECT_EQ(a["messages_rejected_by_transport"].get<int>(), 0);
     EXPECT_GT(a["latency_ms"]["count"].get<int>(), 0);
   }
   EXPECT_GT(j["latency_ms"]["p99"].get<double>(), 0.0);
@@ -80,6 +83,7 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header, "t,agent,x,y,z,vx,vy,vz");
+  if (HasFailure()) std::cerr << r.output << '\n' << j.dump(2) << '\n';
 }
 
 TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
@@ -117,6 +121,7 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   }
   EXPECT_TRUE(acc.result().collisionFree());
   EXPECT_TRUE(acc.result().obstacleCollisionFree());
+  if (HasFailure()) std::cerr << r.output << '\n' << j.dump(2) << '\n';
 }
 
 TEST(RuntimeCli, BadOptionsExitTwo) {

@@ -291,6 +291,7 @@ nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o)
   j["messages_rejected"] = agent.peers().rejected() + static_cast<int>(tc.rejected());
   j["messages_rejected_by_agent"] = agent.peers().rejected();
   j["messages_rejected_by_transport"] = tc.rejected();
+  j["messages_rejected_by_reason"] = agent.peers().rejectedByReason();
   j["compute_ms"] = {{"median", median(st.compute_ms)},
                      {"p90", quantile(st.compute_ms, 0.9)},
                      {"p99", quantile(st.compute_ms, 0.99)},
