@@ -88,8 +88,9 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
 
 TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   if (smallScale()) {
-    GTEST_SKIP() << "real-time fault test: under sanitizers planning misses its real-time "
-                    "deadlines, so the timing of the kill relative to the flight is meaningless";
+    GTEST_SKIP() << "real-time fault test skipped under sanitizers: planning is ~10x slower there, "
+                    "so with the CI's parallel load the kill may not land mid-flight and drones "
+                    "may miss real-time deadlines (it passed 2 of 2 runs under ASan here)";
   }
   const std::string out = tempDir("launch3_kill");
   const int domain = useLoopbackDomain();
