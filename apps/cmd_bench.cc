@@ -97,9 +97,10 @@ int runBench(const BenchArgs& a) {
 
   if (!a.quiet) {
     fmt::print(
-        "bench {}: {} scenarios x {} modes x {} delays x {} trials = {} runs, {} jobs, "
+        "bench {}: {} scenarios x {} modes x {} delays{} x {} trials = {} runs, {} jobs, "
         "compute model {} -> {}\n",
         suite.name, scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
+        suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size()),
         info["trials"].get<int>(), runs.size(), jobs, config::toString(suite.compute), out);
     std::fflush(stdout);
   }
@@ -139,8 +140,9 @@ Command addBenchCommand(CLI::App& app) {
       "flies simulation seed i and, with vary_map_seed, forest seed (scenario seed + i)");
   cmd->add_option("suite", a->suite, "Suite YAML file (configs/bench/*.yaml)");
   cmd->add_option("--out", a->out, "Benchmark directory (default: out/bench/<suite name>)");
-  cmd->add_option("--trials", a->trials,
-                  "Trials per (scenario, mode, delay) cell, overriding the suite's 'trials'")
+  cmd->add_option(
+         "--trials", a->trials,
+         "Trials per (scenario, mode, delay[, perception]) cell, overriding the suite's 'trials'")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs,-j", a->jobs,
                   "Runs flown at once, each in its own worker process (default: the number of "

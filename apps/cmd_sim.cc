@@ -1,4 +1,5 @@
-// swarmplan sim SCENARIO.yaml [--mode none|all|cdd] [--delay-ms X] [--seed S] --out DIR
+// swarmplan sim SCENARIO.yaml [--mode none|all|cdd] [--delay-ms X] [--seed S]
+//                [--perception on|off] --out DIR
 #include <fmt/format.h>
 
 #include <memory>
@@ -24,6 +25,7 @@ struct SimArgs {
   std::optional<std::uint64_t> map_seed;
   std::string compute;
   std::optional<double> time_limit_s;
+  std::string perception;
   bool no_states = false;
   bool quiet = false;
 };
@@ -56,6 +58,11 @@ Command addSimCommand(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "measured"}));
   cmd->add_option("--time-limit-s", a->time_limit_s, "Simulated time limit (s)")
       ->check(CLI::Range(0.1, 36000.0));
+  cmd->add_option("--perception", a->perception,
+                  "on: every drone senses the forest with its own depth camera and plans in the "
+                  "map it fused; off: all planners share the ground-truth map; default: the "
+                  "scenario's perception section")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--no-states", a->no_states, "Do not write states.csv");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {
@@ -69,6 +76,7 @@ Command addSimCommand(CLI::App& app) {
     o.map_seed = a->map_seed;
     if (!a->compute.empty()) o.compute = run::parseComputeModel(a->compute);
     o.time_limit_s = a->time_limit_s;
+    if (!a->perception.empty()) o.perception = run::parseOnOff(a->perception, "--perception");
     run::applyOverrides(s, o);
     makeOutputDir(a->out);
     run::RunOptions ro;
@@ -76,9 +84,10 @@ Command addSimCommand(CLI::App& app) {
     ro.write_states = !a->no_states;
     ro.progress = !a->quiet;
     if (!a->quiet) {
-      fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}\n", s.name,
-                 s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
-                 s.simulation.seed, config::toString(s.simulation.compute_model));
+      fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
+                 s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+                 s.simulation.seed, config::toString(s.simulation.compute_model),
+                 s.perception.enabled ? "on" : "off");
     }
     const run::RunOutcome r = run::runSimulation(s, ro);
     const auto& j = r.summary;
@@ -97,6 +106,14 @@ Command addSimCommand(CLI::App& app) {
           j["compute_ms"]["median"].get<double>(), j["compute_ms"]["p99"].get<double>(),
           j["sim_time_s"].get<double>(), j["wall_time_s"].get<double>(),
           j["real_time_factor"].get<double>());
+      const auto& p = j["perception"];
+      if (p["enabled"].get<bool>()) {
+        fmt::print(
+            "  perception: {} frames, frame (render + fuse + ESDF) median {:.2f} ms p99 {:.2f} "
+            "ms wall\n",
+            p["frames"].get<long>(), p["frame_ms"]["median"].get<double>(),
+            p["frame_ms"]["p99"].get<double>());
+      }
       fmt::print(
           "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
           "{0}/flight.png\n",

@@ -78,6 +78,47 @@ TEST(BenchCli, TinySuiteRunsResumesAndAggregates) {
   EXPECT_EQ(lineCount(out + "/results.csv"), 1 + 12);
 }
 
+TEST(BenchCli, PerceptionAxisRunsBothWaysAndGroupsByIt) {
+  const std::string dir = tempDir("bench_cli_perception");
+  std::ofstream(dir + "/tiny_circle.yaml")
+      << "name: tiny_circle\n"
+         "map: {bounds: {min: [-4, -4, 0], max: [4, 4, 2]}, resolution_m: 0.2}\n"
+         "agents: {circle: {count: 2, radius_m: 2.5, z_m: 1.0}}\n"
+         "simulation: {time_limit_s: 12, compute_model: fixed, log_rate_hz: 20}\n";
+  std::ofstream(dir + "/tiny.yaml") << "name: tinyp\n"
+                                       "scenarios: [tiny_circle.yaml]\n"
+                                       "modes: [cdd]\n"
+                                       "delays_ms: [50]\n"
+                                       "perception: [off, on]\n"
+                                       "trials: 1\n"
+                                       "compute: fixed\n"
+                                       "write_states: none\n";
+  const std::string out = dir + "/out";
+  const auto r = runCli("bench " + dir + "/tiny.yaml --out " + out + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("x 2 perception"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tinyp tiny_circle cdd 50ms perception on trial 0"), std::string::npos)
+      << r.output;
+  for (const char* p : {"perception_off", "perception_on"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/runs/tiny_circle/cdd/delay_50ms/" + p +
+                                        "/trial_0/summary.json"))
+        << p;
+  }
+  std::ifstream csv(out + "/results.csv");
+  std::string header, row_off, row_on;
+  std::getline(csv, header);
+  std::getline(csv, row_off);
+  std::getline(csv, row_on);
+  EXPECT_EQ(header.rfind("scenario,mode,perception,delay_ms,", 0), 0u) << header;
+  EXPECT_EQ(row_off.rfind("tiny_circle,cdd,off,50,", 0), 0u) << row_off;
+  EXPECT_EQ(row_on.rfind("tiny_circle,cdd,on,50,", 0), 0u) << row_on;
+  std::ifstream t(out + "/table.md");
+  std::stringstream table;
+  table << t.rdbuf();
+  EXPECT_NE(table.str().find("| 50 | cdd | off |"), std::string::npos) << table.str();
+  EXPECT_NE(table.str().find("| 50 | cdd | on |"), std::string::npos) << table.str();
+}
+
 TEST(BenchCli, BadSuiteExitsTwoNamingFileAndKey) {
   const std::string dir = tempDir("bench_cli_bad");
   std::ofstream(dir + "/bad.yaml") << "scenarios: []\nmodes: [cdd]\ndelays_ms: [50]\n";

@@ -110,5 +110,38 @@ TEST(BenchSuite, GridSeedsAndDirectories) {
   EXPECT_EQ(expandGrid(s, sc, "/tmp/b", 1).size(), 4u);
 }
 
+TEST(BenchSuite, PerceptionAxis) {
+  const Suite s = parseSuite(scenarioLine() +
+                                 "modes: [cdd]\ndelays_ms: [50]\n"
+                                 "perception: [off, on]\ntrials: 2\n",
+                             "suite_x.yaml");
+  EXPECT_EQ(s.perception, (std::vector<bool>{false, true}));
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0])};
+  const auto runs = expandGrid(s, sc, "/tmp/b", 0);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_FALSE(*runs[1].perception);
+  EXPECT_FALSE(*runs[1].overrides.perception);
+  EXPECT_EQ(runs[1].trial, 1);
+  EXPECT_TRUE(*runs[2].overrides.perception);
+  EXPECT_EQ(runs[2].trial, 0);
+  EXPECT_EQ(runs[2].run_dir, "/tmp/b/runs/paper_table1/cdd/delay_50ms/perception_on/trial_0");
+  EXPECT_EQ(runs[1].run_dir, "/tmp/b/runs/paper_table1/cdd/delay_50ms/perception_off/trial_1");
+  EXPECT_EQ(run::toJson(runs[2].overrides)["perception"], "on");
+  // Without the axis the scenario's own setting stays and the directories keep their layout.
+  const Suite plain = parseSuite(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\n", "x.yaml");
+  const auto plain_runs = expandGrid(plain, sc, "/tmp/b", 1);
+  ASSERT_EQ(plain_runs.size(), 1u);
+  EXPECT_FALSE(plain_runs[0].overrides.perception.has_value());
+  EXPECT_EQ(plain_runs[0].run_dir, "/tmp/b/runs/paper_table1/cdd/delay_50ms/trial_0");
+
+  std::string e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\nperception: [maybe]\n");
+  EXPECT_NE(e.find("perception[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: on, off"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\nperception: [on, on]\n");
+  EXPECT_NE(e.find("perception[1]"), std::string::npos) << e;
+  e = errorOf(scenarioLine() + "modes: [cdd]\ndelays_ms: [50]\nperception: []\n");
+  EXPECT_NE(e.find("perception"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace swarmplan::bench

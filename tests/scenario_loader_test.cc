@@ -132,6 +132,88 @@ agents: [{start: [1, 1, 1], goal: [4, 4, 1]}]
               {"map.generator"});
 }
 
+TEST(ScenarioLoader, PerceptionDefaultsOffAndParsesEverySetting) {
+  EXPECT_FALSE(parseScenario(kMinimal, "min.yaml").perception.enabled);
+  EXPECT_TRUE(parseScenario(kMinimal + "perception: on\n", "p.yaml").perception.enabled);
+  EXPECT_FALSE(parseScenario(kMinimal + "perception: off\n", "p.yaml").perception.enabled);
+  const Scenario s = parseScenario(kMinimal + R"(
+perception:
+  enabled: on
+  camera: {width_px: 80, height_px: 60, fov_deg: 100, range_m: 4, rate_hz: 10,
+           noise_stddev_m: 0.01, noise_stddev_per_m: 0.002}
+  fusion: {hit_log_odds: 0.9, miss_log_odds: -0.3, min_log_odds: -1.5, max_log_odds: 3,
+           occupied_threshold_log_odds: 0.7, unknown: occupied, pixel_stride: 1,
+           hit_overrides_free: off, occupied_clear_radius_m: 0.05, esdf_margin_m: 1.5}
+  initial_scan_frames: 6
+  max_yaw_rate_dps: 90
+  yaw_lookahead_s: 0.5
+)",
+                                   "p.yaml");
+  const PerceptionSpec& p = s.perception;
+  EXPECT_TRUE(p.enabled);
+  EXPECT_EQ(p.camera.width_px, 80);
+  EXPECT_EQ(p.camera.height_px, 60);
+  EXPECT_DOUBLE_EQ(p.camera.horizontal_fov_deg, 100.0);
+  EXPECT_DOUBLE_EQ(p.camera.max_range_m, 4.0);
+  EXPECT_DOUBLE_EQ(p.camera.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(p.camera.noise_stddev_m, 0.01);
+  EXPECT_DOUBLE_EQ(p.camera.noise_stddev_per_m, 0.002);
+  EXPECT_DOUBLE_EQ(p.fusion.hit_log_odds, 0.9);
+  EXPECT_DOUBLE_EQ(p.fusion.miss_log_odds, -0.3);
+  EXPECT_DOUBLE_EQ(p.fusion.min_log_odds, -1.5);
+  EXPECT_DOUBLE_EQ(p.fusion.max_log_odds, 3.0);
+  EXPECT_DOUBLE_EQ(p.fusion.occupied_threshold_log_odds, 0.7);
+  EXPECT_EQ(p.fusion.unknown_policy, perception::UnknownPolicy::kOccupied);
+  EXPECT_EQ(p.fusion.pixel_stride, 1);
+  EXPECT_FALSE(p.fusion.hit_overrides_free);
+  EXPECT_DOUBLE_EQ(p.fusion.occupied_clear_radius_m, 0.05);
+  EXPECT_DOUBLE_EQ(p.fusion.esdf_margin_m, 1.5);
+  EXPECT_EQ(p.initial_scan_frames, 6);
+  EXPECT_DOUBLE_EQ(p.max_yaw_rate_dps, 90.0);
+  EXPECT_DOUBLE_EQ(p.yaw_lookahead_s, 0.5);
+  // A mapping without `enabled` means on; the defaults match the issue's camera.
+  const Scenario d = parseScenario(kMinimal + "perception: {initial_scan_frames: 1}\n", "p.yaml");
+  EXPECT_TRUE(d.perception.enabled);
+  EXPECT_EQ(d.perception.camera.width_px, 160);
+  EXPECT_EQ(d.perception.camera.height_px, 120);
+  EXPECT_DOUBLE_EQ(d.perception.camera.horizontal_fov_deg, 90.0);
+  EXPECT_DOUBLE_EQ(d.perception.camera.max_range_m, 5.0);
+  EXPECT_DOUBLE_EQ(d.perception.camera.rate_hz, 15.0);
+  EXPECT_EQ(d.perception.fusion.unknown_policy, perception::UnknownPolicy::kFree);
+}
+
+TEST(ScenarioLoader, PerceptionErrorsNameKeyAndAllowedRange) {
+  expectError(kMinimal + "perception: maybe\n", {"bad.yaml:", "perception", "allowed: on, off"});
+  expectError(kMinimal + "perception: {enabled: sometimes}\n",
+              {"perception.enabled", "allowed", "on"});
+  expectError(kMinimal + "perception: {camera: {fov_deg: 190}}\n",
+              {"bad.yaml:", "perception.camera.fov_deg", "190", "[1, 170]"});
+  expectError(kMinimal + "perception: {camera: {width_px: 2}}\n",
+              {"perception.camera.width_px", "allowed"});
+  expectError(kMinimal + "perception: {camera: {range_m: 0}}\n",
+              {"perception.camera.range_m", "allowed"});
+  expectError(kMinimal + "perception: {camera: {noise_stddev_m: -0.1}}\n",
+              {"perception.camera.noise_stddev_m", "allowed"});
+  expectError(kMinimal + "perception: {camera: {rate_hz: 1000}}\n",
+              {"perception.camera.rate_hz", "allowed"});
+  expectError(
+      kMinimal + "simulation: {control_rate_hz: 100}\nperception: {camera: {rate_hz: 150}}\n",
+      {"perception.camera.rate_hz", "control_rate_hz"});
+  expectError(kMinimal + "perception: {camera: {fov: 90}}\n",
+              {"perception.camera.fov", "unknown key", "fov_deg"});
+  expectError(kMinimal + "perception: {fusion: {unknown: maybe}}\n",
+              {"perception.fusion.unknown", "free, occupied"});
+  expectError(kMinimal + "perception: {fusion: {miss_log_odds: 0.5}}\n",
+              {"perception.fusion.miss_log_odds", "allowed"});
+  expectError(kMinimal + "perception: {fusion: {occupied_threshold_log_odds: 4}}\n",
+              {"perception.fusion.occupied_threshold_log_odds", "max_log_odds"});
+  expectError(kMinimal + "perception: {fusion: {pixel_stride: 0}}\n",
+              {"perception.fusion.pixel_stride", "allowed"});
+  expectError(kMinimal + "perception: {initial_scan_frames: 0}\n",
+              {"perception.initial_scan_frames", "[1, 36]"});
+  expectError(kMinimal + "perception: {camera: 5}\n", {"perception.camera", "mapping"});
+}
+
 TEST(ScenarioLoader, YamlSyntaxErrorHasLine) {
   expectError("map: {bounds: [1, 2\nagents: 3\n", {"YAML syntax error"});
 }

@@ -17,6 +17,7 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
   c.scenario = first.scenario;
   c.delay_ms = first.delay_ms;
   c.mode = first.mode;
+  c.perception = first.perception;
   c.delta_dc_ms = first.delta_dc_ms;
   c.num_agents = first.num_agents;
   c.n = static_cast<int>(runs.size());
@@ -67,7 +68,7 @@ std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records) {
   for (const RunRecord& r : records) {
     if (!group.empty() &&
         !(r.scenario == group.front()->scenario && r.delay_ms == group.front()->delay_ms &&
-          r.mode == group.front()->mode)) {
+          r.mode == group.front()->mode && r.perception == group.front()->perception)) {
       cells.push_back(finishCell(group));
       group.clear();
     }
@@ -105,18 +106,20 @@ void writeTableMd(const std::string& path, const std::string& title,
     if (c.scenario != scenario) {
       scenario = c.scenario;
       out << fmt::format("\n## {} ({} drones)\n\n", c.scenario, c.num_agents);
-      out << "| delay ms | mode | δ_DC ms | n | collision-free % [95% CI] | stops | travel time s "
+      out << "| delay ms | mode | perception | δ_DC ms | n | collision-free % [95% CI] | stops | "
+             "travel time s "
              "| "
              "compute median ms | compute p99 ms | obstacle-free % | at goal % | min dist m | "
              "DC failures/run | RTF | peak RSS MB |\n";
-      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     out << fmt::format(
-        "| {:g} | {} | {:g} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | {:.1f} "
+        "| {:g} | {} | {} | {:g} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | "
+        "{:.1f} "
         "| "
         "{:.2f} | {} |\n",
-        c.delay_ms, c.mode, c.delta_dc_ms, c.n, pct(c.collision_free_rate), meanCi(c.stops, 3),
-        meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
+        c.delay_ms, c.mode, c.perception, c.delta_dc_ms, c.n, pct(c.collision_free_rate),
+        meanCi(c.stops, 3), meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
         100 * c.obstacle_free_rate.estimate, 100 * c.reached_rate.estimate,
         c.min_distance_m ? fmt::format("{:.3f}", *c.min_distance_m) : "-",
         c.delay_check_failures_mean, c.real_time_factor_mean,

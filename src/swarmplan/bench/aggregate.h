@@ -1,5 +1,5 @@
-// Aggregates per (scenario, delay, mode) cell, in the shape of the paper's Table I, and the
-// Markdown table DIR/table.md.
+// Aggregates per (scenario, delay, mode, perception) cell, in the shape of the paper's Table I, and
+// the Markdown table DIR/table.md.
 #pragma once
 
 #include <optional>
@@ -15,6 +15,7 @@ struct CellAggregate {
   std::string scenario;
   double delay_ms = 0.0;
   std::string mode;
+  std::string perception;    ///< on | off
   double delta_dc_ms = 0.0;  ///< δ_DC of the cell's first run
   int num_agents = 0;
   int n = 0;                       ///< runs
@@ -36,8 +37,8 @@ struct CellAggregate {
 /// Groups `records` (sorted as collectRuns returns them) into cells, in the same order.
 std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records);
 
-/// Writes table.md: one table per scenario, rows per (delay, mode); `title` heads the file.
-/// Throws std::runtime_error when the file cannot be written.
+/// Writes table.md: one table per scenario, rows per (delay, mode, perception); `title` heads the
+/// file. Throws std::runtime_error when the file cannot be written.
 void writeTableMd(const std::string& path, const std::string& title,
                   const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records);
 

@@ -12,10 +12,11 @@ namespace swarmplan::bench {
 std::string delayLabel(double delay_ms) { return fmt::format("{}", delay_ms); }
 
 std::string runDir(const std::string& out_dir, const std::string& scenario, swarm::DelayMode mode,
-                   double delay_ms, int trial) {
-  return (std::filesystem::path(out_dir) / "runs" / scenario / swarm::toString(mode) /
-          fmt::format("delay_{}ms", delayLabel(delay_ms)) / fmt::format("trial_{}", trial))
-      .string();
+                   double delay_ms, int trial, std::optional<bool> perception) {
+  std::filesystem::path p = std::filesystem::path(out_dir) / "runs" / scenario /
+                            swarm::toString(mode) / fmt::format("delay_{}ms", delayLabel(delay_ms));
+  if (perception) p /= *perception ? "perception_on" : "perception_off";
+  return (p / fmt::format("trial_{}", trial)).string();
 }
 
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
@@ -29,31 +30,39 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
     }
   }
   const int n = trials > 0 ? trials : suite.trials;
+  // No perception axis: one pass that keeps the scenario's own setting.
+  std::vector<std::optional<bool>> perception;
+  for (const bool p : suite.perception) perception.emplace_back(p);
+  if (perception.empty()) perception.emplace_back(std::nullopt);
   std::vector<RunSpec> runs;
   for (std::size_t si = 0; si < scenarios.size(); ++si) {
     const config::Scenario& sc = scenarios[si];
     for (std::size_t di = 0; di < suite.delays_ms.size(); ++di) {
       for (const swarm::DelayMode mode : suite.modes) {
-        for (int t = 0; t < n; ++t) {
-          RunSpec r;
-          r.scenario_index = si;
-          r.scenario = sc.name;
-          r.mode = mode;
-          r.delay_ms = suite.delays_ms[di];
-          r.trial = t;
-          r.overrides.mode = mode;
-          r.overrides.delay_ms = suite.delays_ms[di];
-          if (!suite.delta_dc_ms.empty()) r.overrides.delta_dc_ms = suite.delta_dc_ms[di];
-          r.overrides.seed = static_cast<std::uint64_t>(t);
-          if (suite.vary_map_seed && sc.map.generator) {
-            r.overrides.map_seed = sc.map.generator->seed + static_cast<std::uint64_t>(t);
+        for (const std::optional<bool> per : perception) {
+          for (int t = 0; t < n; ++t) {
+            RunSpec r;
+            r.scenario_index = si;
+            r.scenario = sc.name;
+            r.mode = mode;
+            r.delay_ms = suite.delays_ms[di];
+            r.trial = t;
+            r.perception = per;
+            r.overrides.perception = per;
+            r.overrides.mode = mode;
+            r.overrides.delay_ms = suite.delays_ms[di];
+            if (!suite.delta_dc_ms.empty()) r.overrides.delta_dc_ms = suite.delta_dc_ms[di];
+            r.overrides.seed = static_cast<std::uint64_t>(t);
+            if (suite.vary_map_seed && sc.map.generator) {
+              r.overrides.map_seed = sc.map.generator->seed + static_cast<std::uint64_t>(t);
+            }
+            r.overrides.compute = suite.compute;
+            r.overrides.time_limit_s = suite.time_limit_s;
+            r.full_outputs = suite.write_states == StatesPolicy::kAll ||
+                             (suite.write_states == StatesPolicy::kSample && t == 0);
+            r.run_dir = runDir(out_dir, sc.name, mode, r.delay_ms, t, per);
+            runs.push_back(std::move(r));
           }
-          r.overrides.compute = suite.compute;
-          r.overrides.time_limit_s = suite.time_limit_s;
-          r.full_outputs = suite.write_states == StatesPolicy::kAll ||
-                           (suite.write_states == StatesPolicy::kSample && t == 0);
-          r.run_dir = runDir(out_dir, sc.name, mode, r.delay_ms, t);
-          runs.push_back(std::move(r));
         }
       }
     }

@@ -1,5 +1,6 @@
-// The runs of a suite: one RunSpec per (scenario, mode, delay, trial), with its seeds, overrides
-// and run directory DIR/runs/<scenario>/<mode>/delay_<X>ms/trial_<i>.
+// The runs of a suite: one RunSpec per (scenario, mode, delay, [perception,] trial), with its
+// seeds, overrides and run directory DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]
+// trial_<i>.
 #pragma once
 
 #include <cstdint>
@@ -18,21 +19,23 @@ struct RunSpec {
   std::string scenario;            ///< scenario name (directory name)
   swarm::DelayMode mode = swarm::DelayMode::kCdd;
   double delay_ms = 0.0;
-  int trial = 0;                ///< 0-based
-  run::RunOverrides overrides;  ///< mode, delay, δ_DC, seeds, compute model, time limit
-  bool full_outputs = false;    ///< states.csv, trajectories.jsonl and flight.png too
+  std::optional<bool> perception;  ///< set when the suite has a perception axis
+  int trial = 0;                   ///< 0-based
+  run::RunOverrides overrides;     ///< mode, delay, δ_DC, seeds, compute model, time limit
+  bool full_outputs = false;       ///< states.csv, trajectories.jsonl and flight.png too
   std::string run_dir;
 };
 
 /// "50" for 50 ms, "12.5" for 12.5 ms: the X of delay_<X>ms.
 std::string delayLabel(double delay_ms);
-/// DIR/runs/<scenario>/<mode>/delay_<X>ms/trial_<i>.
+/// DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]trial_<i>.
 std::string runDir(const std::string& out_dir, const std::string& scenario, swarm::DelayMode mode,
-                   double delay_ms, int trial);
+                   double delay_ms, int trial, std::optional<bool> perception = std::nullopt);
 
-/// All runs in grid order (scenario, delay, mode, trial). Trial i flies simulation seed i and, for
-/// generated forests with vary_map_seed, map seed (scenario's seed + i). `trials` overrides the
-/// suite's count when > 0. Throws config::ConfigError when two scenarios share a name.
+/// All runs in grid order (scenario, delay, mode, perception, trial). Trial i flies simulation seed
+/// i and, for generated forests with vary_map_seed, map seed (scenario's seed + i). `trials`
+/// overrides the suite's count when > 0. Throws config::ConfigError when two scenarios share a
+/// name.
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                                 const std::string& out_dir, int trials);
 

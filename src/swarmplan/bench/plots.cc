@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <tuple>
 
 #include "swarmplan/bench/results.h"
 #include "swarmplan/viz/chart.h"
@@ -19,16 +20,28 @@ viz::Rgb modeColor(const std::string& mode) {
   return {0.5, 0.5, 0.5};
 }
 
+/// The mode's colour, darker for the runs with perception on.
+viz::Rgb cellColor(const CellAggregate& c) {
+  viz::Rgb col = modeColor(c.mode);
+  if (c.perception == "on") col = {0.55 * col.r, 0.55 * col.g, 0.55 * col.b};
+  return col;
+}
+
+/// "cdd", or "cdd perception" for the runs with perception on.
+std::string cellLabel(const CellAggregate& c) {
+  return c.perception == "on" ? c.mode + " perception" : c.mode;
+}
+
 using Metric = std::function<Interval(const CellAggregate&)>;
 
-/// One series per mode of the scenario's cells: metric against delay.
+/// One series per (mode, perception) of the scenario's cells: metric against delay.
 std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& cells,
                                       const Metric& metric) {
-  std::map<std::pair<int, std::string>, viz::Series> by_mode;
+  std::map<std::tuple<int, std::string, std::string>, viz::Series> by_mode;
   for (const CellAggregate* c : cells) {
-    auto& s = by_mode[{modeRank(c->mode), c->mode}];
-    s.label = c->mode;
-    s.color = modeColor(c->mode);
+    auto& s = by_mode[{modeRank(c->mode), c->mode, c->perception}];
+    s.label = cellLabel(*c);
+    s.color = cellColor(*c);
     const Interval i = metric(*c);
     s.x.push_back(c->delay_ms);
     s.y.push_back(i.estimate);
@@ -81,13 +94,13 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
 
     std::vector<const CellAggregate*> ordered = sc;
     std::stable_sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) {
-      return std::make_pair(modeRank(a->mode), a->delay_ms) <
-             std::make_pair(modeRank(b->mode), b->delay_ms);
+      return std::make_tuple(modeRank(a->mode), a->perception, a->delay_ms) <
+             std::make_tuple(modeRank(b->mode), b->perception, b->delay_ms);
     });
     std::vector<viz::Box> boxes;
     for (const CellAggregate* c : ordered) {
-      boxes.push_back(viz::boxOf(fmt::format("{} {}ms", c->mode, c->delay_ms), c->mode,
-                                 modeColor(c->mode), c->compute_ms_run_medians));
+      boxes.push_back(viz::boxOf(fmt::format("{} {}ms", cellLabel(*c), c->delay_ms), cellLabel(*c),
+                                 cellColor(*c), c->compute_ms_run_medians));
     }
     o.title = fmt::format("{}: replan compute time, per-run median (min/quartiles/max)", scenario);
     o.x_label = "mode and delay";

@@ -30,6 +30,9 @@ RunRecord recordFrom(const nlohmann::json& j, const fs::path& dir, const fs::pat
   RunRecord r;
   r.scenario = j.value("scenario", std::string());
   r.mode = j.value("mode", std::string());
+  const bool perceived = j.contains("perception") && j["perception"].is_object() &&
+                         j["perception"].value("enabled", false);
+  r.perception = perceived ? "on" : "off";
   r.delay_ms = numberOr(j, "delay_ms", 0.0);
   r.delta_dc_ms = numberOr(j, "delta_dc_ms", 0.0);
   r.trial = trialOf(j, dir);
@@ -98,8 +101,9 @@ std::vector<RunRecord> collectRuns(const std::string& out_dir) {
     records.push_back(recordFrom(j, e.path().parent_path(), root));
   }
   std::sort(records.begin(), records.end(), [](const RunRecord& a, const RunRecord& b) {
-    return std::make_tuple(a.scenario, a.delay_ms, modeRank(a.mode), a.mode, a.trial) <
-           std::make_tuple(b.scenario, b.delay_ms, modeRank(b.mode), b.mode, b.trial);
+    return std::make_tuple(a.scenario, a.delay_ms, modeRank(a.mode), a.mode, a.perception,
+                           a.trial) <
+           std::make_tuple(b.scenario, b.delay_ms, modeRank(b.mode), b.mode, b.perception, b.trial);
   });
   return records;
 }
@@ -107,18 +111,20 @@ std::vector<RunRecord> collectRuns(const std::string& out_dir) {
 void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& records) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
-  out << "scenario,mode,delay_ms,delta_dc_ms,trial,seed,map_seed,num_agents,collision_free,"
+  out << "scenario,mode,perception,delay_ms,delta_dc_ms,trial,seed,map_seed,num_agents,collision_"
+         "free,"
          "obstacle_collision_free,all_reached_goal,mean_travel_time_s,mean_stops,"
          "compute_ms_median,compute_ms_p99,min_inter_agent_distance_m,delay_check_failures,"
          "replans,sim_time_s,wall_time_s,real_time_factor,peak_rss_mb,compute_model,git_commit,"
          "run_dir\n";
   for (const auto& r : records) {
     out << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.3f},{:.3f},{:.3f}"
+        "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.3f},{:.3f},{:."
+        "3f}"
         ","
         "{},{},{},{}\n",
-        csvField(r.scenario), r.mode, r.delay_ms, r.delta_dc_ms, r.trial, r.seed, r.map_seed,
-        r.num_agents, r.collision_free ? 1 : 0, r.obstacle_collision_free ? 1 : 0,
+        csvField(r.scenario), r.mode, r.perception, r.delay_ms, r.delta_dc_ms, r.trial, r.seed,
+        r.map_seed, r.num_agents, r.collision_free ? 1 : 0, r.obstacle_collision_free ? 1 : 0,
         r.all_reached_goal ? 1 : 0, r.mean_travel_time_s, r.mean_stops, r.compute_ms_median,
         r.compute_ms_p99,
         r.min_inter_agent_distance_m ? fmt::format("{:.4f}", *r.min_inter_agent_distance_m) : "",

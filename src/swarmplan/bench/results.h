@@ -10,7 +10,8 @@ namespace swarmplan::bench {
 
 struct RunRecord {
   std::string scenario;
-  std::string mode;  ///< none | all | cdd
+  std::string mode;        ///< none | all | cdd
+  std::string perception;  ///< on | off (summary "perception.enabled"; off when absent)
   double delay_ms = 0.0;
   double delta_dc_ms = 0.0;  ///< δ_DC used (0 in mode none)
   int trial = 0;
@@ -37,7 +38,7 @@ struct RunRecord {
 };
 
 /// Reads every DIR/runs/**/summary.json (unreadable ones are reported on stderr and skipped),
-/// sorted by scenario, delay, mode (none, all, cdd, then others) and trial.
+/// sorted by scenario, delay, mode (none, all, cdd, then others), perception (off, on) and trial.
 std::vector<RunRecord> collectRuns(const std::string& out_dir);
 
 /// Order of modes in tables and plots: none, all, cdd, then alphabetical.

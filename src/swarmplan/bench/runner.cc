@@ -27,8 +27,10 @@ double nowS() {
 }
 
 std::string runLabel(const Suite& suite, const RunSpec& r) {
-  return fmt::format("{} {} {} {}ms trial {}", suite.name, r.scenario, swarm::toString(r.mode),
-                     delayLabel(r.delay_ms), r.trial);
+  return fmt::format("{} {} {} {}ms{} trial {}", suite.name, r.scenario, swarm::toString(r.mode),
+                     delayLabel(r.delay_ms),
+                     r.perception ? (*r.perception ? " perception on" : " perception off") : "",
+                     r.trial);
 }
 
 /// "ok", or "ok [collision, obstacle collision, not all at goal]" from a run's summary.

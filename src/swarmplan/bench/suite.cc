@@ -129,6 +129,22 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
           numberAt(dc[i], source, fmt::format("delta_dc_ms[{}]", i), 0, 100000));
     }
   }
+  const YAML::Node per = r.node("perception");
+  if (per.IsDefined() && !per.IsNull()) {
+    if (!per.IsSequence() || per.size() == 0) {
+      r.fail("perception", "expected a non-empty list of on | off");
+    }
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < per.size(); ++i) {
+      const std::string path = fmt::format("perception[{}]", i);
+      const std::string v = scalarAt(per[i], source, path);
+      if (v != "on" && v != "off") {
+        failAt(source, per[i], path, fmt::format("'{}' is not allowed (allowed: on, off)", v));
+      }
+      if (!seen.insert(v).second) failAt(source, per[i], path, fmt::format("'{}' twice", v));
+      s.perception.push_back(v == "on");
+    }
+  }
   s.trials = r.getInt("trials", s.trials, 1, 100000);
   if (r.has("vary_map_seed")) {
     const YAML::Node v = r.node("vary_map_seed");

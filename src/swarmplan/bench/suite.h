@@ -1,4 +1,5 @@
-// A benchmark suite (configs/bench/*.yaml): the grid scenarios x modes x delays x trials that
+// A benchmark suite (configs/bench/*.yaml): the grid scenarios x modes x delays [x perception]
+// x trials that
 // `swarmplan bench` flies, and how each trial is seeded. See README.md "Benchmark suites".
 #pragma once
 
@@ -25,6 +26,9 @@ struct Suite {
   std::vector<double> delays_ms;        ///< one-way network delay per cell, ms
   /// δ_DC per delay (parallel to delays_ms), ms; empty: the scenario's rule (max delay + 50 ms).
   std::vector<double> delta_dc_ms;
+  /// Perception per cell (true: on), the suite key `perception: [off, on]`; empty: no axis, every
+  /// run flies the scenario's own perception setting.
+  std::vector<bool> perception;
   int trials = 10;            ///< runs per (scenario, mode, delay) cell
   bool vary_map_seed = true;  ///< trial i flies forest seed base + i (base: the scenario's seed)
   config::ComputeModel compute = config::ComputeModel::kMeasured;  ///< planning time charged

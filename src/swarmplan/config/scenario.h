@@ -10,6 +10,8 @@
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/forest_generator.h"
 #include "swarmplan/map/obstacles.h"
+#include "swarmplan/perception/depth_camera.h"
+#include "swarmplan/perception/fused_map.h"
 #include "swarmplan/swarm/delay_mode.h"
 
 namespace swarmplan::config {
@@ -87,6 +89,21 @@ struct SimulationSpec {
   std::uint64_t seed = 1;
 };
 
+/// perception: every drone senses the forest with its own depth camera and plans in the map it
+/// fused (off: every planner shares the ground-truth map). See README.md "Perception".
+struct PerceptionSpec {
+  bool enabled = false;                   ///< perception.enabled (or `perception: on|off`)
+  perception::DepthCameraOptions camera;  ///< perception.camera
+  /// perception.fusion; inflation_m is not read (it follows vehicle.radius_m +
+  /// planner.safety_margin_m, like the ground-truth map's inflation).
+  perception::FusedMapOptions fusion;
+  /// Frames rendered at the start before the first plan, at yaws evenly spread over 360 degrees
+  /// from the initial heading (1: only the frame along the heading).
+  int initial_scan_frames = 4;
+  double max_yaw_rate_dps = 120.0;  ///< heading follows the direction of travel at most this fast
+  double yaw_lookahead_s = 0.3;  ///< heading of the committed trajectory's velocity this far ahead
+};
+
 struct Scenario {
   std::string name;         ///< scenario name (defaults to the file stem)
   std::string source_file;  ///< where it was loaded from
@@ -96,11 +113,13 @@ struct Scenario {
   NetworkSpec network;
   PlannerSpec planner;
   SimulationSpec simulation;
+  PerceptionSpec perception;
   /// The world built from `map` (generator + explicit obstacles), filled by loadScenario.
   map::WorldMap world;
 };
 
 std::string toString(JitterKind kind);
 std::string toString(ComputeModel model);
+std::string toString(perception::UnknownPolicy policy);
 
 }  // namespace swarmplan::config

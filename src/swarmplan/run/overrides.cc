@@ -20,6 +20,12 @@ config::ComputeModel parseComputeModel(const std::string& text) {
   throw UsageError(fmt::format("unknown compute model '{}' (allowed: fixed, measured)", text));
 }
 
+bool parseOnOff(const std::string& text, const std::string& what) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw UsageError(fmt::format("unknown {} value '{}' (allowed: on, off)", what, text));
+}
+
 void applyOverrides(config::Scenario& s, const RunOverrides& o) {
   if (o.mode) s.planner.mode = *o.mode;
   if (o.delay_ms) s.network.delay_ms = *o.delay_ms;
@@ -28,6 +34,7 @@ void applyOverrides(config::Scenario& s, const RunOverrides& o) {
   if (o.seed) s.simulation.seed = *o.seed;
   if (o.compute) s.simulation.compute_model = *o.compute;
   if (o.time_limit_s) s.simulation.time_limit_s = *o.time_limit_s;
+  if (o.perception) s.perception.enabled = *o.perception;
   if (o.map_seed && s.map.generator && s.map.generator->seed != *o.map_seed) {
     s.map.generator->seed = *o.map_seed;
     s.world = config::buildWorld(s);
@@ -45,6 +52,7 @@ nlohmann::json toJson(const RunOverrides& o) {
   if (o.map_seed) j["map_seed"] = *o.map_seed;
   if (o.compute) j["compute_model"] = config::toString(*o.compute);
   if (o.time_limit_s) j["time_limit_s"] = *o.time_limit_s;
+  if (o.perception) j["perception"] = *o.perception ? "on" : "off";
   return j;
 }
 

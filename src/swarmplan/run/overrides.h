@@ -1,5 +1,6 @@
 // Per-run overrides of a loaded scenario (what `swarmplan sim` flags and benchmark cells change):
-// delay-handling mode, network delay and jitter, δ_DC, seeds, compute model and time limit.
+// delay-handling mode, network delay and jitter, δ_DC, seeds, compute model, time limit and
+// perception on/off.
 #pragma once
 
 #include <cstdint>
@@ -21,12 +22,16 @@ struct RunOverrides {
   std::optional<std::uint64_t> map_seed;        ///< map.generator.seed (forests only)
   std::optional<config::ComputeModel> compute;  ///< simulation.compute_model
   std::optional<double> time_limit_s;           ///< simulation.time_limit_s, s
+  std::optional<bool> perception;               ///< perception.enabled
 };
 
 /// "none" | "all" | "cdd" -> DelayMode; throws UsageError naming the value otherwise.
 swarm::DelayMode parseDelayMode(const std::string& text);
 /// "fixed" | "measured" -> ComputeModel; throws UsageError naming the value otherwise.
 config::ComputeModel parseComputeModel(const std::string& text);
+
+/// "on" | "off" -> true | false; throws UsageError naming the value otherwise.
+bool parseOnOff(const std::string& text, const std::string& what);
 
 /// Applies the overrides; rebuilds the world (and re-validates starts and goals) when the map
 /// seed changes a generated forest. Throws config::ConfigError when the new forest cannot be

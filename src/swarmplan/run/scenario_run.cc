@@ -11,6 +11,7 @@
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/stats.h"
 #include "swarmplan/map/map_json.h"
+#include "swarmplan/run/perception_run.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/viz/top_view.h"
 
@@ -177,11 +178,25 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   const planner::PlannerOptions popt = plannerOptions(s);
   std::vector<std::unique_ptr<planner::Planner>> planners;
   std::vector<sim::SwarmMember> members;
+  std::vector<const perception::DronePerception*> sensing;  // owned by the members
   for (const auto& spec : s.agents) {
-    planners.push_back(
-        std::make_unique<planner::Planner>(popt, maps.inflated.get(), maps.esdf.get(),
-                                           fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
     sim::SwarmMember m;
+    // Perception off: every planner shares the ground truth. On: each plans on its own map.
+    const map::OccupancyGrid* inflated = maps.inflated.get();
+    const map::DistanceField* field = maps.esdf.get();
+    if (s.perception.enabled) {
+      auto sensor = std::make_unique<perception::DronePerception>(
+          dronePerceptionOptions(s, spec.id), &s.world.obstacles, s.world.bounds,
+          s.world.resolution_m, wallSeconds);
+      inflated = &sensor->map().inflated();
+      field = &sensor->map().esdf();
+      sensing.push_back(sensor.get());
+      m.sensor = std::move(sensor);
+      m.start_yaw_rad = initialYaw(s, spec.id);
+      m.heading = headingOptions(s);
+    }
+    planners.push_back(std::make_unique<planner::Planner>(
+        popt, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
     m.agent = std::make_unique<swarm::Agent>(agentOptions(s, spec.id), spec.start, 0.0,
                                              planners.back().get(), compute);
     m.vehicle.mass_kg = s.vehicle.mass_kg;
@@ -266,6 +281,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
                         {"copies_dropped", out.result.network.dropped},
                         {"max_delay_ms", out.result.network.max_delay_s * 1e3}};
   summary["metrics_rate_hz"] = s.simulation.control_rate_hz;
+  summary["perception"] = perceptionSummary(s, sensing, maps.esdf->grid());
   out.summary = summary;
 
   if (!options.out_dir.empty()) {
@@ -275,8 +291,10 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     if (!sj) throw std::runtime_error(fmt::format("cannot write {}/summary.json", options.out_dir));
     if (options.write_picture) {
       drawFlight(s, recorder.paths, options.out_dir + "/flight.png",
-                 fmt::format("{} | mode {} | delay {} ms | seed {} | collision-free {}", s.name,
-                             swarm::toString(s.planner.mode), s.network.delay_ms, s.simulation.seed,
+                 fmt::format("{} | mode {} | delay {} ms | seed {} | perception {} | "
+                             "collision-free {}",
+                             s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
+                             s.simulation.seed, s.perception.enabled ? "on" : "off",
                              out.result.metrics.collisionFree() ? "yes" : "NO"));
     }
   }

@@ -18,7 +18,8 @@
 
 namespace swarmplan::run {
 
-/// The maps every planner of a run shares (ground truth).
+/// The ground-truth maps: shared by every planner with perception off; with perception on, each
+/// drone plans on its own fused map and these only score the maps (summary "perception").
 struct WorldMaps {
   std::unique_ptr<map::OccupancyGrid> inflated;  ///< obstacles inflated by radius + margin
   std::unique_ptr<map::Esdf> esdf;               ///< ESDF of the obstacles (not inflated)

@@ -1,5 +1,6 @@
 #include "swarmplan/sim/swarm_world.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "swarmplan/common/check.h"
@@ -30,15 +31,23 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
   vopt.control_rate_hz = options_.control_rate_hz;
 
   std::vector<VehicleSimulator> vehicles;
+  std::vector<HeadingReference> headings;
   std::vector<Vec3> goals;
   std::vector<double> radii;
+  std::vector<std::int64_t> frames(n, 0);  // frames sensed after initialize()
   vehicles.reserve(n);
   for (const auto& m : members_) {
     QuadState s;
     s.position = m.start;
+    s.rotation = Eigen::AngleAxisd(m.start_yaw_rad, Vec3::UnitZ()).toRotationMatrix();
     vehicles.emplace_back(m.vehicle, options_.controller, s, 0.0, vopt);
+    headings.emplace_back(m.heading.value_or(HeadingOptions{}), m.start_yaw_rad);
     goals.push_back(m.agent->options().goal);
     radii.push_back(m.agent->options().radius_m);
+    if (m.sensor) {
+      SP_CHECK(m.sensor->periodS() > 0.0, "sensor period {} s must be > 0", m.sensor->periodS());
+      m.sensor->initialize(0.0, s);
+    }
   }
   analysis::MetricsAccumulator metrics(goals, radii, obstacles_, options_.metrics);
   SwarmRunResult result;
@@ -68,6 +77,15 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
     if (progress && k % static_cast<std::int64_t>(options_.control_rate_hz) == 0) progress(t);
 
     for (std::size_t i = 0; i < n; ++i) {
+      OnboardSensor* sensor = members_[i].sensor.get();
+      // Frame f is due at f * period (frame 0 is the initial scan); within half a control period.
+      if (sensor != nullptr &&
+          t + 0.5 * h >= static_cast<double>(frames[i] + 1) * sensor->periodS()) {
+        sensor->sense(t, vehicles[i].state());
+        ++frames[i];
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
       inbox.clear();
       for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
       for (auto& msg : members_[i].agent->step(t, inbox)) {
@@ -77,7 +95,13 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const FlatReference ref = flatReference(members_[i].agent->committed(), t);
+      const traj::UniformBspline& committed = members_[i].agent->committed();
+      FlatReference ref = flatReference(committed, t, headings[i].yaw());
+      if (members_[i].heading) {
+        ref.yaw_rate =
+            headings[i].rateTowards(committed.velocity(t + members_[i].heading->lookahead_s));
+        headings[i].advance(ref.yaw_rate, h);
+      }
       result.jerk_integral_m2ps5[i] += ref.jerk.squaredNorm() * h;
       result.max_tracking_error_m[i] = std::max(
           result.max_tracking_error_m[i], (vehicles[i].state().position - ref.position).norm());

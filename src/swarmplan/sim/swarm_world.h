@@ -5,15 +5,23 @@
 // Each control period at time t: (1) every drone receives the messages due by t, steps its
 // agent and broadcasts what it publishes; (2) every vehicle tracks its committed trajectory for
 // one period; (3) metrics see the states at t + h. States are logged at the log rate.
+//
+// Optional per drone: an on-board sensor (SwarmMember::sensor) is initialized before the first
+// step and then senses at its own period from the vehicle's actual state, before the agent steps
+// (so a plan at t sees the frame of t); and a heading reference (SwarmMember::heading) turns the
+// yaw towards the direction of travel instead of holding the start yaw.
 #pragma once
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "swarmplan/analysis/flight_metrics.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/comm/sim_network.h"
+#include "swarmplan/sim/heading_reference.h"
+#include "swarmplan/sim/onboard_sensor.h"
 #include "swarmplan/sim/quadrotor_dynamics.h"
 #include "swarmplan/sim/se3_controller.h"
 #include "swarmplan/swarm/agent.h"
@@ -32,6 +40,11 @@ struct SwarmMember {
   std::unique_ptr<swarm::Agent> agent;
   VehicleParams vehicle;
   Vec3 start = Vec3::Zero();
+  double start_yaw_rad = 0.0;  ///< initial heading; the yaw reference when `heading` is unset
+  /// Set: the yaw reference turns towards the committed trajectory's direction of travel.
+  std::optional<HeadingOptions> heading;
+  /// Set: sensed at sensor->periodS() from the drone's simulated state (e.g. its own map).
+  std::unique_ptr<OnboardSensor> sensor;
 };
 
 /// Receives what a run produces, as it happens.

@@ -1,0 +1,85 @@
+// One drone's own perception in the simulator: its depth camera renders the ground-truth
+// obstacles from the drone's simulated pose, each frame is fused into the drone's FusedMap and the
+// local ESDF and inflated grid are brought up to date, so the drone's planner plans on what it
+// has seen (FusedMap::inflated() for the front end, FusedMap::esdf() for optimization + CHECK).
+//
+// Mount: at the body centre, stabilised in roll and pitch (a gimbal), looking along the body's
+// actual yaw (heading of the body x axis projected on the horizontal plane). A level camera also
+// takes DepthCamera's fast column-wise rendering path.
+//
+// Start: initialize() renders `initial_scan_frames` frames at yaws spread evenly over 360 degrees
+// from the initial heading, as a drone turning on the spot before take-off, so the first plan is
+// not made blind. Then one frame per camera period.
+//
+// Clock-free: wall time per frame (render, fuse, ESDF) is measured only through an injected clock.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "swarmplan/common/rng.h"
+#include "swarmplan/map/obstacles.h"
+#include "swarmplan/perception/depth_camera.h"
+#include "swarmplan/perception/fused_map.h"
+#include "swarmplan/sim/onboard_sensor.h"
+
+namespace swarmplan::perception {
+
+struct DronePerceptionOptions {
+  DepthCameraOptions camera;
+  FusedMapOptions fusion;
+  int initial_scan_frames = 4;  ///< >= 1; 1 renders only the frame along the initial heading
+  std::uint64_t noise_seed = 1;
+};
+
+/// Wall time of every frame (empty without a clock) and counters.
+struct DronePerceptionStats {
+  std::int64_t frames = 0;       ///< including the initial scan
+  std::int64_t scan_frames = 0;  ///< of which rendered by initialize()
+  std::vector<double> frame_ms;  ///< render + fuse + ESDF, one per frame
+  std::vector<double> render_ms;
+  std::vector<double> fuse_ms;
+  std::vector<double> esdf_ms;
+};
+
+/// Wall-clock reader in seconds.
+using PerceptionClock = std::function<double()>;
+
+/// Yaw of a body rotation: heading of its x axis projected on the horizontal plane.
+double yawOf(const Mat3& world_from_body);
+
+class DronePerception final : public sim::OnboardSensor {
+ public:
+  /// `obstacles` (what the camera sees) must outlive this object; the map covers `bounds` at
+  /// `resolution_m`. Throws UsageError on invalid camera or fusion options.
+  DronePerception(const DronePerceptionOptions& options,
+                  const std::vector<map::Obstacle>* obstacles, const map::Bounds& bounds,
+                  double resolution_m, PerceptionClock clock = {});
+
+  [[nodiscard]] double periodS() const override { return camera_.periodS(); }
+  void initialize(TimeS t0, const sim::QuadState& state) override;
+  void sense(TimeS t, const sim::QuadState& state) override;
+
+  /// Renders and fuses one frame from `position` looking along `yaw_rad` (level).
+  void frame(const Vec3& position, double yaw_rad);
+
+  [[nodiscard]] const FusedMap& map() const { return map_; }
+  [[nodiscard]] const DepthCamera& camera() const { return camera_; }
+  [[nodiscard]] const DronePerceptionStats& stats() const { return stats_; }
+  [[nodiscard]] const DronePerceptionOptions& options() const { return options_; }
+
+ private:
+  [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
+
+  DronePerceptionOptions options_;
+  const std::vector<map::Obstacle>* obstacles_;
+  map::Bounds bounds_;
+  DepthCamera camera_;
+  FusedMap map_;
+  Rng rng_;
+  PerceptionClock clock_;
+  DronePerceptionStats stats_;
+};
+
+}  // namespace swarmplan::perception

@@ -1,0 +1,123 @@
+// Drones fly forests they have never seen: with perception on every drone plans on the map its
+// own camera built, and the flights stay free of drone-drone and obstacle collisions (measured
+// against the true obstacles). Plus the summary's perception block and the CLI override.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli_test_util.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/scenario_run.h"
+#include "test_scale.h"
+
+namespace swarmplan {
+namespace {
+
+run::RunOutcome flyPerceiving(config::Scenario s, std::uint64_t map_seed, double delay_ms,
+                              const std::string& out = "") {
+  s.perception.enabled = true;
+  s.planner.mode = swarm::DelayMode::kCdd;
+  s.network.delay_ms = delay_ms;
+  s.simulation.seed = map_seed;
+  s.simulation.compute_model = config::ComputeModel::kFixed;
+  if (s.map.generator) {
+    s.map.generator->seed = map_seed;
+    s.world = config::buildWorld(s);
+  }
+  run::RunOptions o;
+  o.out_dir = out;
+  return run::runSimulation(s, o);
+}
+
+TEST(PerceptionSwarm, UnseenPaperForestsCollisionFree) {
+  const config::Scenario s =
+      config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
+  const int runs = testing::scaled(4, 1);
+  for (int i = 1; i <= runs; ++i) {
+    const auto r = flyPerceiving(s, static_cast<std::uint64_t>(i), 50.0);
+    SCOPED_TRACE(::testing::Message() << "map seed " << i);
+    EXPECT_TRUE(r.result.metrics.collisionFree())
+        << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+    EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+    EXPECT_TRUE(r.result.metrics.allReachedGoal());
+    const auto& p = r.summary["perception"];
+    ASSERT_TRUE(p["enabled"].get<bool>());
+    for (const auto& a : p["agents"]) {
+      // The drone mapped part of the forest (about a corridor along its flight), not all of it.
+      EXPECT_GT(a["known_fraction"].get<double>(), 0.02);
+      EXPECT_LT(a["known_fraction"].get<double>(), 0.9);
+      EXPECT_GT(a["occupied_voxels"].get<long>(), 50);
+      // Observed voxels that are truly occupied but believed free: a handful at most.
+      EXPECT_LT(a["false_free_voxels"].get<double>(),
+                0.02 * a["observed_true_occupied_voxels"].get<double>() + 5);
+    }
+  }
+}
+
+// Two drones swapping sides through a row of pillars they cannot see from the start.
+const char* kPillars = R"(
+name: pillars
+map:
+  bounds: {min: [-9, -4, 0], max: [9, 4, 2]}
+  obstacles:
+    - {type: cylinder, center: [0, 0], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
+    - {type: cylinder, center: [0, 1.8], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
+    - {type: cylinder, center: [0, -1.8], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
+    - {type: box, min: [3, -0.5, 0], max: [3.6, 0.5, 2]}
+    - {type: box, min: [-3.6, -0.5, 0], max: [-3, 0.5, 2]}
+agents:
+  - {start: [-8, 0.3, 1], goal: [8, 0.3, 1]}
+  - {start: [8, -0.3, 1], goal: [-8, -0.3, 1]}
+network: {delay_ms: 50}
+perception: {enabled: on, camera: {range_m: 4}}
+simulation: {time_limit_s: 40}
+)";
+
+TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {
+  const config::Scenario s = config::parseScenario(kPillars, "pillars.yaml");
+  const std::string dir = testing::tempDir("perception_summary");
+  const auto on = flyPerceiving(s, 3, 50.0, dir);
+  EXPECT_TRUE(on.result.metrics.collisionFree());
+  EXPECT_TRUE(on.result.metrics.obstacleCollisionFree());
+  EXPECT_TRUE(on.result.metrics.allReachedGoal());
+  std::ifstream in(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& p = j["perception"];
+  EXPECT_TRUE(p["enabled"].get<bool>());
+  EXPECT_DOUBLE_EQ(p["camera"]["range_m"].get<double>(), 4.0);
+  // 4 scan frames per drone, then 15 Hz over the simulated time.
+  const double expected = 2 * (4 + 15 * j["sim_time_s"].get<double>());
+  EXPECT_NEAR(p["frames"].get<double>(), expected, 2 * 1.0);
+  EXPECT_EQ(p["frame_ms"]["count"].get<double>(), p["frames"].get<double>());
+  EXPECT_GT(p["frame_ms"]["median"].get<double>(), 0.0);
+  EXPECT_GE(p["frame_ms"]["p99"].get<double>(), p["frame_ms"]["median"].get<double>());
+  ASSERT_EQ(p["agents"].size(), 2u);
+
+  config::Scenario off = s;
+  off.perception.enabled = false;
+  run::RunOptions o;
+  const auto r = run::runSimulation(off, o);
+  EXPECT_FALSE(r.summary["perception"]["enabled"].get<bool>());
+  EXPECT_FALSE(r.summary["perception"].contains("frames"));
+}
+
+TEST(PerceptionSwarm, CliPerceptionOverride) {
+  const std::string dir = testing::tempDir("cli_perception");
+  const std::string scen = dir + "/pillars.yaml";
+  std::ofstream(scen) << kPillars;
+  const auto off =
+      testing::runCli("sim " + scen + " --perception off --no-states --out " + dir + "/off");
+  ASSERT_EQ(off.exit_code, 0) << off.output;
+  EXPECT_NE(off.output.find("perception off"), std::string::npos) << off.output;
+  std::ifstream in(dir + "/off/summary.json");
+  EXPECT_FALSE(nlohmann::json::parse(in)["perception"]["enabled"].get<bool>());
+  const auto on =
+      testing::runCli("sim " + scen + " --perception on --no-states --out " + dir + "/on");
+  ASSERT_EQ(on.exit_code, 0) << on.output;
+  EXPECT_NE(on.output.find("perception: "), std::string::npos) << on.output;
+  EXPECT_EQ(testing::runCli("sim " + scen + " --perception maybe --out " + dir + "/x").exit_code,
+            2);
+}
+
+}  // namespace
+}  // namespace swarmplan
