@@ -164,6 +164,7 @@ class RecordingSensor final : public sim::OnboardSensor {
   void sense(TimeS t, const sim::QuadState& s) override {
     senses.push_back({t, s.position, perception::yawOf(s.rotation)});
   }
+  bool blocks(const traj::UniformBspline& /*trajectory*/, TimeS /*t*/) override { return false; }
   std::vector<Call> inits;
   std::vector<Call> senses;
   bool init_before_sense = true;

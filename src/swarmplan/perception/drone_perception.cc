@@ -1,5 +1,6 @@
 #include "swarmplan/perception/drone_perception.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -56,6 +57,19 @@ void DronePerception::initialize(TimeS /*t0*/, const sim::QuadState& state) {
 
 void DronePerception::sense(TimeS /*t*/, const sim::QuadState& state) {
   frame(state.position, yawOf(state.rotation));
+}
+
+bool DronePerception::blocks(const traj::UniformBspline& trajectory, TimeS t) {
+  const double end = trajectory.endTime();
+  const map::Esdf& field = map_.esdf();
+  for (double s = std::max(t, trajectory.startTime());; s += options_.check_step_s) {
+    const double at = std::min(s, end);
+    if (field.distance(trajectory.position(at)) < options_.required_clearance_m) {
+      ++stats_.blocked;
+      return true;
+    }
+    if (at >= end) return false;
+  }
 }
 
 }  // namespace swarmplan::perception

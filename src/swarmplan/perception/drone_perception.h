@@ -30,6 +30,9 @@ struct DronePerceptionOptions {
   DepthCameraOptions camera;
   FusedMapOptions fusion;
   int initial_scan_frames = 4;  ///< >= 1; 1 renders only the frame along the initial heading
+  /// blocks(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK margin).
+  double required_clearance_m = 0.22;
+  double check_step_s = 0.05;  ///< blocks() samples the trajectory this often
   std::uint64_t noise_seed = 1;
 };
 
@@ -37,6 +40,7 @@ struct DronePerceptionOptions {
 struct DronePerceptionStats {
   std::int64_t frames = 0;       ///< including the initial scan
   std::int64_t scan_frames = 0;  ///< of which rendered by initialize()
+  std::int64_t blocked = 0;      ///< blocks() answers true: the map changed under the trajectory
   std::vector<double> frame_ms;  ///< render + fuse + ESDF, one per frame
   std::vector<double> render_ms;
   std::vector<double> fuse_ms;
@@ -60,6 +64,9 @@ class DronePerception final : public sim::OnboardSensor {
   [[nodiscard]] double periodS() const override { return camera_.periodS(); }
   void initialize(TimeS t0, const sim::QuadState& state) override;
   void sense(TimeS t, const sim::QuadState& state) override;
+  /// True when the ESDF of the map is below required_clearance_m somewhere on `trajectory` in
+  /// [t, end] (sampled every check_step_s, and at the end).
+  [[nodiscard]] bool blocks(const traj::UniformBspline& trajectory, TimeS t) override;
 
   /// Renders and fuses one frame from `position` looking along `yaw_rad` (level).
   void frame(const Vec3& position, double yaw_rad);

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "swarmplan/common/stats.h"
+#include "swarmplan/run/scenario_run.h"
 
 namespace swarmplan::run {
 namespace {
@@ -51,6 +52,8 @@ perception::DronePerceptionOptions dronePerceptionOptions(const config::Scenario
   o.fusion = s.perception.fusion;
   o.fusion.inflation_m = s.vehicle.radius_m + s.planner.safety_margin_m;
   o.initial_scan_frames = s.perception.initial_scan_frames;
+  const planner::PlannerOptions popt = plannerOptions(s);  // the CHECK threshold
+  o.required_clearance_m = popt.radius_m + popt.obstacle_margin_m;
   o.noise_seed = (s.simulation.seed * 0x9E3779B97F4A7C15ULL) ^
                  (0xC0FFEEULL + 7919ULL * static_cast<std::uint64_t>(id));
   return o;
@@ -88,6 +91,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
     nlohmann::json a = mapQuality(drones[i]->map(), truth);
     a["id"] = i;
     a["frames"] = st.frames;
+    a["blocked_trajectories"] = st.blocked;
     agents.push_back(a);
   }
   return {{"enabled", true},

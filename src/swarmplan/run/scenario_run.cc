@@ -248,6 +248,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["late_plans"] = st.late_plans;
     j["delay_check_failures"] = st.delay_check_failures;
     j["commits"] = st.commits;
+    j["replan_requests"] = st.replan_requests;
     j["messages_rejected"] = agent.peers().rejected();
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];

@@ -4,6 +4,7 @@
 
 #include "swarmplan/common/types.h"
 #include "swarmplan/sim/quadrotor_dynamics.h"
+#include "swarmplan/traj/uniform_bspline.h"
 
 namespace swarmplan::sim {
 
@@ -16,6 +17,9 @@ class OnboardSensor {
   virtual void initialize(TimeS t0, const QuadState& state) = 0;
   /// One frame at simulated time t from the vehicle's actual state, before the agent steps at t.
   virtual void sense(TimeS t, const QuadState& state) = 0;
+  /// True when what was sensed so far says `trajectory` is unsafe from time t on (the simulator
+  /// then asks the agent to replan at once). Called after every sense().
+  [[nodiscard]] virtual bool blocks(const traj::UniformBspline& trajectory, TimeS t) = 0;
 };
 
 }  // namespace swarmplan::sim

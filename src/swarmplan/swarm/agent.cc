@@ -69,9 +69,18 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
     out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
     phase_ = AgentPhase::kIdle;
   }
-  if (phase_ == AgentPhase::kIdle && committedToGoal()) phase_ = AgentPhase::kDone;
+  if (phase_ == AgentPhase::kIdle && committedToGoal() && !replan_requested_) {
+    phase_ = AgentPhase::kDone;
+  }
   if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) startPlan(now);
   return out;
+}
+
+void Agent::requestReplan(TimeS now) {
+  ++stats_.replan_requests;
+  replan_requested_ = true;
+  next_replan_s_ = std::min(next_replan_s_, now);
+  if (phase_ == AgentPhase::kDone) phase_ = AgentPhase::kIdle;
 }
 
 void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
@@ -123,6 +132,7 @@ void Agent::trimHistory(TimeS now) {
 }
 
 void Agent::startPlan(TimeS now) {
+  replan_requested_ = false;
   const double dt = committed_.knotSpan();
   const double window = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
   // Point A: the first knot of the committed trajectory after planning and the delay check end.

@@ -59,6 +59,7 @@ struct AgentStats {
   int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
   int commits = 0;
   int published = 0;
+  int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
@@ -88,6 +89,11 @@ class Agent {
   /// True once the committed trajectory ends at the goal.
   [[nodiscard]] bool committedToGoal() const;
 
+  /// Asks for a replan at the next step at or after `now`, also when the committed trajectory
+  /// already ends at the goal (e.g. the drone's own map changed under it). While a plan is being
+  /// computed or delay-checked, the replan follows it.
+  void requestReplan(TimeS now);
+
   /// Peers of the Communication Delay Danger set of a trajectory (Alg. 2): stored peers whose
   /// trajectory end point is closer than 2 x_max to the end point of `own`.
   [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
@@ -115,6 +121,7 @@ class Agent {
   TimeS point_a_s_ = 0.0;  // start time of the pending trajectory
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
+  bool replan_requested_ = false;
   std::uint64_t seq_ = 0;
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
