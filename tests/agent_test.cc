@@ -77,6 +77,26 @@ TEST(Agent, DelayCheckPublishesNewThenCommitted) {
   EXPECT_LT((agent.committed().position(0.0) - Vec3(0, 0, 1)).norm(), 1e-9);
 }
 
+TEST(Agent, RequestedReplanRunsEvenAfterCommittingToTheGoal) {
+  StraightPlanner planner(0.15);
+  AgentOptions o = options(DelayMode::kNone);
+  o.goal = Vec3(3, 0, 1);  // within the horizon: the first plan ends at the goal
+  Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  for (int k = 0; k <= 100; ++k) (void)agent.step(k * 0.01, {});
+  ASSERT_TRUE(agent.committedToGoal());
+  EXPECT_EQ(agent.phase(), AgentPhase::kDone);
+  const int calls = planner.calls;
+  for (int k = 101; k <= 200; ++k) (void)agent.step(k * 0.01, {});
+  EXPECT_EQ(planner.calls, calls);  // done: no more plans by itself
+  agent.requestReplan(2.005);
+  EXPECT_EQ(agent.stats().replan_requests, 1);
+  (void)agent.step(2.01, {});
+  EXPECT_EQ(planner.calls, calls + 1);
+  for (int k = 202; k <= 300; ++k) (void)agent.step(k * 0.01, {});
+  EXPECT_EQ(agent.phase(), AgentPhase::kDone);  // back to done once the new plan is committed
+  EXPECT_EQ(planner.calls, calls + 1);
+}
+
 TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishes) {
   StraightPlanner planner(0.15);
   AgentOptions o = options(DelayMode::kAll);

@@ -148,6 +148,27 @@ TEST(PerceptionDrone, PlannerPlansOnTheDronesOwnMap) {
   EXPECT_GT(minTrueClearance(c.trajectory, s.world.obstacles), 0.15);
 }
 
+TEST(PerceptionDrone, BlocksOnlyTrajectoriesThroughWhatItHasSeen) {
+  const config::Scenario s = config::parseScenario(kTwoWalls, "two_walls.yaml");
+  auto dp = makePerception(s);
+  dp->initialize(0.0, stateAt(Vec3(0, 0, 1), 0.0));  // sees the front wall only
+  const traj::UniformBspline forward(
+      std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(4, 0, 1), Vec3(5, 0, 1),
+                        Vec3(5, 0, 1)},
+      0.0, 1.0);
+  const traj::UniformBspline backward(
+      std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(-2, 0, 1), Vec3(-4, 0, 1),
+                        Vec3(-5, 0, 1), Vec3(-5, 0, 1)},
+      0.0, 1.0);
+  EXPECT_TRUE(dp->blocks(forward, 0.0));
+  EXPECT_FALSE(dp->blocks(backward, 0.0));  // the rear wall is not in its map yet
+  // From a time after which the trajectory is past the wall, nothing blocks it.
+  EXPECT_FALSE(dp->blocks(forward, forward.endTime()));
+  EXPECT_EQ(dp->stats().blocked, 1);
+  dp->sense(0.1, stateAt(Vec3(0, 0, 1), std::numbers::pi));
+  EXPECT_TRUE(dp->blocks(backward, 0.0));
+}
+
 /// Records what the simulator hands a sensor.
 class RecordingSensor final : public sim::OnboardSensor {
  public:

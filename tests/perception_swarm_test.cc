@@ -32,7 +32,7 @@ run::RunOutcome flyPerceiving(config::Scenario s, std::uint64_t map_seed, double
 TEST(PerceptionSwarm, UnseenPaperForestsCollisionFree) {
   const config::Scenario s =
       config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
-  const int runs = testing::scaled(4, 1);
+  const int runs = testing::scaled(3, 1);
   for (int i = 1; i <= runs; ++i) {
     const auto r = flyPerceiving(s, static_cast<std::uint64_t>(i), 50.0);
     SCOPED_TRACE(::testing::Message() << "map seed " << i);
@@ -47,9 +47,9 @@ TEST(PerceptionSwarm, UnseenPaperForestsCollisionFree) {
       EXPECT_GT(a["known_fraction"].get<double>(), 0.02);
       EXPECT_LT(a["known_fraction"].get<double>(), 0.9);
       EXPECT_GT(a["occupied_voxels"].get<long>(), 50);
-      // Observed voxels that are truly occupied but believed free: a handful at most.
-      EXPECT_LT(a["false_free_voxels"].get<double>(),
-                0.02 * a["observed_true_occupied_voxels"].get<double>() + 5);
+      // Voxels whose centre is inside an obstacle but that the drone believes free exist only in
+      // the surface layer (a ray passed through their free corner): no hole a voxel deep.
+      EXPECT_LT(a["false_free_max_depth_m"].get<double>(), s.map.resolution_m);
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "swarmplan/run/perception_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -14,9 +15,11 @@ nlohmann::json timing(const std::vector<double>& ms) {
 }
 
 /// Known fraction and disagreement with the ground truth over the voxels a drone observed.
-nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGrid& truth) {
+nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGrid& truth,
+                          const std::vector<map::Obstacle>& obstacles) {
   const Vec3i& n = truth.size();
   std::int64_t known = 0, occupied = 0, false_free = 0, false_occupied = 0, truth_seen = 0;
+  double false_free_depth = 0.0;  // deepest false-free voxel centre below an obstacle surface
   for (int k = 0; k < n.z(); ++k) {
     for (int j = 0; j < n.y(); ++j) {
       for (int i = 0; i < n.x(); ++i) {
@@ -29,8 +32,10 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
         if (st == perception::VoxelState::kOccupied) {
           ++occupied;
           false_occupied += occ ? 0 : 1;
-        } else {
-          false_free += occ ? 1 : 0;
+        } else if (occ) {
+          ++false_free;
+          false_free_depth =
+              std::max(false_free_depth, -map::signedDistance(obstacles, truth.toCenter(idx)));
         }
       }
     }
@@ -41,6 +46,7 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
           {"occupied_voxels", occupied},
           {"observed_true_occupied_voxels", truth_seen},
           {"false_free_voxels", false_free},
+          {"false_free_max_depth_m", false_free_depth},
           {"false_occupied_voxels", false_occupied}};
 }
 
@@ -88,7 +94,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
     render.insert(render.end(), st.render_ms.begin(), st.render_ms.end());
     fuse.insert(fuse.end(), st.fuse_ms.begin(), st.fuse_ms.end());
     esdf.insert(esdf.end(), st.esdf_ms.begin(), st.esdf_ms.end());
-    nlohmann::json a = mapQuality(drones[i]->map(), truth);
+    nlohmann::json a = mapQuality(drones[i]->map(), truth, s.world.obstacles);
     a["id"] = i;
     a["frames"] = st.frames;
     a["blocked_trajectories"] = st.blocked;
