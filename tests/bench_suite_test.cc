@@ -143,5 +143,35 @@ TEST(BenchSuite, PerceptionAxis) {
   EXPECT_NE(e.find("perception"), std::string::npos) << e;
 }
 
+TEST(BenchSuite, ScenarioEntryWithPerception) {
+  const std::string file = sourcePath("configs/scenarios/paper_table1.yaml");
+  const Suite s = parseSuite("scenarios: [" + file + ", {file: " + file +
+                                 ", perception: on}]\nmodes: [cdd]\ndelays_ms: [50]\ntrials: 1\n",
+                             "suite_x.yaml");
+  ASSERT_EQ(s.scenario_files.size(), 2u);
+  EXPECT_FALSE(s.scenario_perception[0].has_value());
+  EXPECT_TRUE(*s.scenario_perception[1]);
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0]),
+                                            config::loadScenario(s.scenario_files[1])};
+  const auto runs = expandGrid(s, sc, "/tmp/b", 0);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_FALSE(runs[0].overrides.perception.has_value());
+  EXPECT_EQ(runs[0].run_dir, "/tmp/b/runs/paper_table1/cdd/delay_50ms/trial_0");
+  EXPECT_TRUE(*runs[1].overrides.perception);
+  EXPECT_EQ(runs[1].run_dir, "/tmp/b/runs/paper_table1/cdd/delay_50ms/perception_on/trial_0");
+
+  std::string e = errorOf("scenarios: [{file: " + file +
+                          ", perception: on}]\nmodes: [cdd]\n"
+                          "delays_ms: [50]\nperception: [off, on]\n");
+  EXPECT_NE(e.find("scenarios[0].perception"), std::string::npos) << e;
+  EXPECT_NE(e.find("perception axis"), std::string::npos) << e;
+  e = errorOf("scenarios: [{perception: on}]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios[0].file"), std::string::npos) << e;
+  e = errorOf("scenarios: [{file: " + file +
+              ", perception: yes}]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios[0].perception"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: off, on"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace swarmplan::bench

@@ -152,10 +152,9 @@ TEST(PerceptionDrone, BlocksOnlyTrajectoriesThroughWhatItHasSeen) {
   const config::Scenario s = config::parseScenario(kTwoWalls, "two_walls.yaml");
   auto dp = makePerception(s);
   dp->initialize(0.0, stateAt(Vec3(0, 0, 1), 0.0));  // sees the front wall only
-  const traj::UniformBspline forward(
-      std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(4, 0, 1), Vec3(5, 0, 1),
-                        Vec3(5, 0, 1)},
-      0.0, 1.0);
+  const traj::UniformBspline forward(std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(2, 0, 1),
+                                                       Vec3(4, 0, 1), Vec3(5, 0, 1), Vec3(5, 0, 1)},
+                                     0.0, 1.0);
   const traj::UniformBspline backward(
       std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(-2, 0, 1), Vec3(-4, 0, 1),
                         Vec3(-5, 0, 1), Vec3(-5, 0, 1)},

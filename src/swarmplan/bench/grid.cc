@@ -21,22 +21,29 @@ std::string runDir(const std::string& out_dir, const std::string& scenario, swar
 
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                                 const std::string& out_dir, int trials) {
-  std::set<std::string> names;
-  for (const auto& s : scenarios) {
-    if (!names.insert(s.name).second) {
+  std::set<std::pair<std::string, int>> names;  // name, entry perception (-1 unset, 0 off, 1 on)
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const config::Scenario& s = scenarios[i];
+    const std::optional<bool> entry =
+        i < suite.scenario_perception.size() ? suite.scenario_perception[i] : std::nullopt;
+    if (!names.insert({s.name, entry ? static_cast<int>(*entry) : -1}).second) {
       throw config::ConfigError(
           fmt::format("{}: scenarios: two scenarios are named '{}' (run directories would collide)",
                       suite.source_file, s.name));
     }
   }
   const int n = trials > 0 ? trials : suite.trials;
-  // No perception axis: one pass that keeps the scenario's own setting.
-  std::vector<std::optional<bool>> perception;
-  for (const bool p : suite.perception) perception.emplace_back(p);
-  if (perception.empty()) perception.emplace_back(std::nullopt);
+  // No perception axis: one pass that keeps the scenario's own setting (or its entry's).
+  std::vector<std::optional<bool>> axis;
+  for (const bool p : suite.perception) axis.emplace_back(p);
   std::vector<RunSpec> runs;
   for (std::size_t si = 0; si < scenarios.size(); ++si) {
     const config::Scenario& sc = scenarios[si];
+    std::vector<std::optional<bool>> perception = axis;
+    if (perception.empty()) {
+      perception.push_back(si < suite.scenario_perception.size() ? suite.scenario_perception[si]
+                                                                 : std::nullopt);
+    }
     for (std::size_t di = 0; di < suite.delays_ms.size(); ++di) {
       for (const swarm::DelayMode mode : suite.modes) {
         for (const std::optional<bool> per : perception) {

@@ -96,8 +96,21 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   const YAML::Node scen = requireList(r, "scenarios", "scenario files");
   for (std::size_t i = 0; i < scen.size(); ++i) {
     const std::string path = fmt::format("scenarios[{}]", i);
+    if (scen[i].IsMap()) {  // {file: X, perception: on|off}
+      YamlReader e(scen[i], source, path);
+      const YAML::Node file = e.node("file");
+      if (!file.IsDefined() || file.IsNull()) e.fail("file", "required scenario file is missing");
+      s.scenario_files.push_back(
+          resolveScenario(scalarAt(file, source, path + ".file"), source, file, path + ".file"));
+      std::optional<bool> per;
+      if (e.has("perception")) per = e.getChoice("perception", "off", {"on", "off"}) == "on";
+      s.scenario_perception.push_back(per);
+      e.finish();
+      continue;
+    }
     s.scenario_files.push_back(
         resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
+    s.scenario_perception.emplace_back();
   }
   const YAML::Node modes = requireList(r, "modes", "delay modes (none, all, cdd)");
   std::set<std::string> seen_modes;
@@ -143,6 +156,12 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
       }
       if (!seen.insert(v).second) failAt(source, per[i], path, fmt::format("'{}' twice", v));
       s.perception.push_back(v == "on");
+    }
+    for (std::size_t i = 0; i < s.scenario_perception.size(); ++i) {
+      if (s.scenario_perception[i]) {
+        failAt(source, scen[i], fmt::format("scenarios[{}].perception", i),
+               "cannot be combined with the suite's perception axis (drop one of them)");
+      }
     }
   }
   s.trials = r.getInt("trials", s.trials, 1, 100000);

@@ -22,6 +22,9 @@ struct Suite {
   /// Scenario files, resolved: a relative path is tried against the suite file's directory
   /// first, then against the repository root (the current directory when run from it).
   std::vector<std::string> scenario_files;
+  /// Per scenario entry (parallel to scenario_files): a `{file, perception: on|off}` entry flies
+  /// only that setting; unset: the suite's perception axis, or the scenario's own setting.
+  std::vector<std::optional<bool>> scenario_perception;
   std::vector<swarm::DelayMode> modes;  ///< delay handling per cell
   std::vector<double> delays_ms;        ///< one-way network delay per cell, ms
   /// δ_DC per delay (parallel to delays_ms), ms; empty: the scenario's rule (max delay + 50 ms).

@@ -59,7 +59,7 @@ struct AgentStats {
   int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
   int commits = 0;
   int published = 0;
-  int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
+  int replan_requests = 0;         ///< requestReplan() calls (e.g. the drone's map changed)
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
