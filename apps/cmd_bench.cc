@@ -130,8 +130,10 @@ Command addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Run a benchmark suite: every scenario x mode x delay x trial of SUITE.yaml is flown in "
-      "its own run directory DIR/runs/<scenario>/<mode>/delay_<X>ms/trial_<i>/ (summary.json; "
+      "Run a benchmark suite: every scenario x mode x delay [x perception] x trial of SUITE.yaml "
+      "is flown in "
+      "its own run directory "
+      "DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]trial_<i>/ (summary.json; "
       "states.csv, trajectories.jsonl and flight.png for the sampled runs). Runs whose "
       "summary.json exists are skipped, so an interrupted benchmark resumes. Afterwards "
       "DIR/results.csv (one row per run), DIR/table.md (per scenario, delay and mode: "
