@@ -114,6 +114,7 @@ Command addSimCommand(CLI::App& app) {
             p["frames"].get<long>(), p["frame_ms"]["median"].get<double>(),
             p["frame_ms"]["p99"].get<double>());
       }
+      if (p["enabled"].get<bool>()) fmt::print("  wrote {}/perception_map.png\n", a->out);
       fmt::print(
           "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
           "{0}/flight.png\n",

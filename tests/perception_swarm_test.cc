@@ -3,6 +3,7 @@
 // against the true obstacles). Plus the summary's perception block and the CLI override.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "cli_test_util.h"
@@ -115,6 +116,8 @@ TEST(PerceptionSwarm, CliPerceptionOverride) {
       testing::runCli("sim " + scen + " --perception on --no-states --out " + dir + "/on");
   ASSERT_EQ(on.exit_code, 0) << on.output;
   EXPECT_NE(on.output.find("perception: "), std::string::npos) << on.output;
+  EXPECT_GT(std::filesystem::file_size(dir + "/on/perception_map.png"), 1000u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/off/perception_map.png"));
   EXPECT_EQ(testing::runCli("sim " + scen + " --perception maybe --out " + dir + "/x").exit_code,
             2);
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "swarmplan/config/scenario.h"
@@ -28,6 +29,13 @@ double initialYaw(const config::Scenario& s, int id);
 /// frame counts, wall time per frame (median/p99 of render + fuse + ESDF, and each part) and per
 /// drone the map's known fraction and its disagreement with `truth` (the ground-truth occupancy,
 /// not inflated) on observed voxels.
+/// Top view of drone `id`'s own map over the true obstacles (grey): per x-y column of the layers
+/// within 0.5 m of the drone's start height, occupied (red) if any voxel is, else observed free
+/// (light blue), else unknown (blank); plus the path it flew. Throws when the PNG cannot be
+/// written.
+void drawDroneMap(const config::Scenario& s, const perception::FusedMap& m, int id,
+                  const Path& flown, const std::string& png_path);
+
 nlohmann::json perceptionSummary(const config::Scenario& s,
                                  const std::vector<const perception::DronePerception*>& drones,
                                  const map::OccupancyGrid& truth);

@@ -297,6 +297,11 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
                              s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
                              s.simulation.seed, s.perception.enabled ? "on" : "off",
                              out.result.metrics.collisionFree() ? "yes" : "NO"));
+      // What drone 0 saw: its own map at the end of the run.
+      if (!sensing.empty()) {
+        drawDroneMap(s, sensing.front()->map(), 0, recorder.paths.front(),
+                     options.out_dir + "/perception_map.png");
+      }
     }
   }
   return out;
