@@ -146,6 +146,36 @@ TEST(PerceptionFusedMap, UnknownPolicy) {
   });
 }
 
+TEST(PerceptionFusedMap, MarkFreeClearsASphereWithoutTouchingTheRest) {
+  const WallScene s;
+  FusedMapOptions cautious;
+  cautious.unknown_policy = UnknownPolicy::kOccupied;
+  FusedMap m(s.b, s.res, cautious);
+  m.markFree(s.eye, 0.5);
+  m.updateDistanceField();
+  int freed = 0;
+  forEachVoxel(m.occupancy(), [&](const Vec3i& idx) {
+    const double d = (m.occupancy().toCenter(idx) - s.eye).norm();
+    if (d <= 0.5) {
+      ++freed;
+      EXPECT_EQ(m.state(idx), VoxelState::kFree);
+      EXPECT_FALSE(m.occupancy().occupied(idx));
+    } else {
+      EXPECT_EQ(m.state(idx), VoxelState::kUnknown);
+      EXPECT_TRUE(m.occupancy().occupied(idx));
+    }
+  });
+  EXPECT_GT(freed, 40);  // about (4/3) pi 0.5^3 / 0.2^3 = 65 voxel centres
+  // The field agrees with a full rebuild: at the centre the nearest unknown voxel is > 0.3 m away.
+  const map::Esdf full(m.occupancy());
+  EXPECT_NEAR(m.esdf().distance(s.eye), full.distance(s.eye), 1e-5);
+  EXPECT_GT(m.esdf().distance(s.eye), 0.3);
+  // A frame still marks the wall it sees; the freed sphere stays free.
+  m.integrate(s.frame());
+  EXPECT_EQ(m.stateAt(Vec3(3.1, 0.1, 1.1)), VoxelState::kOccupied);
+  EXPECT_EQ(m.stateAt(s.eye + Vec3(0, 0, -0.3)), VoxelState::kFree);  // below the camera's fov
+}
+
 TEST(PerceptionFusedMap, HitsWinAndMissesClearOverFrames) {
   const WallScene s;
   FusedMapOptions opt;

@@ -145,6 +145,7 @@ perception:
            occupied_threshold_log_odds: 0.7, unknown: occupied, pixel_stride: 1,
            hit_overrides_free: off, occupied_clear_radius_m: 0.05, esdf_margin_m: 1.5}
   initial_scan_frames: 6
+  start_free_radius_m: 0.8
   max_yaw_rate_dps: 90
   yaw_lookahead_s: 0.5
 )",
@@ -169,6 +170,7 @@ perception:
   EXPECT_DOUBLE_EQ(p.fusion.occupied_clear_radius_m, 0.05);
   EXPECT_DOUBLE_EQ(p.fusion.esdf_margin_m, 1.5);
   EXPECT_EQ(p.initial_scan_frames, 6);
+  EXPECT_DOUBLE_EQ(p.start_free_radius_m, 0.8);
   EXPECT_DOUBLE_EQ(p.max_yaw_rate_dps, 90.0);
   EXPECT_DOUBLE_EQ(p.yaw_lookahead_s, 0.5);
   // A mapping without `enabled` means on; the defaults match the issue's camera.
@@ -211,6 +213,8 @@ TEST(ScenarioLoader, PerceptionErrorsNameKeyAndAllowedRange) {
               {"perception.fusion.pixel_stride", "allowed"});
   expectError(kMinimal + "perception: {initial_scan_frames: 0}\n",
               {"perception.initial_scan_frames", "[1, 36]"});
+  expectError(kMinimal + "perception: {start_free_radius_m: -1}\n",
+              {"perception.start_free_radius_m", "allowed"});
   expectError(kMinimal + "perception: {camera: 5}\n", {"perception.camera", "mapping"});
 }
 

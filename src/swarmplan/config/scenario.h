@@ -100,7 +100,8 @@ struct PerceptionSpec {
   /// Frames rendered at the start before the first plan, at yaws evenly spread over 360 degrees
   /// from the initial heading (1: only the frame along the heading).
   int initial_scan_frames = 4;
-  double max_yaw_rate_dps = 120.0;  ///< heading follows the direction of travel at most this fast
+  double start_free_radius_m = 0.5;  ///< voxels this close to the start are known free at take-off
+  double max_yaw_rate_dps = 120.0;   ///< heading follows the direction of travel at most this fast
   double yaw_lookahead_s = 0.3;  ///< heading of the committed trajectory's velocity this far ahead
 };
 

@@ -270,10 +270,12 @@ PerceptionSpec readPerception(YamlReader& root) {
   if (n.IsScalar()) {
     const std::string v = n.Scalar();
     if (v != "on" && v != "off" && v != "true" && v != "false") {
-      failAt(root.file(), n, "perception",
-             fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with enabled, "
-                         "camera, fusion, initial_scan_frames, max_yaw_rate_dps, yaw_lookahead_s)",
-                         v));
+      failAt(
+          root.file(), n, "perception",
+          fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with enabled, "
+                      "camera, fusion, initial_scan_frames, start_free_radius_m, max_yaw_rate_dps, "
+                      "yaw_lookahead_s)",
+                      v));
     }
     p.enabled = v == "on" || v == "true";
     return p;
@@ -283,6 +285,7 @@ PerceptionSpec readPerception(YamlReader& root) {
   p.camera = readCamera(r.child("camera"));
   p.fusion = readFusion(r.child("fusion"));
   p.initial_scan_frames = r.getInt("initial_scan_frames", p.initial_scan_frames, 1, 36);
+  p.start_free_radius_m = r.getDouble("start_free_radius_m", p.start_free_radius_m, 0.0, 5.0);
   p.max_yaw_rate_dps = r.getDouble("max_yaw_rate_dps", p.max_yaw_rate_dps, 5.0, 2000.0);
   p.yaw_lookahead_s = r.getDouble("yaw_lookahead_s", p.yaw_lookahead_s, 0.0, 5.0);
   r.finish();

@@ -47,6 +47,9 @@ void DronePerception::frame(const Vec3& position, double yaw_rad) {
 }
 
 void DronePerception::initialize(TimeS /*t0*/, const sim::QuadState& state) {
+  if (options_.start_free_radius_m > 0.0) {
+    map_.markFree(state.position, options_.start_free_radius_m);
+  }
   const double yaw0 = yawOf(state.rotation);
   const int n = options_.initial_scan_frames;
   for (int k = 0; k < n; ++k) {

@@ -7,9 +7,9 @@
 // actual yaw (heading of the body x axis projected on the horizontal plane). A level camera also
 // takes DepthCamera's fast column-wise rendering path.
 //
-// Start: initialize() renders `initial_scan_frames` frames at yaws spread evenly over 360 degrees
-// from the initial heading, as a drone turning on the spot before take-off, so the first plan is
-// not made blind. Then one frame per camera period.
+// Start: initialize() marks a free sphere around the start, then renders `initial_scan_frames`
+// frames at yaws spread evenly over 360 degrees from the initial heading, as a drone turning on the
+// spot before take-off, so the first plan is not made blind. Then one frame per camera period.
 //
 // Clock-free: wall time per frame (render, fuse, ESDF) is measured only through an injected clock.
 #pragma once
@@ -30,6 +30,10 @@ struct DronePerceptionOptions {
   DepthCameraOptions camera;
   FusedMapOptions fusion;
   int initial_scan_frames = 4;  ///< >= 1; 1 renders only the frame along the initial heading
+  /// initialize() observes the voxels within this distance of the start as free first (the
+  /// take-off spot is known; with UnknownPolicy::kOccupied the unseen voxels right above and below
+  /// the camera would otherwise leave no free start). 0: none.
+  double start_free_radius_m = 0.5;
   /// blocks(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK margin).
   double required_clearance_m = 0.22;
   double check_step_s = 0.05;  ///< blocks() samples the trajectory this often

@@ -162,7 +162,28 @@ void FusedMap::fuseFrame(const DepthImage& image) {
     }
   }
   stats_.voxel_visits += visits;
+  applyMarks();
+  ++stats_.frames;
+}
 
+void FusedMap::markFree(const Vec3& center, double radius_m) {
+  SP_CHECK(center.allFinite() && std::isfinite(radius_m) && radius_m >= 0.0,
+           "free sphere centre or radius {} m invalid", radius_m);
+  const map::OccupancyGrid& grid = esdf_.grid();
+  const Vec3i lo = grid.toIndex(center - Vec3::Constant(radius_m)).cwiseMax(Vec3i::Zero());
+  const Vec3i hi =
+      grid.toIndex(center + Vec3::Constant(radius_m)).cwiseMin(grid.size() - Vec3i::Ones());
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const Vec3i idx(i, j, k);
+        if ((grid.toCenter(idx) - center).norm() <= radius_m) markVoxel(grid.linear(idx), kMiss);
+      }
+  applyMarks();
+}
+
+void FusedMap::applyMarks() {
+  map::OccupancyGrid& grid = esdf_.mutableGrid();
   const Vec3i& n = grid.size();
   const std::uint8_t* occ = grid.data().data();
   for (const std::uint32_t lin : touched_) {
@@ -189,7 +210,6 @@ void FusedMap::fuseFrame(const DepthImage& image) {
   }
   stats_.voxel_updates += touched_.size();
   touched_.clear();
-  ++stats_.frames;
 }
 
 void FusedMap::updateDistanceField() {

@@ -98,6 +98,10 @@ class FusedMap {
   /// Updates log-odds and the binary view from one frame; the ESDF and the inflated grid are
   /// stale until updateDistanceField().
   void fuseFrame(const DepthImage& image);
+  /// Observes every voxel whose centre lies within `radius_m` of `center` as free (one miss
+  /// update each, as from a ray through it), e.g. the space around a drone at take-off. The ESDF
+  /// and the inflated grid are stale until updateDistanceField().
+  void markFree(const Vec3& center, double radius_m);
   /// Brings the ESDF and the inflated grid up to date with every frame fused since the last call
   /// (one local update over the union of the changed boxes). No-op when nothing changed.
   void updateDistanceField();
@@ -125,6 +129,8 @@ class FusedMap {
 
  private:
   void markVoxel(std::size_t linear, std::uint8_t bit);
+  /// Applies the per-frame hit/miss bits of the touched voxels to the log-odds and binary view.
+  void applyMarks();
   void refreshInflated(const Vec3i& lo, const Vec3i& hi);
 
   FusedMapOptions options_;

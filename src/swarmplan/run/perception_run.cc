@@ -97,6 +97,7 @@ perception::DronePerceptionOptions dronePerceptionOptions(const config::Scenario
   o.fusion = s.perception.fusion;
   o.fusion.inflation_m = s.vehicle.radius_m + s.planner.safety_margin_m;
   o.initial_scan_frames = s.perception.initial_scan_frames;
+  o.start_free_radius_m = s.perception.start_free_radius_m;
   const planner::PlannerOptions popt = plannerOptions(s);  // the CHECK threshold
   o.required_clearance_m = popt.radius_m + popt.obstacle_margin_m;
   o.noise_seed = (s.simulation.seed * 0x9E3779B97F4A7C15ULL) ^
@@ -156,6 +157,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
             {"occupied_threshold_log_odds", f.occupied_threshold_log_odds},
             {"inflation_m", s.vehicle.radius_m + s.planner.safety_margin_m}}},
           {"initial_scan_frames", s.perception.initial_scan_frames},
+          {"start_free_radius_m", s.perception.start_free_radius_m},
           {"frames", frames},
           {"frame_ms", timing(frame)},
           {"render_ms", timing(render)},
