@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "dds_config.h"
 #include "swarmplan/common/check.h"
+#include "swarmplan/common/version.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/drone_runtime.h"
 #include "swarmplan/run/overrides.h"
@@ -123,7 +124,7 @@ Command addAgentCommand(CLI::App& app) {
     j["scenario_file"] = s.source_file;
     j["runtime"] = "dds";
     j["domain"] = a->domain;
-    j["git_commit"] = SWARMPLAN_GIT_COMMIT;
+    j["git_commit"] = gitCommit();
     if (!a->out.empty()) {
       std::ofstream f(a->out);
       f << j.dump(2) << '\n';

@@ -97,9 +97,10 @@ int runBench(const BenchArgs& a) {
 
   if (!a.quiet) {
     fmt::print(
-        "bench {}: {} scenarios x {} modes x {} delays x {} trials = {} runs, {} jobs, "
+        "bench {}: {} scenarios x {} modes x {} delays{} x {} trials = {} runs, {} jobs, "
         "compute model {} -> {}\n",
         suite.name, scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
+        suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size()),
         info["trials"].get<int>(), runs.size(), jobs, config::toString(suite.compute), out);
     std::fflush(stdout);
   }
@@ -129,8 +130,10 @@ Command addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Run a benchmark suite: every scenario x mode x delay x trial of SUITE.yaml is flown in "
-      "its own run directory DIR/runs/<scenario>/<mode>/delay_<X>ms/trial_<i>/ (summary.json; "
+      "Run a benchmark suite: every scenario x mode x delay [x perception] x trial of SUITE.yaml "
+      "is flown in "
+      "its own run directory "
+      "DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]trial_<i>/ (summary.json; "
       "states.csv, trajectories.jsonl and flight.png for the sampled runs). Runs whose "
       "summary.json exists are skipped, so an interrupted benchmark resumes. Afterwards "
       "DIR/results.csv (one row per run), DIR/table.md (per scenario, delay and mode: "
@@ -139,8 +142,9 @@ Command addBenchCommand(CLI::App& app) {
       "flies simulation seed i and, with vary_map_seed, forest seed (scenario seed + i)");
   cmd->add_option("suite", a->suite, "Suite YAML file (configs/bench/*.yaml)");
   cmd->add_option("--out", a->out, "Benchmark directory (default: out/bench/<suite name>)");
-  cmd->add_option("--trials", a->trials,
-                  "Trials per (scenario, mode, delay) cell, overriding the suite's 'trials'")
+  cmd->add_option(
+         "--trials", a->trials,
+         "Trials per (scenario, mode, delay[, perception]) cell, overriding the suite's 'trials'")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs,-j", a->jobs,
                   "Runs flown at once, each in its own worker process (default: the number of "

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "swarmplan/common/stats.h"
+#include "swarmplan/common/version.h"
 #include "swarmplan/run/scenario_run.h"
 
 namespace swarmplan::apps {
@@ -94,7 +95,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["delta_dc_ms"] = run::deltaDcS(s) * 1e3;
   summary["t_max_ms"] = run::tMaxS(s) * 1e3;
   summary["compute_model"] = "measured";
-  summary["git_commit"] = SWARMPLAN_GIT_COMMIT;
+  summary["git_commit"] = gitCommit();
   summary["num_agents"] = s.agents.size();
   summary["compute_ms"] = {{"median", median(compute_ms)},
                            {"p90", quantile(compute_ms, 0.9)},

@@ -94,6 +94,7 @@ nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o)
       run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
   planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get(),
                            [] { return steadyClockS(); });
+  planner.setCheckField(maps.exact.get());
   swarm::AgentOptions aopt = run::agentOptions(s, o.id);
   aopt.plan_budget_s = o.plan_budget_s;
 

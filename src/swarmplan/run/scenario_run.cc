@@ -13,6 +13,7 @@
 #include "swarmplan/common/version.h"
 #include "swarmplan/map/map_json.h"
 #include "swarmplan/planner/recording_planner.h"
+#include "swarmplan/run/perception_run.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/viz/top_view.h"
 
@@ -182,14 +183,32 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   std::vector<std::unique_ptr<planner::Planner>> planners;
   std::vector<std::unique_ptr<planner::RecordingPlanner>> recorders;
   std::vector<sim::SwarmMember> members;
+  std::vector<const perception::DronePerception*> sensing;  // owned by the members
   for (const auto& spec : s.agents) {
-    planners.push_back(
-        std::make_unique<planner::Planner>(popt, maps.inflated.get(), maps.esdf.get(),
-                                           fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
-    planners.back()->setCheckField(maps.exact.get());
+    sim::SwarmMember m;
+    // Perception off: every planner shares the ground truth. On: each plans on its own map.
+    const map::OccupancyGrid* inflated = maps.inflated.get();
+    const map::DistanceField* field = maps.esdf.get();
+    if (s.perception.enabled) {
+      auto sensor = std::make_unique<perception::DronePerception>(
+          dronePerceptionOptions(s, spec.id), &s.world.obstacles, s.world.bounds,
+          s.world.resolution_m, wallSeconds);
+      inflated = &sensor->map().inflated();
+      field = &sensor->map().esdf();
+      sensing.push_back(sensor.get());
+      m.sensor = std::move(sensor);
+      m.start_yaw_rad = initialYaw(s, spec.id);
+      m.heading = headingOptions(s);
+    }
+    // CHECK: exact shapes with ground truth; the own voxel map (which may overestimate the
+    // clearance by about half a voxel diagonal) with perception.
+    planner::PlannerOptions own = popt;
+    if (s.perception.enabled) own.check_field_error_m = 0.5 * std::sqrt(3.0) * s.world.resolution_m;
+    planners.push_back(std::make_unique<planner::Planner>(
+        own, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
+    if (!s.perception.enabled) planners.back()->setCheckField(maps.exact.get());
     recorders.push_back(std::make_unique<planner::RecordingPlanner>(
         planners.back().get(), options.plan_requests, nullptr));
-    sim::SwarmMember m;
     m.agent = std::make_unique<swarm::Agent>(agentOptions(s, spec.id), spec.start, 0.0,
                                              recorders.back().get(), compute);
     m.vehicle.mass_kg = s.vehicle.mass_kg;
@@ -241,6 +260,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["late_plans"] = st.late_plans;
     j["delay_check_failures"] = st.delay_check_failures;
     j["commits"] = st.commits;
+    j["replan_requests"] = st.replan_requests;
     j["messages_rejected"] = agent.peers().rejected();
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];
@@ -274,6 +294,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
                         {"copies_dropped", out.result.network.dropped},
                         {"max_delay_ms", out.result.network.max_delay_s * 1e3}};
   summary["metrics_rate_hz"] = s.simulation.control_rate_hz;
+  summary["perception"] = perceptionSummary(s, sensing, maps.esdf->grid());
   out.summary = summary;
 
   if (!options.out_dir.empty()) {
@@ -283,9 +304,16 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     if (!sj) throw std::runtime_error(fmt::format("cannot write {}/summary.json", options.out_dir));
     if (options.write_picture) {
       drawFlight(s, recorder.paths, options.out_dir + "/flight.png",
-                 fmt::format("{} | mode {} | delay {} ms | seed {} | collision-free {}", s.name,
-                             swarm::toString(s.planner.mode), s.network.delay_ms, s.simulation.seed,
+                 fmt::format("{} | mode {} | delay {} ms | seed {} | perception {} | "
+                             "collision-free {}",
+                             s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
+                             s.simulation.seed, s.perception.enabled ? "on" : "off",
                              out.result.metrics.collisionFree() ? "yes" : "NO"));
+      // What drone 0 saw: its own map at the end of the run.
+      if (!sensing.empty()) {
+        drawDroneMap(s, sensing.front()->map(), 0, recorder.paths.front(),
+                     options.out_dir + "/perception_map.png");
+      }
     }
   }
   return out;
