@@ -200,10 +200,11 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
       m.start_yaw_rad = initialYaw(s, spec.id);
       m.heading = headingOptions(s);
     }
-    // CHECK: exact shapes with ground truth; the own voxel map (which may overestimate the
-    // clearance by about half a voxel diagonal) with perception.
-    planner::PlannerOptions own = popt;
-    if (s.perception.enabled) own.check_field_error_m = 0.5 * std::sqrt(3.0) * s.world.resolution_m;
+    // CHECK: the exact shapes with the ground truth; with perception the drone's own voxel map
+    // (check_field_error_m stays 0: every voxel a ray hit is occupied there, so its obstacles
+    // already cover the surfaces the camera saw; a half-voxel-diagonal allowance made replans
+    // fail next to obstacles and, without an emergency stop, let a drone fly on into one).
+    const planner::PlannerOptions& own = popt;
     planners.push_back(std::make_unique<planner::Planner>(
         own, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
     if (!s.perception.enabled) planners.back()->setCheckField(maps.exact.get());
