@@ -27,14 +27,6 @@ struct PlanArgs {
   std::string out = "out/plan";
 };
 
-Path sampled(const traj::UniformBspline& s, double from, double step) {
-  Path p;
-  for (double t = std::max(from, s.startTime()); t <= s.endTime() + 1e-9; t += step) {
-    p.push_back(s.position(t));
-  }
-  return p;
-}
-
 nlohmann::json stats(const std::vector<double>& v) {
   return {{"median", median(v)},
           {"p90", quantile(v, 0.9)},

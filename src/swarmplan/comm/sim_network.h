@@ -197,7 +197,9 @@ class SimNetwork {
   LinkState& link(AgentId from, AgentId to) {
     auto it = links_.find({from, to});
     if (it == links_.end()) {
-      it = links_.emplace(std::pair{from, to}, LinkState{Rng(linkSeed(options_.seed, from, to))})
+      it = links_
+               .emplace(std::pair{from, to},
+                        LinkState{.rng = Rng(linkSeed(options_.seed, from, to))})
                .first;
     }
     return it->second;
