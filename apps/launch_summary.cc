@@ -81,26 +81,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
     return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
   };
   summary["runtime"] = "dds";
-  summary["scenario"] = s.name;
-  summary["scenario_file"] = s.source_file;
-  summary["mode"] = swarm::toString(s.planner.mode);
-  summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
-  summary["seed"] = s.simulation.seed;
-  summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
-  summary["network_seed"] = s.network.seed;
-  summary["planner_seed"] = s.planner.seed;
-  summary["delay_ms"] = s.network.delay_ms;
-  summary["jitter_ms"] = s.network.jitter_ms;
-  summary["loss_probability"] = s.network.loss_probability;
-  summary["delta_dc_ms"] = run::deltaDcS(s) * 1e3;
-  summary["t_max_ms"] = run::tMaxS(s) * 1e3;
-  summary["compute_model"] = "measured";
-  summary["git_commit"] = gitCommit();
-  summary["num_agents"] = s.agents.size();
-  summary["compute_ms"] = {{"median", median(compute_ms)},
-                           {"p90", quantile(compute_ms, 0.9)},
-                           {"p99", quantile(compute_ms, 0.99)},
-                           {"count", compute_ms.size()}};
+  run::addRunHeader(summary, s, "measured", compute_ms);
   summary["sim_time_s"] = f.recorded_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.recorded_s / std::max(f.wall_time_s, 1e-9);

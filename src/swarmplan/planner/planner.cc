@@ -114,8 +114,7 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
                            0.5 * options_.check_step_s);
     const auto clear = optim::checkClearance(
         c.trajectory, check_field_ != nullptr ? *check_field_ : *field_,
-        options_.radius_m + options_.obstacle_margin_m + options_.check_field_error_m,
-        options_.check_step_s);
+        options_.radius_m + options_.obstacle_margin_m, options_.check_step_s);
     double min_peer = std::numeric_limits<double>::infinity();
     double min_sep_violation = std::numeric_limits<double>::infinity();
     for (const auto& peer : req.peers) {

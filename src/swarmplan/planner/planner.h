@@ -24,13 +24,11 @@ struct PlannerOptions {
   double nominal_speed_mps = 1.7;  ///< timing of the initial spline of a candidate path
   double nominal_accel_mps2 = 1.2;
   double safety_margin_m = 0.1;  ///< CHECK: peers farther than r_i + r_k + margin
-  /// CHECK: obstacle clearance (in the check field) >= radius + margin + check_field_error_m.
-  /// Covers the tracking error of the controller (a few cm) and the chord between check samples.
+  /// CHECK: obstacle clearance (in the check field) >= radius + margin. Covers the tracking error
+  /// of the controller (a few cm) and the chord between check samples. A voxel ESDF check field
+  /// may overestimate the clearance by up to resolution * sqrt(3) (measured: 0.24 m at 0.2 m,
+  /// map_obstacle_field_test); the exact map::ObstacleField does not.
   double obstacle_margin_m = 0.05;
-  /// By how much the check field may overestimate the true clearance: 0 for the exact
-  /// map::ObstacleField; for a voxel ESDF (distances between voxel centres, e.g. a drone's own
-  /// fused map) up to resolution * sqrt(3) (measured: 0.24 m at 0.2 m, map_obstacle_field_test).
-  double check_field_error_m = 0.0;
   double goal_backoff_m = 1.0;   ///< step of the local-goal fallback when no path exists
   int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize

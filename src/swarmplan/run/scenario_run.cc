@@ -171,6 +171,30 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   return a;
 }
 
+void addRunHeader(nlohmann::json& summary, const config::Scenario& s,
+                  const std::string& compute_model, const std::vector<double>& compute_ms) {
+  summary["scenario"] = s.name;
+  summary["scenario_file"] = s.source_file;
+  summary["mode"] = swarm::toString(s.planner.mode);
+  summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
+  summary["seed"] = s.simulation.seed;
+  summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
+  summary["network_seed"] = s.network.seed;
+  summary["planner_seed"] = s.planner.seed;
+  summary["delay_ms"] = s.network.delay_ms;
+  summary["jitter_ms"] = s.network.jitter_ms;
+  summary["loss_probability"] = s.network.loss_probability;
+  summary["delta_dc_ms"] = deltaDcS(s) * 1e3;
+  summary["t_max_ms"] = tMaxS(s) * 1e3;
+  summary["compute_model"] = compute_model;
+  summary["git_commit"] = gitCommit();
+  summary["num_agents"] = s.agents.size();
+  summary["compute_ms"] = {{"median", median(compute_ms)},
+                           {"p90", quantile(compute_ms, 0.9)},
+                           {"p99", quantile(compute_ms, 0.99)},
+                           {"count", compute_ms.size()}};
+}
+
 RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   const double wall_start = wallSeconds();
   const WorldMaps maps = buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
@@ -200,13 +224,12 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
       m.start_yaw_rad = initialYaw(s, spec.id);
       m.heading = headingOptions(s);
     }
-    // CHECK: the exact shapes with the ground truth; with perception the drone's own voxel map
-    // (check_field_error_m stays 0: every voxel a ray hit is occupied there, so its obstacles
-    // already cover the surfaces the camera saw; a half-voxel-diagonal allowance made replans
-    // fail next to obstacles and, without an emergency stop, let a drone fly on into one).
-    const planner::PlannerOptions& own = popt;
+    // CHECK: the exact shapes with the ground truth; with perception the drone's own voxel map,
+    // without an allowance for its overestimate (every voxel a ray hit is occupied there, so its
+    // obstacles already cover the surfaces the camera saw; a half-voxel-diagonal allowance made
+    // replans fail next to obstacles and, without an emergency stop, let a drone fly into one).
     planners.push_back(std::make_unique<planner::Planner>(
-        own, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
+        popt, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
     if (!s.perception.enabled) planners.back()->setCheckField(maps.exact.get());
     recorders.push_back(std::make_unique<planner::RecordingPlanner>(
         planners.back().get(), options.plan_requests, nullptr));
@@ -267,26 +290,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];
     j["last_plan_failure"] = st.last_failure;
   }
-  summary["scenario"] = s.name;
-  summary["scenario_file"] = s.source_file;
-  summary["mode"] = swarm::toString(s.planner.mode);
-  summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
-  summary["seed"] = s.simulation.seed;
-  summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
-  summary["network_seed"] = s.network.seed;
-  summary["planner_seed"] = s.planner.seed;
-  summary["delay_ms"] = s.network.delay_ms;
-  summary["jitter_ms"] = s.network.jitter_ms;
-  summary["loss_probability"] = s.network.loss_probability;
-  summary["delta_dc_ms"] = deltaDcS(s) * 1e3;
-  summary["t_max_ms"] = tMaxS(s) * 1e3;
-  summary["compute_model"] = config::toString(s.simulation.compute_model);
-  summary["git_commit"] = gitCommit();
-  summary["num_agents"] = s.agents.size();
-  summary["compute_ms"] = {{"median", median(compute_ms)},
-                           {"p90", quantile(compute_ms, 0.9)},
-                           {"p99", quantile(compute_ms, 0.99)},
-                           {"count", compute_ms.size()}};
+  addRunHeader(summary, s, config::toString(s.simulation.compute_model), compute_ms);
   summary["sim_time_s"] = out.result.sim_time_s;
   summary["wall_time_s"] = out.wall_time_s;
   summary["real_time_factor"] = out.result.sim_time_s / std::max(out.wall_time_s, 1e-9);

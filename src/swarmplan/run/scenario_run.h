@@ -61,6 +61,11 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options);
 
 /// The flight metrics as summary.json reports them (shared with the DDS launcher).
 nlohmann::json metricsJson(const analysis::SwarmMetrics& m);
+/// The run-identity part of summary.json (scenario, mode, seeds, network, δ_DC, t_max, compute
+/// model, git commit, drone count) and the replan compute-time quantiles, added to `summary`.
+/// Shared by `swarmplan sim` and the DDS launcher.
+void addRunHeader(nlohmann::json& summary, const config::Scenario& s,
+                  const std::string& compute_model, const std::vector<double>& compute_ms);
 /// flight.png: the world, the flown paths, starts and goals, with a title line.
 void drawFlight(const config::Scenario& s, const std::vector<Path>& paths, const std::string& file,
                 const std::string& title);
