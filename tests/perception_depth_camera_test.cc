@@ -3,39 +3,24 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <limits>
 #include <numbers>
 #include <vector>
 
+#include "perception_test_util.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/rng.h"
 #include "swarmplan/map/forest_generator.h"
+#include "test_scale.h"
 
 namespace swarmplan::perception {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool smallScale() {
-  const char* s = std::getenv("SWARMPLAN_TEST_SCALE");
-  return s != nullptr && std::strcmp(s, "small") == 0;
-}
-
-map::Bounds bounds(const Vec3& lo, const Vec3& hi) {
-  map::Bounds b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
-map::Box box(const Vec3& lo, const Vec3& hi) {
-  map::Box b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
+using swarmplan::testing::smallScale;
+using test::bounds;
+using test::box;
 
 // Reference range by sphere tracing the exact signed distance (obstacles and floor). Returns
 // +inf for a clear miss and NaN when the march neither converges nor clearly misses (grazing).

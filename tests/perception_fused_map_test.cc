@@ -4,37 +4,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <vector>
 
+#include "perception_test_util.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/rng.h"
 #include "swarmplan/map/esdf.h"
 #include "swarmplan/map/forest_generator.h"
 #include "swarmplan/perception/depth_camera.h"
+#include "test_scale.h"
 
 namespace swarmplan::perception {
 namespace {
 
-bool smallScale() {
-  const char* s = std::getenv("SWARMPLAN_TEST_SCALE");
-  return s != nullptr && std::strcmp(s, "small") == 0;
-}
-
-map::Bounds bounds(const Vec3& lo, const Vec3& hi) {
-  map::Bounds b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
-map::Box box(const Vec3& lo, const Vec3& hi) {
-  map::Box b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
+using swarmplan::testing::smallScale;
+using test::bounds;
+using test::box;
 
 template <typename F>
 void forEachVoxel(const map::OccupancyGrid& g, F&& f) {
