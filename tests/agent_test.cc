@@ -176,5 +176,68 @@ TEST(Agent, FailingPlannerKeepsASafeStop) {
   EXPECT_LT((agent.committed().position(1.0) - Vec3(0, 0, 1)).norm(), 1e-12);
 }
 
+/// An agent in cdd mode cruising east at 1 m/s by t = 3 s (StraightPlanner).
+Agent cruisingAgent(StraightPlanner* planner) {
+  Agent agent(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, planner, kFixed);
+  for (int k = 0; k <= 300; ++k) (void)agent.step(k * 0.01, {});
+  return agent;
+}
+
+TEST(Agent, UnsafeFarAheadOnlyAsksForAReplan) {
+  StraightPlanner planner(0.15);
+  Agent agent = cruisingAgent(&planner);
+  const traj::UniformBspline before = agent.committed();
+  ASSERT_NEAR(before.velocity(3.0).norm(), 1.0, 0.02);
+  const int requests = agent.stats().replan_requests;
+  EXPECT_FALSE(agent.onTrajectoryUnsafe(3.0, 6.0));  // ~3 m ahead: the brake rests long before
+  EXPECT_EQ(agent.stats().replan_requests, requests + 1);
+  EXPECT_EQ(agent.stats().emergency_stops, 0);
+  EXPECT_EQ(agent.committed().controlPoints(), before.controlPoints());
+}
+
+TEST(Agent, UnsafeSoonBrakesWithinTheDecelerationAndPublishes) {
+  StraightPlanner planner(0.15);
+  Agent agent = cruisingAgent(&planner);
+  const traj::UniformBspline before = agent.committed();
+  const double now = 3.0, decel = agent.options().brake_decel_mps2;
+  ASSERT_NEAR(before.velocity(now).norm(), 1.0, 0.02);
+  ASSERT_TRUE(agent.onTrajectoryUnsafe(now, now + 0.6));
+  EXPECT_EQ(agent.stats().emergency_stops, 1);
+  EXPECT_EQ(agent.phase(), AgentPhase::kIdle);  // any pending plan was dropped
+  const traj::UniformBspline b = agent.committed();
+  // Unchanged up to the next knot: no jump in the reference the controller tracks.
+  const double dt = b.knotSpan();
+  const double t_j = b.startTime() + std::ceil((now - b.startTime()) / dt + 1e-9) * dt;
+  for (double t = now - 0.2; t <= t_j + 1e-9; t += 0.01) {
+    EXPECT_LT((b.position(t) - before.position(t)).norm(), 1e-9) << t;
+    EXPECT_LT((b.velocity(t) - before.velocity(t)).norm(), 1e-9) << t;
+  }
+  // Then the speed never grows, the deceleration stays within the brake's, and it ends at rest
+  // on the line of travel, short of v^2 / (2 a) plus three knot spans at speed.
+  const double v0 = before.velocity(now).norm();
+  double last_speed = b.velocity(t_j).norm();
+  for (double t = t_j; t <= b.endTime(); t += 0.01) {
+    EXPECT_LE(b.velocity(t).norm(), last_speed + 1e-9) << t;
+    last_speed = b.velocity(t).norm();
+    EXPECT_LE(b.acceleration(t).norm(), decel + 1e-6) << t;
+  }
+  EXPECT_LT(b.velocity(b.endTime()).norm(), 1e-9);
+  const Vec3 rest = b.position(b.endTime());
+  EXPECT_LT(std::abs(rest.y()) + std::abs(rest.z() - 1.0), 1e-6);
+  const double travelled = rest.x() - before.position(now).x();
+  EXPECT_GT(travelled, 0.0);
+  EXPECT_LT(travelled, v0 * v0 / (2 * decel) + 3 * dt * v0 + 1e-6);
+  // At rest two knot spans (the fixed control points) plus v / a (rounded up to knots) after t_j.
+  EXPECT_LE(b.endTime(), t_j + 2 * dt + std::ceil(v0 / decel / dt) * dt + 1e-9);
+  // The next step publishes the brake as committed.
+  const auto out = agent.step(now + 0.01, {});
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out.front().kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_LT((out.front().toBspline().position(b.endTime()) - rest).norm(), 1e-9);
+  // Braking again changes nothing: the committed trajectory already stops as fast.
+  EXPECT_FALSE(agent.onTrajectoryUnsafe(now + 0.01, now + 0.6));
+  EXPECT_EQ(agent.stats().emergency_stops, 1);
+}
+
 }  // namespace
 }  // namespace swarmplan::swarm

@@ -159,13 +159,18 @@ TEST(PerceptionDrone, BlocksOnlyTrajectoriesThroughWhatItHasSeen) {
       std::vector<Vec3>{Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(-2, 0, 1), Vec3(-4, 0, 1),
                         Vec3(-5, 0, 1), Vec3(-5, 0, 1)},
       0.0, 1.0);
-  EXPECT_TRUE(dp->blocks(forward, 0.0));
-  EXPECT_FALSE(dp->blocks(backward, 0.0));  // the rear wall is not in its map yet
+  // The first unsafe sample lies just short of the front wall's face (x = 2.5), within the
+  // required clearance of it.
+  const auto t_unsafe = dp->firstUnsafeTime(forward, 0.0);
+  ASSERT_TRUE(t_unsafe.has_value());
+  EXPECT_GT(forward.position(*t_unsafe).x(), 1.9);
+  EXPECT_LT(forward.position(*t_unsafe).x(), 2.5);
+  EXPECT_FALSE(dp->firstUnsafeTime(backward, 0.0).has_value());  // rear wall not in its map yet
   // From a time after which the trajectory is past the wall, nothing blocks it.
-  EXPECT_FALSE(dp->blocks(forward, forward.endTime()));
+  EXPECT_FALSE(dp->firstUnsafeTime(forward, forward.endTime()).has_value());
   EXPECT_EQ(dp->stats().blocked, 1);
   dp->sense(0.1, stateAt(Vec3(0, 0, 1), std::numbers::pi));
-  EXPECT_TRUE(dp->blocks(backward, 0.0));
+  EXPECT_TRUE(dp->firstUnsafeTime(backward, 0.0).has_value());
 }
 
 /// Records what the simulator hands a sensor.
@@ -184,7 +189,10 @@ class RecordingSensor final : public sim::OnboardSensor {
   void sense(TimeS t, const sim::QuadState& s) override {
     senses.push_back({t, s.position, perception::yawOf(s.rotation)});
   }
-  bool blocks(const traj::UniformBspline& /*trajectory*/, TimeS /*t*/) override { return false; }
+  std::optional<TimeS> firstUnsafeTime(const traj::UniformBspline& /*trajectory*/,
+                                       TimeS /*t*/) override {
+    return std::nullopt;
+  }
   std::vector<Call> inits;
   std::vector<Call> senses;
   bool init_before_sense = true;

@@ -74,6 +74,36 @@ perception: {enabled: on, camera: {range_m: 4}}
 simulation: {time_limit_s: 40}
 )";
 
+// A wall across the whole corridor that a short-sighted camera sees only ~2 m ahead, with the
+// drone at full speed: no replan can go around it, so the drone must brake in front of it.
+const char* kLateWall = R"(
+name: late_wall
+map:
+  bounds: {min: [-2, -2, 0], max: [12, 2, 2]}
+  obstacles:
+    - {type: box, min: [5, -2, 0], max: [5.4, 2, 2]}
+agents:
+  - {start: [0, 0, 1], goal: [10, 0, 1]}
+perception: {enabled: on, camera: {range_m: RANGE}}
+simulation: {time_limit_s: 10}
+)";
+
+TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
+  for (const char* range : {"1.5", "2.0"}) {
+    std::string text = kLateWall;
+    text.replace(text.find("RANGE"), 5, range);
+    const config::Scenario s = config::parseScenario(text, "late_wall.yaml");
+    const auto r = flyPerceiving(s, 1, 50.0);
+    SCOPED_TRACE(::testing::Message() << "camera range " << range << " m");
+    const auto& a = r.summary["agents"][0];
+    EXPECT_GE(a["emergency_stops"].get<int>(), 1);
+    EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+    EXPECT_GT(a["min_obstacle_clearance_m"].get<double>(), s.vehicle.radius_m + 0.05);
+    EXPECT_FALSE(r.result.metrics.allReachedGoal());  // the wall closes the corridor
+    EXPECT_GT(a["max_speed_mps"].get<double>(), 1.5);  // it was at speed when it saw the wall
+  }
+}
+
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {
   const config::Scenario s = config::parseScenario(kPillars, "pillars.yaml");
   const std::string dir = testing::tempDir("perception_summary");

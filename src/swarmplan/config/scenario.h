@@ -104,6 +104,14 @@ struct PerceptionSpec {
   double start_free_radius_m = 0.5;  ///< voxels this close to the start are known free at take-off
   double max_yaw_rate_dps = 120.0;   ///< heading follows the direction of travel at most this fast
   double yaw_lookahead_s = 0.3;  ///< heading of the committed trajectory's velocity this far ahead
+  /// Added to the CHECK clearance (radius + planner margin) where the own voxel map is checked
+  /// (the planner's CHECK and the sensor's test of the committed trajectory): a voxel-centre
+  /// ESDF overestimates the distance to a surface inside an occupied voxel by up to half a voxel
+  /// across a face. Default: half of map.resolution_m.
+  std::optional<double> check_allowance_m;
+  /// Deceleration of the emergency stop when a frame shows the committed trajectory unsafe too
+  /// soon for a replan (Agent::onTrajectoryUnsafe).
+  double brake_decel_mps2 = 4.0;
 };
 
 struct Scenario {

@@ -275,7 +275,7 @@ PerceptionSpec readPerception(YamlReader& root) {
           root.file(), n, "perception",
           fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with enabled, "
                       "camera, fusion, initial_scan_frames, start_free_radius_m, max_yaw_rate_dps, "
-                      "yaw_lookahead_s)",
+                      "yaw_lookahead_s, check_allowance_m, brake_decel_mps2)",
                       v));
     }
     p.enabled = v == "on" || v == "true";
@@ -289,6 +289,8 @@ PerceptionSpec readPerception(YamlReader& root) {
   p.start_free_radius_m = r.getDouble("start_free_radius_m", p.start_free_radius_m, 0.0, 5.0);
   p.max_yaw_rate_dps = r.getDouble("max_yaw_rate_dps", p.max_yaw_rate_dps, 5.0, 2000.0);
   p.yaw_lookahead_s = r.getDouble("yaw_lookahead_s", p.yaw_lookahead_s, 0.0, 5.0);
+  p.check_allowance_m = r.getOptionalDouble("check_allowance_m", 0.0, 1.0);
+  p.brake_decel_mps2 = r.getDouble("brake_decel_mps2", p.brake_decel_mps2, 0.5, 30.0);
   r.finish();
   return p;
 }

@@ -1,5 +1,6 @@
 #include "swarmplan/optim/trajectory_checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -19,6 +20,11 @@ void forEachSample(const traj::UniformBspline& spline, double step_s, F&& f) {
 }
 
 }  // namespace
+
+double relaxedClearance(double required_m, double floor_m, double start_clearance_m) {
+  if (start_clearance_m >= required_m) return required_m;
+  return std::min(required_m, std::max(floor_m, start_clearance_m - 0.01));
+}
 
 ClearanceReport checkClearance(const traj::UniformBspline& spline, const map::DistanceField& field,
                                double required_clearance_m, double step_s) {

@@ -23,6 +23,12 @@ struct ClearanceReport {
 ClearanceReport checkClearance(const traj::UniformBspline& spline, const map::DistanceField& field,
                                double required_clearance_m, double step_s = 0.01);
 
+/// Clearance a trajectory must keep when it starts `start_clearance_m` from the nearest obstacle:
+/// `required_m`, or, when the start is already closer (the drone braked there, or its map grew
+/// around it), the start clearance less 1 cm, but never below `floor_m`. A drone may leave a tight
+/// spot but not go deeper into it.
+double relaxedClearance(double required_m, double floor_m, double start_clearance_m);
+
 struct LimitsReport {
   /// Sampled maxima of ||v(t)|| and ||a(t)||.
   double max_velocity_mps = 0.0;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "swarmplan/common/check.h"
+#include "swarmplan/optim/trajectory_checks.h"
 
 namespace swarmplan::perception {
 
@@ -62,16 +63,20 @@ void DronePerception::sense(TimeS /*t*/, const sim::QuadState& state) {
   frame(state.position, yawOf(state.rotation));
 }
 
-bool DronePerception::blocks(const traj::UniformBspline& trajectory, TimeS t) {
+std::optional<TimeS> DronePerception::firstUnsafeTime(const traj::UniformBspline& trajectory,
+                                                     TimeS t) {
   const double end = trajectory.endTime();
   const map::Esdf& field = map_.esdf();
+  const double required =
+      optim::relaxedClearance(options_.required_clearance_m, options_.floor_clearance_m,
+                              field.distance(trajectory.position(std::max(t, trajectory.startTime()))));
   for (double s = std::max(t, trajectory.startTime());; s += options_.check_step_s) {
     const double at = std::min(s, end);
-    if (field.distance(trajectory.position(at)) < options_.required_clearance_m) {
+    if (field.distance(trajectory.position(at)) < required) {
       ++stats_.blocked;
-      return true;
+      return at;
     }
-    if (at >= end) return false;
+    if (at >= end) return std::nullopt;
   }
 }
 

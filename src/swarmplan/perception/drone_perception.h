@@ -34,9 +34,12 @@ struct DronePerceptionOptions {
   /// take-off spot is known; with UnknownPolicy::kOccupied the unseen voxels right above and below
   /// the camera would otherwise leave no free start). 0: none.
   double start_free_radius_m = 0.5;
-  /// blocks(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK margin).
+  /// firstUnsafeTime(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK margin).
   double required_clearance_m = 0.22;
-  double check_step_s = 0.05;  ///< blocks() samples the trajectory this often
+  /// From a point already closer than required_clearance_m, only that point's clearance is
+  /// required, down to this floor (optim::relaxedClearance, as in the planner's CHECK).
+  double floor_clearance_m = 0.22;
+  double check_step_s = 0.05;  ///< firstUnsafeTime() samples the trajectory this often
   std::uint64_t noise_seed = 1;
 };
 
@@ -44,7 +47,7 @@ struct DronePerceptionOptions {
 struct DronePerceptionStats {
   std::int64_t frames = 0;       ///< including the initial scan
   std::int64_t scan_frames = 0;  ///< of which rendered by initialize()
-  std::int64_t blocked = 0;      ///< blocks() answers true: the map changed under the trajectory
+  std::int64_t blocked = 0;      ///< firstUnsafeTime() found a time: the map changed under the trajectory
   std::vector<double> frame_ms;  ///< render + fuse + ESDF, one per frame
   std::vector<double> render_ms;
   std::vector<double> fuse_ms;
@@ -68,9 +71,11 @@ class DronePerception final : public sim::OnboardSensor {
   [[nodiscard]] double periodS() const override { return camera_.periodS(); }
   void initialize(TimeS t0, const sim::QuadState& state) override;
   void sense(TimeS t, const sim::QuadState& state) override;
-  /// True when the ESDF of the map is below required_clearance_m somewhere on `trajectory` in
-  /// [t, end] (sampled every check_step_s, and at the end).
-  [[nodiscard]] bool blocks(const traj::UniformBspline& trajectory, TimeS t) override;
+  /// The first sample of `trajectory` in [t, end] (every check_step_s, and the end) where the
+  /// ESDF of the map is below the required clearance: required_clearance_m, relaxed by
+  /// optim::relaxedClearance from the clearance at t; nothing if there is none.
+  [[nodiscard]] std::optional<TimeS> firstUnsafeTime(const traj::UniformBspline& trajectory,
+                                                     TimeS t) override;
 
   /// Renders and fuses one frame from `position` looking along `yaw_rad` (level).
   void frame(const Vec3& position, double yaw_rad);

@@ -112,9 +112,13 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
         optim::checkLimits(c.trajectory, co.v_max_mps, co.a_max_mps2,
                            0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
                            0.5 * options_.check_step_s);
-    const auto clear = optim::checkClearance(
-        c.trajectory, check_field_ != nullptr ? *check_field_ : *field_,
-        options_.radius_m + options_.obstacle_margin_m, options_.check_step_s);
+    const map::DistanceField& check_field = check_field_ != nullptr ? *check_field_ : *field_;
+    const double required = optim::relaxedClearance(
+        options_.radius_m + options_.obstacle_margin_m,
+        options_.radius_m + std::min(options_.obstacle_floor_margin_m, options_.obstacle_margin_m),
+        check_field.distance(req.start.pos_m));
+    const auto clear =
+        optim::checkClearance(c.trajectory, check_field, required, options_.check_step_s);
     double min_peer = std::numeric_limits<double>::infinity();
     double min_sep_violation = std::numeric_limits<double>::infinity();
     for (const auto& peer : req.peers) {
@@ -129,7 +133,8 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
       c.note += fmt::format("; CHECK: limits v {:.2f} a {:.2f}", limits.max_velocity_mps,
                             limits.max_acceleration_mps2);
     } else if (!clear.ok) {
-      c.note += fmt::format("; CHECK: obstacle clearance {:.3f} m", clear.min_clearance_m);
+      c.note += fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m", clear.min_clearance_m,
+                            required);
     } else if (min_sep_violation < 0.0) {
       c.note += fmt::format("; CHECK: peer distance {:.3f} m", min_peer);
     } else {

@@ -29,6 +29,10 @@ struct PlannerOptions {
   /// may overestimate the clearance by up to resolution * sqrt(3) (measured: 0.24 m at 0.2 m,
   /// map_obstacle_field_test); the exact map::ObstacleField does not.
   double obstacle_margin_m = 0.05;
+  /// The part of the margin never given up: from a start closer than radius + obstacle_margin_m
+  /// the CHECK asks only for the start's clearance (optim::relaxedClearance), down to
+  /// radius + obstacle_floor_margin_m.
+  double obstacle_floor_margin_m = 0.05;
   double goal_backoff_m = 1.0;   ///< step of the local-goal fallback when no path exists
   int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize

@@ -133,6 +133,10 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.safety_margin_m = s.planner.safety_margin_m;
   p.topo.max_paths = s.planner.max_topo_paths;
   p.stop_after_feasible = s.planner.stop_after_feasible;
+  // With perception the CHECK runs on the drone's voxel map, which needs the allowance.
+  if (s.perception.enabled) {
+    p.obstacle_margin_m += s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
+  }
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
@@ -167,6 +171,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.plan_budget_s = fixed ? s.simulation.fixed_compute_ms * 1e-3 + 1e-3 : 0.05;
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
+  a.brake_decel_mps2 = s.perception.brake_decel_mps2;
   a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
   return a;
 }
@@ -225,9 +230,10 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
       m.heading = headingOptions(s);
     }
     // CHECK: the exact shapes with the ground truth; with perception the drone's own voxel map,
-    // without an allowance for its overestimate (every voxel a ray hit is occupied there, so its
-    // obstacles already cover the surfaces the camera saw; a half-voxel-diagonal allowance made
-    // replans fail next to obstacles and, without an emergency stop, let a drone fly into one).
+    // with perception.check_allowance_m (default half a voxel) for its overestimate of the
+    // distance to a surface inside a hit voxel. A drone that braked inside that band may leave it
+    // (optim::relaxedClearance), and one whose map shows its trajectory unsafe too soon for a
+    // replan brakes (Agent::onTrajectoryUnsafe).
     planners.push_back(std::make_unique<planner::Planner>(
         popt, inflated, field, fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
     if (!s.perception.enabled) planners.back()->setCheckField(maps.exact.get());
@@ -285,6 +291,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["delay_check_failures"] = st.delay_check_failures;
     j["commits"] = st.commits;
     j["replan_requests"] = st.replan_requests;
+    j["emergency_stops"] = st.emergency_stops;
     j["messages_rejected"] = agent.peers().rejected();
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];

@@ -83,7 +83,9 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
           t + 0.5 * h >= static_cast<double>(frames[i] + 1) * sensor->periodS()) {
         sensor->sense(t, vehicles[i].state());
         ++frames[i];
-        if (sensor->blocks(members_[i].agent->committed(), t)) members_[i].agent->requestReplan(t);
+        if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
+          members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+        }
       }
     }
     for (std::size_t i = 0; i < n; ++i) {

@@ -8,8 +8,9 @@
 //
 // Optional per drone: an on-board sensor (SwarmMember::sensor) is initialized before the first
 // step and then senses at its own period from the vehicle's actual state, before the agent steps
-// (so a plan at t sees the frame of t), and when the sensor finds the committed trajectory blocked
-// the agent is asked to replan at once; and a heading reference (SwarmMember::heading) turns the
+// (so a plan at t sees the frame of t), and when the sensor finds the committed trajectory unsafe
+// the agent is told (Agent::onTrajectoryUnsafe: replan at once, or brake if that is too late);
+// and a heading reference (SwarmMember::heading) turns the
 // yaw towards the direction of travel instead of holding the start yaw.
 #pragma once
 

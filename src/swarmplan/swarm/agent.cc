@@ -7,6 +7,17 @@
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
+namespace {
+
+/// Time from which a spline stays at rest: the start of the first segment whose control points,
+/// and all after them, are equal.
+double restTime(const traj::UniformBspline& b) {
+  int first = b.numControlPoints() - 1;
+  while (first > 0 && (b.controlPoint(first - 1) - b.controlPoint(first)).norm() < 1e-9) --first;
+  return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
+}
+
+}  // namespace
 
 using traj::TrajectoryMsg;
 using traj::UniformBspline;
@@ -41,6 +52,10 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   std::vector<TrajectoryMsg> out;
   peers_.expire(now);
   for (const auto& msg : inbox) onMessage(msg, now);
+  if (publish_committed_) {
+    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+    publish_committed_ = false;
+  }
 
   if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
     const double needed = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
@@ -81,6 +96,55 @@ void Agent::requestReplan(TimeS now) {
   replan_requested_ = true;
   next_replan_s_ = std::min(next_replan_s_, now);
   if (phase_ == AgentPhase::kDone) phase_ = AgentPhase::kIdle;
+}
+
+UniformBspline Agent::brakeTrajectory(TimeS now) const {
+  UniformBspline c = committed_;
+  const double dt = c.knotSpan();
+  SP_CHECK(c.degree() == 3, "the brake assumes a cubic spline, not degree {}", c.degree());
+  // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them, so the brake starts at knot
+  // j = m + 1 and replaces q_j+3 on (q_j, q_j+1, q_j+2 fix position, velocity and acceleration
+  // at t_j).
+  const int m = std::max(0, static_cast<int>(std::floor((now - c.startTime()) / dt + 1e-9)));
+  const int j = m + 1;
+  if (c.numControlPoints() < j + 3) {  // cover knot j + 1 with rest points first
+    const int extra = j + 3 - c.numControlPoints();
+    Eigen::Matrix3Xd q(3, c.numControlPoints() + extra);
+    q.leftCols(c.numControlPoints()) = c.controlPoints();
+    for (int i = 0; i < extra; ++i) q.col(c.numControlPoints() + i) = q.col(c.numControlPoints() - 1);
+    c.setControlPoints(q);
+  }
+  std::vector<Vec3> q = c.controlPointVector();
+  q.resize(static_cast<std::size_t>(j + 3));
+  const Vec3 v = (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]) / dt;
+  const double speed = v.norm();
+  const Vec3 dir = speed > 1e-9 ? Vec3(v / speed) : Vec3::Zero();
+  for (int k = 1;; ++k) {
+    // Control-point velocity V_k = speed - a_brake · k · dt along dir (acceleration within
+    // a_brake on the convex hull once the fixed points are passed).
+    const double s = std::max(0.0, speed - options_.brake_decel_mps2 * dt * k);
+    q.push_back(q.back() + dir * (s * dt));
+    if (s <= 0.0) break;
+  }
+  q.push_back(q.back());  // the last three control points equal: at rest
+  q.push_back(q.back());
+  return UniformBspline(q, c.startTime(), dt, 3);
+}
+
+bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
+  requestReplan(now);
+  const UniformBspline brake = brakeTrajectory(now);
+  const double rest_s = restTime(brake);
+  if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
+  if (restTime(committed_) <= rest_s + 1e-9) return false;  // already stopping as fast
+
+  committed_ = brake;
+  trimHistory(now);
+  phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
+  next_replan_s_ = std::min(next_replan_s_, now);
+  publish_committed_ = true;
+  ++stats_.emergency_stops;
+  return true;
 }
 
 void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {

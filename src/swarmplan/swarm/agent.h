@@ -10,6 +10,11 @@
 // points of the new spline are those of the committed one at A). Committed trajectories end at
 // rest: a drone whose replans keep failing comes to a safe stop.
 //
+// Emergency brake: when the drone's own sensing finds the committed trajectory unsafe so soon that
+// no replan could take over in time (onTrajectoryUnsafe), the agent drops any pending plan and
+// commits a stop along its direction of travel at brake_decel_mps2, at once and without a delay
+// check: stopping short is always preferred to flying into a seen obstacle.
+//
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
 //   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
 //   delay check --conflict--> keep the committed trajectory, publish it again
@@ -47,6 +52,8 @@ struct AgentOptions {
   double goal_tolerance_m = 0.3;
   double separation_m = 0.5;  ///< required centre distance in conflict checks
   double history_s = 1.0;     ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
+  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
   std::uint64_t seed = 1;
   PeerStoreOptions peers;
 };
@@ -60,6 +67,7 @@ struct AgentStats {
   int commits = 0;
   int published = 0;
   int replan_requests = 0;         ///< requestReplan() calls (e.g. the drone's map changed)
+  int emergency_stops = 0;         ///< brakes committed by onTrajectoryUnsafe()
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
@@ -94,6 +102,17 @@ class Agent {
   /// computed or delay-checked, the replan follows it.
   void requestReplan(TimeS now);
 
+  /// The drone's sensing says the committed trajectory is unsafe from t_unsafe on. Asks for a
+  /// replan and, if the brake (brakeTrajectory(now)) would not come to rest before t_unsafe -
+  /// brake_reaction_s, brakes: the brake becomes the committed trajectory, any pending plan is
+  /// dropped and the next step() publishes it. Returns true when it braked.
+  bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
+
+  /// The committed trajectory unchanged up to the first knot after `now`, then a stop along the
+  /// direction of travel there, its control-point speed falling by brake_decel_mps2 · dt per knot
+  /// span, ending at rest. On the agent's knot grid.
+  [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now) const;
+
   /// Peers of the Communication Delay Danger set of a trajectory (Alg. 2): stored peers whose
   /// trajectory end point is closer than 2 x_max to the end point of `own`.
   [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
@@ -122,6 +141,7 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
+  bool publish_committed_ = false;  // an emergency stop waits to be published
   std::uint64_t seq_ = 0;
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
