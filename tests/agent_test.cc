@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace swarmplan::swarm {
 namespace {
@@ -237,6 +238,53 @@ TEST(Agent, UnsafeSoonBrakesWithinTheDecelerationAndPublishes) {
   // Braking again changes nothing: the committed trajectory already stops as fast.
   EXPECT_FALSE(agent.onTrajectoryUnsafe(now + 0.01, now + 0.6));
   EXPECT_EQ(agent.stats().emergency_stops, 1);
+}
+
+TEST(Agent, BrakeFollowsTheCurveItWasOn) {
+  // One plan: three quarters of a circle of radius 2 m about the origin at 2 m/s, then failures
+  // (the agent keeps that trajectory).
+  class ArcPlanner final : public planner::TrajectoryPlanner {
+   public:
+    planner::PlanResult plan(const planner::PlanRequest& req) override {
+      planner::PlanResult r;
+      if (calls_++ > 0) {
+        r.status = planner::PlanStatus::kNoPath;
+        return r;
+      }
+      Path arc;
+      for (int k = 0; k <= 60; ++k) {
+        const double a = 1.5 * std::numbers::pi * k / 60;
+        arc.push_back(Vec3(2 * std::cos(a), 2 * std::sin(a), 1));
+      }
+      traj::PathFitOptions fit;
+      fit.nominal_speed_mps = 2.0;
+      fit.nominal_acceleration_mps2 = 2.0;
+      fit.knot_span_s = 0.15;
+      r.trajectory = traj::pathToBspline(arc, req.start, req.start_time_s, fit);
+      r.status = planner::PlanStatus::kSuccess;
+      return r;
+    }
+
+   private:
+    int calls_ = 0;
+  } planner;
+  AgentOptions o = options(DelayMode::kNone);
+  o.goal = Vec3(0, -2, 1);
+  o.brake_decel_mps2 = 2.0;  // a long stop: ~1 m along the curve
+  Agent agent(o, Vec3(2, 0, 1), 0.0, &planner, kFixed);
+  const double now = 2.5;
+  for (int k = 0; k <= 250; ++k) (void)agent.step(k * 0.01, {});
+  ASSERT_GT(agent.committed().velocity(now).norm(), 1.5);
+  ASSERT_TRUE(agent.onTrajectoryUnsafe(now, now + 0.5));
+  const traj::UniformBspline& b = agent.committed();
+  const double travelled = (b.position(b.endTime()) - b.position(now)).norm();
+  EXPECT_GT(travelled, 0.8);
+  // It stays on the circle (a straight stop would leave it by a few tenths of a metre here).
+  for (double t = now; t <= b.endTime(); t += 0.01) {
+    const Vec3 p = b.position(t);
+    EXPECT_LT(std::abs(std::hypot(p.x(), p.y()) - 2.0), 0.06) << t;
+  }
+  EXPECT_LT(b.velocity(b.endTime()).norm(), 1e-9);
 }
 
 }  // namespace

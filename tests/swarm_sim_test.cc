@@ -86,7 +86,28 @@ TEST(SwarmSim, CddZeroCollisionsOnCircle10) {
     SCOPED_TRACE(::testing::Message() << "seed " << i);
     EXPECT_TRUE(r.result.metrics.collisionFree())
         << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+    EXPECT_TRUE(r.result.metrics.allReachedGoal());
   }
+}
+
+TEST(SwarmSim, RightHandDetoursBreakTheCircleDeadlock) {
+  // circle10 without delay: all ten drones meet at the centre at once and, each one's path
+  // blocked by the others, stop there. Drones that stall keep right and the jam unwinds.
+  config::Scenario s = load("configs/scenarios/circle10.yaml");
+  s.simulation.time_limit_s = 45.0;
+  const auto r = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
+  EXPECT_TRUE(r.result.metrics.collisionFree())
+      << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+  EXPECT_TRUE(r.result.metrics.allReachedGoal());
+  int detours = 0;
+  for (const auto& a : r.summary["agents"]) detours += a["detours"].get<int>();
+  EXPECT_GT(detours, 0);
+  if (testing::smallScale()) return;
+  s.planner.stall_time_s = 0.0;  // no deadlock breaking: nobody gets through
+  s.simulation.time_limit_s = 25.0;
+  const auto jammed = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
+  EXPECT_TRUE(jammed.result.metrics.collisionFree());
+  EXPECT_FALSE(jammed.result.metrics.allReachedGoal());
 }
 
 TEST(SwarmSim, FixedComputeIsDeterministic) {

@@ -66,6 +66,9 @@ struct PlannerSpec {
   double horizon_m = 7.0;             ///< local goal distance along the global direction
   double replan_period_s = 0.25;      ///< time between replans of one drone
   double safety_margin_m = 0.1;       ///< extra separation beyond the sum of radii
+  double stall_time_s = 2.0;          ///< deadlock breaking: no progress this long (0: off)
+  double detour_angle_deg = 30.0;     ///< deadlock breaking: local goal turned right by this
+  double detour_time_s = 2.0;         ///< deadlock breaking: for this long
   std::uint64_t seed = 11;            ///< front-end sampling seed
   // Back-end weights of eq. (5) and thresholds (defaults: see optim/cost_options.h).
   double lambda_smooth = 1.0;        ///< λ_s

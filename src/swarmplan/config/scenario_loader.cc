@@ -182,6 +182,9 @@ PlannerSpec readPlanner(YamlReader r) {
   p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
   p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
   p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
+  p.stall_time_s = r.getDouble("stall_time_s", p.stall_time_s, 0.0, 60.0);
+  p.detour_angle_deg = r.getDouble("detour_angle_deg", p.detour_angle_deg, 0.0, 120.0);
+  p.detour_time_s = r.getDouble("detour_time_s", p.detour_time_s, 0.1, 60.0);
   p.seed = r.getSeed("seed", p.seed);
   p.lambda_smooth = r.getDouble("lambda_smooth", p.lambda_smooth, 0.0, 1e6);
   p.lambda_obstacle = r.getDouble("lambda_obstacle", p.lambda_obstacle, 0.0, 1e6);

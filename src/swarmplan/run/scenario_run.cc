@@ -135,7 +135,8 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.stop_after_feasible = s.planner.stop_after_feasible;
   // With perception the CHECK runs on the drone's voxel map, which needs the allowance.
   if (s.perception.enabled) {
-    p.obstacle_margin_m += s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
+    const double allowance = s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
+    p.obstacle_margin_m += allowance;
   }
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
@@ -172,6 +173,9 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
+  a.stall_time_s = s.planner.stall_time_s;
+  a.detour_angle_deg = s.planner.detour_angle_deg;
+  a.detour_time_s = s.planner.detour_time_s;
   a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
   return a;
 }
@@ -292,6 +296,7 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["commits"] = st.commits;
     j["replan_requests"] = st.replan_requests;
     j["emergency_stops"] = st.emergency_stops;
+    j["detours"] = st.detours;
     j["messages_rejected"] = agent.peers().rejected();
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];

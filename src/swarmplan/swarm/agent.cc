@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "swarmplan/common/check.h"
+#include "swarmplan/common/polyline.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
@@ -34,6 +36,8 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
   // Hover at the start: four equal control points are a spline at rest.
   committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
   next_replan_s_ = t0;
+  best_goal_distance_m_ = (options_.goal - start).norm();
+  last_progress_s_ = t0;
 }
 
 bool Agent::committedToGoal() const {
@@ -114,16 +118,21 @@ UniformBspline Agent::brakeTrajectory(TimeS now) const {
     for (int i = 0; i < extra; ++i) q.col(c.numControlPoints() + i) = q.col(c.numControlPoints() - 1);
     c.setControlPoints(q);
   }
-  std::vector<Vec3> q = c.controlPointVector();
-  q.resize(static_cast<std::size_t>(j + 3));
-  const Vec3 v = (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]) / dt;
-  const double speed = v.norm();
-  const Vec3 dir = speed > 1e-9 ? Vec3(v / speed) : Vec3::Zero();
+  const std::vector<Vec3> old = c.controlPointVector();
+  std::vector<Vec3> q(old.begin(), old.begin() + j + 3);
+  // The stop follows the old control polygon from q_j+2 on, so the new spline stays in the
+  // convex hulls of points on the old polygon, close to the path that was checked (a straight
+  // brake would cut the corner of a curve around an obstacle). Past the polygon's end it rests.
+  const Path polygon(old.begin() + j + 2, old.end());
+  ArcLengthCursor along(polygon);
+  const double speed = (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]).norm() / dt;
+  double arc_m = 0.0;
   for (int k = 1;; ++k) {
-    // Control-point velocity V_k = speed - a_brake · k · dt along dir (acceleration within
-    // a_brake on the convex hull once the fixed points are passed).
+    // Control-point speed falls by a_brake · dt per knot span (deceleration within a_brake on
+    // the convex hull once the fixed points are passed).
     const double s = std::max(0.0, speed - options_.brake_decel_mps2 * dt * k);
-    q.push_back(q.back() + dir * (s * dt));
+    arc_m += s * dt;
+    q.push_back(along.at(arc_m));
     if (s <= 0.0) break;
   }
   q.push_back(q.back());  // the last three control points equal: at rest
@@ -211,10 +220,7 @@ void Agent::startPlan(TimeS now) {
   req.start.pos_m = committed_.position(point_a_s_);
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
-  const Vec3 to_goal = options_.goal - req.start.pos_m;
-  req.local_goal = to_goal.norm() <= options_.horizon_m
-                       ? options_.goal
-                       : Vec3(req.start.pos_m + to_goal.normalized() * options_.horizon_m);
+  req.local_goal = localGoal(req.start.pos_m, now);
   req.peers = peers_.trajectories();
   req.seed = options_.seed * 1000003ULL + static_cast<std::uint64_t>(stats_.replans);
 
@@ -239,6 +245,36 @@ void Agent::startPlan(TimeS now) {
     phase_ = AgentPhase::kComputing;
   }
   last_plan_ = std::move(result);
+}
+
+Vec3 Agent::localGoal(const Vec3& from, TimeS now) {
+  const Vec3 to_goal = options_.goal - from;
+  const double d = to_goal.norm();
+  if (d < best_goal_distance_m_ - options_.stall_progress_m) {
+    best_goal_distance_m_ = d;
+    last_progress_s_ = now;
+    stalls_in_a_row_ = 0;
+  } else if (options_.stall_time_s > 0.0 && now - last_progress_s_ > options_.stall_time_s &&
+             d > options_.goal_tolerance_m) {
+    detour_until_s_ = now + options_.detour_time_s;
+    last_progress_s_ = now;  // watch again from here
+    best_goal_distance_m_ = d;
+    ++stalls_in_a_row_;
+    ++stats_.detours;
+  }
+  const Vec3 direct = d <= options_.horizon_m ? options_.goal
+                                              : Vec3(from + to_goal / d * options_.horizon_m);
+  const Vec3 flat(to_goal.x(), to_goal.y(), 0.0);
+  if (now >= detour_until_s_ || flat.norm() < 1e-6) return direct;
+  // Right-hand detour: the horizontal goal direction turned clockwise (seen from above).
+  // A detour that did not help turns further: k detours in a row turn k times the angle, at most
+  // 90 degrees.
+  const double deg = std::min(90.0, options_.detour_angle_deg * std::max(1, stalls_in_a_row_));
+  const double a = -deg * std::numbers::pi / 180.0;
+  const Vec3 u = flat.normalized();
+  const Vec3 turned(std::cos(a) * u.x() - std::sin(a) * u.y(),
+                    std::sin(a) * u.x() + std::cos(a) * u.y(), 0.0);
+  return from + turned * std::min(options_.horizon_m, std::max(d, 2.0));
 }
 
 void Agent::commit(TimeS now) {

@@ -12,8 +12,14 @@
 //
 // Emergency brake: when the drone's own sensing finds the committed trajectory unsafe so soon that
 // no replan could take over in time (onTrajectoryUnsafe), the agent drops any pending plan and
-// commits a stop along its direction of travel at brake_decel_mps2, at once and without a delay
+// commits a stop along its path at brake_decel_mps2, at once and without a delay
 // check: stopping short is always preferred to flying into a seen obstacle.
+//
+// Deadlock breaking: a drone that has not come stall_progress_m closer to its goal within
+// stall_time_s (e.g. drones meeting head-on in a symmetric crowd, where each one's only path is
+// blocked by the others) aims its local goal detour_angle_deg to the right of the goal direction
+// for detour_time_s (k stalls in a row: k times the angle, at most 90 degrees). With every drone
+// keeping right the crowd turns into a roundabout.
 //
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
 //   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
@@ -54,6 +60,10 @@ struct AgentOptions {
   double history_s = 1.0;     ///< committed trajectory kept behind the current time
   double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
   double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
+  double stall_time_s = 2.0;      ///< no progress for this long is a stall (0: never detour)
+  double stall_progress_m = 0.3;  ///< progress: the distance to the goal shrank by this much
+  double detour_angle_deg = 30.0;  ///< local goal direction turned right (about +z) by this
+  double detour_time_s = 2.0;      ///< a detour lasts this long
   std::uint64_t seed = 1;
   PeerStoreOptions peers;
 };
@@ -68,6 +78,7 @@ struct AgentStats {
   int published = 0;
   int replan_requests = 0;         ///< requestReplan() calls (e.g. the drone's map changed)
   int emergency_stops = 0;         ///< brakes committed by onTrajectoryUnsafe()
+  int detours = 0;                 ///< stalls answered by a right-hand detour
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
@@ -108,9 +119,9 @@ class Agent {
   /// dropped and the next step() publishes it. Returns true when it braked.
   bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
 
-  /// The committed trajectory unchanged up to the first knot after `now`, then a stop along the
-  /// direction of travel there, its control-point speed falling by brake_decel_mps2 · dt per knot
-  /// span, ending at rest. On the agent's knot grid.
+  /// The committed trajectory unchanged up to the first knot after `now`, then a stop along its
+  /// control polygon, the control-point speed falling by brake_decel_mps2 · dt per knot span,
+  /// ending at rest. On the agent's knot grid.
   [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now) const;
 
   /// Peers of the Communication Delay Danger set of a trajectory (Alg. 2): stored peers whose
@@ -127,6 +138,9 @@ class Agent {
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
   void trimHistory(TimeS now);
+  /// The local goal of a plan from `from` at `now`: along the goal direction, or turned right
+  /// during a detour (which a stall starts).
+  Vec3 localGoal(const Vec3& from, TimeS now);
 
   AgentOptions options_;
   planner::TrajectoryPlanner* planner_;
@@ -142,6 +156,10 @@ class Agent {
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
   bool publish_committed_ = false;  // an emergency stop waits to be published
+  double best_goal_distance_m_ = 0.0;  // closest to the goal at a plan start so far
+  TimeS last_progress_s_ = 0.0;        // when best_goal_distance_m_ last shrank by the progress
+  TimeS detour_until_s_ = -1.0;
+  int stalls_in_a_row_ = 0;  // detours since the last progress
   std::uint64_t seq_ = 0;
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
