@@ -17,6 +17,7 @@ class StraightPlanner final : public planner::TrajectoryPlanner {
   explicit StraightPlanner(double dt) : dt_(dt) {}
   planner::PlanResult plan(const planner::PlanRequest& req) override {
     ++calls;
+    last_peers = req.peers.size();
     planner::PlanResult r;
     traj::PathFitOptions fit;
     fit.nominal_speed_mps = 1.0;
@@ -27,6 +28,7 @@ class StraightPlanner final : public planner::TrajectoryPlanner {
     return r;
   }
   int calls = 0;
+  std::size_t last_peers = 0;
 
  private:
   double dt_;
@@ -285,6 +287,25 @@ TEST(Agent, BrakeFollowsTheCurveItWasOn) {
     EXPECT_LT(std::abs(std::hypot(p.x(), p.y()) - 2.0), 0.06) << t;
   }
   EXPECT_LT(b.velocity(b.endTime()).norm(), 1e-9);
+}
+
+TEST(Agent, OnlyPeersThatCanComeNearArePlannedAgainst) {
+  StraightPlanner planner(0.15);
+  Agent agent(options(DelayMode::kNone), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  // Hovering 3 m and 40 m away; a third 40 m away flies to 2 m from the drone's start.
+  const traj::UniformBspline incoming(
+      std::vector<Vec3>{Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(30, 0, 1),
+                        Vec3(20, 0, 1), Vec3(10, 0, 1), Vec3(2, 0, 1), Vec3(2, 0, 1), Vec3(2, 0, 1)},
+      0.0, 1.0);
+  const std::vector<traj::TrajectoryMsg> inbox{
+      peerMsg(1, 1, 0.0, Vec3(0, 3, 1)), peerMsg(2, 1, 0.0, Vec3(0, 40, 1)),
+      traj::TrajectoryMsg::fromBspline(incoming, 3, 1, traj::TrajectoryMsg::Kind::kCommitted, 0.0,
+                                       0.2)};
+  (void)agent.step(0.0, inbox);
+  ASSERT_EQ(planner.calls, 1);
+  EXPECT_EQ(agent.peers().peerIds().size(), 3u);
+  EXPECT_EQ(planner.last_peers, 2u);  // the one hovering 40 m away is left out
+  EXPECT_EQ(agent.stats().planned_peers, 2);
 }
 
 }  // namespace

@@ -19,6 +19,35 @@ double restTime(const traj::UniformBspline& b) {
   return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
 }
 
+/// Whether b, from t_from on, passes within r of c. Sampled every 0.05 s, each sample widened by
+/// the distance b can cover in half a step at its largest control-point speed (convex hull).
+bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, double r) {
+  const double step = 0.05;
+  const double slack = 0.5 * step * b.maxVelocity();
+  const double t0 = std::max(t_from, b.startTime());
+  for (double t = t0;; t += step) {
+    const double at = std::min(t, b.endTime());
+    if ((b.position(at) - c).norm() < r + slack) return true;
+    if (at >= b.endTime()) return false;
+  }
+}
+
+/// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
+/// meet the far peers; one that leaves it is checked against them.
+bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, double reach_m,
+                          const std::vector<traj::PeerTrajectory>& far, double separation_m) {
+  if (far.empty()) return false;
+  double max_r = 0.0;
+  for (int i = 0; i < own.numControlPoints(); ++i) {
+    max_r = std::max(max_r, (own.controlPoint(i) - start).norm());
+  }
+  if (max_r <= reach_m) return false;
+  for (const auto& p : far) {
+    if (traj::conflicts(own, p.traj, own.startTime(), separation_m)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 using traj::TrajectoryMsg;
@@ -221,7 +250,19 @@ void Agent::startPlan(TimeS now) {
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
   req.local_goal = localGoal(req.start.pos_m, now);
-  req.peers = peers_.trajectories();
+  // Peers that cannot come near the new trajectory stay out of the plan: Alg. 1, J_w and the
+  // CHECK cost grows with every peer, and with many drones most are far away. The new
+  // trajectory is expected within reach of A (checked below).
+  const double reach_m = 2.0 * options_.horizon_m;
+  std::vector<traj::PeerTrajectory> far;
+  for (auto& p : peers_.trajectories()) {
+    if (comesWithin(p.traj, req.start.pos_m, point_a_s_, reach_m + options_.separation_m)) {
+      req.peers.push_back(std::move(p));
+    } else {
+      far.push_back(std::move(p));
+    }
+  }
+  stats_.planned_peers += static_cast<std::int64_t>(req.peers.size());
   req.seed = options_.seed * 1000003ULL + static_cast<std::uint64_t>(stats_.replans);
 
   planner::PlanResult result = planner_->plan(req);
@@ -238,6 +279,10 @@ void Agent::startPlan(TimeS now) {
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
     ++stats_.plan_failures;
     stats_.last_failure = "planner returned a trajectory off the agent's knot grid";
+  } else if (conflictsBeyondReach(result.trajectory, req.start.pos_m, reach_m, far,
+                                         options_.separation_m)) {
+    ++stats_.plan_failures;
+    stats_.last_failure = "the trajectory left the planning neighbourhood into a far peer's path";
   } else {
     pending_ = result.trajectory;
     ready_s_ = now + compute_s;

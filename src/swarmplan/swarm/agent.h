@@ -79,6 +79,7 @@ struct AgentStats {
   int replan_requests = 0;         ///< requestReplan() calls (e.g. the drone's map changed)
   int emergency_stops = 0;         ///< brakes committed by onTrajectoryUnsafe()
   int detours = 0;                 ///< stalls answered by a right-hand detour
+  std::int64_t planned_peers = 0;  ///< peers handed to the planner, summed over plan calls
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
