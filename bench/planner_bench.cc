@@ -68,8 +68,8 @@ BENCHMARK(BM_ReplanPaperTable1)
     ->ArgNames({"stop_after_feasible", "max_evals"})
     ->Args({0, 0})  // the paper's back end: every candidate, no bound
     ->Args({0, 900})
-    ->Args({2, 900})  // the default
-    ->Args({1, 900})
+    ->Args({2, 900})
+    ->Args({1, 900})  // the default
     ->Unit(benchmark::kMillisecond)
     ->Iterations(400);
 

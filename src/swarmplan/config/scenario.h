@@ -62,7 +62,7 @@ struct PlannerSpec {
   std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
   std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: max delay
   int max_topo_paths = 5;             ///< K topological candidates per replan
-  int stop_after_feasible = 2;        ///< optimize shortest first until this many feasible (0: all)
+  int stop_after_feasible = 1;        ///< optimize shortest first until this many feasible (0: all)
   double horizon_m = 7.0;             ///< local goal distance along the global direction
   double replan_period_s = 0.25;      ///< time between replans of one drone
   double safety_margin_m = 0.1;       ///< extra separation beyond the sum of radii

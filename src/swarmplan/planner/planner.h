@@ -37,7 +37,7 @@ struct PlannerOptions {
   int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize
   /// every candidate, as the paper's parallel back end does). The rest are recorded as skipped.
-  int stop_after_feasible = 2;
+  int stop_after_feasible = 1;
   /// Optimizer evaluations (summed over candidates and retries) after which a replan starts no
   /// further optimization: bounds the latency of a failing replan (0: no bound).
   int max_evaluations_per_plan = 900;
