@@ -295,7 +295,8 @@ TEST(Agent, OnlyPeersThatCanComeNearArePlannedAgainst) {
   // Hovering 3 m and 40 m away; a third 40 m away flies to 2 m from the drone's start.
   const traj::UniformBspline incoming(
       std::vector<Vec3>{Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(30, 0, 1),
-                        Vec3(20, 0, 1), Vec3(10, 0, 1), Vec3(2, 0, 1), Vec3(2, 0, 1), Vec3(2, 0, 1)},
+                        Vec3(20, 0, 1), Vec3(10, 0, 1), Vec3(2, 0, 1), Vec3(2, 0, 1),
+                        Vec3(2, 0, 1)},
       0.0, 1.0);
   const std::vector<traj::TrajectoryMsg> inbox{
       peerMsg(1, 1, 0.0, Vec3(0, 3, 1)), peerMsg(2, 1, 0.0, Vec3(0, 40, 1)),

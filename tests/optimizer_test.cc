@@ -185,10 +185,10 @@ TEST(TrajectoryChecks, ClearanceAndSeparationOnKnownGeometry) {
 }
 
 TEST(TrajectoryChecks, RelaxedClearanceLetsADroneLeaveButNotGoDeeper) {
-  EXPECT_DOUBLE_EQ(relaxedClearance(0.35, 0.25, 1.0), 0.35);   // start clear: the full clearance
+  EXPECT_DOUBLE_EQ(relaxedClearance(0.35, 0.25, 1.0), 0.35);  // start clear: the full clearance
   EXPECT_DOUBLE_EQ(relaxedClearance(0.35, 0.25, 0.35), 0.35);
   EXPECT_NEAR(relaxedClearance(0.35, 0.25, 0.30), 0.29, 1e-12);  // no closer than it is now
-  EXPECT_DOUBLE_EQ(relaxedClearance(0.35, 0.25, 0.20), 0.25);  // never below the floor
+  EXPECT_DOUBLE_EQ(relaxedClearance(0.35, 0.25, 0.20), 0.25);    // never below the floor
   EXPECT_DOUBLE_EQ(relaxedClearance(0.25, 0.25, 0.10), 0.25);  // no relaxing when floor = required
 }
 

@@ -99,7 +99,7 @@ TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
     EXPECT_GE(a["emergency_stops"].get<int>(), 1);
     EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
     EXPECT_GT(a["min_obstacle_clearance_m"].get<double>(), s.vehicle.radius_m + 0.05);
-    EXPECT_FALSE(r.result.metrics.allReachedGoal());  // the wall closes the corridor
+    EXPECT_FALSE(r.result.metrics.allReachedGoal());   // the wall closes the corridor
     EXPECT_GT(a["max_speed_mps"].get<double>(), 1.5);  // it was at speed when it saw the wall
   }
 }

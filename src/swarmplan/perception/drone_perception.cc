@@ -64,12 +64,12 @@ void DronePerception::sense(TimeS /*t*/, const sim::QuadState& state) {
 }
 
 std::optional<TimeS> DronePerception::firstUnsafeTime(const traj::UniformBspline& trajectory,
-                                                     TimeS t) {
+                                                      TimeS t) {
   const double end = trajectory.endTime();
   const map::Esdf& field = map_.esdf();
-  const double required =
-      optim::relaxedClearance(options_.required_clearance_m, options_.floor_clearance_m,
-                              field.distance(trajectory.position(std::max(t, trajectory.startTime()))));
+  const double required = optim::relaxedClearance(
+      options_.required_clearance_m, options_.floor_clearance_m,
+      field.distance(trajectory.position(std::max(t, trajectory.startTime()))));
   for (double s = std::max(t, trajectory.startTime());; s += options_.check_step_s) {
     const double at = std::min(s, end);
     if (field.distance(trajectory.position(at)) < required) {

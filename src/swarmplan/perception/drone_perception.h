@@ -34,7 +34,8 @@ struct DronePerceptionOptions {
   /// take-off spot is known; with UnknownPolicy::kOccupied the unseen voxels right above and below
   /// the camera would otherwise leave no free start). 0: none.
   double start_free_radius_m = 0.5;
-  /// firstUnsafeTime(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK margin).
+  /// firstUnsafeTime(): a trajectory is unsafe where the map's ESDF is below this (radius + CHECK
+  /// margin).
   double required_clearance_m = 0.22;
   /// From a point already closer than required_clearance_m, only that point's clearance is
   /// required, down to this floor (optim::relaxedClearance, as in the planner's CHECK).
@@ -47,7 +48,8 @@ struct DronePerceptionOptions {
 struct DronePerceptionStats {
   std::int64_t frames = 0;       ///< including the initial scan
   std::int64_t scan_frames = 0;  ///< of which rendered by initialize()
-  std::int64_t blocked = 0;      ///< firstUnsafeTime() found a time: the map changed under the trajectory
+  std::int64_t blocked =
+      0;  ///< firstUnsafeTime() found a time: the map changed under the trajectory
   std::vector<double> frame_ms;  ///< render + fuse + ESDF, one per frame
   std::vector<double> render_ms;
   std::vector<double> fuse_ms;

@@ -133,8 +133,8 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
       c.note += fmt::format("; CHECK: limits v {:.2f} a {:.2f}", limits.max_velocity_mps,
                             limits.max_acceleration_mps2);
     } else if (!clear.ok) {
-      c.note += fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m", clear.min_clearance_m,
-                            required);
+      c.note += fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m",
+                            clear.min_clearance_m, required);
     } else if (min_sep_violation < 0.0) {
       c.note += fmt::format("; CHECK: peer distance {:.3f} m", min_peer);
     } else {

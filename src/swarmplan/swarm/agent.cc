@@ -132,7 +132,7 @@ void Agent::requestReplan(TimeS now) {
 }
 
 UniformBspline Agent::brakeTrajectory(TimeS now) const {
-  UniformBspline c = committed_;
+  const UniformBspline& c = committed_;
   const double dt = c.knotSpan();
   SP_CHECK(c.degree() == 3, "the brake assumes a cubic spline, not degree {}", c.degree());
   // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them, so the brake starts at knot
@@ -140,21 +140,18 @@ UniformBspline Agent::brakeTrajectory(TimeS now) const {
   // at t_j).
   const int m = std::max(0, static_cast<int>(std::floor((now - c.startTime()) / dt + 1e-9)));
   const int j = m + 1;
-  if (c.numControlPoints() < j + 3) {  // cover knot j + 1 with rest points first
-    const int extra = j + 3 - c.numControlPoints();
-    Eigen::Matrix3Xd q(3, c.numControlPoints() + extra);
-    q.leftCols(c.numControlPoints()) = c.controlPoints();
-    for (int i = 0; i < extra; ++i) q.col(c.numControlPoints() + i) = q.col(c.numControlPoints() - 1);
-    c.setControlPoints(q);
-  }
-  const std::vector<Vec3> old = c.controlPointVector();
+  std::vector<Vec3> old = c.controlPointVector();
+  // A trajectory at rest sooner: rest points up to q_j+2, so knot j + 1 is covered.
+  if (static_cast<int>(old.size()) < j + 3) old.resize(static_cast<std::size_t>(j + 3), old.back());
   std::vector<Vec3> q(old.begin(), old.begin() + j + 3);
   // The stop follows the old control polygon from q_j+2 on, so the new spline stays in the
-  // convex hulls of points on the old polygon, close to the path that was checked (a straight
-  // brake would cut the corner of a curve around an obstacle). Past the polygon's end it rests.
+  // convex hulls of points on the old polygon, close to the path the drone's map found clear up
+  // to the unsafe point (a straight stop would leave it for space nobody checked). Past the
+  // polygon's end it rests.
   const Path polygon(old.begin() + j + 2, old.end());
   ArcLengthCursor along(polygon);
-  const double speed = (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]).norm() / dt;
+  const double speed =
+      (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]).norm() / dt;
   double arc_m = 0.0;
   for (int k = 1;; ++k) {
     // Control-point speed falls by a_brake · dt per knot span (deceleration within a_brake on
@@ -174,7 +171,7 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   const UniformBspline brake = brakeTrajectory(now);
   const double rest_s = restTime(brake);
   if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
-  if (restTime(committed_) <= rest_s + 1e-9) return false;  // already stopping as fast
+  if (restTime(committed_) <= rest_s + 1e-9) return false;          // already stopping as fast
 
   committed_ = brake;
   trimHistory(now);
@@ -280,7 +277,7 @@ void Agent::startPlan(TimeS now) {
     ++stats_.plan_failures;
     stats_.last_failure = "planner returned a trajectory off the agent's knot grid";
   } else if (conflictsBeyondReach(result.trajectory, req.start.pos_m, reach_m, far,
-                                         options_.separation_m)) {
+                                  options_.separation_m)) {
     ++stats_.plan_failures;
     stats_.last_failure = "the trajectory left the planning neighbourhood into a far peer's path";
   } else {
@@ -307,8 +304,8 @@ Vec3 Agent::localGoal(const Vec3& from, TimeS now) {
     ++stalls_in_a_row_;
     ++stats_.detours;
   }
-  const Vec3 direct = d <= options_.horizon_m ? options_.goal
-                                              : Vec3(from + to_goal / d * options_.horizon_m);
+  const Vec3 direct =
+      d <= options_.horizon_m ? options_.goal : Vec3(from + to_goal / d * options_.horizon_m);
   const Vec3 flat(to_goal.x(), to_goal.y(), 0.0);
   if (now >= detour_until_s_ || flat.norm() < 1e-6) return direct;
   // Right-hand detour: the horizontal goal direction turned clockwise (seen from above).

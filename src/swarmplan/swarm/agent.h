@@ -56,12 +56,12 @@ struct AgentOptions {
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
   double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
   double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;  ///< required centre distance in conflict checks
-  double history_s = 1.0;     ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
-  double stall_time_s = 2.0;      ///< no progress for this long is a stall (0: never detour)
-  double stall_progress_m = 0.3;  ///< progress: the distance to the goal shrank by this much
+  double separation_m = 0.5;       ///< required centre distance in conflict checks
+  double history_s = 1.0;          ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
+  double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
+  double stall_time_s = 2.0;       ///< no progress for this long is a stall (0: never detour)
+  double stall_progress_m = 0.3;   ///< progress: the distance to the goal shrank by this much
   double detour_angle_deg = 30.0;  ///< local goal direction turned right (about +z) by this
   double detour_time_s = 2.0;      ///< a detour lasts this long
   std::uint64_t seed = 1;
@@ -156,7 +156,7 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_committed_ = false;  // an emergency stop waits to be published
+  bool publish_committed_ = false;     // an emergency stop waits to be published
   double best_goal_distance_m_ = 0.0;  // closest to the goal at a plan start so far
   TimeS last_progress_s_ = 0.0;        // when best_goal_distance_m_ last shrank by the progress
   TimeS detour_until_s_ = -1.0;
