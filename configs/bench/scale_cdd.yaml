@@ -1,4 +1,4 @@
-# The scale suite cut to what fits a session on 2 cores: the paper's mode (cdd) at 100 ms, one
+# The scale suite cut to what fits a session on 2 cores: RMADER-like and CDD at 100 ms, one
 # forest per drone count. Same scenarios as scale.yaml.
 name: scale_cdd
 scenarios:
@@ -6,7 +6,7 @@ scenarios:
   - ../scenarios/scale_32.yaml
   - ../scenarios/scale_64.yaml
   - ../scenarios/scale_100.yaml
-modes: [cdd]
+modes: [all, cdd]
 delays_ms: [100]
 trials: 1
 vary_map_seed: true

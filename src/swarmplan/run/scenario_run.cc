@@ -137,6 +137,9 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   if (s.perception.enabled) {
     const double allowance = s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
     p.obstacle_margin_m += allowance;
+    // A drone the map shows closer than that (it braked there, or the map grew around it) may
+    // leave at its present clearance down to its radius: stuck there it would never get home.
+    p.obstacle_floor_margin_m = 0.0;
   }
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
