@@ -306,7 +306,7 @@ TEST(Agent, OnlyPeersThatCanComeNearArePlannedAgainst) {
   ASSERT_EQ(planner.calls, 1);
   EXPECT_EQ(agent.peers().peerIds().size(), 3u);
   EXPECT_EQ(planner.last_peers, 2u);  // the one hovering 40 m away is left out
-  EXPECT_EQ(agent.stats().planned_peers, 2);
+  EXPECT_EQ(agent.stats().planned_peer_trajectories, 2);
 }
 
 }  // namespace

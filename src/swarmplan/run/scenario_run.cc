@@ -300,8 +300,8 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["replan_requests"] = st.replan_requests;
     j["emergency_stops"] = st.emergency_stops;
     j["detours"] = st.detours;
-    j["mean_peers_per_plan"] =
-        st.replans > 0 ? static_cast<double>(st.planned_peers) / st.replans : 0.0;
+    j["mean_peer_trajectories_per_plan"] =
+        st.replans > 0 ? static_cast<double>(st.planned_peer_trajectories) / st.replans : 0.0;
     j["messages_rejected"] = agent.peers().rejected();
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];

@@ -259,7 +259,7 @@ void Agent::startPlan(TimeS now) {
       far.push_back(std::move(p));
     }
   }
-  stats_.planned_peers += static_cast<std::int64_t>(req.peers.size());
+  stats_.planned_peer_trajectories += static_cast<std::int64_t>(req.peers.size());
   req.seed = options_.seed * 1000003ULL + static_cast<std::uint64_t>(stats_.replans);
 
   planner::PlanResult result = planner_->plan(req);

@@ -76,10 +76,11 @@ struct AgentStats {
   int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
   int commits = 0;
   int published = 0;
-  int replan_requests = 0;         ///< requestReplan() calls (e.g. the drone's map changed)
-  int emergency_stops = 0;         ///< brakes committed by onTrajectoryUnsafe()
-  int detours = 0;                 ///< stalls answered by a right-hand detour
-  std::int64_t planned_peers = 0;  ///< peers handed to the planner, summed over plan calls
+  int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
+  int emergency_stops = 0;  ///< brakes committed by onTrajectoryUnsafe()
+  int detours = 0;          ///< stalls answered by a right-hand detour
+  /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
+  std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
 };
