@@ -67,10 +67,11 @@ std::optional<TimeS> DronePerception::firstUnsafeTime(const traj::UniformBspline
                                                       TimeS t) {
   const double end = trajectory.endTime();
   const map::Esdf& field = map_.esdf();
-  const double required = optim::relaxedClearance(
-      options_.required_clearance_m, options_.floor_clearance_m,
-      field.distance(trajectory.position(std::max(t, trajectory.startTime()))));
-  for (double s = std::max(t, trajectory.startTime());; s += options_.check_step_s) {
+  const double from = std::max(t, trajectory.startTime());
+  const double required =
+      optim::relaxedClearance(options_.required_clearance_m, options_.floor_clearance_m,
+                              field.distance(trajectory.position(from)));
+  for (double s = from;; s += options_.check_step_s) {
     const double at = std::min(s, end);
     if (field.distance(trajectory.position(at)) < required) {
       ++stats_.blocked;

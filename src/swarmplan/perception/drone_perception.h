@@ -48,8 +48,8 @@ struct DronePerceptionOptions {
 struct DronePerceptionStats {
   std::int64_t frames = 0;       ///< including the initial scan
   std::int64_t scan_frames = 0;  ///< of which rendered by initialize()
-  std::int64_t blocked =
-      0;  ///< firstUnsafeTime() found a time: the map changed under the trajectory
+  /// firstUnsafeTime() found a time: the map changed under the trajectory.
+  std::int64_t blocked = 0;
   std::vector<double> frame_ms;  ///< render + fuse + ESDF, one per frame
   std::vector<double> render_ms;
   std::vector<double> fuse_ms;

@@ -113,10 +113,9 @@ CandidateOutcome Planner::optimizeCandidate(const Path& path, const PlanRequest&
                            0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
                            0.5 * options_.check_step_s);
     const map::DistanceField& check_field = check_field_ != nullptr ? *check_field_ : *field_;
-    const double required = optim::relaxedClearance(
-        options_.radius_m + options_.obstacle_margin_m,
-        options_.radius_m + std::min(options_.obstacle_floor_margin_m, options_.obstacle_margin_m),
-        check_field.distance(req.start.pos_m));
+    const double required =
+        optim::relaxedClearance(options_.requiredClearanceM(), options_.floorClearanceM(),
+                                check_field.distance(req.start.pos_m));
     const auto clear =
         optim::checkClearance(c.trajectory, check_field, required, options_.check_step_s);
     double min_peer = std::numeric_limits<double>::infinity();

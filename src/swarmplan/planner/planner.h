@@ -4,6 +4,7 @@
 // wins. Clock-free: timings are recorded only through an injected clock.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 
 #include "swarmplan/frontend/astar.h"
@@ -33,6 +34,12 @@ struct PlannerOptions {
   /// the CHECK asks only for the start's clearance (optim::relaxedClearance), down to
   /// radius + obstacle_floor_margin_m.
   double obstacle_floor_margin_m = 0.05;
+  /// radius + obstacle_margin_m: the CHECK clearance from a start that has it.
+  [[nodiscard]] double requiredClearanceM() const { return radius_m + obstacle_margin_m; }
+  /// The lowest the relaxed CHECK clearance goes: radius + min(floor margin, margin).
+  [[nodiscard]] double floorClearanceM() const {
+    return radius_m + std::min(obstacle_floor_margin_m, obstacle_margin_m);
+  }
   double goal_backoff_m = 1.0;   ///< step of the local-goal fallback when no path exists
   int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize

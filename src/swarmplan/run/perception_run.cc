@@ -99,9 +99,8 @@ perception::DronePerceptionOptions dronePerceptionOptions(const config::Scenario
   o.initial_scan_frames = s.perception.initial_scan_frames;
   o.start_free_radius_m = s.perception.start_free_radius_m;
   const planner::PlannerOptions popt = plannerOptions(s);  // the CHECK threshold
-  o.required_clearance_m = popt.radius_m + popt.obstacle_margin_m;
-  o.floor_clearance_m =
-      popt.radius_m + std::min(popt.obstacle_floor_margin_m, popt.obstacle_margin_m);
+  o.required_clearance_m = popt.requiredClearanceM();
+  o.floor_clearance_m = popt.floorClearanceM();
   o.noise_seed = (s.simulation.seed * 0x9E3779B97F4A7C15ULL) ^
                  (0xC0FFEEULL + 7919ULL * static_cast<std::uint64_t>(id));
   return o;

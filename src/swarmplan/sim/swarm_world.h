@@ -10,8 +10,8 @@
 // step and then senses at its own period from the vehicle's actual state, before the agent steps
 // (so a plan at t sees the frame of t), and when the sensor finds the committed trajectory unsafe
 // the agent is told (Agent::onTrajectoryUnsafe: replan at once, or brake if that is too late);
-// and a heading reference (SwarmMember::heading) turns the
-// yaw towards the direction of travel instead of holding the start yaw.
+// and a heading reference (SwarmMember::heading) turns the yaw towards the direction of travel
+// instead of holding the start yaw.
 #pragma once
 
 #include <functional>

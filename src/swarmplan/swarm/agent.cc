@@ -19,17 +19,20 @@ double restTime(const traj::UniformBspline& b) {
   return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
 }
 
-/// Whether b, from t_from on, passes within r of c. Sampled every 0.05 s, each sample widened by
-/// the distance b can cover in half a step at its largest control-point speed (convex hull).
+/// Whether b may pass within r of c from t_from on (before its start and after its end b rests at
+/// its end points, which the first and last segment cover). Conservative and sample-free: each
+/// segment lies in the convex hull of its control points, so inside their bounding box.
 bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, double r) {
-  const double step = 0.05;
-  const double slack = 0.5 * step * b.maxVelocity();
-  const double t0 = std::max(t_from, b.startTime());
-  for (double t = t0;; t += step) {
-    const double at = std::min(t, b.endTime());
-    if ((b.position(at) - c).norm() < r + slack) return true;
-    if (at >= b.endTime()) return false;
+  double u = 0.0;
+  const int first = b.locate(t_from, &u);
+  const Eigen::Matrix3Xd& q = b.controlPoints();
+  for (int s = first; s < b.numSegments(); ++s) {
+    const auto box = q.middleCols(s, b.degree() + 1);
+    const Vec3 lo = box.rowwise().minCoeff(), hi = box.rowwise().maxCoeff();
+    const Vec3 outside = (lo - c).cwiseMax(c - hi).cwiseMax(0.0);
+    if (outside.squaredNorm() < r * r) return true;
   }
+  return false;
 }
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
@@ -246,6 +249,7 @@ void Agent::startPlan(TimeS now) {
   req.start.pos_m = committed_.position(point_a_s_);
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
+  watchProgress((options_.goal - req.start.pos_m).norm(), now);
   req.local_goal = localGoal(req.start.pos_m, now);
   // Peers that cannot come near the new trajectory stay out of the plan: Alg. 1, J_w and the
   // CHECK cost grows with every peer, and with many drones most are far away. The new
@@ -289,9 +293,7 @@ void Agent::startPlan(TimeS now) {
   last_plan_ = std::move(result);
 }
 
-Vec3 Agent::localGoal(const Vec3& from, TimeS now) {
-  const Vec3 to_goal = options_.goal - from;
-  const double d = to_goal.norm();
+void Agent::watchProgress(double d, TimeS now) {
   if (d < best_goal_distance_m_ - options_.stall_progress_m) {
     best_goal_distance_m_ = d;
     last_progress_s_ = now;
@@ -304,6 +306,11 @@ Vec3 Agent::localGoal(const Vec3& from, TimeS now) {
     ++stalls_in_a_row_;
     ++stats_.detours;
   }
+}
+
+Vec3 Agent::localGoal(const Vec3& from, TimeS now) const {
+  const Vec3 to_goal = options_.goal - from;
+  const double d = to_goal.norm();
   const Vec3 direct =
       d <= options_.horizon_m ? options_.goal : Vec3(from + to_goal / d * options_.horizon_m);
   const Vec3 flat(to_goal.x(), to_goal.y(), 0.0);

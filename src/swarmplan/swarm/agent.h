@@ -140,9 +140,12 @@ class Agent {
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
   void trimHistory(TimeS now);
+  /// Stall watch at a plan start `d` from the goal: progress resets it; no progress for
+  /// stall_time_s starts a detour.
+  void watchProgress(double d, TimeS now);
   /// The local goal of a plan from `from` at `now`: along the goal direction, or turned right
-  /// during a detour (which a stall starts).
-  Vec3 localGoal(const Vec3& from, TimeS now);
+  /// during a detour.
+  [[nodiscard]] Vec3 localGoal(const Vec3& from, TimeS now) const;
 
   AgentOptions options_;
   planner::TrajectoryPlanner* planner_;
