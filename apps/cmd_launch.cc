@@ -293,7 +293,7 @@ Command addLaunchCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
   cmd->add_option("--mode", a->mode, "Delay handling: none, all, cdd (default: the scenario's)")
-      ->check(CLI::IsMember({"none", "all", "cdd"}));
+      ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Injected one-way delay (ms)")
       ->check(CLI::Range(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")

@@ -45,7 +45,7 @@ Command addSimCommand(CLI::App& app) {
   cmd->add_option("--mode", a->mode,
                   "Delay handling: none (EGO-Swarm-like), all (RMADER-like), cdd (the paper); "
                   "default: the scenario's planner.mode")
-      ->check(CLI::IsMember({"none", "all", "cdd"}));
+      ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Fixed one-way network delay (ms)")
       ->check(CLI::Range(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Network jitter bound (ms)")
@@ -55,7 +55,7 @@ Command addSimCommand(CLI::App& app) {
   cmd->add_option("--compute", a->compute,
                   "Planning time charged to simulated time: fixed (deterministic) or measured "
                   "(wall time of each plan call)")
-      ->check(CLI::IsMember({"fixed", "measured"}));
+      ->check(CLI::IsMember(enumNames<config::ComputeModel>()));
   cmd->add_option("--time-limit-s", a->time_limit_s, "Simulated time limit (s)")
       ->check(CLI::Range(0.1, 36000.0));
   cmd->add_option("--perception", a->perception,

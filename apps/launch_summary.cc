@@ -81,7 +81,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
     return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
   };
   summary["runtime"] = "dds";
-  run::addRunHeader(summary, s, "measured", compute_ms);
+  run::addRunHeader(summary, s, config::toString(config::ComputeModel::kMeasured), compute_ms);
   summary["sim_time_s"] = f.recorded_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.recorded_s / std::max(f.wall_time_s, 1e-9);

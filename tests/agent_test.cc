@@ -38,8 +38,8 @@ AgentOptions options(DelayMode mode) {
   AgentOptions o;
   o.id = 0;
   o.goal = Vec3(10, 0, 1);
-  o.mode = mode;
-  o.delta_dc_s = 0.15;
+  o.delay_check.mode = mode;
+  o.delay_check.window_s = 0.15;
   o.knot_span_s = 0.15;
   return o;
 }
@@ -103,7 +103,7 @@ TEST(Agent, RequestedReplanRunsEvenAfterCommittingToTheGoal) {
 TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishes) {
   StraightPlanner planner(0.15);
   AgentOptions o = options(DelayMode::kAll);
-  o.failure_rule = DelayCheckRule::kPublication;
+  o.delay_check.rule = DelayCheckRule::kPublication;
   Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
   agent.step(0.0, {});  // plans
   const traj::TrajectoryMsg far = peerMsg(1, 1, 0.05, Vec3(0, 8, 1));

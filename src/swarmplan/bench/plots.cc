@@ -2,22 +2,26 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <tuple>
 
 #include "swarmplan/bench/results.h"
+#include "swarmplan/swarm/delay_mode.h"
 #include "swarmplan/viz/chart.h"
 
 namespace swarmplan::bench {
 namespace {
 
+/// Colour of a delay mode, by its place in the mode name table (grey for unknown names).
 viz::Rgb modeColor(const std::string& mode) {
-  if (mode == "none") return {0.84, 0.15, 0.16};
-  if (mode == "all") return {0.12, 0.47, 0.71};
-  if (mode == "cdd") return {0.17, 0.63, 0.17};
-  return {0.5, 0.5, 0.5};
+  static constexpr std::array<viz::Rgb, 3> kColors{
+      viz::Rgb{0.84, 0.15, 0.16}, viz::Rgb{0.12, 0.47, 0.71}, viz::Rgb{0.17, 0.63, 0.17}};
+  const auto m = parseEnum<swarm::DelayMode>(mode);
+  const auto i = m ? static_cast<std::size_t>(enumIndex(*m)) : kColors.size();
+  return i < kColors.size() ? kColors[i] : viz::Rgb{0.5, 0.5, 0.5};
 }
 
 /// The mode's colour, darker for the runs with perception on.

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "swarmplan/swarm/delay_mode.h"
+
 namespace swarmplan::bench {
 namespace {
 
@@ -79,10 +81,8 @@ std::string csvField(const std::string& s) {
 }  // namespace
 
 int modeRank(const std::string& mode) {
-  if (mode == "none") return 0;
-  if (mode == "all") return 1;
-  if (mode == "cdd") return 2;
-  return 3;
+  const auto m = parseEnum<swarm::DelayMode>(mode);
+  return m ? enumIndex(*m) : static_cast<int>(EnumNames<swarm::DelayMode>::table.size());
 }
 
 std::vector<RunRecord> collectRuns(const std::string& out_dir) {

@@ -65,17 +65,7 @@ std::string resolveScenario(const std::string& rel, const std::string& suite_fil
 
 }  // namespace
 
-std::string toString(StatesPolicy policy) {
-  switch (policy) {
-    case StatesPolicy::kSample:
-      return "sample";
-    case StatesPolicy::kAll:
-      return "all";
-    case StatesPolicy::kNone:
-      return "none";
-  }
-  return "?";
-}
+std::string toString(StatesPolicy policy) { return std::string(enumName(policy)); }
 
 Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
@@ -112,19 +102,18 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
         resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
     s.scenario_perception.emplace_back();
   }
-  const YAML::Node modes = requireList(r, "modes", "delay modes (none, all, cdd)");
+  const YAML::Node modes = requireList(r, "modes", "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
   std::set<std::string> seen_modes;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const std::string path = fmt::format("modes[{}]", i);
     const std::string m = scalarAt(modes[i], source, path);
-    if (m != "none" && m != "all" && m != "cdd") {
+    const std::optional<swarm::DelayMode> mode = parseEnum<swarm::DelayMode>(m);
+    if (!mode) {
       failAt(source, modes[i], path,
-             fmt::format("'{}' is not allowed (allowed: none, all, cdd)", m));
+             fmt::format("'{}' is not allowed (allowed: {})", m, enumNamesJoined<swarm::DelayMode>()));
     }
     if (!seen_modes.insert(m).second) failAt(source, modes[i], path, fmt::format("'{}' twice", m));
-    s.modes.push_back(m == "none"  ? swarm::DelayMode::kNone
-                      : m == "all" ? swarm::DelayMode::kAll
-                                   : swarm::DelayMode::kCdd);
+    s.modes.push_back(*mode);
   }
   const YAML::Node delays = requireList(r, "delays_ms", "one-way delays in ms");
   for (std::size_t i = 0; i < delays.size(); ++i) {
@@ -175,14 +164,9 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   } else {
     (void)r.node("vary_map_seed");
   }
-  s.compute = r.getChoice("compute", "measured", {"fixed", "measured"}) == "fixed"
-                  ? config::ComputeModel::kFixed
-                  : config::ComputeModel::kMeasured;
+  s.compute = r.getEnum("compute", s.compute);
   s.time_limit_s = r.getOptionalDouble("time_limit_s", 0.1, 36000.0);
-  const std::string states = r.getChoice("write_states", "sample", {"sample", "all", "none"});
-  s.write_states = states == "all"    ? StatesPolicy::kAll
-                   : states == "none" ? StatesPolicy::kNone
-                                      : StatesPolicy::kSample;
+  s.write_states = r.getEnum("write_states", s.write_states);
   r.finish();
   return s;
 }

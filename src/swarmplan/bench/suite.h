@@ -48,3 +48,12 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source);
 std::string toString(StatesPolicy policy);
 
 }  // namespace swarmplan::bench
+
+namespace swarmplan {
+template <>
+struct EnumNames<bench::StatesPolicy> {
+  static constexpr std::array table{NamedValue{bench::StatesPolicy::kSample, "sample"},
+                                    NamedValue{bench::StatesPolicy::kAll, "all"},
+                                    NamedValue{bench::StatesPolicy::kNone, "none"}};
+};
+}  // namespace swarmplan

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/rng.h"
 
 namespace swarmplan::comm {
@@ -47,3 +48,12 @@ struct LinkModel {
 [[nodiscard]] std::uint64_t linkSeed(std::uint64_t seed, AgentId from, AgentId to);
 
 }  // namespace swarmplan::comm
+
+namespace swarmplan {
+template <>
+struct EnumNames<comm::JitterKind> {
+  static constexpr std::array table{NamedValue{comm::JitterKind::kNone, "none"},
+                                    NamedValue{comm::JitterKind::kUniform, "uniform"},
+                                    NamedValue{comm::JitterKind::kNormal, "normal"}};
+};
+}  // namespace swarmplan

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmplan/comm/link_model.h"
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/forest_generator.h"
 #include "swarmplan/map/obstacles.h"
@@ -43,7 +45,8 @@ struct AgentSpec {
   Vec3 goal = Vec3::Zero();
 };
 
-enum class JitterKind { kNone, kUniform, kNormal };
+/// network.jitter: the simulated link's jitter distribution (comm/link_model.h).
+using JitterKind = comm::JitterKind;
 
 struct NetworkSpec {
   double delay_ms = 0.0;   ///< fixed one-way delay
@@ -131,8 +134,16 @@ struct Scenario {
   map::WorldMap world;
 };
 
-std::string toString(JitterKind kind);
 std::string toString(ComputeModel model);
+std::string toString(JitterKind kind);
 std::string toString(perception::UnknownPolicy policy);
 
 }  // namespace swarmplan::config
+
+namespace swarmplan {
+template <>
+struct EnumNames<config::ComputeModel> {
+  static constexpr std::array table{NamedValue{config::ComputeModel::kFixed, "fixed"},
+                                    NamedValue{config::ComputeModel::kMeasured, "measured"}};
+};
+}  // namespace swarmplan

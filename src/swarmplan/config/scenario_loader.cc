@@ -159,10 +159,7 @@ NetworkSpec readNetwork(YamlReader r) {
   NetworkSpec s;
   s.delay_ms = r.getDouble("delay_ms", s.delay_ms, 0.0, 10000.0);
   s.jitter_ms = r.getDouble("jitter_ms", s.jitter_ms, 0.0, 10000.0);
-  const std::string kind = r.getChoice("jitter", "uniform", {"none", "uniform", "normal"});
-  s.jitter = kind == "none"     ? JitterKind::kNone
-             : kind == "normal" ? JitterKind::kNormal
-                                : JitterKind::kUniform;
+  s.jitter = r.getEnum("jitter", s.jitter);
   s.loss_probability = r.getDouble("loss_probability", s.loss_probability, 0.0, 0.99);
   s.seed = r.getSeed("seed", s.seed);
   r.finish();
@@ -171,10 +168,8 @@ NetworkSpec readNetwork(YamlReader r) {
 
 PlannerSpec readPlanner(YamlReader r) {
   PlannerSpec p;
-  const std::string mode = r.getChoice("mode", "cdd", {"none", "all", "cdd"});
-  p.mode = mode == "none" ? DelayMode::kNone : mode == "all" ? DelayMode::kAll : DelayMode::kCdd;
-  const std::string rule = r.getChoice("failure_rule", "conflict", {"publication", "conflict"});
-  p.failure_rule = rule == "publication" ? DelayCheckRule::kPublication : DelayCheckRule::kConflict;
+  p.mode = r.getEnum("mode", p.mode);
+  p.failure_rule = r.getEnum("failure_rule", p.failure_rule);
   p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
   p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
   p.max_topo_paths = r.getInt("max_topo_paths", p.max_topo_paths, 1, 20);
@@ -206,8 +201,7 @@ SimulationSpec readSimulation(YamlReader r) {
   s.goal_tolerance_m = r.getDouble("goal_tolerance_m", s.goal_tolerance_m, 0.01, 10.0);
   s.control_rate_hz = r.getDouble("control_rate_hz", s.control_rate_hz, 100.0, 10000.0);
   s.log_rate_hz = r.getDouble("log_rate_hz", s.log_rate_hz, 1.0, 1000.0);
-  const std::string model = r.getChoice("compute_model", "fixed", {"fixed", "measured"});
-  s.compute_model = model == "fixed" ? ComputeModel::kFixed : ComputeModel::kMeasured;
+  s.compute_model = r.getEnum("compute_model", s.compute_model);
   s.fixed_compute_ms = r.getDouble("fixed_compute_ms", s.fixed_compute_ms, 0.0, 10000.0);
   s.seed = r.getSeed("seed", s.seed);
   r.finish();
@@ -257,9 +251,7 @@ perception::FusedMapOptions readFusion(YamlReader r) {
   f.hit_overrides_free = readSwitch(r, "hit_overrides_free", f.hit_overrides_free);
   f.occupied_clear_radius_m =
       r.getDouble("occupied_clear_radius_m", f.occupied_clear_radius_m, 0.0, 10.0);
-  const std::string unknown = r.getChoice("unknown", "free", {"free", "occupied"});
-  f.unknown_policy = unknown == "occupied" ? perception::UnknownPolicy::kOccupied
-                                           : perception::UnknownPolicy::kFree;
+  f.unknown_policy = r.getEnum("unknown", f.unknown_policy);
   f.pixel_stride = r.getInt("pixel_stride", f.pixel_stride, 1, 64);
   f.esdf_margin_m = r.getDouble("esdf_margin_m", f.esdf_margin_m, 0.0, 20.0);
   r.finish();
@@ -321,15 +313,9 @@ map::WorldMap buildWorld(const Scenario& s) {
   return world;
 }
 
-std::string toString(JitterKind kind) {
-  return kind == JitterKind::kNone ? "none" : kind == JitterKind::kNormal ? "normal" : "uniform";
-}
-std::string toString(ComputeModel model) {
-  return model == ComputeModel::kFixed ? "fixed" : "measured";
-}
-std::string toString(perception::UnknownPolicy policy) {
-  return policy == perception::UnknownPolicy::kOccupied ? "occupied" : "free";
-}
+std::string toString(JitterKind kind) { return std::string(enumName(kind)); }
+std::string toString(ComputeModel model) { return std::string(enumName(model)); }
+std::string toString(perception::UnknownPolicy policy) { return std::string(enumName(policy)); }
 
 void validateScenario(const Scenario& s) {
   const std::string& f = s.source_file;

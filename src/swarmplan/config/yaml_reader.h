@@ -8,7 +8,9 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/config/config_error.h"
 
@@ -34,6 +36,14 @@ class YamlReader {
   /// A string from a fixed set of choices.
   std::string getChoice(const std::string& key, const std::string& fallback,
                         const std::set<std::string>& choices);
+  /// An enum value by its name in EnumNames<E> (errors list every allowed name).
+  template <typename E>
+  E getEnum(const std::string& key, E fallback) {
+    const std::vector<std::string> names = enumNames<E>();
+    const std::string text =
+        getChoice(key, std::string(enumName(fallback)), {names.begin(), names.end()});
+    return *parseEnum<E>(text);
+  }
   Vec3 requireVec3(const std::string& key);
   Vec2 requireVec2(const std::string& key);
 

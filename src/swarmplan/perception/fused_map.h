@@ -32,6 +32,7 @@
 
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/esdf.h"
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/perception/depth_camera.h"
@@ -147,3 +148,11 @@ class FusedMap {
 };
 
 }  // namespace swarmplan::perception
+
+namespace swarmplan {
+template <>
+struct EnumNames<perception::UnknownPolicy> {
+  static constexpr std::array table{NamedValue{perception::UnknownPolicy::kFree, "free"},
+                                    NamedValue{perception::UnknownPolicy::kOccupied, "occupied"}};
+};
+}  // namespace swarmplan

@@ -7,17 +7,22 @@
 
 namespace swarmplan::run {
 
+namespace {
+/// The enum named `text`; a UsageError listing the allowed names otherwise.
+template <typename E>
+E parseOrThrow(const std::string& text, const char* what) {
+  if (const auto v = parseEnum<E>(text)) return *v;
+  throw UsageError(
+      fmt::format("unknown {} '{}' (allowed: {})", what, text, enumNamesJoined<E>()));
+}
+}  // namespace
+
 swarm::DelayMode parseDelayMode(const std::string& text) {
-  if (text == "none") return swarm::DelayMode::kNone;
-  if (text == "all") return swarm::DelayMode::kAll;
-  if (text == "cdd") return swarm::DelayMode::kCdd;
-  throw UsageError(fmt::format("unknown delay mode '{}' (allowed: none, all, cdd)", text));
+  return parseOrThrow<swarm::DelayMode>(text, "delay mode");
 }
 
 config::ComputeModel parseComputeModel(const std::string& text) {
-  if (text == "fixed") return config::ComputeModel::kFixed;
-  if (text == "measured") return config::ComputeModel::kMeasured;
-  throw UsageError(fmt::format("unknown compute model '{}' (allowed: fixed, measured)", text));
+  return parseOrThrow<config::ComputeModel>(text, "compute model");
 }
 
 bool parseOnOff(const std::string& text, const std::string& what) {

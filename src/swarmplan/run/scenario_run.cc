@@ -164,10 +164,10 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.goal = s.agents.at(static_cast<std::size_t>(id)).goal;
   a.radius_m = s.vehicle.radius_m;
   a.v_max_mps = s.vehicle.v_max_mps;
-  a.mode = s.planner.mode;
-  a.failure_rule = s.planner.failure_rule;
-  a.delta_dc_s = deltaDcS(s);
-  a.t_max_s = tMaxS(s);
+  a.delay_check = {.mode = s.planner.mode,
+                   .rule = s.planner.failure_rule,
+                   .window_s = deltaDcS(s),  // δ_DC
+                   .t_max_s = tMaxS(s)};     // t_max of Alg. 2
   a.replan_period_s = s.planner.replan_period_s;
   a.horizon_m = s.planner.horizon_m;
   a.knot_span_s = plannerOptions(s).knot_span_s;

@@ -17,8 +17,8 @@ SingleFlight flySingle(const config::Scenario& s, int agent_index, double step_s
   SingleFlight flight;
   planner::RecordingPlanner recording(&planner, nullptr, &flight.plans);
   swarm::AgentOptions ao = agentOptions(s, agent_index);
-  ao.mode = swarm::DelayMode::kNone;
-  ao.delta_dc_s = 0.0;
+  ao.delay_check.mode = swarm::DelayMode::kNone;
+  ao.delay_check.window_s = 0.0;
   ao.plan_budget_s = step_s;
   const Vec3 start = s.agents.at(static_cast<std::size_t>(agent_index)).start;
   swarm::Agent agent(ao, start, 0.0, &recording, [](const planner::PlanResult&) { return 0.0; });

@@ -59,12 +59,12 @@ using traj::UniformBspline;
 Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::TrajectoryPlanner* planner,
              ComputeTimeModel compute_time)
     : options_(std::move(options)),
+      delay_check_(options_.delay_check, options_.v_max_mps, options_.separation_m),
       planner_(planner),
       compute_time_(std::move(compute_time)),
       peers_(options_.id, options_.peers) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
-  SP_CHECK(options_.delta_dc_s >= 0.0, "delta_dc {} must be >= 0", options_.delta_dc_s);
   // Hover at the start: four equal control points are a spline at rest.
   committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
   next_replan_s_ = t0;
@@ -77,13 +77,6 @@ bool Agent::committedToGoal() const {
          0.5 * options_.goal_tolerance_m;
 }
 
-bool Agent::inDangerSet(const UniformBspline& own, const UniformBspline& peer) const {
-  // Alg. 2: d = ||Φ_own(t_e) - Φ_peer(t_e)|| < 2 x_max, x_max = v_max · t_max.
-  const double x_max = options_.v_max_mps * options_.t_max_s;
-  const double d = (own.position(own.endTime()) - peer.position(peer.endTime())).norm();
-  return d < 2.0 * x_max;
-}
-
 std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg> inbox) {
   std::vector<TrajectoryMsg> out;
   peers_.expire(now);
@@ -94,18 +87,17 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   }
 
   if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
-    const double needed = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
-    if (now + needed > point_a_s_ + 1e-9) {
+    if (now + delay_check_.windowS() > point_a_s_ + 1e-9) {
       // Planning overran its budget: the new trajectory would start in the past.
       ++stats_.late_plans;
       phase_ = AgentPhase::kIdle;
-    } else if (options_.mode == DelayMode::kNone) {
+    } else if (!delay_check_.active()) {  // one-step publication (EGO-Swarm-like)
       commit(now);
       out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
       phase_ = AgentPhase::kIdle;
     } else {
       out.push_back(makeMsg(pending_, TrajectoryMsg::Kind::kNew, now));
-      dc_end_s_ = now + options_.delta_dc_s;
+      dc_end_s_ = now + delay_check_.windowS();
       phase_ = AgentPhase::kDelayCheck;
     }
   }
@@ -189,15 +181,8 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   if (peers_.insert(msg, now).has_value()) return;  // rejected and counted
   const UniformBspline peer = msg.toBspline();
   const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
-  if (watching && options_.mode != DelayMode::kNone) {
-    const bool checked = options_.mode == DelayMode::kAll || inDangerSet(pending_, peer);
-    if (checked) {
-      if (options_.failure_rule == DelayCheckRule::kPublication ||
-          traj::conflicts(pending_, peer, now, options_.separation_m)) {
-        dc_conflict_ = true;
-      }
-    }
-  }
+  // Alg. 3: a watched peer's trajectory received during the window fails the check.
+  if (watching && delay_check_.fails(pending_, peer, now)) dc_conflict_ = true;
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
   if (phase_ != AgentPhase::kDone &&
       traj::conflicts(committed_, peer, now, options_.separation_m)) {
@@ -237,9 +222,8 @@ void Agent::trimHistory(TimeS now) {
 void Agent::startPlan(TimeS now) {
   replan_requested_ = false;
   const double dt = committed_.knotSpan();
-  const double window = options_.mode == DelayMode::kNone ? 0.0 : options_.delta_dc_s;
   // Point A: the first knot of the committed trajectory after planning and the delay check end.
-  const double earliest = now + options_.plan_budget_s + window;
+  const double earliest = now + options_.plan_budget_s + delay_check_.windowS();
   const double k = std::ceil((earliest - committed_.startTime()) / dt - 1e-9);
   point_a_s_ = committed_.startTime() + k * dt;
   extendCommittedTo(point_a_s_ + dt);

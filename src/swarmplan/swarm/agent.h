@@ -1,5 +1,5 @@
 // One drone's decentralized planning loop as a clock-free, transport-free state machine
-// (DESIGN.md §2): it is fed (time, received messages) and answers with the messages to publish;
+// (docs/design.md, "The Agent"): it is fed (time, received messages) and answers with the messages to publish;
 // the trajectory to track is committed(). The simulator drives it in simulated time, the DDS
 // runtime with the wall clock.
 //
@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "swarmplan/planner/plan_types.h"
-#include "swarmplan/swarm/delay_mode.h"
+#include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -47,10 +47,7 @@ struct AgentOptions {
   Vec3 goal = Vec3::Zero();
   double radius_m = 0.2;
   double v_max_mps = 2.0;
-  DelayMode mode = DelayMode::kCdd;
-  DelayCheckRule failure_rule = DelayCheckRule::kConflict;
-  double delta_dc_s = 0.15;       ///< δ_DC: watch window after publishing `new`
-  double t_max_s = 3.5;           ///< t_max of Alg. 2: x_max = v_max · t_max
+  DelayCheckOptions delay_check;  ///< mode, failure rule, δ_DC and t_max (Alg. 2-3)
   double replan_period_s = 0.25;  ///< time between the starts of two replans
   double horizon_m = 7.0;         ///< local goal distance along the straight line to the goal
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
@@ -126,10 +123,8 @@ class Agent {
   /// ending at rest. On the agent's knot grid.
   [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now) const;
 
-  /// Peers of the Communication Delay Danger set of a trajectory (Alg. 2): stored peers whose
-  /// trajectory end point is closer than 2 x_max to the end point of `own`.
-  [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
-                                 const traj::UniformBspline& peer) const;
+  /// The delay check this agent runs on its new trajectories (mode, window, danger set, rule).
+  [[nodiscard]] const DelayCheck& delayCheck() const { return delay_check_; }
 
  private:
   void onMessage(const traj::TrajectoryMsg& msg, TimeS now);
@@ -148,6 +143,7 @@ class Agent {
   [[nodiscard]] Vec3 localGoal(const Vec3& from, TimeS now) const;
 
   AgentOptions options_;
+  DelayCheck delay_check_;
   planner::TrajectoryPlanner* planner_;
   ComputeTimeModel compute_time_;
   PeerStore peers_;

@@ -2,20 +2,7 @@
 
 namespace swarmplan::swarm {
 
-std::string toString(DelayMode mode) {
-  switch (mode) {
-    case DelayMode::kNone:
-      return "none";
-    case DelayMode::kAll:
-      return "all";
-    case DelayMode::kCdd:
-      return "cdd";
-  }
-  return "?";
-}
-
-std::string toString(DelayCheckRule rule) {
-  return rule == DelayCheckRule::kPublication ? "publication" : "conflict";
-}
+std::string toString(DelayMode mode) { return std::string(enumName(mode)); }
+std::string toString(DelayCheckRule rule) { return std::string(enumName(rule)); }
 
 }  // namespace swarmplan::swarm

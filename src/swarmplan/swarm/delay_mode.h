@@ -1,7 +1,11 @@
-// How a drone guards its new trajectories against communication delay (DESIGN.md §3).
+// How a drone guards its new trajectories against communication delay (docs/design.md, "Delay
+// Check"). The enums name the variants; swarm/delay_check.h implements them.
 #pragma once
 
+#include <array>
 #include <string>
+
+#include "swarmplan/common/enum_names.h"
 
 namespace swarmplan::swarm {
 
@@ -21,3 +25,17 @@ std::string toString(DelayMode mode);
 std::string toString(DelayCheckRule rule);
 
 }  // namespace swarmplan::swarm
+
+namespace swarmplan {
+template <>
+struct EnumNames<swarm::DelayMode> {
+  static constexpr std::array table{NamedValue{swarm::DelayMode::kNone, "none"},
+                                    NamedValue{swarm::DelayMode::kAll, "all"},
+                                    NamedValue{swarm::DelayMode::kCdd, "cdd"}};
+};
+template <>
+struct EnumNames<swarm::DelayCheckRule> {
+  static constexpr std::array table{NamedValue{swarm::DelayCheckRule::kPublication, "publication"},
+                                    NamedValue{swarm::DelayCheckRule::kConflict, "conflict"}};
+};
+}  // namespace swarmplan

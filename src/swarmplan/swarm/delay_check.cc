@@ -1,0 +1,46 @@
+#include "swarmplan/swarm/delay_check.h"
+
+#include "swarmplan/common/check.h"
+#include "swarmplan/traj/trajectory_distance.h"
+
+namespace swarmplan::swarm {
+
+DelayCheck::DelayCheck(DelayCheckOptions options, double v_max_mps, double separation_m)
+    : options_(options), v_max_mps_(v_max_mps), separation_m_(separation_m) {
+  SP_CHECK(options_.window_s >= 0.0, "delta_dc {} must be >= 0", options_.window_s);
+  SP_CHECK(options_.t_max_s >= 0.0, "t_max {} must be >= 0", options_.t_max_s);
+}
+
+bool DelayCheck::inDangerSet(const traj::UniformBspline& own,
+                             const traj::UniformBspline& peer) const {
+  // Alg. 2: d = ||Φ_own(t_e) - Φ_peer(t_e)|| < 2 x_max, x_max = v_max · t_max.
+  const double x_max = v_max_mps_ * options_.t_max_s;
+  const double d = (own.position(own.endTime()) - peer.position(peer.endTime())).norm();
+  return d < 2.0 * x_max;
+}
+
+bool DelayCheck::watches(const traj::UniformBspline& own, const traj::UniformBspline& peer) const {
+  switch (options_.mode) {
+    case DelayMode::kNone:
+      return false;
+    case DelayMode::kAll:
+      return true;
+    case DelayMode::kCdd:
+      return inDangerSet(own, peer);
+  }
+  return true;
+}
+
+bool DelayCheck::fails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                       TimeS now) const {
+  if (!watches(own, peer)) return false;
+  switch (options_.rule) {
+    case DelayCheckRule::kPublication:  // the paper's wording: any publication in the window
+      return true;
+    case DelayCheckRule::kConflict:  // RMADER: a real conflict from now on
+      return traj::conflicts(own, peer, now, separation_m_);
+  }
+  return true;
+}
+
+}  // namespace swarmplan::swarm

@@ -1,0 +1,49 @@
+// The Delay Check of Algorithm 3 as one type: how long a new trajectory is watched before it is
+// committed (δ_DC), which peers it watches (all, or the Communication Delay Danger set of Alg. 2)
+// and what fails it (any publication, or a real conflict). The Agent asks this type and never
+// branches on the mode itself; a new rule or danger set changes this type, the scenario loader
+// and a test. See docs/design.md, "Delay Check".
+#pragma once
+
+#include "swarmplan/common/types.h"
+#include "swarmplan/swarm/delay_mode.h"
+#include "swarmplan/traj/uniform_bspline.h"
+
+namespace swarmplan::swarm {
+
+struct DelayCheckOptions {
+  DelayMode mode = DelayMode::kCdd;
+  DelayCheckRule rule = DelayCheckRule::kConflict;
+  double window_s = 0.15;  ///< δ_DC: watch window after publishing `new` (ignored in mode none)
+  double t_max_s = 3.5;    ///< t_max of Alg. 2: x_max = v_max · t_max
+};
+
+class DelayCheck {
+ public:
+  /// `v_max_mps` gives x_max = v_max · t_max; `separation_m` is the conflict distance.
+  DelayCheck(DelayCheckOptions options, double v_max_mps, double separation_m);
+
+  /// False in mode none: a new trajectory is committed and published in one step.
+  [[nodiscard]] bool active() const { return options_.mode != DelayMode::kNone; }
+  /// Time between publishing `new` and committing it: δ_DC, or 0 when not active.
+  [[nodiscard]] double windowS() const { return active() ? options_.window_s : 0.0; }
+  /// Whether a peer trajectory received during the window is checked against `own`: every peer
+  /// (all), the danger set (cdd), none (none).
+  [[nodiscard]] bool watches(const traj::UniformBspline& own,
+                             const traj::UniformBspline& peer) const;
+  /// Whether a peer trajectory received at `now` during the window fails the check of `own`.
+  [[nodiscard]] bool fails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                           TimeS now) const;
+  /// Alg. 2: the end points are closer than 2 x_max (x_max = v_max · t_max).
+  [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
+                                 const traj::UniformBspline& peer) const;
+
+  [[nodiscard]] const DelayCheckOptions& options() const { return options_; }
+
+ private:
+  DelayCheckOptions options_;
+  double v_max_mps_;
+  double separation_m_;
+};
+
+}  // namespace swarmplan::swarm

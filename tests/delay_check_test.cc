@@ -1,0 +1,74 @@
+// The Delay Check type (Alg. 2-3): window, which peers it watches per mode, what fails it per rule.
+#include "swarmplan/swarm/delay_check.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace swarmplan::swarm {
+namespace {
+
+/// A spline at rest at `p` over [0, 3] s.
+traj::UniformBspline rest(const Vec3& p) {
+  return traj::UniformBspline(std::vector<Vec3>(23, p), 0.0, 0.15);
+}
+
+/// A straight flight from `a` to `b` over 3 s.
+traj::UniformBspline line(const Vec3& a, const Vec3& b) {
+  std::vector<Vec3> q;
+  for (int i = 0; i <= 20; ++i) q.push_back(a + (b - a) * (i / 20.0));
+  q.insert(q.begin(), 2, a);
+  q.insert(q.end(), 2, b);
+  return traj::UniformBspline(q, 0.0, 0.15);
+}
+
+DelayCheck check(DelayMode mode, DelayCheckRule rule, double t_max_s = 1.0) {
+  return DelayCheck({.mode = mode, .rule = rule, .window_s = 0.2, .t_max_s = t_max_s},
+                    /*v_max_mps=*/2.0, /*separation_m=*/0.5);
+}
+
+TEST(DelayCheck, WindowIsDeltaDcUnlessModeNone) {
+  EXPECT_DOUBLE_EQ(check(DelayMode::kAll, DelayCheckRule::kConflict).windowS(), 0.2);
+  EXPECT_DOUBLE_EQ(check(DelayMode::kCdd, DelayCheckRule::kConflict).windowS(), 0.2);
+  EXPECT_DOUBLE_EQ(check(DelayMode::kNone, DelayCheckRule::kConflict).windowS(), 0.0);
+  EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kConflict).active());
+}
+
+TEST(DelayCheck, DangerSetIsEndPointsCloserThanTwiceXmax) {
+  // x_max = v_max t_max = 2 m: end points closer than 4 m are in the set.
+  const DelayCheck dc = check(DelayMode::kCdd, DelayCheckRule::kPublication);
+  const auto own = line(Vec3(0, 0, 1), Vec3(5, 0, 1));
+  EXPECT_TRUE(dc.inDangerSet(own, rest(Vec3(5, 3.9, 1))));
+  EXPECT_FALSE(dc.inDangerSet(own, rest(Vec3(5, 4.1, 1))));
+  EXPECT_TRUE(dc.watches(own, rest(Vec3(5, 3.9, 1))));
+  EXPECT_FALSE(dc.watches(own, rest(Vec3(5, 4.1, 1))));
+}
+
+TEST(DelayCheck, ModeAllWatchesEveryPeerModeNoneNone) {
+  const auto own = line(Vec3(0, 0, 1), Vec3(5, 0, 1));
+  const auto far = rest(Vec3(50, 50, 1));
+  EXPECT_TRUE(check(DelayMode::kAll, DelayCheckRule::kConflict).watches(own, far));
+  EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kPublication).watches(own, own));
+  EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kPublication).fails(own, own, 0.0));
+}
+
+TEST(DelayCheck, PublicationRuleFailsOnAnyWatchedPeerConflictRuleOnlyOnAConflict) {
+  const auto own = line(Vec3(0, 0, 1), Vec3(5, 0, 1));
+  const auto clear = rest(Vec3(5, 2, 1));     // watched (end points 2 m apart), never within 0.5 m
+  const auto blocking = rest(Vec3(3, 0, 1));  // parked on the path
+  const DelayCheck publication = check(DelayMode::kCdd, DelayCheckRule::kPublication);
+  const DelayCheck conflict = check(DelayMode::kCdd, DelayCheckRule::kConflict);
+  EXPECT_TRUE(publication.fails(own, clear, 0.0));
+  EXPECT_FALSE(conflict.fails(own, clear, 0.0));
+  EXPECT_TRUE(conflict.fails(own, blocking, 0.0));
+  // A conflict already behind `now` does not fail the check (mode all: the peer's end point is
+  // 4.8 m from the own one, outside the danger set).
+  const auto behind = rest(Vec3(0.2, 0, 1));
+  EXPECT_FALSE(conflict.fails(own, behind, 0.0));
+  const DelayCheck all = check(DelayMode::kAll, DelayCheckRule::kConflict);
+  EXPECT_TRUE(all.fails(own, behind, 0.0));
+  EXPECT_FALSE(all.fails(own, behind, 2.5));
+}
+
+}  // namespace
+}  // namespace swarmplan::swarm
