@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(swarmplan VERSION 0.1.0 LANGUAGES CXX)
+project(swarmplan VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +25,7 @@ find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)
 
 # Git commit recorded in every result file (swarmplan::gitCommit()), regenerated at every build.
 set(SWARMPLAN_GIT_COMMIT_CC ${CMAKE_BINARY_DIR}/generated/git_commit.cc)
@@ -34,65 +35,130 @@ execute_process(COMMAND ${SWARMPLAN_GIT_COMMIT_CMD})
 add_custom_target(swarmplan_git_commit ALL COMMAND ${SWARMPLAN_GIT_COMMIT_CMD}
                   BYPRODUCTS ${SWARMPLAN_GIT_COMMIT_CC} COMMENT "Recording the git commit")
 
-file(GLOB_RECURSE SWARMPLAN_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/*.cc)
-# --- DDS ---
-# Distributed runtime transport over Cyclone DDS 0.10 (src/swarmplan/dds/, types in idl/):
-# a separate library swarmplan_dds so that swarmplan_core never depends on DDS. It is linked
-# into the CLI, the tests and the benchmarks at the end of this file (deferred: those targets
-# are defined further down).
-list(FILTER SWARMPLAN_CORE_SOURCES EXCLUDE REGEX "/src/swarmplan/dds/")
-find_package(CycloneDDS 0.10 REQUIRED)
-enable_language(C)  # idlc generates C
+# --- Modules: one static library per folder of src/swarmplan/ ---
+# swarmplan_module(NAME DEPS <modules it may use> LIBS <external libraries>) builds
+# src/swarmplan/NAME/*.cc as swarmplan_lib_NAME (libswarmplan_NAME.a, alias and exported name swarmplan::NAME). DEPS are the
+# layers below it (docs/design.md, "Architecture and layers"): a module links only them, and the
+# test Layers.IncludeDirections fails when a file includes a folder outside their closure.
+set(SWARMPLAN_LAYERS_FILE ${CMAKE_BINARY_DIR}/generated/layers.txt)
+file(WRITE ${SWARMPLAN_LAYERS_FILE} "")
+set(SWARMPLAN_MODULES "")
+function(swarmplan_module name)
+  cmake_parse_arguments(M "" "" "DEPS;LIBS;EXTRA_SOURCES" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/${name}/*.cc)
+  set(t swarmplan_lib_${name})
+  add_library(${t} STATIC ${srcs} ${M_EXTRA_SOURCES})
+  add_library(swarmplan::${name} ALIAS ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME swarmplan_${name}
+                        POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${t} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                             $<INSTALL_INTERFACE:include>)
+  target_compile_options(${t} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+  foreach(dep IN LISTS M_DEPS)
+    target_link_libraries(${t} PUBLIC swarmplan_lib_${dep})
+  endforeach()
+  target_link_libraries(${t} PUBLIC ${M_LIBS})
+  string(REPLACE ";" " " deps_text "${M_DEPS}")
+  file(APPEND ${SWARMPLAN_LAYERS_FILE} "${name}: ${deps_text}\n")
+  set(SWARMPLAN_MODULES ${SWARMPLAN_MODULES} ${name} PARENT_SCOPE)
+endfunction()
+
+swarmplan_module(common EXTRA_SOURCES ${SWARMPLAN_GIT_COMMIT_CC}
+                 LIBS Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+add_dependencies(swarmplan_lib_common swarmplan_git_commit)
+swarmplan_module(map DEPS common)
+swarmplan_module(traj DEPS common)
+swarmplan_module(comm DEPS common)
+swarmplan_module(frontend DEPS map)
+swarmplan_module(optim DEPS map traj LIBS NLopt::nlopt)
+swarmplan_module(analysis DEPS map)
+swarmplan_module(viz DEPS map LIBS PkgConfig::CAIRO)
+swarmplan_module(planner DEPS frontend optim traj)
+swarmplan_module(swarm DEPS planner traj)
+swarmplan_module(sim DEPS analysis comm swarm traj)
+swarmplan_module(perception DEPS map optim sim)
+swarmplan_module(config DEPS comm map perception swarm LIBS yaml-cpp)
+swarmplan_module(runtime DEPS analysis sim traj)
+swarmplan_module(run DEPS analysis config map perception planner sim swarm traj viz)
+swarmplan_module(bench DEPS run config swarm viz)
+
+# Distributed runtime over Cyclone DDS 0.10 (types in idl/): only the CLI, the tests and the
+# benchmarks link it, so no other module depends on DDS.
 idlc_generate(TARGET swarmplan_dds_idl BASE_DIR ${CMAKE_SOURCE_DIR}
               FILES ${CMAKE_SOURCE_DIR}/idl/swarmplan_msgs.idl)  # -> build/idl/swarmplan_msgs.h
-file(GLOB_RECURSE SWARMPLAN_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/swarmplan/dds/*.cc)
-add_library(swarmplan_dds STATIC ${SWARMPLAN_DDS_SOURCES})
-target_include_directories(swarmplan_dds PUBLIC ${CMAKE_CURRENT_BINARY_DIR})  # generated header
-target_compile_options(swarmplan_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
-target_link_libraries(swarmplan_dds PUBLIC swarmplan_core CycloneDDS::ddsc PRIVATE swarmplan_dds_idl)
-function(swarmplan_link_dds)
-  foreach(target swarmplan swarmplan_tests swarmplan_bench)
-    if(TARGET ${target})
-      target_link_libraries(${target} PRIVATE swarmplan_dds)
-    endif()
-  endforeach()
-  if(TARGET swarmplan_bench)
-    target_compile_definitions(swarmplan_bench PRIVATE
-                               SWARMPLAN_DDS_LOOPBACK_XML="${CMAKE_SOURCE_DIR}/configs/dds/loopback.xml")
-  endif()
-endfunction()
-cmake_language(DEFER CALL swarmplan_link_dds)
-# --- end DDS ---
-add_library(swarmplan_core STATIC ${SWARMPLAN_CORE_SOURCES} ${SWARMPLAN_GIT_COMMIT_CC})
-add_dependencies(swarmplan_core swarmplan_git_commit)
-target_include_directories(swarmplan_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_compile_options(swarmplan_core PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(swarmplan_core PUBLIC Eigen3::Eigen NLopt::nlopt yaml-cpp nlohmann_json::nlohmann_json
-                      fmt::fmt PkgConfig::CAIRO Threads::Threads)
+swarmplan_module(dds DEPS run runtime comm config traj LIBS CycloneDDS::ddsc)
+target_include_directories(swarmplan_lib_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl)
+
+# swarmplan::core: what embedding a planner and an Agent needs (layers 0-4).
+add_library(swarmplan_core INTERFACE)
+add_library(swarmplan::core ALIAS swarmplan_core)
+set_target_properties(swarmplan_core PROPERTIES EXPORT_NAME core)
+foreach(m common map traj comm frontend optim planner swarm)
+  target_link_libraries(swarmplan_core INTERFACE swarmplan_lib_${m})
+endforeach()
+# Everything, for the CLI, the tests and the benchmarks.
+add_library(swarmplan_all INTERFACE)
+foreach(m IN LISTS SWARMPLAN_MODULES)
+  target_link_libraries(swarmplan_all INTERFACE swarmplan_lib_${m})
+endforeach()
 
 file(GLOB SWARMPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc)
 add_executable(swarmplan ${SWARMPLAN_APP_SOURCES})
 target_compile_options(swarmplan PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(swarmplan PRIVATE swarmplan_core)
-target_link_libraries(swarmplan PRIVATE CLI11::CLI11)
+target_link_libraries(swarmplan PRIVATE swarmplan_all CLI11::CLI11)
 
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB SWARMPLAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(swarmplan_tests ${SWARMPLAN_TEST_SOURCES})
-target_link_libraries(swarmplan_tests PRIVATE swarmplan_core GTest::gtest GTest::gtest_main)
+target_link_libraries(swarmplan_tests PRIVATE swarmplan_all GTest::gtest GTest::gtest_main)
 target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>")
+                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>"
+                           SWARMPLAN_LAYERS_FILE="${SWARMPLAN_LAYERS_FILE}"
+                           SWARMPLAN_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(swarmplan_tests swarmplan)
 gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The installed package, built and used by an outside project (examples/embed) as a user would.
+add_test(NAME Install.EmbedExampleBuildsAndRuns
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DSANITIZE=${SWARMPLAN_SANITIZE}
+                 -P ${CMAKE_SOURCE_DIR}/cmake/test_embed.cmake)
+set_tests_properties(Install.EmbedExampleBuildsAndRuns PROPERTIES TIMEOUT 900)
 
 if(SWARMPLAN_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB SWARMPLAN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cc)
   if(SWARMPLAN_BENCH_SOURCES)
     add_executable(swarmplan_bench ${SWARMPLAN_BENCH_SOURCES})
-    target_link_libraries(swarmplan_bench PRIVATE swarmplan_core benchmark::benchmark benchmark::benchmark_main)
-    target_compile_definitions(swarmplan_bench PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    target_link_libraries(swarmplan_bench PRIVATE swarmplan_all benchmark::benchmark benchmark::benchmark_main)
+    target_compile_definitions(swarmplan_bench PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                               SWARMPLAN_DDS_LOOPBACK_XML="${CMAKE_SOURCE_DIR}/configs/dds/loopback.xml")
   endif()
 endif()
+
+# --- Install: headers, the module libraries (without dds and bench) and a CMake package ---
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(SWARMPLAN_INSTALLED_MODULES ${SWARMPLAN_MODULES})
+list(REMOVE_ITEM SWARMPLAN_INSTALLED_MODULES dds bench)
+set(SWARMPLAN_INSTALLED_TARGETS swarmplan_core)
+foreach(m IN LISTS SWARMPLAN_INSTALLED_MODULES)
+  list(APPEND SWARMPLAN_INSTALLED_TARGETS swarmplan_lib_${m})
+endforeach()
+install(TARGETS ${SWARMPLAN_INSTALLED_TARGETS} EXPORT swarmplanTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(m IN LISTS SWARMPLAN_INSTALLED_MODULES)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/swarmplan/${m} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarmplan
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(EXPORT swarmplanTargets NAMESPACE swarmplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmplan)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/swarmplanConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/swarmplanConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmplan)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/swarmplanConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/swarmplanConfig.cmake ${CMAKE_BINARY_DIR}/swarmplanConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmplan)

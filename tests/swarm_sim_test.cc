@@ -103,7 +103,7 @@ TEST(SwarmSim, RightHandDetoursBreakTheCircleDeadlock) {
   for (const auto& a : r.summary["agents"]) detours += a["detours"].get<int>();
   EXPECT_GT(detours, 0);
   if (testing::smallScale()) return;
-  s.planner.stall_time_s = 0.0;  // no deadlock breaking: nobody gets through
+  s.planner.stall.time_s = 0.0;  // no deadlock breaking: nobody gets through
   s.simulation.time_limit_s = 25.0;
   const auto jammed = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
   EXPECT_TRUE(jammed.result.metrics.collisionFree());

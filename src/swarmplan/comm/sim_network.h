@@ -199,7 +199,9 @@ class SimNetwork {
     if (it == links_.end()) {
       it = links_
                .emplace(std::pair{from, to},
-                        LinkState{.rng = Rng(linkSeed(options_.seed, from, to))})
+                        LinkState{.rng = Rng(linkSeed(options_.seed, from, to)),
+                                  .last_delivery_s = -std::numeric_limits<double>::infinity(),
+                                  .stats = {}})
                .first;
     }
     return it->second;

@@ -12,9 +12,13 @@
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/forest_generator.h"
 #include "swarmplan/map/obstacles.h"
+#include "swarmplan/optim/cost_options.h"
 #include "swarmplan/perception/depth_camera.h"
 #include "swarmplan/perception/fused_map.h"
-#include "swarmplan/swarm/delay_mode.h"
+#include "swarmplan/frontend/topo_prm.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/swarm/agent.h"
+#include "swarmplan/swarm/delay_check.h"
 
 namespace swarmplan::config {
 
@@ -59,29 +63,26 @@ struct NetworkSpec {
 using swarm::DelayCheckRule;
 using swarm::DelayMode;
 
+/// planner: one default per parameter. The module option structs are embedded (the loader reads
+/// into them) or a scalar takes its default from the module that uses it; setup/ turns the spec
+/// into PlannerOptions and AgentOptions.
 struct PlannerSpec {
-  DelayMode mode = DelayMode::kCdd;
-  DelayCheckRule failure_rule = DelayCheckRule::kConflict;
+  DelayMode mode = swarm::DelayCheckOptions{}.mode;
+  DelayCheckRule failure_rule = swarm::DelayCheckOptions{}.rule;
   std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
-  std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: max delay
-  int max_topo_paths = 5;             ///< K topological candidates per replan
-  int stop_after_feasible = 1;        ///< optimize shortest first until this many feasible (0: all)
-  double horizon_m = 7.0;             ///< local goal distance along the global direction
-  double replan_period_s = 0.25;      ///< time between replans of one drone
-  double safety_margin_m = 0.1;       ///< extra separation beyond the sum of radii
-  double stall_time_s = 2.0;          ///< deadlock breaking: no progress this long (0: off)
-  double detour_angle_deg = 30.0;     ///< deadlock breaking: local goal turned right by this
-  double detour_time_s = 2.0;         ///< deadlock breaking: for this long
-  std::uint64_t seed = 11;            ///< front-end sampling seed
-  // Back-end weights of eq. (5) and thresholds (defaults: see optim/cost_options.h).
-  double lambda_smooth = 1.0;        ///< λ_s
-  double lambda_obstacle = 100.0;    ///< λ_c
-  double lambda_feasibility = 50.0;  ///< λ_d
-  double lambda_swarm = 1000.0;      ///< λ_w
-  double lambda_terminal = 10.0;
-  double obstacle_safe_distance_m = 0.5;  ///< J_c acts below this ESDF distance
-  double swarm_margin_m = 0.6;            ///< J_w threshold C = r_i + r_k + swarm_margin_m
-  double nominal_speed_fraction = 0.85;   ///< initial timing speed as a fraction of v_max
+  std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: horizon / v_max
+  int max_topo_paths = frontend::TopoPrmOptions{}.max_paths;  ///< K candidates per replan
+  /// Optimize shortest first until this many are feasible (0: all).
+  int stop_after_feasible = planner::PlannerOptions{}.stop_after_feasible;
+  double horizon_m = swarm::AgentOptions{}.horizon_m;  ///< local goal distance towards the goal
+  double replan_period_s = swarm::AgentOptions{}.replan_period_s;  ///< between two replans
+  double safety_margin_m = planner::PlannerOptions{}.safety_margin_m;  ///< beyond the radii sum
+  swarm::StallOptions stall;  ///< stall_time_s, detour_angle_deg, detour_time_s
+  std::uint64_t seed = 11;    ///< front-end sampling seed
+  /// Back end, eq. (5): λ_s, λ_c, λ_d, λ_w, λ_t, J_c's safe distance and J_w's margin are read
+  /// here; the vehicle fields (v_max, a_max, radius) are set from `vehicle` by setup/.
+  optim::CostOptions cost;
+  double nominal_speed_fraction = 0.85;  ///< initial timing speed as a fraction of v_max
 };
 
 enum class ComputeModel { kFixed, kMeasured };
@@ -117,7 +118,7 @@ struct PerceptionSpec {
   std::optional<double> check_allowance_m;
   /// Deceleration of the emergency stop when a frame shows the committed trajectory unsafe too
   /// soon for a replan (Agent::onTrajectoryUnsafe).
-  double brake_decel_mps2 = 4.0;
+  double brake_decel_mps2 = swarm::AgentOptions{}.brake_decel_mps2;
 };
 
 struct Scenario {

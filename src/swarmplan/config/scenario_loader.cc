@@ -177,18 +177,18 @@ PlannerSpec readPlanner(YamlReader r) {
   p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
   p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
   p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
-  p.stall_time_s = r.getDouble("stall_time_s", p.stall_time_s, 0.0, 60.0);
-  p.detour_angle_deg = r.getDouble("detour_angle_deg", p.detour_angle_deg, 0.0, 120.0);
-  p.detour_time_s = r.getDouble("detour_time_s", p.detour_time_s, 0.1, 60.0);
+  p.stall.time_s = r.getDouble("stall_time_s", p.stall.time_s, 0.0, 60.0);
+  p.stall.detour_angle_deg = r.getDouble("detour_angle_deg", p.stall.detour_angle_deg, 0.0, 120.0);
+  p.stall.detour_time_s = r.getDouble("detour_time_s", p.stall.detour_time_s, 0.1, 60.0);
   p.seed = r.getSeed("seed", p.seed);
-  p.lambda_smooth = r.getDouble("lambda_smooth", p.lambda_smooth, 0.0, 1e6);
-  p.lambda_obstacle = r.getDouble("lambda_obstacle", p.lambda_obstacle, 0.0, 1e6);
-  p.lambda_feasibility = r.getDouble("lambda_feasibility", p.lambda_feasibility, 0.0, 1e6);
-  p.lambda_swarm = r.getDouble("lambda_swarm", p.lambda_swarm, 0.0, 1e6);
-  p.lambda_terminal = r.getDouble("lambda_terminal", p.lambda_terminal, 0.0, 1e6);
-  p.obstacle_safe_distance_m =
-      r.getDouble("obstacle_safe_distance_m", p.obstacle_safe_distance_m, 0.0, 10.0);
-  p.swarm_margin_m = r.getDouble("swarm_margin_m", p.swarm_margin_m, 0.0, 10.0);
+  optim::CostOptions& c = p.cost;
+  c.lambda_smooth = r.getDouble("lambda_smooth", c.lambda_smooth, 0.0, 1e6);
+  c.lambda_obstacle = r.getDouble("lambda_obstacle", c.lambda_obstacle, 0.0, 1e6);
+  c.lambda_feasibility = r.getDouble("lambda_feasibility", c.lambda_feasibility, 0.0, 1e6);
+  c.lambda_swarm = r.getDouble("lambda_swarm", c.lambda_swarm, 0.0, 1e6);
+  c.lambda_terminal = r.getDouble("lambda_terminal", c.lambda_terminal, 0.0, 1e6);
+  c.safe_distance_m = r.getDouble("obstacle_safe_distance_m", c.safe_distance_m, 0.0, 10.0);
+  c.swarm_margin_m = r.getDouble("swarm_margin_m", c.swarm_margin_m, 0.0, 10.0);
   p.nominal_speed_fraction =
       r.getDouble("nominal_speed_fraction", p.nominal_speed_fraction, 0.1, 1.0);
   r.finish();

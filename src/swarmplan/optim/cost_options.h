@@ -13,7 +13,7 @@ struct CostOptions {
   /// λc: J_c obstacle (quadratic hinge on ESDF distance below safe_distance_m).
   double lambda_obstacle = 100.0;
   /// λd: J_d feasibility (hinge on velocity / acceleration control points).
-  double lambda_feasibility = 1.0;
+  double lambda_feasibility = 50.0;
   /// λw: J_w swarm (paper eq. 6-7, ellipsoidal distance to peers below C).
   double lambda_swarm = 1000.0;
   /// λt: terminal cost ||p(t_end) - goal||^2.

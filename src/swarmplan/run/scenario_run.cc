@@ -142,17 +142,10 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
     p.obstacle_floor_margin_m = 0.0;
   }
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
+  p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
   p.optimizer.cost.own_radius_m = s.vehicle.radius_m;
-  auto& c = p.optimizer.cost;
-  c.lambda_smooth = s.planner.lambda_smooth;
-  c.lambda_obstacle = s.planner.lambda_obstacle;
-  c.lambda_feasibility = s.planner.lambda_feasibility;
-  c.lambda_swarm = s.planner.lambda_swarm;
-  c.lambda_terminal = s.planner.lambda_terminal;
-  c.safe_distance_m = s.planner.obstacle_safe_distance_m;
-  c.swarm_margin_m = s.planner.swarm_margin_m;
   p.nominal_speed_mps = s.planner.nominal_speed_fraction * s.vehicle.v_max_mps;
   p.nominal_accel_mps2 = 0.6 * s.vehicle.a_max_mps2;
   return p;
@@ -176,9 +169,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
-  a.stall_time_s = s.planner.stall_time_s;
-  a.detour_angle_deg = s.planner.detour_angle_deg;
-  a.detour_time_s = s.planner.detour_time_s;
+  a.stall = s.planner.stall;
   a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
   return a;
 }

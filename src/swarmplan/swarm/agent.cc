@@ -278,13 +278,13 @@ void Agent::startPlan(TimeS now) {
 }
 
 void Agent::watchProgress(double d, TimeS now) {
-  if (d < best_goal_distance_m_ - options_.stall_progress_m) {
+  if (d < best_goal_distance_m_ - options_.stall.progress_m) {
     best_goal_distance_m_ = d;
     last_progress_s_ = now;
     stalls_in_a_row_ = 0;
-  } else if (options_.stall_time_s > 0.0 && now - last_progress_s_ > options_.stall_time_s &&
+  } else if (options_.stall.time_s > 0.0 && now - last_progress_s_ > options_.stall.time_s &&
              d > options_.goal_tolerance_m) {
-    detour_until_s_ = now + options_.detour_time_s;
+    detour_until_s_ = now + options_.stall.detour_time_s;
     last_progress_s_ = now;  // watch again from here
     best_goal_distance_m_ = d;
     ++stalls_in_a_row_;
@@ -302,7 +302,7 @@ Vec3 Agent::localGoal(const Vec3& from, TimeS now) const {
   // Right-hand detour: the horizontal goal direction turned clockwise (seen from above).
   // A detour that did not help turns further: k detours in a row turn k times the angle, at most
   // 90 degrees.
-  const double deg = std::min(90.0, options_.detour_angle_deg * std::max(1, stalls_in_a_row_));
+  const double deg = std::min(90.0, options_.stall.detour_angle_deg * std::max(1, stalls_in_a_row_));
   const double a = -deg * std::numbers::pi / 180.0;
   const Vec3 u = flat.normalized();
   const Vec3 turned(std::cos(a) * u.x() - std::sin(a) * u.y(),

@@ -15,10 +15,10 @@
 // commits a stop along its path at brake_decel_mps2, at once and without a delay
 // check: stopping short is always preferred to flying into a seen obstacle.
 //
-// Deadlock breaking: a drone that has not come stall_progress_m closer to its goal within
-// stall_time_s (e.g. drones meeting head-on in a symmetric crowd, where each one's only path is
-// blocked by the others) aims its local goal detour_angle_deg to the right of the goal direction
-// for detour_time_s (k stalls in a row: k times the angle, at most 90 degrees). With every drone
+// Deadlock breaking: a drone that has not come stall.progress_m closer to its goal within
+// stall.time_s (e.g. drones meeting head-on in a symmetric crowd, where each one's only path is
+// blocked by the others) aims its local goal stall.detour_angle_deg to the right of the goal
+// direction for stall.detour_time_s (k stalls in a row: k times the angle, at most 90 degrees). With every drone
 // keeping right the crowd turns into a roundabout.
 //
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
@@ -42,6 +42,14 @@
 
 namespace swarmplan::swarm {
 
+/// Deadlock breaking (docs/design.md, "Liveness"): the stall watch and the right-hand detour.
+struct StallOptions {
+  double time_s = 2.0;             ///< no progress for this long is a stall (0: never detour)
+  double progress_m = 0.3;         ///< progress: the distance to the goal shrank by this much
+  double detour_angle_deg = 30.0;  ///< local goal direction turned right (about +z) by this
+  double detour_time_s = 2.0;      ///< a detour lasts this long
+};
+
 struct AgentOptions {
   int id = 0;
   Vec3 goal = Vec3::Zero();
@@ -57,10 +65,7 @@ struct AgentOptions {
   double history_s = 1.0;          ///< committed trajectory kept behind the current time
   double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
   double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
-  double stall_time_s = 2.0;       ///< no progress for this long is a stall (0: never detour)
-  double stall_progress_m = 0.3;   ///< progress: the distance to the goal shrank by this much
-  double detour_angle_deg = 30.0;  ///< local goal direction turned right (about +z) by this
-  double detour_time_s = 2.0;      ///< a detour lasts this long
+  StallOptions stall;              ///< deadlock breaking
   std::uint64_t seed = 1;
   PeerStoreOptions peers;
 };
@@ -136,7 +141,7 @@ class Agent {
   void extendCommittedTo(TimeS t);
   void trimHistory(TimeS now);
   /// Stall watch at a plan start `d` from the goal: progress resets it; no progress for
-  /// stall_time_s starts a detour.
+  /// stall.time_s starts a detour.
   void watchProgress(double d, TimeS now);
   /// The local goal of a plan from `from` at `now`: along the goal direction, or turned right
   /// during a detour.
