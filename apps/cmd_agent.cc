@@ -38,6 +38,47 @@ struct AgentArgs {
   bool quiet = false;
 };
 
+/// Flies drone a.id of the scenario (dds::runDrone) and prints / writes its counters.
+int runAgent(const AgentArgs& a) {
+  config::Scenario s = config::loadScenario(a.scenario);
+  run::RunOverrides ov;
+  if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
+  ov.delay_ms = a.delay_ms;
+  ov.jitter_ms = a.jitter_ms;
+  run::applyOverrides(s, ov);
+  dds::requireDdsSupport(s);
+  if (a.id >= static_cast<int>(s.agents.size())) {
+    throw UsageError(
+        fmt::format("--id {}: {} has drones 0..{}", a.id, a.scenario, s.agents.size() - 1));
+  }
+  dds::DroneRuntimeOptions o;
+  o.id = a.id;
+  o.participant.domain_id = a.domain;
+  o.participant.config = resolveDdsConfig(a.dds_config);
+  o.epoch_s = a.epoch_s;
+  o.timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 10.0);
+  o.linger_s = a.linger_s;
+  o.plan_budget_s = a.plan_budget_ms * 1e-3;
+  o.state_rate_hz = std::min(a.state_rate_hz, s.simulation.control_rate_hz);
+  o.peer_timeout_s = a.peer_timeout_s;
+  o.wait_peers_s = a.wait_peers_s;
+  o.verbose = !a.quiet;
+  runtime::installStopHandlers();
+  nlohmann::json j = dds::runDrone(s, o);
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.source_file;
+  j["runtime"] = "dds";
+  j["domain"] = a.domain;
+  j["git_commit"] = gitCommit();
+  if (!a.out.empty()) {
+    std::ofstream f(a.out);
+    f << j.dump(2) << '\n';
+    if (!f) throw std::runtime_error(fmt::format("cannot write {}", a.out));
+  }
+  if (!a.quiet) fmt::print("{}\n", j.dump(2));
+  return 0;
+}
+
 }  // namespace
 
 Command addAgentCommand(CLI::App& app) {
@@ -96,42 +137,7 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
-    config::Scenario s = config::loadScenario(a->scenario);
-    run::RunOverrides ov;
-    if (!a->mode.empty()) ov.mode = run::parseDelayMode(a->mode);
-    ov.delay_ms = a->delay_ms;
-    ov.jitter_ms = a->jitter_ms;
-    run::applyOverrides(s, ov);
-    if (a->id >= static_cast<int>(s.agents.size())) {
-      throw UsageError(
-          fmt::format("--id {}: {} has drones 0..{}", a->id, a->scenario, s.agents.size() - 1));
-    }
-    dds::DroneRuntimeOptions o;
-    o.id = a->id;
-    o.participant.domain_id = a->domain;
-    o.participant.config = resolveDdsConfig(a->dds_config);
-    o.epoch_s = a->epoch_s;
-    o.timeout_s = a->timeout_s.value_or(s.simulation.time_limit_s + 10.0);
-    o.linger_s = a->linger_s;
-    o.plan_budget_s = a->plan_budget_ms * 1e-3;
-    o.state_rate_hz = std::min(a->state_rate_hz, s.simulation.control_rate_hz);
-    o.peer_timeout_s = a->peer_timeout_s;
-    o.wait_peers_s = a->wait_peers_s;
-    o.verbose = !a->quiet;
-    runtime::installStopHandlers();
-    nlohmann::json j = dds::runDrone(s, o);
-    j["scenario"] = s.name;
-    j["scenario_file"] = s.source_file;
-    j["runtime"] = "dds";
-    j["domain"] = a->domain;
-    j["git_commit"] = gitCommit();
-    if (!a->out.empty()) {
-      std::ofstream f(a->out);
-      f << j.dump(2) << '\n';
-      if (!f) throw std::runtime_error(fmt::format("cannot write {}", a->out));
-    }
-    if (!a->quiet) fmt::print("{}\n", j.dump(2));
-    return 0;
+    return runAgent(*a);
   };
 }
 

@@ -20,10 +20,11 @@
 #include "swarmplan/common/check.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
+#include "swarmplan/dds/drone_runtime.h"
 #include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/map/map_json.h"
+#include "swarmplan/run/flight_picture.h"
 #include "swarmplan/run/overrides.h"
-#include "swarmplan/run/scenario_run.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/runtime/stop_signal.h"
 
@@ -50,69 +51,102 @@ constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
 
 std::string num(double v) { return fmt::format("{}", v); }
 
-int runLaunch(const LaunchArgs& a) {
-  config::Scenario s = config::loadScenario(a.scenario);
+/// The scenario with the command's overrides, checked for the DDS runtime, and what the
+/// launch derives from the arguments.
+struct LaunchSetup {
+  config::Scenario scenario;
+  std::string dds_config;  ///< resolved XML file, empty: Cyclone's default
+  double timeout_s = 0.0;
+};
+
+LaunchSetup prepareLaunch(const LaunchArgs& a) {
+  LaunchSetup l;
+  l.scenario = config::loadScenario(a.scenario);
   run::RunOverrides ov;
   if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
   ov.delay_ms = a.delay_ms;
   ov.jitter_ms = a.jitter_ms;
-  run::applyOverrides(s, ov);
-  const int n = static_cast<int>(s.agents.size());
+  run::applyOverrides(l.scenario, ov);
+  dds::requireDdsSupport(l.scenario);
+  const int n = static_cast<int>(l.scenario.agents.size());
   if (a.kill_agent && *a.kill_agent >= n) {
     throw UsageError(
         fmt::format("--kill-agent {}: {} has drones 0..{}", *a.kill_agent, a.scenario, n - 1));
   }
-  const std::string dds_config = resolveDdsConfig(a.dds_config);
-  const double timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 20.0);
-  makeOutputDir(a.out);
-  makeOutputDir(a.out + "/agents");
-  runtime::installStopHandlers();
+  l.dds_config = resolveDdsConfig(a.dds_config);
+  l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
+  return l;
+}
 
-  const double epoch = dds::wallClockS();
-  auto clock = [epoch] { return dds::wallClockS() - epoch; };
-  std::vector<Vec3> starts;
-  for (const auto& spec : s.agents) starts.push_back(spec.start);
-  dds::ParticipantOptions popt;
-  popt.domain_id = a.domain;
-  popt.config = dds_config;
-  dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
-  recorder.start();
-  if (!a.quiet) {
-    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, n, swarm::toString(s.planner.mode), s.network.delay_ms, a.domain, timeout_s);
+// --- Stage 1: spawnAgents ---
+
+/// The `swarmplan agent` command line of drone i.
+std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, double epoch, int i) {
+  std::vector<std::string> args = {"agent",
+                                   std::filesystem::absolute(a.scenario).string(),
+                                   "--id",
+                                   std::to_string(i),
+                                   "--domain",
+                                   std::to_string(a.domain),
+                                   "--epoch-s",
+                                   fmt::format("{:.6f}", epoch),
+                                   "--timeout-s",
+                                   num(l.timeout_s),
+                                   "--linger-s",
+                                   num(a.linger_s),
+                                   "--plan-budget-ms",
+                                   num(a.plan_budget_ms),
+                                   "--out",
+                                   fmt::format("{}/agents/agent_{}.json", a.out, i)};
+  if (!l.dds_config.empty()) {
+    args.push_back("--dds-config");
+    args.push_back(l.dds_config);
   }
+  if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
+  if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
+  if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
+  return args;
+}
 
+/// One `swarmplan agent` process per drone, its log in agents/agent_I.log.
+std::vector<runtime::ChildProcess> spawnAgents(const LaunchArgs& a, const LaunchSetup& l,
+                                               double epoch) {
   const std::string exe = runtime::selfExecutable();
   std::vector<runtime::ChildProcess> children;
-  for (int i = 0; i < n; ++i) {
-    std::vector<std::string> args = {"agent",
-                                     std::filesystem::absolute(a.scenario).string(),
-                                     "--id",
-                                     std::to_string(i),
-                                     "--domain",
-                                     std::to_string(a.domain),
-                                     "--epoch-s",
-                                     fmt::format("{:.6f}", epoch),
-                                     "--timeout-s",
-                                     num(timeout_s),
-                                     "--linger-s",
-                                     num(a.linger_s),
-                                     "--plan-budget-ms",
-                                     num(a.plan_budget_ms),
-                                     "--out",
-                                     fmt::format("{}/agents/agent_{}.json", a.out, i)};
-    if (!dds_config.empty()) {
-      args.push_back("--dds-config");
-      args.push_back(dds_config);
-    }
-    if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
-    if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
-    if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
-    children.emplace_back(exe, args, fmt::format("{}/agents/agent_{}.log", a.out, i));
+  for (int i = 0; i < static_cast<int>(l.scenario.agents.size()); ++i) {
+    children.emplace_back(exe, agentArgs(a, l, epoch, i),
+                          fmt::format("{}/agents/agent_{}.log", a.out, i));
   }
+  return children;
+}
 
-  std::vector<bool> killed(static_cast<std::size_t>(n), false);
-  std::string stopped_by;
+// --- Stage 2: record ---
+
+/// What happened to the processes while the recorder listened.
+struct FlightRecord {
+  std::vector<bool> killed;  ///< by the launcher (--kill-agent)
+  std::string stopped_by;    ///< "", "timeout" or "signal N"
+  double wall_time_s = 0.0;  ///< launch epoch to the recorder's stop
+};
+
+/// Fault injection: SIGKILLs --kill-agent once --kill-after-s passed.
+void injectKill(const LaunchArgs& a, std::vector<runtime::ChildProcess>& children, double now,
+                FlightRecord& r) {
+  if (!a.kill_agent || now < a.kill_after_s) return;
+  const auto victim = static_cast<std::size_t>(*a.kill_agent);
+  if (r.killed[victim] || !children[victim].running()) return;
+  children[victim].signal(SIGKILL);
+  r.killed[victim] = true;
+  if (!a.quiet) fmt::print("  t = {:.1f} s: killed agent {} (fault injection)\n", now, victim);
+}
+
+/// Supervises the drones until every process ended (SIGTERM on a signal or timeout, SIGKILL
+/// kGraceS later), while the recorder takes their states and trajectories; then stops it.
+FlightRecord record(const LaunchArgs& a, double timeout_s,
+                    std::vector<runtime::ChildProcess>& children, dds::SwarmRecorder& recorder,
+                    const std::function<double()>& clock) {
+  FlightRecord r;
+  r.killed.assign(children.size(), false);
   double kill_all_at = -1.0;  // SIGKILL what still runs then (after SIGTERM)
   double next_progress = 5.0;
   for (;;) {
@@ -120,19 +154,11 @@ int runLaunch(const LaunchArgs& a) {
     int running = 0;
     for (auto& c : children) running += c.poll() ? 0 : 1;
     if (running == 0) break;
-    if (a.kill_agent && now >= a.kill_after_s && !killed[static_cast<std::size_t>(*a.kill_agent)]) {
-      auto& victim = children[static_cast<std::size_t>(*a.kill_agent)];
-      if (victim.running()) {
-        victim.signal(SIGKILL);
-        killed[static_cast<std::size_t>(*a.kill_agent)] = true;
-        if (!a.quiet)
-          fmt::print("  t = {:.1f} s: killed agent {} (fault injection)\n", now, *a.kill_agent);
-      }
-    }
-    if (stopped_by.empty() && (runtime::stopRequested() || now > timeout_s + 2.0)) {
-      stopped_by = runtime::stopRequested() ? fmt::format("signal {}", runtime::stopSignal())
-                                            : std::string("timeout");
-      if (!a.quiet) fmt::print("  {}: stopping the drones (SIGTERM)\n", stopped_by);
+    injectKill(a, children, now, r);
+    if (r.stopped_by.empty() && (runtime::stopRequested() || now > timeout_s + 2.0)) {
+      r.stopped_by = runtime::stopRequested() ? fmt::format("signal {}", runtime::stopSignal())
+                                              : std::string("timeout");
+      if (!a.quiet) fmt::print("  {}: stopping the drones (SIGTERM)\n", r.stopped_by);
       for (auto& c : children) c.signal(SIGTERM);
       kill_all_at = now + kGraceS;
     }
@@ -141,82 +167,105 @@ int runLaunch(const LaunchArgs& a) {
       kill_all_at = -1.0;
     }
     if (!a.quiet && now >= next_progress) {
-      fmt::print("  t = {:.0f} s: {} of {} drones flying\n", now, running, n);
+      fmt::print("  t = {:.0f} s: {} of {} drones flying\n", now, running, children.size());
       next_progress += 5.0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last states in flight
   recorder.stop();
-  const double wall = clock();
+  r.wall_time_s = clock();
+  return r;
+}
 
-  // states.csv on the common grid (log rate), from the launch epoch to the last state heard.
-  runtime::StateResampler states = recorder.states();
-  const dds::RecorderCounts counts = recorder.counts();
-  // A drone whose process died mid-flight (its stream ended without `done`) is taken to fly its
-  // last committed trajectory, as the others assume (see StateResampler).
-  std::vector<bool> continued(static_cast<std::size_t>(n), false);
-  for (int i = 0; i < n; ++i) {
+// --- Stage 3: reapAgents ---
+
+/// Each drone's process exit and counters (agents/agent_I.json). A drone whose process died
+/// mid-flight (its stream ended without `done`) is taken to fly its last committed trajectory,
+/// as the others assume (see StateResampler). Prints the drones that failed.
+std::vector<AgentProcessReport> reapAgents(const std::string& out,
+                                           const std::vector<runtime::ChildProcess>& children,
+                                           const FlightRecord& r,
+                                           const dds::RecorderCounts& counts) {
+  std::vector<AgentProcessReport> reports;
+  for (int i = 0; i < static_cast<int>(children.size()); ++i) {
+    AgentProcessReport rep;
+    rep.id = i;
+    rep.exit = children[static_cast<std::size_t>(i)].exit();
+    rep.killed_by_launcher = r.killed[static_cast<std::size_t>(i)];
     const auto st = counts.last_status.find(i);
-    const auto lc = counts.last_committed.find(i);
     const bool finished =
         st != counts.last_status.end() && st->second == dds::DroneStateMsg::Status::kDone;
-    if (!finished && lc != counts.last_committed.end() &&
-        children[static_cast<std::size_t>(i)].exit() &&
-        children[static_cast<std::size_t>(i)].exit()->term_signal != 0) {
-      states.setContinuation(i, lc->second.toBspline());
-      continued[static_cast<std::size_t>(i)] = true;
-    }
-  }
-  const double rate = std::max(100.0, s.simulation.log_rate_hz);  // states.csv: >= 100 Hz
-  double end_s = states.lastStampS(0.0);
-  for (int i = 0; i < n; ++i) {
-    if (continued[static_cast<std::size_t>(i)]) {
-      end_s = std::max(end_s, std::min(wall, counts.last_committed.at(i).toBspline().endTime()));
-    }
-  }
-  const auto grid = states.resample(0.0, end_s, rate);
-  std::vector<Path> paths(static_cast<std::size_t>(n));
-  {
-    std::ofstream csv(a.out + "/states.csv");
-    analysis::writeStatesHeader(csv);
-    for (const auto& sample : grid) {
-      analysis::writeStates(csv, sample);
-      for (std::size_t i = 0; i < sample.positions.size(); ++i) {
-        if (paths[i].empty() || (paths[i].back() - sample.positions[i]).norm() > 0.02) {
-          paths[i].push_back(sample.positions[i]);
-        }
-      }
-    }
-    if (!csv) throw std::runtime_error(fmt::format("cannot write {}/states.csv", a.out));
-  }
-  std::ofstream(a.out + "/map.json") << map::toJson(s.world).dump(1) << '\n';
-
-  std::vector<AgentProcessReport> reports;
-  bool all_ok = true;
-  for (int i = 0; i < n; ++i) {
-    AgentProcessReport r;
-    r.id = i;
-    r.exit = children[static_cast<std::size_t>(i)].exit();
-    r.killed_by_launcher = killed[static_cast<std::size_t>(i)];
-    r.continued_on_committed = continued[static_cast<std::size_t>(i)];
-    std::ifstream in(fmt::format("{}/agents/agent_{}.json", a.out, i));
+    rep.continued_on_committed =
+        !finished && counts.last_committed.contains(i) && rep.exit && rep.exit->term_signal != 0;
+    std::ifstream in(fmt::format("{}/agents/agent_{}.json", out, i));
     if (in) {
       try {
-        r.counters = nlohmann::json::parse(in);
+        rep.counters = nlohmann::json::parse(in);
       } catch (const nlohmann::json::exception&) {
-        r.counters = nullptr;
+        rep.counters = nullptr;
       }
     }
-    if (!r.killed_by_launcher && (!r.exit || r.exit->exit_code != 0)) {
-      all_ok = false;
+    if (!rep.killed_by_launcher && (!rep.exit || rep.exit->exit_code != 0)) {
       fmt::print(stderr, "agent {} failed: {} (see {}/agents/agent_{}.log)\n", i,
-                 r.exit ? r.exit->describe() : "not reaped", a.out, i);
+                 rep.exit ? rep.exit->describe() : "not reaped", out, i);
     }
-    reports.push_back(std::move(r));
+    reports.push_back(std::move(rep));
   }
+  return reports;
+}
+
+bool allSucceeded(const std::vector<AgentProcessReport>& reports) {
+  return std::all_of(reports.begin(), reports.end(), [](const AgentProcessReport& r) {
+    return r.killed_by_launcher || (r.exit && r.exit->exit_code == 0);
+  });
+}
+
+// --- Stage 4: writeLaunchRun ---
+
+/// The recorded states on the common grid (>= 100 Hz, the log rate), from the launch epoch to
+/// the last state heard or, for a drone that died, to the end of its last committed trajectory.
+std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
+                                                  const dds::SwarmRecorder& recorder,
+                                                  const dds::RecorderCounts& counts,
+                                                  const std::vector<AgentProcessReport>& reports,
+                                                  double wall_time_s) {
+  runtime::StateResampler states = recorder.states();
+  double end_s = states.lastStampS(0.0);
+  for (const auto& r : reports) {
+    if (!r.continued_on_committed) continue;
+    const traj::UniformBspline committed = counts.last_committed.at(r.id).toBspline();
+    states.setContinuation(r.id, committed);
+    end_s = std::max(end_s, std::min(wall_time_s, committed.endTime()));
+  }
+  const double rate = std::max(100.0, s.simulation.log_rate_hz);  // states.csv: >= 100 Hz
+  return states.resample(0.0, end_s, rate);
+}
+
+/// Writes states.csv; returns the flown paths (for flight.png).
+std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
+                                 const std::vector<analysis::StateSample>& grid) {
+  std::vector<Path> paths(drones);
+  std::ofstream csv(out + "/states.csv");
+  analysis::writeStatesHeader(csv);
+  for (const auto& sample : grid) {
+    analysis::writeStates(csv, sample);
+    for (std::size_t i = 0; i < sample.positions.size(); ++i) {
+      if (paths[i].empty() || (paths[i].back() - sample.positions[i]).norm() > 0.02) {
+        paths[i].push_back(sample.positions[i]);
+      }
+    }
+  }
+  if (!csv) throw std::runtime_error(fmt::format("cannot write {}/states.csv", out));
+  return paths;
+}
+
+/// What the launcher measured itself, for the summary.
+LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
+                            const dds::SwarmRecorder& recorder, const dds::RecorderCounts& counts,
+                            const std::vector<analysis::StateSample>& grid) {
   LaunchFigures f;
-  f.wall_time_s = wall;
+  f.wall_time_s = r.wall_time_s;
   f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
   const auto lat = recorder.trajectoryLatency();
   f.latency_p50_ms = lat.p50_s * 1e3;
@@ -229,33 +278,74 @@ int runLaunch(const LaunchArgs& a) {
   f.states_ignored = counts.states_ignored;
   f.trajectories_recorded = counts.trajectories;
   f.rejected = counts.rejected;
-  f.stopped_by = stopped_by;
+  f.stopped_by = r.stopped_by;
   f.domain = a.domain;
-  const nlohmann::json j = launchSummary(a.out, s, reports, f);
+  return f;
+}
+
+void printLaunchResult(const std::string& out, const nlohmann::json& j, double wall_time_s) {
+  fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
+             j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
+             j["all_reached_goal"].get<bool>());
+  fmt::print("  min inter-drone distance {}  mean travel time {:.2f} s\n",
+             j["min_inter_agent_distance_m"].dump(), j["mean_travel_time_s"].get<double>());
+  fmt::print(
+      "  DDS one-way latency p50 {:.3f} ms p99 {:.3f} ms  CPU per drone {:.2f} s "
+      "({:.0f}% of a core)  wall {:.1f} s\n",
+      j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
+      j["cpu_s"]["mean_per_agent"].get<double>(),
+      100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
+  fmt::print(
+      "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
+      "{0}/flight.png {0}/agents/\n",
+      out);
+}
+
+/// states.csv, map.json, summary.json (launchSummary) and flight.png.
+void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
+                    const dds::SwarmRecorder& recorder,
+                    const std::vector<AgentProcessReport>& reports) {
+  const dds::RecorderCounts counts = recorder.counts();
+  const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s);
+  const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
+  std::ofstream(a.out + "/map.json") << map::toJson(s.world).dump(1) << '\n';
+  const nlohmann::json j =
+      launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid));
   writeJson(a.out, "summary.json", j);
   run::drawFlight(s, paths, a.out + "/flight.png",
                   fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
                               s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
                               j["collision_free"].get<bool>() ? "yes" : "NO"));
+  if (!a.quiet) printLaunchResult(a.out, j, r.wall_time_s);
+}
+
+int runLaunch(const LaunchArgs& a) {
+  const LaunchSetup l = prepareLaunch(a);
+  const config::Scenario& s = l.scenario;
+  makeOutputDir(a.out);
+  makeOutputDir(a.out + "/agents");
+  runtime::installStopHandlers();
+
+  const double epoch = dds::wallClockS();
+  const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
+  std::vector<Vec3> starts;
+  for (const auto& spec : s.agents) starts.push_back(spec.start);
+  dds::ParticipantOptions popt;
+  popt.domain_id = a.domain;
+  popt.config = l.dds_config;
+  dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
+  recorder.start();
   if (!a.quiet) {
-    fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
-               j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
-               j["all_reached_goal"].get<bool>());
-    fmt::print("  min inter-drone distance {}  mean travel time {:.2f} s\n",
-               j["min_inter_agent_distance_m"].dump(), j["mean_travel_time_s"].get<double>());
-    fmt::print(
-        "  DDS one-way latency p50 {:.3f} ms p99 {:.3f} ms  CPU per drone {:.2f} s "
-        "({:.0f}% of a core)  wall {:.1f} s\n",
-        j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
-        j["cpu_s"]["mean_per_agent"].get<double>(),
-        100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall);
-    fmt::print(
-        "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
-        "{0}/flight.png {0}/agents/\n",
-        a.out);
+    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
+               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+               a.domain, l.timeout_s);
   }
+  std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
+  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
+  const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
+  writeLaunchRun(a, s, r, recorder, reports);
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
-  return all_ok ? 0 : 1;
+  return allSucceeded(reports) ? 0 : 1;
 }
 
 }  // namespace

@@ -30,6 +30,66 @@ struct SimArgs {
   bool quiet = false;
 };
 
+/// The run's headline figures on stdout.
+void printSimResult(const std::string& out, const nlohmann::json& j) {
+  fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
+             j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
+             j["all_reached_goal"].get<bool>());
+  fmt::print("  min inter-drone distance {:.3f} m  mean travel time {:.2f} s  mean stops {:.2f}\n",
+             j["min_inter_agent_distance_m"].is_null()
+                 ? -1.0
+                 : j["min_inter_agent_distance_m"].get<double>(),
+             j["mean_travel_time_s"].get<double>(), j["mean_stops"].get<double>());
+  fmt::print(
+      "  replan compute median {:.2f} ms p99 {:.2f} ms  simulated {:.1f} s in {:.1f} s wall "
+      "({:.1f}x real time)\n",
+      j["compute_ms"]["median"].get<double>(), j["compute_ms"]["p99"].get<double>(),
+      j["sim_time_s"].get<double>(), j["wall_time_s"].get<double>(),
+      j["real_time_factor"].get<double>());
+  const auto& p = j["perception"];
+  if (p["enabled"].get<bool>()) {
+    fmt::print(
+        "  perception: {} frames, frame (render + fuse + ESDF) median {:.2f} ms p99 {:.2f} "
+        "ms wall\n",
+        p["frames"].get<long>(), p["frame_ms"]["median"].get<double>(),
+        p["frame_ms"]["p99"].get<double>());
+    fmt::print("  wrote {}/perception_map.png\n", out);
+  }
+  fmt::print(
+      "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
+      "{0}/flight.png\n",
+      out);
+}
+
+/// Applies the flags to the scenario, runs it (run::runSimulation) and prints the result.
+int runSim(const SimArgs& a) {
+  config::Scenario s = config::loadScenario(a.scenario);
+  run::RunOverrides o;
+  if (!a.mode.empty()) o.mode = run::parseDelayMode(a.mode);
+  o.delay_ms = a.delay_ms;
+  o.jitter_ms = a.jitter_ms;
+  o.seed = a.seed;
+  o.map_seed = a.map_seed;
+  if (!a.compute.empty()) o.compute = run::parseComputeModel(a.compute);
+  o.time_limit_s = a.time_limit_s;
+  if (!a.perception.empty()) o.perception = run::parseOnOff(a.perception, "--perception");
+  run::applyOverrides(s, o);
+  makeOutputDir(a.out);
+  run::RunOptions ro;
+  ro.out_dir = a.out;
+  ro.write_states = !a.no_states;
+  ro.progress = !a.quiet;
+  if (!a.quiet) {
+    fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
+               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+               s.simulation.seed, config::toString(s.simulation.compute_model),
+               s.perception.enabled ? "on" : "off");
+  }
+  const run::RunOutcome r = run::runSimulation(s, ro);
+  if (!a.quiet) printSimResult(a.out, r.summary);
+  return 0;
+}
+
 }  // namespace
 
 Command addSimCommand(CLI::App& app) {
@@ -67,60 +127,7 @@ Command addSimCommand(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
-    config::Scenario s = config::loadScenario(a->scenario);
-    run::RunOverrides o;
-    if (!a->mode.empty()) o.mode = run::parseDelayMode(a->mode);
-    o.delay_ms = a->delay_ms;
-    o.jitter_ms = a->jitter_ms;
-    o.seed = a->seed;
-    o.map_seed = a->map_seed;
-    if (!a->compute.empty()) o.compute = run::parseComputeModel(a->compute);
-    o.time_limit_s = a->time_limit_s;
-    if (!a->perception.empty()) o.perception = run::parseOnOff(a->perception, "--perception");
-    run::applyOverrides(s, o);
-    makeOutputDir(a->out);
-    run::RunOptions ro;
-    ro.out_dir = a->out;
-    ro.write_states = !a->no_states;
-    ro.progress = !a->quiet;
-    if (!a->quiet) {
-      fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
-                 s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
-                 s.simulation.seed, config::toString(s.simulation.compute_model),
-                 s.perception.enabled ? "on" : "off");
-    }
-    const run::RunOutcome r = run::runSimulation(s, ro);
-    const auto& j = r.summary;
-    if (!a->quiet) {
-      fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
-                 j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
-                 j["all_reached_goal"].get<bool>());
-      fmt::print(
-          "  min inter-drone distance {:.3f} m  mean travel time {:.2f} s  mean stops {:.2f}\n",
-          j["min_inter_agent_distance_m"].is_null() ? -1.0
-                                                    : j["min_inter_agent_distance_m"].get<double>(),
-          j["mean_travel_time_s"].get<double>(), j["mean_stops"].get<double>());
-      fmt::print(
-          "  replan compute median {:.2f} ms p99 {:.2f} ms  simulated {:.1f} s in {:.1f} s wall "
-          "({:.1f}x real time)\n",
-          j["compute_ms"]["median"].get<double>(), j["compute_ms"]["p99"].get<double>(),
-          j["sim_time_s"].get<double>(), j["wall_time_s"].get<double>(),
-          j["real_time_factor"].get<double>());
-      const auto& p = j["perception"];
-      if (p["enabled"].get<bool>()) {
-        fmt::print(
-            "  perception: {} frames, frame (render + fuse + ESDF) median {:.2f} ms p99 {:.2f} "
-            "ms wall\n",
-            p["frames"].get<long>(), p["frame_ms"]["median"].get<double>(),
-            p["frame_ms"]["p99"].get<double>());
-      }
-      if (p["enabled"].get<bool>()) fmt::print("  wrote {}/perception_map.png\n", a->out);
-      fmt::print(
-          "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
-          "{0}/flight.png\n",
-          a->out);
-    }
-    return 0;
+    return runSim(*a);
   };
 }
 

@@ -4,7 +4,8 @@
 
 #include "swarmplan/common/stats.h"
 #include "swarmplan/common/version.h"
-#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/run/run_summary.h"
+#include "swarmplan/setup/agent_stats_json.h"
 
 namespace swarmplan::apps {
 namespace {
@@ -13,75 +14,79 @@ nlohmann::json orNull(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) ? j[key] : nlohmann::json(nullptr);
 }
 
+/// Copies a drone's Agent counters (the keys of setup::toJson) into its summary entry `j`.
+void copyAgentStats(const nlohmann::json& counters, nlohmann::json& j) {
+  const nlohmann::json keys = setup::toJson(swarm::AgentStats{});
+  for (const auto& item : keys.items()) j[item.key()] = orNull(counters, item.key().c_str());
+}
+
+/// What launchSummary sums over the drones.
+struct Totals {
+  std::vector<double> compute_ms, cpu_s, cpu_per_s, p50s, p99s;
+  int peers_lost = 0;
+  nlohmann::json died = nlohmann::json::array();
+};
+
+/// Drone a's counters and process figures into its summary entry `j`, and into the totals.
+void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::json& j, Totals& t) {
+  const nlohmann::json& c = a.counters;
+  copyAgentStats(c, j);
+  for (const char* key :
+       {"messages_rejected", "messages_rejected_by_transport", "messages_rejected_by_reason",
+        "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
+        "latency_ms", "state_latency_ms", "publish_lag_ms", "max_control_lag_ms", "flight_start_s",
+        "reached_s"}) {
+    j[key] = orNull(c, key);
+  }
+  if (c.is_object() && c.contains("compute_ms_samples")) {
+    for (double v : c["compute_ms_samples"]) t.compute_ms.push_back(v);
+  }
+  if (c.is_object() && c.contains("latency_ms") && c["latency_ms"]["count"].get<int>() > 0) {
+    t.p50s.push_back(c["latency_ms"]["p50"].get<double>());
+    t.p99s.push_back(c["latency_ms"]["p99"].get<double>());
+  }
+  if (c.is_object() && c.contains("peers_lost")) t.peers_lost += c["peers_lost"].get<int>();
+  j["killed_by_launcher"] = a.killed_by_launcher;
+  if (a.exit && a.exit->term_signal != 0) t.died.push_back(a.id);
+  j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
+  if (!a.exit) {
+    j["process_exit"] = nullptr;
+    j["cpu_s"] = nullptr;
+    return;
+  }
+  j["process_exit"] = a.exit->describe();
+  j["cpu_s"] = a.exit->cpuS();
+  j["cpu_user_s"] = a.exit->user_cpu_s;
+  j["cpu_system_s"] = a.exit->system_cpu_s;
+  j["max_rss_mb"] = a.exit->max_rss_mb;
+  t.cpu_s.push_back(a.exit->cpuS());
+  const double wall =
+      c.is_object() && c.contains("wall_time_s") ? c["wall_time_s"].get<double>() : f.wall_time_s;
+  j["cpu_s_per_wall_s"] = a.exit->cpuS() / std::max(wall, 1e-9);
+  t.cpu_per_s.push_back(a.exit->cpuS() / std::max(wall, 1e-9));
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+double maxOrZero(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
 }  // namespace
 
 nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
                              const std::vector<AgentProcessReport>& agents,
                              const LaunchFigures& f) {
   nlohmann::json summary = run::recomputeFromStates(run_dir, s);
-  std::vector<double> compute_ms, cpu_s, cpu_per_s, p50s, p99s;
-  int peers_lost = 0;
-  nlohmann::json died = nlohmann::json::array();
-  for (const auto& a : agents) {
-    auto& j = summary["agents"][static_cast<std::size_t>(a.id)];
-    const nlohmann::json& c = a.counters;
-    for (const char* key : {"replans",
-                            "plan_failures",
-                            "late_plans",
-                            "delay_check_failures",
-                            "commits",
-                            "messages_rejected",
-                            "messages_rejected_by_transport",
-                            "messages_rejected_by_reason",
-                            "jerk_integral_m2ps5",
-                            "max_tracking_error_m",
-                            "last_plan_failure",
-                            "exit_reason",
-                            "peers_lost",
-                            "lost_peer_ids",
-                            "latency_ms",
-                            "state_latency_ms",
-                            "publish_lag_ms",
-                            "max_control_lag_ms",
-                            "flight_start_s",
-                            "reached_s"}) {
-      j[key] = orNull(c, key);
-    }
-    if (c.is_object() && c.contains("compute_ms_samples")) {
-      for (double v : c["compute_ms_samples"]) compute_ms.push_back(v);
-    }
-    if (c.is_object() && c.contains("latency_ms") && c["latency_ms"]["count"].get<int>() > 0) {
-      p50s.push_back(c["latency_ms"]["p50"].get<double>());
-      p99s.push_back(c["latency_ms"]["p99"].get<double>());
-    }
-    if (c.is_object() && c.contains("peers_lost")) peers_lost += c["peers_lost"].get<int>();
-    j["killed_by_launcher"] = a.killed_by_launcher;
-    if (a.exit && a.exit->term_signal != 0) died.push_back(a.id);
-    j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
-    if (a.exit) {
-      j["process_exit"] = a.exit->describe();
-      j["cpu_s"] = a.exit->cpuS();
-      j["cpu_user_s"] = a.exit->user_cpu_s;
-      j["cpu_system_s"] = a.exit->system_cpu_s;
-      j["max_rss_mb"] = a.exit->max_rss_mb;
-      cpu_s.push_back(a.exit->cpuS());
-      const double wall = c.is_object() && c.contains("wall_time_s")
-                              ? c["wall_time_s"].get<double>()
-                              : f.wall_time_s;
-      j["cpu_s_per_wall_s"] = a.exit->cpuS() / std::max(wall, 1e-9);
-      cpu_per_s.push_back(a.exit->cpuS() / std::max(wall, 1e-9));
-    } else {
-      j["process_exit"] = nullptr;
-      j["cpu_s"] = nullptr;
-    }
-  }
-  auto mean = [](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (double x : v) sum += x;
-    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-  };
+  Totals t;
+  for (const auto& a : agents)
+    mergeAgent(a, f, summary["agents"][static_cast<std::size_t>(a.id)], t);
   summary["runtime"] = "dds";
-  run::addRunHeader(summary, s, "measured", compute_ms);
+  run::addRunHeader(summary, s, "measured", t.compute_ms);
   summary["sim_time_s"] = f.recorded_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.recorded_s / std::max(f.wall_time_s, 1e-9);
@@ -89,19 +94,18 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   // One-way DDS latency of trajectory messages (receive - stamp, before the injected delay):
   // every drone's p50 / p99, summarized over the drones, and the recorder's own view.
   summary["latency_ms"] = {
-      {"p50", median(p50s)},
-      {"p99", p99s.empty() ? 0.0 : *std::max_element(p99s.begin(), p99s.end())},
+      {"p50", median(t.p50s)},
+      {"p99", maxOrZero(t.p99s)},
       {"note", "p50: median of the drones' p50, p99: max of the drones' p99"},
       {"recorder",
        {{"p50", f.latency_p50_ms}, {"p99", f.latency_p99_ms}, {"count", f.latency_count}}},
       {"states_recorder", {{"p50", f.state_latency_p50_ms}, {"p99", f.state_latency_p99_ms}}}};
-  summary["cpu_s"] = {
-      {"mean_per_agent", mean(cpu_s)},
-      {"max_per_agent", cpu_s.empty() ? 0.0 : *std::max_element(cpu_s.begin(), cpu_s.end())},
-      {"total", mean(cpu_s) * static_cast<double>(cpu_s.size())},
-      {"mean_per_agent_per_wall_s", mean(cpu_per_s)}};
-  summary["peers_lost"] = peers_lost;  // sum over the drones of the peers each noticed lost
-  summary["agents_died"] = died;       // processes ended by a signal (killed, crashed)
+  summary["cpu_s"] = {{"mean_per_agent", mean(t.cpu_s)},
+                      {"max_per_agent", maxOrZero(t.cpu_s)},
+                      {"total", mean(t.cpu_s) * static_cast<double>(t.cpu_s.size())},
+                      {"mean_per_agent_per_wall_s", mean(t.cpu_per_s)}};
+  summary["peers_lost"] = t.peers_lost;  // sum over the drones of the peers each noticed lost
+  summary["agents_died"] = t.died;       // processes ended by a signal (killed, crashed)
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},
                          {"trajectories", f.trajectories_recorded},

@@ -11,6 +11,8 @@
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/run/scenario_run.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/world_maps.h"
 
 namespace swarmplan {
 namespace {
@@ -23,13 +25,12 @@ double threadCpuMs() {
 
 struct RecordedReplans {
   config::Scenario scenario;
-  run::WorldMaps maps;
+  setup::WorldMaps maps;
   std::vector<planner::PlanRequest> requests;
 
   RecordedReplans()
       : scenario(config::loadScenario(SWARMPLAN_SOURCE_DIR "/configs/scenarios/paper_table1.yaml")),
-        maps(run::buildMaps(scenario.world,
-                            scenario.vehicle.radius_m + scenario.planner.safety_margin_m)) {
+        maps(setup::buildMaps(scenario)) {
     config::Scenario s = scenario;
     s.network.delay_ms = 100.0;
     s.simulation.compute_model = config::ComputeModel::kFixed;
@@ -41,7 +42,7 @@ struct RecordedReplans {
 
 void BM_ReplanPaperTable1(benchmark::State& state) {
   static const RecordedReplans recorded;
-  planner::PlannerOptions popt = run::plannerOptions(recorded.scenario);
+  planner::PlannerOptions popt = setup::plannerOptions(recorded.scenario);
   popt.stop_after_feasible = static_cast<int>(state.range(0));       // 0: every candidate
   popt.max_evaluations_per_plan = static_cast<int>(state.range(1));  // 0: no bound
   planner::Planner planner(popt, recorded.maps.inflated.get(), recorded.maps.esdf.get());

@@ -11,8 +11,9 @@
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/perception/drone_perception.h"
 #include "swarmplan/planner/planner.h"
-#include "swarmplan/run/perception_run.h"
-#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/perception_options.h"
+#include "swarmplan/setup/world_maps.h"
 #include "swarmplan/sim/swarm_world.h"
 
 namespace swarmplan {
@@ -42,8 +43,9 @@ sim::QuadState stateAt(const Vec3& p, double yaw) {
 }
 
 std::unique_ptr<perception::DronePerception> makePerception(const config::Scenario& s) {
-  return std::make_unique<perception::DronePerception>(
-      run::dronePerceptionOptions(s, 0), &s.world.obstacles, s.world.bounds, s.world.resolution_m);
+  return std::make_unique<perception::DronePerception>(setup::dronePerceptionOptions(s, 0),
+                                                       &s.world.obstacles, s.world.bounds,
+                                                       s.world.resolution_m);
 }
 
 std::int64_t knownVoxels(const perception::FusedMap& m) {
@@ -121,12 +123,11 @@ TEST(PerceptionDrone, InitialScanCoversEveryDirection) {
 
 TEST(PerceptionDrone, PlannerPlansOnTheDronesOwnMap) {
   const config::Scenario s = config::parseScenario(kTwoWalls, "two_walls.yaml");
-  const planner::PlannerOptions popt = run::plannerOptions(s);
+  const planner::PlannerOptions popt = setup::plannerOptions(s);
   const Vec3 start(0, 0, 1), goal(-6, 0, 1);
 
   // Ground truth: the planner goes around the rear wall.
-  const run::WorldMaps truth =
-      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
+  const setup::WorldMaps truth = setup::buildMaps(s);
   planner::Planner with_truth(popt, truth.inflated.get(), truth.esdf.get());
   const planner::PlanResult a = planTo(with_truth, start, goal);
   ASSERT_TRUE(a.ok()) << a.reason;
@@ -209,12 +210,11 @@ simulation: {compute_model: fixed, time_limit_s: 20}
 std::vector<RecordingSensor::Call> flyNorth(bool heading, RecordingSensor** out_sensor,
                                             std::vector<RecordingSensor::Call>* inits) {
   const config::Scenario s = config::parseScenario(kNorth, "north.yaml");
-  const run::WorldMaps maps =
-      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
-  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::Planner planner(setup::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
   std::vector<sim::SwarmMember> members(1);
   members[0].agent =
-      std::make_unique<swarm::Agent>(run::agentOptions(s, 0), s.agents[0].start, 0.0, &planner,
+      std::make_unique<swarm::Agent>(setup::agentOptions(s, 0), s.agents[0].start, 0.0, &planner,
                                      [](const planner::PlanResult&) { return 0.01; });
   members[0].start = s.agents[0].start;
   if (heading) members[0].heading = sim::HeadingOptions{};

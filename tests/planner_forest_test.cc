@@ -6,8 +6,9 @@
 #include "cli_test_util.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/planner/planner.h"
-#include "swarmplan/run/scenario_run.h"
 #include "swarmplan/run/single_flight.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/world_maps.h"
 #include "test_scale.h"
 
 namespace swarmplan {
@@ -41,9 +42,8 @@ TEST(PlannerForest, SeededForestsSafeFeasibleAndReachGoal) {
 
 TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
   const config::Scenario s = paperWithSeed(3);
-  const run::WorldMaps maps =
-      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
-  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::Planner planner(setup::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
   planner.setCheckField(maps.exact.get());
   planner::PlanRequest req;
   req.start.pos_m = s.agents[0].start;
@@ -54,7 +54,7 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
   ASSERT_GE(r.chosen, 0);
   EXPECT_GE(r.candidates.size(), 1u);
   EXPECT_DOUBLE_EQ(r.trajectory.startTime(), 2.0);
-  EXPECT_NEAR(r.trajectory.knotSpan(), run::plannerOptions(s).knot_span_s, 1e-12);
+  EXPECT_NEAR(r.trajectory.knotSpan(), setup::plannerOptions(s).knot_span_s, 1e-12);
   const double te = r.trajectory.endTime();
   EXPECT_LT(r.trajectory.velocity(te).norm(), 1e-9);
   EXPECT_LT(r.trajectory.acceleration(te).norm(), 1e-9);
@@ -66,9 +66,8 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
 
 TEST(PlannerForest, FailuresAreStatusesNotExceptions) {
   const config::Scenario s = paperWithSeed(3);
-  const run::WorldMaps maps =
-      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
-  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
+  const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::Planner planner(setup::plannerOptions(s), maps.inflated.get(), maps.esdf.get());
   planner.setCheckField(maps.exact.get());
   planner::PlanRequest nan_req;
   nan_req.start.pos_m = Vec3(std::nan(""), 0, 1);

@@ -13,7 +13,8 @@
 #include "swarmplan/analysis/flight_metrics.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/config/scenario_loader.h"
-#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/run/run_summary.h"
+#include "swarmplan/setup/agent_stats_json.h"
 #include "test_scale.h"
 
 namespace swarmplan::testing {
@@ -56,6 +57,12 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
     // late-joining reader gets after a newer message; that is correct and not asserted.)
     EXPECT_EQ(a["messages_rejected_by_transport"].get<int>(), 0);
     EXPECT_GT(a["latency_ms"]["count"].get<int>(), 0);
+    // Every Agent counter, as the simulator reports them (setup::toJson).
+    const nlohmann::json stats_keys = setup::toJson(swarm::AgentStats{});
+    for (const auto& item : stats_keys.items()) {
+      EXPECT_TRUE(a.contains(item.key()) && !a[item.key()].is_null()) << item.key();
+    }
+    EXPECT_GE(a["detours"].get<int>(), 0);
   }
   EXPECT_GT(j["latency_ms"]["p99"].get<double>(), 0.0);
   EXPECT_GE(j["latency_ms"]["p99"].get<double>(), j["latency_ms"]["p50"].get<double>());
@@ -123,6 +130,27 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   EXPECT_TRUE(acc.result().collisionFree());
   EXPECT_TRUE(acc.result().obstacleCollisionFree());
   if (HasFailure()) std::cerr << r.output << '\n' << j.dump(2) << '\n';
+}
+
+TEST(RuntimeCli, PerceptionIsRefused) {
+  // The DDS runtime plans on the ground truth only: a scenario with perception is refused before
+  // anything starts, rather than flown without its sensing.
+  const std::string dir = tempDir("dds_perception");
+  const std::string scen = dir + "/launch3_perception.yaml";
+  {
+    std::ifstream in(sourcePath("configs/scenarios/launch3.yaml"));
+    std::ofstream out(scen);
+    out << in.rdbuf() << "perception: on\n";
+  }
+  const std::string expected =
+      scen + ": perception.enabled: on is not supported by the DDS runtime (use swarmplan sim)";
+  for (const std::string& cmd :
+       {"agent " + scen + " --id 0 --quiet", "launch " + scen + " --out " + dir + "/run --quiet"}) {
+    const CliResult r = runCli(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << '\n' << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << cmd << '\n' << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "refused before writing anything";
 }
 
 TEST(RuntimeCli, BadOptionsExitTwo) {

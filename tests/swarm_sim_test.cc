@@ -6,7 +6,9 @@
 
 #include "cli_test_util.h"
 #include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/run_summary.h"
 #include "swarmplan/run/scenario_run.h"
+#include "swarmplan/setup/agent_stats_json.h"
 #include "test_scale.h"
 
 namespace swarmplan {
@@ -148,6 +150,48 @@ TEST(SwarmSim, SummaryAgreesWithItsStates) {
   EXPECT_EQ(header, "t,agent,x,y,z,vx,vy,vz");
   EXPECT_TRUE(summary.contains("git_commit"));
   EXPECT_EQ(summary["seed"], 2);
+}
+
+TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
+  swarm::AgentStats st;
+  st.replans = 4;
+  st.plan_failures = 1;
+  st.late_plans = 2;
+  st.delay_check_failures = 3;
+  st.commits = 5;
+  st.published = 6;
+  st.replan_requests = 7;
+  st.emergency_stops = 8;
+  st.detours = 9;
+  st.planned_peer_trajectories = 10;
+  st.compute_ms = {1.0, 2.0, 3.0};
+  st.last_failure = "no path";
+  const nlohmann::json j = setup::toJson(st);
+  EXPECT_EQ(j["replans"], 4);
+  EXPECT_EQ(j["plan_failures"], 1);
+  EXPECT_EQ(j["late_plans"], 2);
+  EXPECT_EQ(j["delay_check_failures"], 3);
+  EXPECT_EQ(j["commits"], 5);
+  EXPECT_EQ(j["published"], 6);
+  EXPECT_EQ(j["replan_requests"], 7);
+  EXPECT_EQ(j["emergency_stops"], 8);
+  EXPECT_EQ(j["detours"], 9);
+  EXPECT_DOUBLE_EQ(j["mean_peer_trajectories_per_plan"].get<double>(), 2.5);
+  EXPECT_DOUBLE_EQ(j["compute_ms"]["median"].get<double>(), 2.0);
+  EXPECT_EQ(j["compute_ms"]["count"], 3);
+  EXPECT_EQ(j["last_plan_failure"], "no path");
+  EXPECT_DOUBLE_EQ(
+      setup::toJson(swarm::AgentStats{})["mean_peer_trajectories_per_plan"].get<double>(),
+      0.0);  // no plan yet
+
+  // The simulator's summary carries each drone's counters in that form.
+  const auto r =
+      fly(config::parseScenario(kHeadOn, "head_on.yaml"), swarm::DelayMode::kCdd, 50.0, 2);
+  ASSERT_EQ(r.summary["agents"].size(), 2u);
+  for (const auto& a : r.summary["agents"]) {
+    for (const auto& item : j.items()) EXPECT_TRUE(a.contains(item.key())) << item.key();
+    EXPECT_GT(a["replans"].get<int>(), 0);
+  }
 }
 
 TEST(SwarmSim, CliSimWritesEveryOutputAndRejectsBadFlags) {

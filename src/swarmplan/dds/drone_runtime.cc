@@ -9,17 +9,24 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/stats.h"
+#include "swarmplan/config/config_error.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/swarm_topics.h"
-#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/planner/planner.h"
 #include "swarmplan/runtime/peer_liveness.h"
 #include "swarmplan/runtime/stop_signal.h"
 #include "swarmplan/runtime/tracked_vehicle.h"
+#include "swarmplan/setup/agent_stats_json.h"
+#include "swarmplan/setup/delay_parameters.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/world_maps.h"
+#include "swarmplan/swarm/agent.h"
 
 namespace swarmplan::dds {
 namespace {
@@ -54,6 +61,77 @@ void sleepS(double s) {
   if (s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(s));
 }
 
+/// Runtime time: the wall clock from the run's epoch (one base for every drone of a run).
+struct RuntimeClock {
+  double epoch_s = 0.0;
+  double operator()() const { return wallClockS() - epoch_s; }
+};
+
+/// Progress lines on stderr, "[agent I t=T] ...", unless quiet.
+struct DroneLog {
+  int id = 0;
+  bool verbose = true;
+  RuntimeClock clock;
+  void operator()(const std::string& line) const {
+    if (verbose) fmt::print(stderr, "[agent {} t={:.2f}] {}\n", id, clock(), line);
+  }
+};
+
+// --- Stage 1: setupDrone ---
+
+/// Delay injection from the scenario's network section: fixed delay + uniform jitter bounded
+/// like the simulator's (a normal jitter's bound is 3 sigma, setup::maxNetworkDelayS).
+DdsTransportOptions transportOptions(const config::Scenario& s, int id) {
+  DdsTransportOptions topt;
+  topt.agent_id = id;
+  topt.delay.fixed_s = s.network.delay_ms * 1e-3;
+  topt.delay.jitter_s = std::max(0.0, setup::maxNetworkDelayS(s.network) - topt.delay.fixed_s);
+  topt.delay.seed = (s.network.seed * 0x9E3779B97F4A7C15ULL) ^ static_cast<std::uint64_t>(id);
+  return topt;
+}
+
+/// What setupDrone makes: the ground-truth maps and the planner on them, the Agent's options
+/// (setup/, with this process's planning budget) and the DDS endpoints.
+struct DroneSetup {
+  DroneSetup(const config::Scenario& s, const DroneRuntimeOptions& o)
+      : maps(setup::buildMaps(s)),
+        planner(setup::plannerOptions(s), maps.inflated.get(), maps.esdf.get(),
+                [] { return steadyClockS(); }),
+        agent_options(setup::agentOptions(s, o.id)),
+        transport_options(transportOptions(s, o.id)),
+        participant(o.participant),
+        transport(participant, transport_options),
+        state_writer(participant) {
+    planner.setCheckField(maps.exact.get());
+    agent_options.plan_budget_s = o.plan_budget_s;
+  }
+  setup::WorldMaps maps;
+  planner::Planner planner;
+  swarm::AgentOptions agent_options;
+  DdsTransportOptions transport_options;
+  Participant participant;
+  DdsTransport transport;
+  StateWriter state_writer;
+};
+
+std::unique_ptr<DroneSetup> setupDrone(const config::Scenario& s, const DroneRuntimeOptions& o,
+                                       const DroneLog& log) {
+  requireDdsSupport(s);
+  SP_CHECK(o.id >= 0 && o.id < static_cast<int>(s.agents.size()),
+           "agent id {} not in [0, {}] of scenario {}", o.id, s.agents.size() - 1, s.name);
+  SP_CHECK(o.state_rate_hz >= 20.0 && o.state_rate_hz <= s.simulation.control_rate_hz,
+           "state rate {} Hz must be in [20, control rate {}]", o.state_rate_hz,
+           s.simulation.control_rate_hz);
+  auto d = std::make_unique<DroneSetup>(s, o);
+  if (s.network.loss_probability > 0.0) {
+    log(fmt::format("network.loss_probability {} is not injected by the DDS runtime",
+                    s.network.loss_probability));
+  }
+  return d;
+}
+
+// --- The control thread ---
+
 /// What the planning thread hands to the control thread.
 struct Shared {
   std::mutex mutex;
@@ -66,6 +144,36 @@ struct Shared {
   std::atomic<std::uint64_t> state_write_failures{0};
 };
 
+/// What the control thread is given (read only).
+struct ControlSpec {
+  int id = 0;
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+  sim::VehicleParams vehicle;
+  double start_s = 0.0;  ///< runtime time the vehicle starts at
+  double control_rate_hz = 100.0;
+  double state_rate_hz = 100.0;
+  double goal_tolerance_m = 0.3;
+  double at_rest_speed_mps = 0.1;
+  RuntimeClock clock;
+};
+
+ControlSpec controlSpec(const config::Scenario& s, const DroneRuntimeOptions& o, double start_s) {
+  ControlSpec c;
+  c.id = o.id;
+  c.start = s.agents[static_cast<std::size_t>(o.id)].start;
+  c.goal = s.agents[static_cast<std::size_t>(o.id)].goal;
+  c.vehicle.mass_kg = s.vehicle.mass_kg;
+  c.vehicle.inertia_kgm2 = s.vehicle.inertia_kgm2;
+  c.start_s = start_s;
+  c.control_rate_hz = s.simulation.control_rate_hz;
+  c.state_rate_hz = o.state_rate_hz;
+  c.goal_tolerance_m = s.simulation.goal_tolerance_m;
+  c.at_rest_speed_mps = o.at_rest_speed_mps;
+  c.clock = RuntimeClock{o.epoch_s};
+  return c;
+}
+
 struct ControlResult {
   double jerk_integral = 0.0;
   double max_tracking_error = 0.0;
@@ -73,260 +181,322 @@ struct ControlResult {
   Vec3 final_position = Vec3::Zero();
 };
 
-}  // namespace
+DroneStateMsg stateMsg(int id, const runtime::TrackedVehicle& v, Status status) {
+  DroneStateMsg m;
+  m.agent_id = id;
+  m.stamp_s = v.time();
+  m.position_m = v.position();
+  m.velocity_mps = v.velocity();
+  m.status = status;
+  return m;
+}
 
-nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o) {
-  SP_CHECK(o.id >= 0 && o.id < static_cast<int>(s.agents.size()),
-           "agent id {} not in [0, {}] of scenario {}", o.id, s.agents.size() - 1, s.name);
-  SP_CHECK(o.state_rate_hz >= 20.0 && o.state_rate_hz <= s.simulation.control_rate_hz,
-           "state rate {} Hz must be in [20, control rate {}]", o.state_rate_hz,
-           s.simulation.control_rate_hz);
-  const auto clock = [&o] { return wallClockS() - o.epoch_s; };
-  const double wall_start = clock();
-  const double cpu_start = cpuSecondsSelf();
-  const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
-  const int n = static_cast<int>(s.agents.size());
-  auto log = [&](const std::string& line) {
-    if (o.verbose) fmt::print(stderr, "[agent {} t={:.2f}] {}\n", o.id, clock(), line);
-  };
+/// At rest within the goal tolerance with a committed trajectory that ends there.
+bool atRestAtGoal(const ControlSpec& c, const runtime::TrackedVehicle& v, const Shared& shared) {
+  return (v.position() - c.goal).norm() <= c.goal_tolerance_m &&
+         v.velocity().norm() < c.at_rest_speed_mps && shared.agent_done.load();
+}
 
-  const run::WorldMaps maps =
-      run::buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
-  planner::Planner planner(run::plannerOptions(s), maps.inflated.get(), maps.esdf.get(),
-                           [] { return steadyClockS(); });
-  planner.setCheckField(maps.exact.get());
-  swarm::AgentOptions aopt = run::agentOptions(s, o.id);
-  aopt.plan_budget_s = o.plan_budget_s;
+/// The control loop: tracks the latest reference at the control rate and publishes the state
+/// at the state rate until told to quit; then a last state (done, or stopped when it failed).
+ControlResult runControl(const ControlSpec& c, StateWriter& writer, Shared& shared) {
+  runtime::TrackedVehicle vehicle(c.vehicle, {}, c.start, c.start_s, c.control_rate_hz);
+  const double h = vehicle.vehicle().periodS();
+  const double state_period = 1.0 / c.state_rate_hz;
+  double next_state_s = c.start_s;
+  while (!shared.quit.load()) {
+    std::shared_ptr<const traj::UniformBspline> ref;
+    {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      ref = shared.reference;
+    }
+    vehicle.advanceTo(c.clock(), *ref);
+    const bool at_goal = atRestAtGoal(c, vehicle, shared);
+    if (!at_goal) {
+      shared.at_goal_since.store(-1.0);
+    } else if (shared.at_goal_since.load() < 0.0) {
+      shared.at_goal_since.store(vehicle.time());
+    }
+    if (vehicle.time() >= next_state_s - 1e-9) {
+      if (writer.write(stateMsg(c.id, vehicle, at_goal ? Status::kDone : Status::kFlying))) {
+        shared.states_published.fetch_add(1);
+      } else {
+        shared.state_write_failures.fetch_add(1);
+      }
+      next_state_s = std::max(next_state_s + state_period, vehicle.time() - state_period);
+    }
+    sleepS(std::min(h, vehicle.time() + h - c.clock()));
+  }
+  const Status last = shared.failed.load() ? Status::kStopped : Status::kDone;
+  if (writer.write(stateMsg(c.id, vehicle, last))) shared.states_published.fetch_add(1);
+  return {vehicle.jerkIntegral(), vehicle.maxTrackingError(), vehicle.maxLagS(),
+          vehicle.position()};
+}
 
-  Participant participant(o.participant);
-  DdsTransportOptions topt;
-  topt.agent_id = o.id;
-  // Delay injection from the scenario's network section: fixed delay + uniform jitter bounded
-  // like the simulator's (a normal jitter's bound is 3 sigma, run::maxNetworkDelayS).
-  topt.delay.fixed_s = s.network.delay_ms * 1e-3;
-  topt.delay.jitter_s = std::max(0.0, run::maxNetworkDelayS(s.network) - topt.delay.fixed_s);
-  topt.delay.seed = (s.network.seed * 0x9E3779B97F4A7C15ULL) ^ static_cast<std::uint64_t>(o.id);
-  DdsTransport transport(participant, topt);
-  StateWriter state_writer(participant);
-  if (s.network.loss_probability > 0.0) {
-    log(fmt::format("network.loss_probability {} is not injected by the DDS runtime",
-                    s.network.loss_probability));
+/// Runs runControl on its own thread; stops and joins it on every way out (also exceptions).
+class ControlThread {
+ public:
+  ControlThread(const ControlSpec& spec, StateWriter& writer, Shared& shared)
+      : shared_(shared),
+        thread_([this, spec, &writer] { result_ = runControl(spec, writer, shared_); }) {}
+  ~ControlThread() {
+    shared_.quit.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  ControlThread(const ControlThread&) = delete;
+  ControlThread& operator=(const ControlThread&) = delete;
+
+  /// Stops the loop (its last state says stopped when `failed`) and returns its figures.
+  ControlResult finish(bool failed) {
+    shared_.failed.store(failed);
+    shared_.quit.store(true);
+    thread_.join();
+    return result_;
   }
 
-  Shared shared;
-  shared.reference = std::make_shared<const traj::UniformBspline>(std::vector<Vec3>(4, spec.start),
-                                                                  wall_start, aopt.knot_span_s);
-  ControlResult control;
-  sim::VehicleParams vp;
-  vp.mass_kg = s.vehicle.mass_kg;
-  vp.inertia_kgm2 = s.vehicle.inertia_kgm2;
-  const double goal_tol = s.simulation.goal_tolerance_m;
+ private:
+  Shared& shared_;
+  ControlResult result_;
+  std::thread thread_;
+};
 
-  std::thread control_thread([&] {
-    runtime::TrackedVehicle vehicle(vp, {}, spec.start, wall_start, s.simulation.control_rate_hz);
-    const double h = vehicle.vehicle().periodS();
-    const double state_period = 1.0 / o.state_rate_hz;
-    double next_state_s = wall_start;
-    while (!shared.quit.load()) {
-      std::shared_ptr<const traj::UniformBspline> ref;
-      {
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        ref = shared.reference;
-      }
-      vehicle.advanceTo(clock(), *ref);
-      const bool at_goal = (vehicle.position() - spec.goal).norm() <= goal_tol &&
-                           vehicle.velocity().norm() < o.at_rest_speed_mps &&
-                           shared.agent_done.load();
-      if (!at_goal) {
-        shared.at_goal_since.store(-1.0);
-      } else if (shared.at_goal_since.load() < 0.0) {
-        shared.at_goal_since.store(vehicle.time());
-      }
-      if (vehicle.time() >= next_state_s - 1e-9) {
-        DroneStateMsg m;
-        m.agent_id = o.id;
-        m.stamp_s = vehicle.time();
-        m.position_m = vehicle.position();
-        m.velocity_mps = vehicle.velocity();
-        m.status = at_goal ? Status::kDone : Status::kFlying;
-        if (state_writer.write(m)) {
-          shared.states_published.fetch_add(1);
-        } else {
-          shared.state_write_failures.fetch_add(1);
-        }
-        next_state_s = std::max(next_state_s + state_period, vehicle.time() - state_period);
-      }
-      sleepS(std::min(h, vehicle.time() + h - clock()));
-    }
-    DroneStateMsg last;
-    last.agent_id = o.id;
-    last.stamp_s = vehicle.time();
-    last.position_m = vehicle.position();
-    last.velocity_mps = vehicle.velocity();
-    last.status = shared.failed.load() ? Status::kStopped : Status::kDone;
-    if (state_writer.write(last)) shared.states_published.fetch_add(1);
-    control.jerk_integral = vehicle.jerkIntegral();
-    control.max_tracking_error = vehicle.maxTrackingError();
-    control.max_lag_s = vehicle.maxLagS();
-    control.final_position = vehicle.position();
-  });
+// --- Stage 2: waitForPeers ---
 
-  // Stops and joins the control thread on every way out of this function (also exceptions).
-  struct JoinControl {
-    Shared& shared;
-    std::thread& thread;
-    ~JoinControl() {
-      shared.quit.store(true);
-      if (thread.joinable()) thread.join();
-    }
-  } join_control{shared, control_thread};
+/// Peer liveness from the state topic; logs a peer that went silent.
+struct PeerWatch {
+  DdsTransport& transport;
+  runtime::PeerLiveness liveness;
+  int drones = 0;
+  double timeout_s = 1.0;
+  DroneLog log;
 
-  runtime::PeerLiveness liveness(o.peer_timeout_s);
-  auto pollPeers = [&](double now) {
+  void poll(double now) {
     for (const DroneStateMsg& st : transport.pollStates(now)) {
-      if (st.agent_id >= n) continue;  // not a drone of this scenario (a tool)
+      if (st.agent_id >= drones) continue;  // not a drone of this scenario (a tool)
       liveness.onState(st.agent_id, now, st.status == Status::kDone);
     }
     for (int lost : liveness.update(now)) {
       log(
-          fmt::format("peer {} lost: no state for {:.1f} s; keeping its last committed trajectory "
-                      "as an obstacle",
-                      lost, o.peer_timeout_s));
+          fmt::format("peer {} lost: no state for {:.1f} s; keeping its last committed "
+                      "trajectory as an obstacle",
+                      lost, timeout_s));
     }
-  };
-
-  // Start-up: wait (bounded) until every other drone's state was heard, so that the first plans
-  // already see the others (a late joiner still gets their committed trajectories later).
-  const double wait_end = clock() + o.wait_peers_s;
-  std::vector<traj::TrajectoryMsg> early;  // trajectories received while waiting
-  while (liveness.knownPeers() < n - 1 && clock() < wait_end && !runtime::stopRequested()) {
-    transport.waitForData(0.01);
-    pollPeers(clock());
-    for (auto& m : transport.poll(clock())) early.push_back(std::move(m));
   }
-  const double t0 = clock();
-  log(fmt::format("flying: {} of {} peers heard after {:.2f} s", liveness.knownPeers(), n - 1,
-                  t0 - wall_start));
+};
 
-  swarm::Agent agent(aopt, spec.start, t0, &planner, [](const planner::PlanResult& r) {
-    return r.timing.total_ms * 1e-3;  // measured wall time of the plan call
-  });
-  std::string reason = "running";
+/// Start-up: waits (bounded) until every other drone's state was heard, so that the first plans
+/// already see the others (a late joiner still gets their committed trajectories later).
+/// Returns the trajectories received while waiting.
+std::vector<traj::TrajectoryMsg> waitForPeers(PeerWatch& peers, double wait_s, RuntimeClock clock) {
+  const double wait_end = clock() + wait_s;
+  std::vector<traj::TrajectoryMsg> early;
+  while (peers.liveness.knownPeers() < peers.drones - 1 && clock() < wait_end &&
+         !runtime::stopRequested()) {
+    peers.transport.waitForData(0.01);
+    peers.poll(clock());
+    for (auto& m : peers.transport.poll(clock())) early.push_back(std::move(m));
+  }
+  return early;
+}
+
+// --- Stage 3: flyLoop ---
+
+/// What flyLoop ends with.
+struct FlightEnd {
+  std::string reason = "running";  ///< reached_goal, timeout or "signal N"
+  double reached_s = -1.0;         ///< runtime time it came to rest at the goal; < 0: not there
   std::vector<double> publish_lag_ms;
   std::uint64_t published = 0;
-  int last_commits = -1;
-  double last_end = 0.0, last_start = 0.0;
-  double reached_s = -1.0;
-  std::vector<traj::TrajectoryMsg> inbox = std::move(early);
-  while (true) {
-    double now = clock();
-    if (runtime::stopRequested()) {
-      reason = fmt::format("signal {}", runtime::stopSignal());
-      break;
-    }
-    if (now - wall_start > o.timeout_s) {
-      reason = "timeout";
-      break;
-    }
-    for (auto& m : transport.poll(now)) inbox.push_back(std::move(m));
-    pollPeers(now);
-    std::vector<traj::TrajectoryMsg> out = agent.step(now, inbox);
-    inbox.clear();
-    for (auto& msg : out) {
-      const double stamp = clock();
-      publish_lag_ms.push_back((stamp - now) * 1e3);  // planning inside step() delays it
-      msg.stamp_s = stamp;
-      transport.publish(stamp, msg);
-      ++published;
-    }
-    const auto& c = agent.committed();
-    if (agent.stats().commits != last_commits || c.endTime() != last_end ||
-        c.startTime() != last_start) {
-      last_commits = agent.stats().commits;
-      last_end = c.endTime();
-      last_start = c.startTime();
-      auto copy = std::make_shared<const traj::UniformBspline>(c);
-      std::lock_guard<std::mutex> lock(shared.mutex);
-      shared.reference = std::move(copy);
-    }
-    shared.agent_done.store(agent.phase() == swarm::AgentPhase::kDone);
-    const double since = shared.at_goal_since.load();
-    if (since >= 0.0 && reached_s < 0.0) {
-      reached_s = since;
-      log(fmt::format("reached the goal, at rest; lingering {:.1f} s", o.linger_s));
-    }
-    if (since < 0.0 && reached_s >= 0.0) reached_s = -1.0;  // pushed away again
-    if (reached_s >= 0.0 && now - reached_s >= o.linger_s) {
-      reason = "reached_goal";
-      break;
-    }
-    transport.waitForData(0.005);
-  }
-  shared.failed.store(reason != "reached_goal");
-  shared.quit.store(true);
-  control_thread.join();
-  log(fmt::format("exit: {}", reason));
+};
 
-  const auto& st = agent.stats();
-  const auto& tc = transport.counters();
-  const LatencySummary lat = transport.trajectoryLatency();
-  const LatencySummary slat = transport.stateLatency();
-  nlohmann::json j;
+/// Why the drone must stop now (signal, timeout), if it must.
+std::optional<std::string> stopReason(double now, double start_s, double timeout_s) {
+  if (runtime::stopRequested()) return fmt::format("signal {}", runtime::stopSignal());
+  if (now - start_s > timeout_s) return "timeout";
+  return std::nullopt;
+}
+
+/// Hands the Agent's committed trajectory to the control thread whenever it changed.
+class ReferenceHandover {
+ public:
+  void update(const swarm::Agent& agent, Shared& shared) {
+    const auto& c = agent.committed();
+    if (agent.stats().commits == last_commits_ && c.endTime() == last_end_ &&
+        c.startTime() == last_start_) {
+      return;
+    }
+    last_commits_ = agent.stats().commits;
+    last_end_ = c.endTime();
+    last_start_ = c.startTime();
+    auto copy = std::make_shared<const traj::UniformBspline>(c);
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    shared.reference = std::move(copy);
+  }
+
+ private:
+  int last_commits_ = -1;
+  double last_end_ = 0.0, last_start_ = 0.0;
+};
+
+/// One planning step at `now`: takes what DDS delivered, steps the Agent (planning runs inside)
+/// and publishes what it publishes, stamped when handed to DDS.
+void planningStep(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg>& inbox,
+                  double now, RuntimeClock clock, FlightEnd& f) {
+  for (auto& m : peers.transport.poll(now)) inbox.push_back(std::move(m));
+  peers.poll(now);
+  std::vector<traj::TrajectoryMsg> out = agent.step(now, inbox);
+  inbox.clear();
+  for (auto& msg : out) {
+    const double stamp = clock();
+    f.publish_lag_ms.push_back((stamp - now) * 1e3);  // planning inside step() delays it
+    msg.stamp_s = stamp;
+    peers.transport.publish(stamp, msg);
+    ++f.published;
+  }
+}
+
+/// Follows the control thread's at-rest time; true once the drone lingered long enough there.
+bool lingeredAtGoal(const Shared& shared, double now, double linger_s, const DroneLog& log,
+                    FlightEnd& f) {
+  const double since = shared.at_goal_since.load();
+  if (since >= 0.0 && f.reached_s < 0.0) {
+    f.reached_s = since;
+    log(fmt::format("reached the goal, at rest; lingering {:.1f} s", linger_s));
+  }
+  if (since < 0.0 && f.reached_s >= 0.0) f.reached_s = -1.0;  // pushed away again
+  return f.reached_s >= 0.0 && now - f.reached_s >= linger_s;
+}
+
+FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg> inbox,
+                  Shared& shared, const DroneRuntimeOptions& o, double start_s) {
+  const RuntimeClock clock{o.epoch_s};
+  FlightEnd f;
+  ReferenceHandover handover;
+  while (true) {
+    const double now = clock();
+    if (auto stop = stopReason(now, start_s, o.timeout_s)) {
+      f.reason = *stop;
+      break;
+    }
+    planningStep(agent, peers, inbox, now, clock, f);
+    handover.update(agent, shared);
+    shared.agent_done.store(agent.phase() == swarm::AgentPhase::kDone);
+    if (lingeredAtGoal(shared, now, o.linger_s, peers.log, f)) {
+      f.reason = "reached_goal";
+      break;
+    }
+    peers.transport.waitForData(0.005);
+  }
+  return f;
+}
+
+// --- Stage 4: finishCounters ---
+
+nlohmann::json latencyJson(const LatencySummary& l) {
+  return {
+      {"count", l.count}, {"p50", l.p50_s * 1e3}, {"p99", l.p99_s * 1e3}, {"max", l.max_s * 1e3}};
+}
+
+nlohmann::json transportJson(const DdsTransportCounters& tc, const Shared& shared) {
+  return {{"published", tc.published},
+          {"publish_failures", tc.publish_failures},
+          {"received", tc.received},
+          {"accepted", tc.accepted},
+          {"duplicates", tc.duplicates},
+          {"states_received", tc.states_received},
+          {"states_rejected", tc.states_rejected},
+          {"states_published", shared.states_published.load()},
+          {"state_write_failures", shared.state_write_failures.load()}};
+}
+
+/// Run times of the drone: start, flight start, goal, end (runtime time) and CPU.
+struct DroneTimes {
+  double start_s = 0.0;
+  double flight_start_s = 0.0;
+  double cpu_start_s = 0.0;
+};
+
+/// The drone's counters: setup::toJson of its AgentStats, plus what the runtime measured
+/// (exit, times, transport, latency, liveness, tracking).
+nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& agent,
+                              const DroneSetup& d, const PeerWatch& peers, const FlightEnd& f,
+                              const ControlResult& control, const Shared& shared,
+                              const DroneTimes& times) {
+  const RuntimeClock clock{o.epoch_s};
+  const auto& tc = d.transport.counters();
+  nlohmann::json j = setup::toJson(agent.stats());
   j["id"] = o.id;
-  j["exit_reason"] = reason;
-  j["reached_goal"] = reason == "reached_goal";
-  j["start_s"] = wall_start;
-  j["flight_start_s"] = t0;
-  j["reached_s"] = reached_s >= 0.0 ? nlohmann::json(reached_s) : nlohmann::json(nullptr);
+  j["exit_reason"] = f.reason;
+  j["reached_goal"] = f.reason == "reached_goal";
+  j["start_s"] = times.start_s;
+  j["flight_start_s"] = times.flight_start_s;
+  j["reached_s"] = f.reached_s >= 0.0 ? nlohmann::json(f.reached_s) : nlohmann::json(nullptr);
   j["end_s"] = clock();
-  j["wall_time_s"] = clock() - wall_start;
-  j["cpu_s"] = cpuSecondsSelf() - cpu_start;
+  j["wall_time_s"] = clock() - times.start_s;
+  j["cpu_s"] = cpuSecondsSelf() - times.cpu_start_s;
   j["final_position"] = {control.final_position.x(), control.final_position.y(),
                          control.final_position.z()};
-  j["replans"] = st.replans;
-  j["plan_failures"] = st.plan_failures;
-  j["late_plans"] = st.late_plans;
-  j["delay_check_failures"] = st.delay_check_failures;
-  j["commits"] = st.commits;
-  j["last_plan_failure"] = st.last_failure;
   j["messages_rejected"] = agent.peers().rejected() + static_cast<int>(tc.rejected());
   j["messages_rejected_by_agent"] = agent.peers().rejected();
   j["messages_rejected_by_transport"] = tc.rejected();
   j["messages_rejected_by_reason"] = agent.peers().rejectedByReason();
-  j["compute_ms"] = {{"median", median(st.compute_ms)},
-                     {"p90", quantile(st.compute_ms, 0.9)},
-                     {"p99", quantile(st.compute_ms, 0.99)},
-                     {"count", st.compute_ms.size()}};
-  j["compute_ms_samples"] = st.compute_ms;
-  j["publish_lag_ms"] = {{"median", median(publish_lag_ms)},
-                         {"p99", quantile(publish_lag_ms, 0.99)}};
-  j["latency_ms"] = {{"count", lat.count},
-                     {"p50", lat.p50_s * 1e3},
-                     {"p99", lat.p99_s * 1e3},
-                     {"max", lat.max_s * 1e3}};
-  j["state_latency_ms"] = {{"count", slat.count},
-                           {"p50", slat.p50_s * 1e3},
-                           {"p99", slat.p99_s * 1e3},
-                           {"max", slat.max_s * 1e3}};
-  j["peers_lost"] = liveness.lostCount();
-  j["peers_recovered"] = liveness.recoveredCount();
-  j["lost_peer_ids"] = liveness.lostPeers();
-  j["transport"] = {{"published", tc.published},
-                    {"publish_failures", tc.publish_failures},
-                    {"received", tc.received},
-                    {"accepted", tc.accepted},
-                    {"duplicates", tc.duplicates},
-                    {"states_received", tc.states_received},
-                    {"states_rejected", tc.states_rejected},
-                    {"states_published", shared.states_published.load()},
-                    {"state_write_failures", shared.state_write_failures.load()}};
-  j["messages_published"] = published;
+  j["compute_ms_samples"] = agent.stats().compute_ms;
+  j["publish_lag_ms"] = {{"median", median(f.publish_lag_ms)},
+                         {"p99", quantile(f.publish_lag_ms, 0.99)}};
+  j["latency_ms"] = latencyJson(d.transport.trajectoryLatency());
+  j["state_latency_ms"] = latencyJson(d.transport.stateLatency());
+  j["peers_lost"] = peers.liveness.lostCount();
+  j["peers_recovered"] = peers.liveness.recoveredCount();
+  j["lost_peer_ids"] = peers.liveness.lostPeers();
+  j["transport"] = transportJson(tc, shared);
+  j["messages_published"] = f.published;
   j["jerk_integral_m2ps5"] = control.jerk_integral;
   j["max_tracking_error_m"] = control.max_tracking_error;
   j["max_control_lag_ms"] = control.max_lag_s * 1e3;
-  j["injected_delay_ms"] = topt.delay.fixed_s * 1e3;
-  j["injected_jitter_ms"] = topt.delay.jitter_s * 1e3;
+  j["injected_delay_ms"] = d.transport_options.delay.fixed_s * 1e3;
+  j["injected_jitter_ms"] = d.transport_options.delay.jitter_s * 1e3;
   return j;
+}
+
+}  // namespace
+
+void requireDdsSupport(const config::Scenario& s) {
+  if (s.perception.enabled) {
+    throw config::ConfigError(fmt::format(
+        "{}: perception.enabled: on is not supported by the DDS runtime (use swarmplan sim)",
+        s.source_file));
+  }
+}
+
+nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o) {
+  const RuntimeClock clock{o.epoch_s};
+  DroneTimes times;
+  times.start_s = clock();
+  times.cpu_start_s = cpuSecondsSelf();
+  const DroneLog log{o.id, o.verbose, clock};
+  const std::unique_ptr<DroneSetup> d = setupDrone(s, o, log);
+  const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
+
+  Shared shared;
+  shared.reference = std::make_shared<const traj::UniformBspline>(
+      std::vector<Vec3>(4, spec.start), times.start_s, d->agent_options.knot_span_s);
+  ControlThread control(controlSpec(s, o, times.start_s), d->state_writer, shared);
+
+  const int n = static_cast<int>(s.agents.size());
+  PeerWatch peers{d->transport, runtime::PeerLiveness(o.peer_timeout_s), n, o.peer_timeout_s, log};
+  std::vector<traj::TrajectoryMsg> early = waitForPeers(peers, o.wait_peers_s, clock);
+  times.flight_start_s = clock();
+  log(fmt::format("flying: {} of {} peers heard after {:.2f} s", peers.liveness.knownPeers(), n - 1,
+                  times.flight_start_s - times.start_s));
+
+  swarm::Agent agent(d->agent_options, spec.start, times.flight_start_s, &d->planner,
+                     [](const planner::PlanResult& r) {
+                       return r.timing.total_ms * 1e-3;  // measured wall time of the plan call
+                     });
+  const FlightEnd f = flyLoop(agent, peers, std::move(early), shared, o, times.start_s);
+  const ControlResult control_result = control.finish(f.reason != "reached_goal");
+  log(fmt::format("exit: {}", f.reason));
+  return finishCounters(o, agent, *d, peers, f, control_result, shared, times);
 }
 
 }  // namespace swarmplan::dds

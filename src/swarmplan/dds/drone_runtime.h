@@ -41,9 +41,16 @@ struct DroneRuntimeOptions {
   bool verbose = true;             ///< progress and peer-lost lines on stderr
 };
 
-/// Runs the drone until it ends (see above); returns its counters (replans, rejected messages,
-/// latency, CPU time, exit reason ...). Throws DdsError on DDS setup failure, UsageError /
-/// std::out_of_range for a bad id.
+/// Throws config::ConfigError for what the DDS runtime cannot fly as configured: a scenario with
+/// perception enabled (the drone plans on the ground-truth maps only; use `swarmplan sim`).
+void requireDdsSupport(const config::Scenario& s);
+
+/// Runs the drone until it ends (see above), in stages: setupDrone (maps, planner, Agent options
+/// from setup/, DDS endpoints) -> waitForPeers -> flyLoop (planning steps on this thread, the
+/// control thread beside it) -> finishCounters. Returns its counters (setup::toJson of its
+/// AgentStats plus rejected messages, latency, CPU time, exit reason ...). Throws ConfigError
+/// (requireDdsSupport), DdsError on DDS setup failure, UsageError / std::out_of_range for a bad
+/// id.
 nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& options);
 
 }  // namespace swarmplan::dds

@@ -5,18 +5,19 @@
 
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/planner/recording_planner.h"
-#include "swarmplan/run/scenario_run.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/world_maps.h"
 #include "swarmplan/swarm/agent.h"
 
 namespace swarmplan::run {
 SingleFlight flySingle(const config::Scenario& s, int agent_index, double step_s,
                        const std::function<double()>& clock) {
-  const WorldMaps maps = buildMaps(s.world, s.vehicle.radius_m + s.planner.safety_margin_m);
-  planner::Planner planner(plannerOptions(s), maps.inflated.get(), maps.esdf.get(), clock);
+  const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::Planner planner(setup::plannerOptions(s), maps.inflated.get(), maps.esdf.get(), clock);
   planner.setCheckField(maps.exact.get());
   SingleFlight flight;
   planner::RecordingPlanner recording(&planner, nullptr, &flight.plans);
-  swarm::AgentOptions ao = agentOptions(s, agent_index);
+  swarm::AgentOptions ao = setup::agentOptions(s, agent_index);
   ao.mode = swarm::DelayMode::kNone;
   ao.delta_dc_s = 0.0;
   ao.plan_budget_s = step_s;

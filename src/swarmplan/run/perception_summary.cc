@@ -1,14 +1,10 @@
-#include "swarmplan/run/perception_run.h"
+#include "swarmplan/run/perception_summary.h"
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-
-#include <fmt/format.h>
 
 #include "swarmplan/common/stats.h"
-#include "swarmplan/run/scenario_run.h"
-#include "swarmplan/viz/top_view.h"
+#include "swarmplan/setup/world_maps.h"
 
 namespace swarmplan::run {
 namespace {
@@ -55,70 +51,6 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
 
 }  // namespace
 
-void drawDroneMap(const config::Scenario& s, const perception::FusedMap& m, int id,
-                  const Path& flown, const std::string& png_path) {
-  viz::TopView view(s.world.bounds, 25.0);
-  view.drawObstacles(s.world);
-  const map::OccupancyGrid& grid = m.occupancy();
-  const Vec3i& n = grid.size();
-  const double z0 = s.agents.at(static_cast<std::size_t>(id)).start.z();
-  const double r = 0.5 * grid.resolution();
-  for (int j = 0; j < n.y(); ++j) {
-    for (int i = 0; i < n.x(); ++i) {
-      bool occupied = false, free = false;
-      for (int k = 0; k < n.z(); ++k) {
-        const Vec3i idx(i, j, k);
-        if (std::abs(grid.toCenter(idx).z() - z0) > 0.5) continue;
-        const perception::VoxelState st = m.state(idx);
-        occupied = occupied || st == perception::VoxelState::kOccupied;
-        free = free || st == perception::VoxelState::kFree;
-      }
-      if (!occupied && !free) continue;
-      const Vec3 c = grid.toCenter(Vec3i(i, j, 0));
-      view.drawCircle(c, r, occupied ? viz::Rgb{0.85, 0.1, 0.1} : viz::Rgb{0.55, 0.75, 0.95},
-                      occupied ? 0.9 : 0.5);
-    }
-  }
-  view.drawPath(flown, viz::agentColor(id), 2.5);
-  const auto& a = s.agents.at(static_cast<std::size_t>(id));
-  view.drawStart(a.start, viz::agentColor(id), std::to_string(id));
-  view.drawGoal(a.goal, viz::agentColor(id));
-  view.drawScaleBar();
-  view.drawTitle(
-      fmt::format("{}: drone {}'s own map, z {:.1f} +- 0.5 m: occupied red, seen free blue, true "
-                  "obstacles grey",
-                  s.name, id, z0));
-  view.save(png_path);
-}
-
-perception::DronePerceptionOptions dronePerceptionOptions(const config::Scenario& s, int id) {
-  perception::DronePerceptionOptions o;
-  o.camera = s.perception.camera;
-  o.fusion = s.perception.fusion;
-  o.fusion.inflation_m = s.vehicle.radius_m + s.planner.safety_margin_m;
-  o.initial_scan_frames = s.perception.initial_scan_frames;
-  o.start_free_radius_m = s.perception.start_free_radius_m;
-  const planner::PlannerOptions popt = plannerOptions(s);  // the CHECK threshold
-  o.required_clearance_m = popt.requiredClearanceM();
-  o.floor_clearance_m = popt.floorClearanceM();
-  o.noise_seed = (s.simulation.seed * 0x9E3779B97F4A7C15ULL) ^
-                 (0xC0FFEEULL + 7919ULL * static_cast<std::uint64_t>(id));
-  return o;
-}
-
-sim::HeadingOptions headingOptions(const config::Scenario& s) {
-  sim::HeadingOptions h;
-  h.max_yaw_rate_rps = s.perception.max_yaw_rate_dps * std::numbers::pi / 180.0;
-  h.lookahead_s = s.perception.yaw_lookahead_s;
-  return h;
-}
-
-double initialYaw(const config::Scenario& s, int id) {
-  const auto& a = s.agents.at(static_cast<std::size_t>(id));
-  const Vec3 d = a.goal - a.start;
-  return std::hypot(d.x(), d.y()) > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0;
-}
-
 nlohmann::json perceptionSummary(const config::Scenario& s,
                                  const std::vector<const perception::DronePerception*>& drones,
                                  const map::OccupancyGrid& truth) {
@@ -156,7 +88,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
             {"hit_log_odds", f.hit_log_odds},
             {"miss_log_odds", f.miss_log_odds},
             {"occupied_threshold_log_odds", f.occupied_threshold_log_odds},
-            {"inflation_m", s.vehicle.radius_m + s.planner.safety_margin_m}}},
+            {"inflation_m", setup::mapInflationM(s)}}},
           {"initial_scan_frames", s.perception.initial_scan_frames},
           {"start_free_radius_m", s.perception.start_free_radius_m},
           {"frames", frames},

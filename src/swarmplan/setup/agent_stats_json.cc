@@ -1,0 +1,27 @@
+#include "swarmplan/setup/agent_stats_json.h"
+
+#include "swarmplan/common/stats.h"
+
+namespace swarmplan::setup {
+
+nlohmann::json toJson(const swarm::AgentStats& st) {
+  return {{"replans", st.replans},
+          {"plan_failures", st.plan_failures},
+          {"late_plans", st.late_plans},
+          {"delay_check_failures", st.delay_check_failures},
+          {"commits", st.commits},
+          {"published", st.published},
+          {"replan_requests", st.replan_requests},
+          {"emergency_stops", st.emergency_stops},
+          {"detours", st.detours},
+          {"mean_peer_trajectories_per_plan",
+           st.replans > 0 ? static_cast<double>(st.planned_peer_trajectories) / st.replans : 0.0},
+          {"compute_ms",
+           {{"median", median(st.compute_ms)},
+            {"p90", quantile(st.compute_ms, 0.9)},
+            {"p99", quantile(st.compute_ms, 0.99)},
+            {"count", st.compute_ms.size()}}},
+          {"last_plan_failure", st.last_failure}};
+}
+
+}  // namespace swarmplan::setup

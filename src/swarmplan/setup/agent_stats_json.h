@@ -1,0 +1,16 @@
+// The one JSON form of an Agent's counters (swarm::AgentStats): per-drone entries of the
+// simulator's summary.json, the DDS drone's counters and the launcher's summary.json all use it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "swarmplan/swarm/agent.h"
+
+namespace swarmplan::setup {
+
+/// replans, plan_failures, late_plans, delay_check_failures, commits, published,
+/// replan_requests, emergency_stops, detours, mean_peer_trajectories_per_plan, compute_ms
+/// (median / p90 / p99 / count of the charged plan times) and last_plan_failure.
+nlohmann::json toJson(const swarm::AgentStats& st);
+
+}  // namespace swarmplan::setup

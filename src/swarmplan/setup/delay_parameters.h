@@ -1,0 +1,17 @@
+// The delay parameters of a scenario as the planners use them: the network's largest one-way
+// delay, δ_DC (the Delay Check window) and t_max (the CDD set's look-ahead), see README "CDD".
+#pragma once
+
+#include "swarmplan/config/scenario.h"
+
+namespace swarmplan::setup {
+
+/// Largest one-way delay the scenario's network can produce, seconds: delay + the jitter's bound
+/// (3 sigma for a normal jitter).
+double maxNetworkDelayS(const config::NetworkSpec& net);
+/// δ_DC actually used: planner.delta_dc_ms, or max delay + 50 ms (0 in mode none).
+double deltaDcS(const config::Scenario& s);
+/// t_max actually used: planner.t_max_ms, or horizon_m / v_max (see README "CDD").
+double tMaxS(const config::Scenario& s);
+
+}  // namespace swarmplan::setup

@@ -1,0 +1,63 @@
+#include "swarmplan/setup/drone_options.h"
+
+#include "swarmplan/setup/delay_parameters.h"
+
+namespace swarmplan::setup {
+
+planner::PlannerOptions plannerOptions(const config::Scenario& s) {
+  planner::PlannerOptions p;
+  p.radius_m = s.vehicle.radius_m;
+  p.safety_margin_m = s.planner.safety_margin_m;
+  p.topo.max_paths = s.planner.max_topo_paths;
+  p.stop_after_feasible = s.planner.stop_after_feasible;
+  // With perception the CHECK runs on the drone's voxel map, which needs the allowance.
+  if (s.perception.enabled) {
+    const double allowance = s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
+    p.obstacle_margin_m += allowance;
+    // A drone the map shows closer than that (it braked there, or the map grew around it) may
+    // leave at its present clearance down to its radius: stuck there it would never get home.
+    p.obstacle_floor_margin_m = 0.0;
+  }
+  p.astar.max_expansions = 60000;  // bounds a failing replan's latency
+  p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
+  p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
+  p.optimizer.cost.own_radius_m = s.vehicle.radius_m;
+  auto& c = p.optimizer.cost;
+  c.lambda_smooth = s.planner.lambda_smooth;
+  c.lambda_obstacle = s.planner.lambda_obstacle;
+  c.lambda_feasibility = s.planner.lambda_feasibility;
+  c.lambda_swarm = s.planner.lambda_swarm;
+  c.lambda_terminal = s.planner.lambda_terminal;
+  c.safe_distance_m = s.planner.obstacle_safe_distance_m;
+  c.swarm_margin_m = s.planner.swarm_margin_m;
+  p.nominal_speed_mps = s.planner.nominal_speed_fraction * s.vehicle.v_max_mps;
+  p.nominal_accel_mps2 = 0.6 * s.vehicle.a_max_mps2;
+  return p;
+}
+
+swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
+  swarm::AgentOptions a;
+  a.id = id;
+  a.goal = s.agents.at(static_cast<std::size_t>(id)).goal;
+  a.radius_m = s.vehicle.radius_m;
+  a.v_max_mps = s.vehicle.v_max_mps;
+  a.mode = s.planner.mode;
+  a.failure_rule = s.planner.failure_rule;
+  a.delta_dc_s = deltaDcS(s);  // δ_DC
+  a.t_max_s = tMaxS(s);        // t_max (x_max = v_max·t_max)
+  a.replan_period_s = s.planner.replan_period_s;
+  a.horizon_m = s.planner.horizon_m;
+  a.knot_span_s = plannerOptions(s).knot_span_s;
+  const bool fixed = s.simulation.compute_model == config::ComputeModel::kFixed;
+  a.plan_budget_s = fixed ? s.simulation.fixed_compute_ms * 1e-3 + 1e-3 : 0.05;
+  a.goal_tolerance_m = s.simulation.goal_tolerance_m;
+  a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
+  a.brake_decel_mps2 = s.perception.brake_decel_mps2;
+  a.stall_time_s = s.planner.stall_time_s;
+  a.detour_angle_deg = s.planner.detour_angle_deg;
+  a.detour_time_s = s.planner.detour_time_s;
+  a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
+  return a;
+}
+
+}  // namespace swarmplan::setup

@@ -1,0 +1,19 @@
+// The planner and Agent options of one drone of a scenario: the same for the simulator and the
+// real-time DDS drone (which then changes only the planning budget).
+#pragma once
+
+#include "swarmplan/config/scenario.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/swarm/agent.h"
+
+namespace swarmplan::setup {
+
+/// Planner options from the vehicle and planner sections (with perception on, the CHECK gets
+/// perception.check_allowance_m on top of its margin).
+planner::PlannerOptions plannerOptions(const config::Scenario& s);
+
+/// Agent options of drone `id`: goal, limits, delay mode with δ_DC and t_max
+/// (delay_parameters.h), replanning, plan budget from the compute model, seed.
+swarm::AgentOptions agentOptions(const config::Scenario& s, int id);
+
+}  // namespace swarmplan::setup
