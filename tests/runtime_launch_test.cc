@@ -1,6 +1,7 @@
 // The distributed runtime end to end: `swarmplan launch` starts one `swarmplan agent` process per
 // drone over Cyclone DDS on loopback (own domain per test process), records the flight and
 // writes the run directory of `swarmplan sim`.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -4,24 +4,19 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/stats.h"
 #include "swarmplan/config/config_error.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/dds_transport.h"
-#include "swarmplan/dds/swarm_topics.h"
+#include "swarmplan/dds/drone_control.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/runtime/peer_liveness.h"
 #include "swarmplan/runtime/stop_signal.h"
-#include "swarmplan/runtime/tracked_vehicle.h"
 #include "swarmplan/setup/agent_stats_json.h"
 #include "swarmplan/setup/delay_parameters.h"
 #include "swarmplan/setup/drone_options.h"
@@ -33,39 +28,12 @@ namespace {
 
 using Status = DroneStateMsg::Status;
 
-/// The control thread's own writer of rt/swarmplan/state (DdsTransport is single-threaded).
-class StateWriter {
- public:
-  explicit StateWriter(const Participant& p)
-      : topic_(p, swarmplan_msgs_msg_dds__DroneState__desc, kStateTopic, stateQos()),
-        writer_(p, topic_, stateQos()) {}
-  bool write(const DroneStateMsg& m) {
-    DroneStateSample sample{};
-    encode(m, &sample);
-    return writer_.write(&sample) == DDS_RETCODE_OK;
-  }
-
- private:
-  Topic topic_;
-  Writer writer_;
-};
-
 double cpuSecondsSelf() {
   struct rusage ru {};
   getrusage(RUSAGE_SELF, &ru);
   return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
          static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
 }
-
-void sleepS(double s) {
-  if (s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(s));
-}
-
-/// Runtime time: the wall clock from the run's epoch (one base for every drone of a run).
-struct RuntimeClock {
-  double epoch_s = 0.0;
-  double operator()() const { return wallClockS() - epoch_s; }
-};
 
 /// Progress lines on stderr, "[agent I t=T] ...", unless quiet.
 struct DroneLog {
@@ -130,34 +98,9 @@ std::unique_ptr<DroneSetup> setupDrone(const config::Scenario& s, const DroneRun
   return d;
 }
 
-// --- The control thread ---
+// --- The control thread (drone_control.h) ---
 
-/// What the planning thread hands to the control thread.
-struct Shared {
-  std::mutex mutex;
-  std::shared_ptr<const traj::UniformBspline> reference;  // guarded by mutex
-  std::atomic<bool> quit{false};
-  std::atomic<bool> agent_done{false};      // committed trajectory ends at the goal
-  std::atomic<bool> failed{false};          // set when the drone gives up (timeout, signal)
-  std::atomic<double> at_goal_since{-1.0};  // runtime time the vehicle came to rest at the goal
-  std::atomic<std::uint64_t> states_published{0};
-  std::atomic<std::uint64_t> state_write_failures{0};
-};
-
-/// What the control thread is given (read only).
-struct ControlSpec {
-  int id = 0;
-  Vec3 start = Vec3::Zero();
-  Vec3 goal = Vec3::Zero();
-  sim::VehicleParams vehicle;
-  double start_s = 0.0;  ///< runtime time the vehicle starts at
-  double control_rate_hz = 100.0;
-  double state_rate_hz = 100.0;
-  double goal_tolerance_m = 0.3;
-  double at_rest_speed_mps = 0.1;
-  RuntimeClock clock;
-};
-
+/// The control thread's spec from the scenario and the options.
 ControlSpec controlSpec(const config::Scenario& s, const DroneRuntimeOptions& o, double start_s) {
   ControlSpec c;
   c.id = o.id;
@@ -173,92 +116,6 @@ ControlSpec controlSpec(const config::Scenario& s, const DroneRuntimeOptions& o,
   c.clock = RuntimeClock{o.epoch_s};
   return c;
 }
-
-struct ControlResult {
-  double jerk_integral = 0.0;
-  double max_tracking_error = 0.0;
-  double max_lag_s = 0.0;
-  Vec3 final_position = Vec3::Zero();
-};
-
-DroneStateMsg stateMsg(int id, const runtime::TrackedVehicle& v, Status status) {
-  DroneStateMsg m;
-  m.agent_id = id;
-  m.stamp_s = v.time();
-  m.position_m = v.position();
-  m.velocity_mps = v.velocity();
-  m.status = status;
-  return m;
-}
-
-/// At rest within the goal tolerance with a committed trajectory that ends there.
-bool atRestAtGoal(const ControlSpec& c, const runtime::TrackedVehicle& v, const Shared& shared) {
-  return (v.position() - c.goal).norm() <= c.goal_tolerance_m &&
-         v.velocity().norm() < c.at_rest_speed_mps && shared.agent_done.load();
-}
-
-/// The control loop: tracks the latest reference at the control rate and publishes the state
-/// at the state rate until told to quit; then a last state (done, or stopped when it failed).
-ControlResult runControl(const ControlSpec& c, StateWriter& writer, Shared& shared) {
-  runtime::TrackedVehicle vehicle(c.vehicle, {}, c.start, c.start_s, c.control_rate_hz);
-  const double h = vehicle.vehicle().periodS();
-  const double state_period = 1.0 / c.state_rate_hz;
-  double next_state_s = c.start_s;
-  while (!shared.quit.load()) {
-    std::shared_ptr<const traj::UniformBspline> ref;
-    {
-      std::lock_guard<std::mutex> lock(shared.mutex);
-      ref = shared.reference;
-    }
-    vehicle.advanceTo(c.clock(), *ref);
-    const bool at_goal = atRestAtGoal(c, vehicle, shared);
-    if (!at_goal) {
-      shared.at_goal_since.store(-1.0);
-    } else if (shared.at_goal_since.load() < 0.0) {
-      shared.at_goal_since.store(vehicle.time());
-    }
-    if (vehicle.time() >= next_state_s - 1e-9) {
-      if (writer.write(stateMsg(c.id, vehicle, at_goal ? Status::kDone : Status::kFlying))) {
-        shared.states_published.fetch_add(1);
-      } else {
-        shared.state_write_failures.fetch_add(1);
-      }
-      next_state_s = std::max(next_state_s + state_period, vehicle.time() - state_period);
-    }
-    sleepS(std::min(h, vehicle.time() + h - c.clock()));
-  }
-  const Status last = shared.failed.load() ? Status::kStopped : Status::kDone;
-  if (writer.write(stateMsg(c.id, vehicle, last))) shared.states_published.fetch_add(1);
-  return {vehicle.jerkIntegral(), vehicle.maxTrackingError(), vehicle.maxLagS(),
-          vehicle.position()};
-}
-
-/// Runs runControl on its own thread; stops and joins it on every way out (also exceptions).
-class ControlThread {
- public:
-  ControlThread(const ControlSpec& spec, StateWriter& writer, Shared& shared)
-      : shared_(shared),
-        thread_([this, spec, &writer] { result_ = runControl(spec, writer, shared_); }) {}
-  ~ControlThread() {
-    shared_.quit.store(true);
-    if (thread_.joinable()) thread_.join();
-  }
-  ControlThread(const ControlThread&) = delete;
-  ControlThread& operator=(const ControlThread&) = delete;
-
-  /// Stops the loop (its last state says stopped when `failed`) and returns its figures.
-  ControlResult finish(bool failed) {
-    shared_.failed.store(failed);
-    shared_.quit.store(true);
-    thread_.join();
-    return result_;
-  }
-
- private:
-  Shared& shared_;
-  ControlResult result_;
-  std::thread thread_;
-};
 
 // --- Stage 2: waitForPeers ---
 
@@ -319,7 +176,7 @@ std::optional<std::string> stopReason(double now, double start_s, double timeout
 /// Hands the Agent's committed trajectory to the control thread whenever it changed.
 class ReferenceHandover {
  public:
-  void update(const swarm::Agent& agent, Shared& shared) {
+  void update(const swarm::Agent& agent, ControlShared& shared) {
     const auto& c = agent.committed();
     if (agent.stats().commits == last_commits_ && c.endTime() == last_end_ &&
         c.startTime() == last_start_) {
@@ -356,7 +213,7 @@ void planningStep(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
 }
 
 /// Follows the control thread's at-rest time; true once the drone lingered long enough there.
-bool lingeredAtGoal(const Shared& shared, double now, double linger_s, const DroneLog& log,
+bool lingeredAtGoal(const ControlShared& shared, double now, double linger_s, const DroneLog& log,
                     FlightEnd& f) {
   const double since = shared.at_goal_since.load();
   if (since >= 0.0 && f.reached_s < 0.0) {
@@ -368,7 +225,7 @@ bool lingeredAtGoal(const Shared& shared, double now, double linger_s, const Dro
 }
 
 FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg> inbox,
-                  Shared& shared, const DroneRuntimeOptions& o, double start_s) {
+                  ControlShared& shared, const DroneRuntimeOptions& o, double start_s) {
   const RuntimeClock clock{o.epoch_s};
   FlightEnd f;
   ReferenceHandover handover;
@@ -397,7 +254,7 @@ nlohmann::json latencyJson(const LatencySummary& l) {
       {"count", l.count}, {"p50", l.p50_s * 1e3}, {"p99", l.p99_s * 1e3}, {"max", l.max_s * 1e3}};
 }
 
-nlohmann::json transportJson(const DdsTransportCounters& tc, const Shared& shared) {
+nlohmann::json transportJson(const DdsTransportCounters& tc, const ControlShared& shared) {
   return {{"published", tc.published},
           {"publish_failures", tc.publish_failures},
           {"received", tc.received},
@@ -420,7 +277,7 @@ struct DroneTimes {
 /// (exit, times, transport, latency, liveness, tracking).
 nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& agent,
                               const DroneSetup& d, const PeerWatch& peers, const FlightEnd& f,
-                              const ControlResult& control, const Shared& shared,
+                              const ControlResult& control, const ControlShared& shared,
                               const DroneTimes& times) {
   const RuntimeClock clock{o.epoch_s};
   const auto& tc = d.transport.counters();
@@ -477,7 +334,7 @@ nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o)
   const std::unique_ptr<DroneSetup> d = setupDrone(s, o, log);
   const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
 
-  Shared shared;
+  ControlShared shared;
   shared.reference = std::make_shared<const traj::UniformBspline>(
       std::vector<Vec3>(4, spec.start), times.start_s, d->agent_options.knot_span_s);
   ControlThread control(controlSpec(s, o, times.start_s), d->state_writer, shared);

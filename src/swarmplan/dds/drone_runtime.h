@@ -7,8 +7,9 @@
 //    DDS, steps the Agent with the wall clock (planning runs synchronously inside step()),
 //    publishes what the Agent publishes and hands each new committed trajectory to the control
 //    thread under a mutex (a shared_ptr swap, so control never waits for planning);
-//  - control integrates the vehicle at the scenario's control rate tracking the latest
-//    committed trajectory and publishes the DroneState at state_rate_hz on its own writer.
+//  - control (drone_control.h) integrates the vehicle at the scenario's control rate tracking
+//    the latest committed trajectory and publishes the DroneState at state_rate_hz on its own
+//    writer.
 //
 // Time: runtime time = wallClockS() - epoch_s, one base for every drone of a run (the launcher
 // passes its epoch; across hosts the clocks must be synchronized). Trajectory stamps are set
