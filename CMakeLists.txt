@@ -78,15 +78,16 @@ swarmplan_module(swarm DEPS planner traj)
 swarmplan_module(sim DEPS analysis comm swarm traj)
 swarmplan_module(perception DEPS map optim sim)
 swarmplan_module(config DEPS comm map perception swarm LIBS yaml-cpp)
+swarmplan_module(setup DEPS config map planner swarm perception sim)
 swarmplan_module(runtime DEPS analysis sim traj)
-swarmplan_module(run DEPS analysis config map perception planner sim swarm traj viz)
+swarmplan_module(run DEPS setup analysis config map perception planner sim swarm traj viz)
 swarmplan_module(bench DEPS run config swarm viz)
 
 # Distributed runtime over Cyclone DDS 0.10 (types in idl/): only the CLI, the tests and the
 # benchmarks link it, so no other module depends on DDS.
 idlc_generate(TARGET swarmplan_dds_idl BASE_DIR ${CMAKE_SOURCE_DIR}
               FILES ${CMAKE_SOURCE_DIR}/idl/swarmplan_msgs.idl)  # -> build/idl/swarmplan_msgs.h
-swarmplan_module(dds DEPS run runtime comm config traj LIBS CycloneDDS::ddsc)
+swarmplan_module(dds DEPS setup runtime comm config traj LIBS CycloneDDS::ddsc)
 target_include_directories(swarmplan_lib_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl)
 

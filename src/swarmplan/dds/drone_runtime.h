@@ -7,8 +7,9 @@
 //    DDS, steps the Agent with the wall clock (planning runs synchronously inside step()),
 //    publishes what the Agent publishes and hands each new committed trajectory to the control
 //    thread under a mutex (a shared_ptr swap, so control never waits for planning);
-//  - control integrates the vehicle at the scenario's control rate tracking the latest
-//    committed trajectory and publishes the DroneState at state_rate_hz on its own writer.
+//  - control (drone_control.h) integrates the vehicle at the scenario's control rate tracking
+//    the latest committed trajectory and publishes the DroneState at state_rate_hz on its own
+//    writer.
 //
 // Time: runtime time = wallClockS() - epoch_s, one base for every drone of a run (the launcher
 // passes its epoch; across hosts the clocks must be synchronized). Trajectory stamps are set
@@ -41,9 +42,16 @@ struct DroneRuntimeOptions {
   bool verbose = true;             ///< progress and peer-lost lines on stderr
 };
 
-/// Runs the drone until it ends (see above); returns its counters (replans, rejected messages,
-/// latency, CPU time, exit reason ...). Throws DdsError on DDS setup failure, UsageError /
-/// std::out_of_range for a bad id.
+/// Throws config::ConfigError for what the DDS runtime cannot fly as configured: a scenario with
+/// perception enabled (the drone plans on the ground-truth maps only; use `swarmplan sim`).
+void requireDdsSupport(const config::Scenario& s);
+
+/// Runs the drone until it ends (see above), in stages: setupDrone (maps, planner, Agent options
+/// from setup/, DDS endpoints) -> waitForPeers -> flyLoop (planning steps on this thread, the
+/// control thread beside it) -> finishCounters. Returns its counters (setup::toJson of its
+/// AgentStats plus rejected messages, latency, CPU time, exit reason ...). Throws ConfigError
+/// (requireDdsSupport), DdsError on DDS setup failure, UsageError / std::out_of_range for a bad
+/// id.
 nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& options);
 
 }  // namespace swarmplan::dds
