@@ -76,6 +76,34 @@ target_compile_options(swarmplan PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(swarmplan PRIVATE swarmplan_core)
 target_link_libraries(swarmplan PRIVATE CLI11::CLI11)
 
+# --- viewer (swarmplan view / export) ---
+# viewer/build.mjs bundles viewer/src with three.js (npm packages pinned in viewer/package-lock.json,
+# installed by scripts/install-deps.sh) into one script and a C++ source embedding it, so the
+# page `swarmplan view` writes works from anywhere without the network. `export` runs
+# viewer/export_mcap.mjs from the source tree with this node.
+find_program(SWARMPLAN_NODE node REQUIRED)
+set(SWARMPLAN_VIEWER_DIR ${CMAKE_SOURCE_DIR}/viewer)
+if(NOT EXISTS ${SWARMPLAN_VIEWER_DIR}/node_modules/three)
+  message(FATAL_ERROR "viewer/node_modules is missing: run scripts/install-deps.sh (npm ci in viewer/)")
+endif()
+file(GLOB SWARMPLAN_VIEWER_SOURCES CONFIGURE_DEPENDS ${SWARMPLAN_VIEWER_DIR}/src/*.js)
+set(SWARMPLAN_REPLAY_SCRIPT_CC ${CMAKE_BINARY_DIR}/generated/replay_script.cc)
+add_custom_command(
+  OUTPUT ${SWARMPLAN_REPLAY_SCRIPT_CC}
+  COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/build.mjs ${CMAKE_BINARY_DIR}/generated/replay.js
+          ${SWARMPLAN_REPLAY_SCRIPT_CC}
+  DEPENDS ${SWARMPLAN_VIEWER_SOURCES} ${SWARMPLAN_VIEWER_DIR}/build.mjs
+          ${SWARMPLAN_VIEWER_DIR}/package-lock.json
+  COMMENT "Bundling the replay viewer (three.js) into replay_script.cc"
+  VERBATIM)
+target_sources(swarmplan PRIVATE ${SWARMPLAN_REPLAY_SCRIPT_CC})
+target_include_directories(swarmplan PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+# One literal of ~600 kB: longer than ISO C++'s minimum a compiler must accept, fine for GCC/Clang.
+set_source_files_properties(${SWARMPLAN_REPLAY_SCRIPT_CC} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+target_compile_definitions(swarmplan PRIVATE SWARMPLAN_VIEWER_DIR="${SWARMPLAN_VIEWER_DIR}"
+                           SWARMPLAN_NODE_EXECUTABLE="${SWARMPLAN_NODE}")
+# --- end viewer ---
+
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -83,9 +111,17 @@ file(GLOB SWARMPLAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_t
 add_executable(swarmplan_tests ${SWARMPLAN_TEST_SOURCES})
 target_link_libraries(swarmplan_tests PRIVATE swarmplan_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>")
+                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>"
+                           SWARMPLAN_NODE_EXECUTABLE="${SWARMPLAN_NODE}")
 add_dependencies(swarmplan_tests swarmplan)
 gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The viewer's tests (Node: headless Chromium via playwright-core, @mcap/core): each flies its own
+# short launch3 run with the CLI.
+add_test(NAME viewer.page COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/view_test.mjs
+         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_page)
+add_test(NAME viewer.export_mcap COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/mcap_test.mjs
+         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_mcap)
+set_tests_properties(viewer.page viewer.export_mcap PROPERTIES TIMEOUT 120)
 
 if(SWARMPLAN_BENCH)
   find_package(benchmark REQUIRED)

@@ -15,5 +15,7 @@ Command addPlanCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addAgentCommand(CLI::App& app);
 Command addLaunchCommand(CLI::App& app);
+Command addViewCommand(CLI::App& app);
+Command addExportCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   commands.push_back(swarmplan::apps::addBenchCommand(app));
   commands.push_back(swarmplan::apps::addAgentCommand(app));
   commands.push_back(swarmplan::apps::addLaunchCommand(app));
+  commands.push_back(swarmplan::apps::addViewCommand(app));
+  commands.push_back(swarmplan::apps::addExportCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages swarmplan needs, calling apt-get only when one is missing.
-# Idempotent: a second run does nothing and prints nothing but a one-line status.
+# Idempotent: a second run does nothing and prints nothing but one-line statuses.
 set -euo pipefail
 
 packages=(
@@ -9,7 +9,12 @@ packages=(
   nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
   cyclonedds-dev cyclonedds-tools
+  chromium
 )
+# Node.js + npm for the viewer (swarmplan view/export, viewer/): Debian's, unless a node is there.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -20,12 +25,24 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq || echo "install-deps: apt-get update failed; trying with the cached lists"
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq || echo "install-deps: apt-get update failed; trying with the cached lists"
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The viewer's npm packages (three, esbuild, @mcap/core, @foxglove/schemas, playwright-core), as
+# pinned in viewer/package-lock.json: `npm ci` only when node_modules is missing or was installed
+# from another lock file (a copy of the lock is kept in node_modules as the stamp).
+viewer="$(cd "$(dirname "$0")/.." && pwd)/viewer"
+stamp="$viewer/node_modules/.swarmplan-package-lock.json"
+if ! cmp -s "$viewer/package-lock.json" "$stamp"; then
+  echo "install-deps: npm ci in viewer/"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$viewer/package-lock.json" "$stamp"
+else
+  echo "install-deps: viewer/node_modules up to date"
+fi

@@ -306,6 +306,9 @@ RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
     j["jerk_integral_m2ps5"] = out.result.jerk_integral_m2ps5[i];
     j["max_tracking_error_m"] = out.result.max_tracking_error_m[i];
     j["last_plan_failure"] = st.last_failure;
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : st.events) events.push_back({{"t", e.t_s}, {"kind", e.kind}});
+    j["events"] = events;
   }
   addRunHeader(summary, s, config::toString(s.simulation.compute_model), compute_ms);
   summary["sim_time_s"] = out.result.sim_time_s;

@@ -112,6 +112,7 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   if (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) {
     if (dc_conflict_) {
       ++stats_.delay_check_failures;
+      stats_.events.push_back({now, "delay_check_failure"});
       next_replan_s_ = std::min(next_replan_s_, now);
     } else {
       commit(now);
@@ -182,6 +183,7 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   next_replan_s_ = std::min(next_replan_s_, now);
   publish_committed_ = true;
   ++stats_.emergency_stops;
+  stats_.events.push_back({now, "emergency_stop"});
   return true;
 }
 
@@ -305,6 +307,7 @@ void Agent::watchProgress(double d, TimeS now) {
     best_goal_distance_m_ = d;
     ++stalls_in_a_row_;
     ++stats_.detours;
+    stats_.events.push_back({now, "detour"});
   }
 }
 

@@ -68,6 +68,13 @@ struct AgentOptions {
   PeerStoreOptions peers;
 };
 
+/// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
+/// "emergency_stop" or "detour".
+struct AgentEvent {
+  double t_s = 0.0;
+  const char* kind = "";
+};
+
 /// Counters for the run summary.
 struct AgentStats {
   int replans = 0;               ///< plan calls
@@ -83,6 +90,7 @@ struct AgentStats {
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
+  std::vector<AgentEvent> events;  ///< delay check failures, emergency stops, detours, in time order
 };
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
