@@ -3,6 +3,9 @@
 // World frame: z up, metres; time: seconds of the run's clock.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { Line2 } from 'three/examples/jsm/lines/Line2.js';
+import { LineGeometry } from 'three/examples/jsm/lines/LineGeometry.js';
+import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
 import { buildUi } from './ui.js';
 import { lastAtOrBefore, stateIndex } from './timeline.js';
 
@@ -54,19 +57,22 @@ function addGround(scene, data) {
   scene.add(new THREE.Box3Helper(box, 0xc0c4ca));
 }
 
-/// A line whose buffer holds `capacity` points; show(points) draws the first points.length/3.
-function makeLine(capacity, material) {
-  const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * Math.max(capacity, 2)), 3));
-  geometry.setDrawRange(0, 0);
-  const line = new THREE.Line(geometry, material);
+/// A wide line (LineMaterial widths are pixels); show(points) draws the flat [x,y,z,...] points.
+const lineMaterials = [];
+function makeLine(options) {
+  const material = new LineMaterial({ linewidth: 2, ...options });
+  lineMaterials.push(material);
+  const line = new Line2(new LineGeometry(), material);
   line.frustumCulled = false;
+  line.visible = false;
+  let shown = null;
   line.show = (points) => {
-    const attribute = geometry.getAttribute('position');
-    attribute.array.set(points);
-    attribute.needsUpdate = true;
-    geometry.setDrawRange(0, points.length / 3);
-    if (material.isLineDashedMaterial) line.computeLineDistances();
+    if (points === shown) return; // the same message: keep its geometry
+    shown = points;
+    line.geometry.dispose();
+    line.geometry = new LineGeometry();
+    line.geometry.setPositions(points.length >= 6 ? points : [...points, ...points]);
+    if (material.dashed) line.computeLineDistances();
   };
   return line;
 }
@@ -85,21 +91,23 @@ function makeDrones(scene, data) {
     body.name = `drone-${i}`;
     scene.add(body);
 
-    // Trail: the flown path up to now.
-    const trail = makeLine(data.times.length, new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.55 }));
-    const all = new Float32Array(3 * data.times.length);
+    // Trail: the flown path up to now (all of it in one geometry, drawn up to the current state).
+    const all = new Float32Array(3 * Math.max(data.times.length, 2));
     data.states.forEach((row, k) => all.set(row.slice(6 * i, 6 * i + 3), 3 * k));
+    if (data.times.length < 2) all.set(all.slice(0, 3), 3);
+    const trail = makeLine({ color, linewidth: 1.5, transparent: true, opacity: 0.5 });
+    trail.show(all);
+    trail.visible = true;
     scene.add(trail);
 
     // Published trajectories known at the current time: committed solid, new dashed and lighter.
     const msgs = data.trajectories[i] || [];
-    const longest = msgs.reduce((m, t) => Math.max(m, t.points.length / 3), 2);
-    const committed = makeLine(longest, new THREE.LineBasicMaterial({ color }));
-    const lighter = color.clone().lerp(new THREE.Color(1, 1, 1), 0.35);
-    const fresh = makeLine(longest, new THREE.LineDashedMaterial({ color: lighter, dashSize: 0.15, gapSize: 0.1 }));
+    const committed = makeLine({ color, linewidth: 3 });
+    const lighter = color.clone().lerp(new THREE.Color(1, 1, 1), 0.3);
+    const fresh = makeLine({ color: lighter, linewidth: 2, dashed: true, dashSize: 0.2, gapSize: 0.12 });
     scene.add(committed, fresh);
     drones.push({
-      body, trail, trailPoints: all, committed, fresh,
+      body, trail, committed, fresh,
       committedMsgs: msgs.filter((m) => m.kind === 'committed'),
       newMsgs: msgs.filter((m) => m.kind === 'new'),
     });
@@ -130,7 +138,7 @@ function main() {
   const span = Math.max(bx1 - bx0, by1 - by0, 2);
   const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 20 * span);
   camera.up.set(0, 0, 1);
-  camera.position.set(centre.x, centre.y - 0.95 * span, centre.z + 0.75 * span);
+  camera.position.set(centre.x, centre.y - 0.8 * span, centre.z + 0.6 * span);
 
   const ui = buildUi(document.body, data, {
     onTime: (t) => setTime(t),
@@ -165,9 +173,7 @@ function main() {
       const s = stateOf(i, k);
       d.body.position.set(...s.pos);
       d.body.material.emissive.setHex(near.has(i) ? 0xff0000 : i === selected ? 0x333333 : 0x000000);
-      d.trail.geometry.getAttribute('position').array.set(d.trailPoints.subarray(0, 3 * (k + 1)));
-      d.trail.geometry.getAttribute('position').needsUpdate = true;
-      d.trail.geometry.setDrawRange(0, k + 1);
+      d.trail.geometry.instanceCount = k; // segments 0..k-1 end at state k
       for (const [line, msgs] of [[d.committed, d.committedMsgs], [d.fresh, d.newMsgs]]) {
         const m = lastAtOrBefore(msgs, now);
         // A new trajectory is shown until the committed answer to it (or a later one) arrives.
@@ -190,6 +196,7 @@ function main() {
     if (renderer.domElement.width !== Math.floor(w * renderer.getPixelRatio()) ||
         renderer.domElement.height !== Math.floor(h * renderer.getPixelRatio())) {
       renderer.setSize(w, h);
+      for (const m of lineMaterials) m.resolution.set(w, h);
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
     }

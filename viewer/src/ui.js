@@ -12,13 +12,13 @@ export const EVENT_COLORS = {
 
 const CSS = `
 html, body { margin: 0; height: 100%; font: 13px/1.35 system-ui, sans-serif; color: #222; background: #f4f5f7; }
-#sp-root { display: grid; grid-template-columns: 1fr 300px; grid-template-rows: 1fr auto; height: 100vh; }
-#sp-viewport { position: relative; overflow: hidden; min-height: 200px; }
-#sp-viewport canvas { display: block; }
-#sp-side { grid-row: 1 / 3; grid-column: 2; overflow-y: auto; padding: 8px 10px; border-left: 1px solid #ccd; background: #fff; }
+#sp-root { display: grid; grid-template-columns: minmax(0, 1fr) 300px; grid-template-rows: minmax(0, 1fr) auto; height: 100vh; }
+#sp-viewport { position: relative; overflow: hidden; min-height: 200px; min-width: 0; }
+#sp-viewport canvas { display: block; position: absolute; left: 0; top: 0; }
+#sp-side { grid-row: 1 / 3; grid-column: 2; min-width: 0; overflow-y: auto; padding: 8px 10px; border-left: 1px solid #ccd; background: #fff; }
 #sp-side h2 { font-size: 14px; margin: 10px 0 4px; }
-#sp-bar { padding: 6px 10px; border-top: 1px solid #ccd; background: #fff; }
-#sp-bar .row { display: flex; align-items: center; gap: 8px; }
+#sp-bar { grid-row: 2; grid-column: 1; min-width: 0; padding: 6px 10px; border-top: 1px solid #ccd; background: #fff; }
+#sp-bar .row { display: flex; flex-wrap: wrap; align-items: center; gap: 4px 8px; }
 #sp-slider { flex: 1; }
 #sp-time { font-variant-numeric: tabular-nums; min-width: 120px; }
 #sp-events { position: relative; height: 14px; margin: 2px 0 0 0; background: #eef0f3; border-radius: 3px; }
