@@ -132,11 +132,16 @@ function main() {
   addObstacles(scene, data);
   const drones = makeDrones(scene, data);
 
-  const [bx0, by0, bz0] = data.bounds.min;
-  const [bx1, by1, bz1] = data.bounds.max;
-  const centre = new THREE.Vector3(0.5 * (bx0 + bx1), 0.5 * (by0 + by1), 0.5 * (bz0 + bz1));
-  const span = Math.max(bx1 - bx0, by1 - by0, 2);
-  const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 20 * span);
+  // Frame where the drones flew (obstacles further out are a zoom away).
+  const flown = new THREE.Box3();
+  for (const row of data.states) {
+    for (let i = 0; i < row.length; i += 6) flown.expandByPoint(new THREE.Vector3(row[i], row[i + 1], row[i + 2]));
+  }
+  const centre = flown.getCenter(new THREE.Vector3());
+  const size = flown.getSize(new THREE.Vector3());
+  const span = Math.max(size.x, size.y, 4) + 2;
+  const world = Math.max(...[0, 1, 2].map((a) => data.bounds.max[a] - data.bounds.min[a]), span);
+  const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 20 * world);
   camera.up.set(0, 0, 1);
   camera.position.set(centre.x, centre.y - 0.8 * span, centre.z + 0.6 * span);
 

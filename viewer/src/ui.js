@@ -23,7 +23,7 @@ html, body { margin: 0; height: 100%; font: 13px/1.35 system-ui, sans-serif; col
 #sp-time { font-variant-numeric: tabular-nums; min-width: 120px; }
 #sp-events { position: relative; height: 14px; margin: 2px 0 0 0; background: #eef0f3; border-radius: 3px; }
 #sp-events span { position: absolute; top: 1px; width: 4px; height: 12px; margin-left: -2px; border-radius: 1px; cursor: pointer; }
-#sp-list div { cursor: pointer; padding: 1px 2px; }
+#sp-list div { cursor: pointer; padding: 1px 2px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis; }
 #sp-list div:hover { background: #eef0f3; }
 #sp-list i, .sp-key i { display: inline-block; width: 9px; height: 9px; margin-right: 5px; border-radius: 2px; }
 #sp-drone table { border-collapse: collapse; }
@@ -104,7 +104,7 @@ export function buildUi(parent, data, handlers) {
     m.style.background = color;
     m.addEventListener('click', () => handlers.onTime(e.t));
     marks.appendChild(m);
-    const item = el('div');
+    const item = el('div', { title: e.text });
     const i = el('i');
     i.style.background = color;
     item.append(i, `${e.t.toFixed(2)} s  ${e.text}`);

@@ -48,6 +48,10 @@ bad('truncated_states', (d) => writeFileSync(join(d, 'states.csv'), 't,agent,x,y
 // --- the page in headless Chromium ---
 const summary = JSON.parse(readFileSync(join(run, 'summary.json'), 'utf8'));
 const expectedDrones = summary.agents.length;
+// The simulator time-stamps every counted delay check failure, brake and detour.
+const counted = summary.agents.reduce((n, a) => n + a.delay_check_failures + a.emergency_stops + a.detours, 0);
+const stamped = summary.agents.reduce((n, a) => n + (a.events || []).length, 0);
+check(counted === stamped, `summary.json: ${stamped} time-stamped events for ${counted} counted ones`);
 const profile = mkdtempSync(join(tmpdir(), 'swarmplan-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
   executablePath: chromiumPath,
@@ -71,9 +75,13 @@ try {
   check(external.length === 0, `no network request (${external.join(' ')})`);
   const viewer = await tab.evaluate(() => ({
     drones: window.swarmplanViewer.droneCount, obstacles: window.swarmplanViewer.obstacleCount,
-    tEnd: window.swarmplanViewer.tEnd,
+    tEnd: window.swarmplanViewer.tEnd, events: window.swarmplanViewer.data.events,
   }));
   check(viewer.drones === expectedDrones, `drone objects in the scene: ${viewer.drones}, drones in the run: ${expectedDrones}`);
+  const kinds = new Set(['delay_check_failure', 'emergency_stop', 'detour']);
+  check(viewer.events.filter((e) => kinds.has(e.kind)).length === stamped &&
+    viewer.events.some((e) => e.kind === 'closest_approach'),
+  `timeline: ${viewer.events.length} events (the ${stamped} stamped ones and the closest approach)`);
   const canvas = tab.locator('canvas');
   await tab.evaluate(() => window.swarmplanViewer.setTime(0));
   const at0 = await canvas.screenshot();

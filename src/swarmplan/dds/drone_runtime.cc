@@ -289,6 +289,10 @@ nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o)
   j["delay_check_failures"] = st.delay_check_failures;
   j["commits"] = st.commits;
   j["last_plan_failure"] = st.last_failure;
+  j["emergency_stops"] = st.emergency_stops;
+  j["detours"] = st.detours;
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : st.events) j["events"].push_back({{"t", e.t_s}, {"kind", e.kind}});
   j["messages_rejected"] = agent.peers().rejected() + static_cast<int>(tc.rejected());
   j["messages_rejected_by_agent"] = agent.peers().rejected();
   j["messages_rejected_by_transport"] = tc.rejected();

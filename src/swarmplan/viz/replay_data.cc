@@ -111,8 +111,8 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
       const bool hit = clearance < radius[i];
       if (hit && !obstacle_contact[i]) {
         events.push_back(event(s.t_s, "obstacle_collision", {static_cast<int>(i)},
-                               fmt::format("drone {} touches an obstacle (centre {:.3f} m from "
-                                           "its surface, radius {:.2f} m)",
+                               fmt::format("drone {} hits an obstacle (centre {:.3f} m from "
+                                           "the surface, radius {:.2f} m)",
                                            i, clearance, radius[i])));
       }
       obstacle_contact[i] = hit;
@@ -128,8 +128,8 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
         char& was = pair_contact[i * n + j];
         if (contact && !was) {
           events.push_back(event(s.t_s, "collision", {static_cast<int>(i), static_cast<int>(j)},
-                                 fmt::format("drones {} and {} collide (centres {:.3f} m apart, "
-                                             "radii sum {:.2f} m)",
+                                 fmt::format("drones {} and {} collide ({:.3f} m apart, radii "
+                                             "sum {:.2f} m)",
                                              i, j, d, radius[i] + radius[j])));
         }
         was = contact;
@@ -138,18 +138,18 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
   }
   if (ci >= 0) {
     events.push_back(event(closest_t, "closest_approach", {ci, cj},
-                           fmt::format("closest approach: drones {} and {}, centres {:.3f} m "
-                                       "apart (radii sum {:.2f} m)",
+                           fmt::format("closest approach: drones {} and {}, {:.3f} m apart "
+                                       "(radii sum {:.2f} m)",
                                        ci, cj, closest, radius[static_cast<std::size_t>(ci)] +
                                                             radius[static_cast<std::size_t>(cj)])));
   }
 }
 
-const char* eventText(const std::string& kind) {
-  if (kind == "delay_check_failure") return "delay check failed: new trajectory dropped";
+std::string eventText(const std::string& kind) {
+  if (kind == "delay_check_failure") return "delay check failed, new trajectory dropped";
   if (kind == "emergency_stop") return "emergency stop (brake)";
-  if (kind == "detour") return "stalled: right-hand detour";
-  return "event";
+  if (kind == "detour") return "stalled, right-hand detour";
+  return kind;
 }
 
 }  // namespace
@@ -173,13 +173,18 @@ nlohmann::json loadReplayData(const std::string& run_dir, const ReplayOptions& o
   } catch (const UsageError&) {
     throw;
   } catch (const std::exception& e) {
-    throw UsageError(fmt::format("{}: {}", map_path, e.what()));
+    std::string what = e.what();  // "map.json: field ...": name the whole path once
+    if (what.rfind("map.json: ", 0) == 0) what = what.substr(10);
+    throw UsageError(fmt::format("{}: {}", map_path, what));
   }
   std::vector<analysis::StateSample> states;
   try {
     states = analysis::readStatesCsv(states_path);
   } catch (const std::exception& e) {
-    throw UsageError(fmt::format("{}: {}", states_path, e.what()));
+    const std::string what = e.what();  // readStatesCsv names the file (and line) itself
+    throw UsageError(what.find(states_path) != std::string::npos
+                         ? what
+                         : fmt::format("{}: {}", states_path, what));
   }
   if (states.empty()) throw UsageError(fmt::format("{}: no states", states_path));
   const std::size_t n = states.front().positions.size();
