@@ -24,8 +24,9 @@ function readData() {
 }
 
 function addObstacles(scene, data) {
-  const material = new THREE.MeshLambertMaterial({ color: 0x8a8f98 });
-  const edges = new THREE.LineBasicMaterial({ color: 0x4a4f58 });
+  // See-through, so that a drone behind an obstacle stays visible.
+  const material = new THREE.MeshLambertMaterial({ color: 0x8a8f98, transparent: true, opacity: 0.55, depthWrite: false });
+  const edges = new THREE.LineBasicMaterial({ color: 0x5a5f68, transparent: true, opacity: 0.6 });
   for (const o of data.obstacles) {
     let geometry;
     const mesh = new THREE.Mesh(undefined, material);
@@ -131,6 +132,11 @@ function main() {
   addGround(scene, data);
   addObstacles(scene, data);
   const drones = makeDrones(scene, data);
+  // A halo around the clicked drone.
+  const halo = new THREE.Mesh(new THREE.SphereGeometry(1, 24, 16),
+    new THREE.MeshBasicMaterial({ color: 0xffd400, transparent: true, opacity: 0.35, depthWrite: false }));
+  halo.visible = false;
+  scene.add(halo);
 
   // Frame where the drones flew (obstacles further out are a zoom away).
   const flown = new THREE.Box3();
@@ -143,7 +149,7 @@ function main() {
   const world = Math.max(...[0, 1, 2].map((a) => data.bounds.max[a] - data.bounds.min[a]), span);
   const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 20 * world);
   camera.up.set(0, 0, 1);
-  camera.position.set(centre.x, centre.y - 0.8 * span, centre.z + 0.6 * span);
+  camera.position.set(centre.x, centre.y - 0.65 * span, centre.z + 0.8 * span);
 
   const ui = buildUi(document.body, data, {
     onTime: (t) => setTime(t),
@@ -192,7 +198,12 @@ function main() {
       }
     });
     ui.showTime(now, k);
-    if (selected >= 0) ui.showDrone(selected, stateOf(selected, k));
+    halo.visible = selected >= 0;
+    if (selected >= 0) {
+      halo.position.copy(drones[selected].body.position);
+      halo.scale.setScalar(2.5 * data.agents[selected].radius);
+      ui.showDrone(selected, stateOf(selected, k));
+    }
   }
 
   function render() {

@@ -26,8 +26,9 @@ html, body { margin: 0; height: 100%; font: 13px/1.35 system-ui, sans-serif; col
 #sp-list div { cursor: pointer; padding: 1px 2px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis; }
 #sp-list div:hover { background: #eef0f3; }
 #sp-list i, .sp-key i { display: inline-block; width: 9px; height: 9px; margin-right: 5px; border-radius: 2px; }
-#sp-drone table { border-collapse: collapse; }
-#sp-drone td { padding: 0 6px 0 0; vertical-align: top; }
+#sp-drone table { border-collapse: collapse; width: 100%; table-layout: fixed; font-size: 12px; }
+#sp-drone td { padding: 0 6px 0 0; vertical-align: top; overflow: hidden; text-overflow: ellipsis; white-space: nowrap; }
+#sp-drone td:first-child { width: 58%; color: #555; }
 .sp-key { margin-right: 8px; white-space: nowrap; }
 #sp-hint { position: absolute; left: 8px; top: 6px; color: #555; background: rgba(255,255,255,.75); padding: 2px 6px; border-radius: 3px; }
 `;
@@ -131,12 +132,13 @@ export function buildUi(parent, data, handlers) {
         ['radius m', data.agents[i].radius],
       ];
       for (const [k, v] of Object.entries(data.agents[i].summary || {})) {
-        if (v === null || typeof v !== 'object') rows.push([k, v]);
+        if (k !== 'id' && (v === null || typeof v !== 'object')) rows.push([k, v]);
       }
       const table = el('table');
       for (const [k, v] of rows) {
         const tr = el('tr');
-        tr.append(el('td', {}, k), el('td', {}, typeof v === 'string' ? v : fmt(v)));
+        const text = typeof v === 'string' ? v : fmt(v);
+        tr.append(el('td', { title: k }, k), el('td', { title: text }, text));
         table.appendChild(tr);
       }
       drone.replaceChildren(table);
