@@ -82,8 +82,9 @@ Command addExportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "export",
       "Export a run of sim, launch or bench for other viewers: --format mcap writes an MCAP "
-      "file of Foxglove SceneUpdate messages (topics /obstacles, /drones, /trajectories on the "
-      "run's time axis) for Foxglove Studio. Needs Node.js and the npm packages of viewer/");
+      "file for Foxglove (JSON messages, Foxglove schemas, on the run's time axis): "
+      "foxglove.SceneUpdate on /obstacles, /drones and /trajectories (committed and new), "
+      "foxglove.Log on /events. Needs Node.js and the npm packages of viewer/");
   cmd->add_option("run_dir", args->run_dir,
                   "Run directory (summary.json, states.csv, trajectories.jsonl, map.json)")
       ->required();
@@ -92,7 +93,7 @@ Command addExportCommand(CLI::App& app) {
       ->check(CLI::IsMember({"mcap"}));
   cmd->add_option("--out", args->out, "Output file (default: RUN_DIR/replay.mcap)");
   cmd->add_option("--state-step-s", args->state_step_s,
-                  "One drone/trajectory scene update every this many s")
+                  "One /drones scene update every this many s")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
   return [cmd, args]() {
