@@ -95,6 +95,18 @@ try {
   const panel = await tab.locator('#sp-drone').innerText();
   check(/speed m\/s/.test(panel) && /replans/.test(panel), `clicking drone 0 shows its state and counters (${panel.split('\n').slice(0, 3).join(' ')})`);
 
+  // Play at 2x for a moment, pause; a click on the first event of the list jumps to it.
+  await tab.evaluate(() => window.swarmplanViewer.setTime(0));
+  await tab.selectOption('#sp-speed', '2');
+  await tab.click('#sp-play');
+  await tab.waitForTimeout(500);
+  const played = await tab.evaluate(() => { window.swarmplanViewer.pause(); return window.swarmplanViewer.getTime(); });
+  check(played > 0.5, `Play at 2x advances the replay (t = ${played.toFixed(2)} s after 0.5 s and more)`);
+  check(await tab.locator('#sp-play').innerText() === 'Play', 'paused: the button offers Play again');
+  await tab.click('#sp-list div >> nth=0');
+  const jumped = await tab.evaluate(() => window.swarmplanViewer.getTime());
+  check(Math.abs(jumped - viewer.events[0].t) < 1e-6, `clicking the first event jumps to it (t = ${jumped})`);
+
   if (args.screenshot) {
     const at = Number(args.at || 5);
     await tab.evaluate((t) => window.swarmplanViewer.setTime(t), at);
