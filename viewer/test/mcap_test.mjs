@@ -8,6 +8,7 @@ import { dirname, join, resolve } from 'node:path';
 import { tmpdir } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { check, failed, makeRun, parseArgs, runCli } from './run_cli.mjs';
+import { checkSchema } from './schema_check.mjs';
 
 const args = parseArgs(process.argv.slice(2));
 const source = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -57,8 +58,13 @@ try {
   let droneEntities = -1;
   let obstacleShapes = -1;
   const decoder = new TextDecoder();
+  const problems = [];
   for await (const m of reader.readMessages()) {
-    const topic = reader.channelsById.get(m.channelId).topic;
+    const channel = reader.channelsById.get(m.channelId);
+    const topic = channel.topic;
+    // Every message against the JSON schema stored in the file.
+    const schema = JSON.parse(decoder.decode(reader.schemasById.get(channel.schemaId).data));
+    problems.push(...checkSchema(schema, JSON.parse(decoder.decode(m.data)), `${topic}#${m.sequence}`));
     counts.set(topic, (counts.get(topic) || 0) + 1);
     if (m.logTime < lastTime) ordered = false;
     lastTime = m.logTime;
@@ -68,6 +74,7 @@ try {
       obstacleShapes = e.cubes.length + e.cylinders.length;
     }
   }
+  check(problems.length === 0, `every message matches its Foxglove schema (${problems.slice(0, 3).join('; ')})`);
   const total = [...counts.values()].reduce((a, b) => a + b, 0);
   check(reader.statistics && Number(reader.statistics.messageCount) === total, `statistics: ${reader.statistics?.messageCount} messages, read ${total}`);
   check(counts.get('/obstacles') === 1, `one obstacle update (${counts.get('/obstacles')})`);
