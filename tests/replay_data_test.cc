@@ -162,6 +162,8 @@ TEST(ReplayData, BadInputNamesTheFile) {
   dir = writeRun("replay_bad_events");
   std::ofstream(dir + "/summary.json") << R"({"agents": [{"events": [{"t": "soon"}]}]})";
   EXPECT_NE(message(dir).find("agents[0].events"), std::string::npos) << message(dir);
+  std::ofstream(dir + "/summary.json") << R"({"agents": [], "mode": 3})";
+  EXPECT_NE(message(dir).find("summary.json: mode"), std::string::npos) << message(dir);
 }
 
 TEST(ReplayPage, NothingInTheDataOrScriptEndsItsElement) {

@@ -196,12 +196,20 @@ nlohmann::json loadReplayData(const std::string& run_dir, const ReplayOptions& o
     if (!std::isnan(trajs.radius[i])) radius[i] = trajs.radius[i];
   }
 
+  // A field of the wrong type names the file too.
+  auto field = [&](const char* key, auto fallback) {
+    try {
+      return summary.value(key, fallback);
+    } catch (const nlohmann::json::exception& e) {
+      throw UsageError(fmt::format("{}: {}: {}", summary_path, key, e.what()));
+    }
+  };
   nlohmann::json data;
   data["format"] = "swarmplan-replay-1";
   data["run"] = {{"dir", std::filesystem::absolute(run_dir).lexically_normal().string()},
-                 {"scenario", summary.value("scenario", "")},
-                 {"mode", summary.value("mode", "")},
-                 {"delay_ms", summary.value("delay_ms", 0.0)},
+                 {"scenario", field("scenario", std::string())},
+                 {"mode", field("mode", std::string())},
+                 {"delay_ms", field("delay_ms", 0.0)},
                  {"num_agents", n},
                  {"t_start", round3(states.front().t_s)},
                  {"t_end", round3(states.back().t_s)},
