@@ -6,7 +6,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { Line2 } from 'three/examples/jsm/lines/Line2.js';
 import { LineGeometry } from 'three/examples/jsm/lines/LineGeometry.js';
 import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
-import { buildUi } from './ui.js';
+import { buildUi, EVENT_COLORS } from './ui.js';
 import { lastAtOrBefore, stateIndex } from './timeline.js';
 
 // The palette of the top views (viz::agentColor).
@@ -137,6 +137,15 @@ function main() {
     new THREE.MeshBasicMaterial({ color: 0xffd400, transparent: true, opacity: 0.35, depthWrite: false }));
   halo.visible = false;
   scene.add(halo);
+  // Around a collision or the closest approach (0.5 s either side) a segment joins the two drones.
+  const pairEvents = data.events.filter((e) => e.agents.length === 2);
+  const pairs = new THREE.LineSegments(new THREE.BufferGeometry(),
+    new THREE.LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }));
+  pairs.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6 * Math.max(1, pairEvents.length)), 3));
+  pairs.geometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(6 * Math.max(1, pairEvents.length)), 3));
+  pairs.frustumCulled = false;
+  pairs.renderOrder = 1;
+  scene.add(pairs);
 
   // Frame where the drones flew (obstacles further out are a zoom away).
   const flown = new THREE.Box3();
@@ -197,6 +206,21 @@ function main() {
         }
       }
     });
+    let shown = 0;
+    const position = pairs.geometry.getAttribute('position');
+    const colors = pairs.geometry.getAttribute('color');
+    for (const e of pairEvents) {
+      if (Math.abs(e.t - now) > 0.5) continue;
+      const c = new THREE.Color(EVENT_COLORS[e.kind] || '#444444');
+      e.agents.forEach((a, j) => {
+        position.setXYZ(2 * shown + j, ...drones[a].body.position.toArray());
+        colors.setXYZ(2 * shown + j, c.r, c.g, c.b);
+      });
+      ++shown;
+    }
+    position.needsUpdate = true;
+    colors.needsUpdate = true;
+    pairs.geometry.setDrawRange(0, 2 * shown);
     ui.showTime(now, k);
     halo.visible = selected >= 0;
     if (selected >= 0) {
