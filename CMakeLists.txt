@@ -111,8 +111,7 @@ file(GLOB SWARMPLAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_t
 add_executable(swarmplan_tests ${SWARMPLAN_TEST_SOURCES})
 target_link_libraries(swarmplan_tests PRIVATE swarmplan_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>"
-                           SWARMPLAN_NODE_EXECUTABLE="${SWARMPLAN_NODE}")
+                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>")
 add_dependencies(swarmplan_tests swarmplan)
 gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The viewer's tests (Node: headless Chromium via playwright-core, @mcap/core): each flies its own

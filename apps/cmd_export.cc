@@ -117,7 +117,8 @@ Command addExportCommand(CLI::App& app) {
     fs::remove(tmp);
     const runtime::ChildExit& e = *child.exit();
     if (e.exit_code != 0) {
-      throw std::runtime_error(fmt::format("{} {} failed: {}", node, script.string(), e.describe()));
+      throw std::runtime_error(
+          fmt::format("{} {} failed: {}", node, script.string(), e.describe()));
     }
     fmt::print("export: {} drones, {} obstacles -> {} ({:.1f} MB)\n",
                data["run"]["num_agents"].get<int>(), data["obstacles"].size(), out,

@@ -46,14 +46,13 @@ std::string writeRun(const std::string& name) {
   }
   {
     std::ofstream trajs(dir + "/trajectories.jsonl");
-    const traj::UniformBspline a(std::vector<Vec3>{Vec3(-2, 0, 1), Vec3(-1, 0, 1), Vec3(0, 0, 1),
-                                                   Vec3(1, 0, 1)},
-                                 0.0, 1.0);
+    const traj::UniformBspline a(
+        std::vector<Vec3>{Vec3(-2, 0, 1), Vec3(-1, 0, 1), Vec3(0, 0, 1), Vec3(1, 0, 1)}, 0.0, 1.0);
     trajs << traj::toJsonString(traj::TrajectoryMsg::fromBspline(
                  a, 0, 1, traj::TrajectoryMsg::Kind::kCommitted, 0.25, 0.25))
           << '\n';
-    trajs << traj::toJsonString(
-                 traj::TrajectoryMsg::fromBspline(a, 0, 2, traj::TrajectoryMsg::Kind::kNew, 0.1, 0.25))
+    trajs << traj::toJsonString(traj::TrajectoryMsg::fromBspline(
+                 a, 0, 2, traj::TrajectoryMsg::Kind::kNew, 0.1, 0.25))
           << '\n';
     trajs << traj::toJsonString(traj::TrajectoryMsg::fromBspline(
                  a, 1, 1, traj::TrajectoryMsg::Kind::kCommitted, 0.0, 0.25))
@@ -171,7 +170,8 @@ TEST(ReplayPage, NothingInTheDataOrScriptEndsItsElement) {
   const std::string html = viz::replayPageHtml(data, "var s = '</script><b>';");
   // Two script elements, each closed once; the name's "</script>" is escaped in data and title.
   std::size_t closes = 0;
-  for (std::size_t p = html.find("</script"); p != std::string::npos; p = html.find("</script", p + 1)) {
+  for (std::size_t p = html.find("</script"); p != std::string::npos;
+       p = html.find("</script", p + 1)) {
     ++closes;
   }
   EXPECT_EQ(closes, 2u);

@@ -90,7 +90,8 @@ struct AgentStats {
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
-  std::vector<AgentEvent> events;  ///< delay check failures, emergency stops, detours, in time order
+  /// Delay check failures, emergency stops and detours, in time order.
+  std::vector<AgentEvent> events;
 };
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };

@@ -26,7 +26,8 @@ nlohmann::json vec(const Vec3& v) { return {round3(v.x()), round3(v.y()), round3
 std::string requireFile(const std::string& dir, const std::string& name) {
   const std::string path = dir + "/" + name;
   if (!std::filesystem::is_regular_file(path)) {
-    throw UsageError(fmt::format("{}: missing (not a run directory of sim, launch or bench?)", path));
+    throw UsageError(
+        fmt::format("{}: missing (not a run directory of sim, launch or bench?)", path));
   }
   return path;
 }
@@ -84,9 +85,10 @@ Trajectories readTrajectories(const std::string& path, std::size_t agents, doubl
     if (std::isnan(out.radius[id])) out.radius[id] = msg.radius_m;
   }
   for (auto& list : out.per_agent) {
-    std::stable_sort(list.begin(), list.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-      return a["t"].get<double>() < b["t"].get<double>();
-    });
+    std::stable_sort(list.begin(), list.end(),
+                     [](const nlohmann::json& a, const nlohmann::json& b) {
+                       return a["t"].get<double>() < b["t"].get<double>();
+                     });
   }
   return out;
 }
@@ -137,11 +139,12 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
     }
   }
   if (ci >= 0) {
-    events.push_back(event(closest_t, "closest_approach", {ci, cj},
-                           fmt::format("closest approach: drones {} and {}, {:.3f} m apart "
-                                       "(radii sum {:.2f} m)",
-                                       ci, cj, closest, radius[static_cast<std::size_t>(ci)] +
-                                                            radius[static_cast<std::size_t>(cj)])));
+    events.push_back(event(
+        closest_t, "closest_approach", {ci, cj},
+        fmt::format("closest approach: drones {} and {}, {:.3f} m apart "
+                    "(radii sum {:.2f} m)",
+                    ci, cj, closest,
+                    radius[static_cast<std::size_t>(ci)] + radius[static_cast<std::size_t>(cj)])));
   }
 }
 
@@ -220,14 +223,16 @@ nlohmann::json loadReplayData(const std::string& run_dir, const ReplayOptions& o
   nlohmann::json events = nlohmann::json::array();
   nlohmann::json agents = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
-    nlohmann::json s = i < summary["agents"].size() ? summary["agents"][i] : nlohmann::json::object();
-    if (!s.is_object()) throw UsageError(fmt::format("{}: agents[{}] is not an object", summary_path, i));
+    nlohmann::json s =
+        i < summary["agents"].size() ? summary["agents"][i] : nlohmann::json::object();
+    if (!s.is_object())
+      throw UsageError(fmt::format("{}: agents[{}] is not an object", summary_path, i));
     if (s.contains("events") && s["events"].is_array()) {
       for (const auto& e : s["events"]) {
         if (!e.is_object() || !e.contains("t") || !e["t"].is_number() || !e.contains("kind") ||
             !e["kind"].is_string()) {
-          throw UsageError(fmt::format("{}: agents[{}].events: an entry without t or kind",
-                                       summary_path, i));
+          throw UsageError(
+              fmt::format("{}: agents[{}].events: an entry without t or kind", summary_path, i));
         }
         const std::string kind = e["kind"].get<std::string>();
         events.push_back(event(e["t"].get<double>(), kind, {static_cast<int>(i)},
@@ -260,9 +265,10 @@ nlohmann::json loadReplayData(const std::string& run_dir, const ReplayOptions& o
   data["trajectories"] = std::move(trajs.per_agent);
 
   addStateEvents(states, radius, world, events);
-  std::stable_sort(events.begin(), events.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a["t"].get<double>() < b["t"].get<double>();
-  });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const nlohmann::json& a, const nlohmann::json& b) {
+                     return a["t"].get<double>() < b["t"].get<double>();
+                   });
   data["events"] = std::move(events);
   return data;
 }

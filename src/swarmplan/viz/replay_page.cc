@@ -42,11 +42,20 @@ std::string escapeHtml(std::string_view text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out.push_back(c);
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out.push_back(c);
     }
   }
   return out;
@@ -56,9 +65,9 @@ std::string escapeHtml(std::string_view text) {
 
 std::string replayPageHtml(const nlohmann::json& data, std::string_view script_js) {
   const auto& run = data.at("run");
-  const std::string title = fmt::format("swarmplan replay: {} ({}, {} drones)",
-                                        run.value("scenario", "run"), run.value("mode", "?"),
-                                        run.value("num_agents", 0));
+  const std::string title =
+      fmt::format("swarmplan replay: {} ({}, {} drones)", run.value("scenario", "run"),
+                  run.value("mode", "?"), run.value("num_agents", 0));
   const std::string json =
       escapeJson(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   return fmt::format(
