@@ -72,7 +72,7 @@ swarmplan_module(comm DEPS common)
 swarmplan_module(frontend DEPS map)
 swarmplan_module(optim DEPS map traj LIBS NLopt::nlopt)
 swarmplan_module(analysis DEPS map)
-swarmplan_module(viz DEPS map LIBS PkgConfig::CAIRO)
+swarmplan_module(viz DEPS analysis map traj LIBS PkgConfig::CAIRO)
 swarmplan_module(planner DEPS frontend optim traj)
 swarmplan_module(swarm DEPS planner traj)
 swarmplan_module(sim DEPS analysis comm swarm traj)
@@ -109,6 +109,34 @@ add_executable(swarmplan ${SWARMPLAN_APP_SOURCES})
 target_compile_options(swarmplan PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(swarmplan PRIVATE swarmplan_all CLI11::CLI11)
 
+# --- viewer (swarmplan view / export) ---
+# viewer/build.mjs bundles viewer/src with three.js (npm packages pinned in viewer/package-lock.json,
+# installed by scripts/install-deps.sh) into one script and a C++ source embedding it, so the
+# page `swarmplan view` writes works from anywhere without the network. `export` runs
+# viewer/export_mcap.mjs from the source tree with this node.
+find_program(SWARMPLAN_NODE node REQUIRED)
+set(SWARMPLAN_VIEWER_DIR ${CMAKE_SOURCE_DIR}/viewer)
+if(NOT EXISTS ${SWARMPLAN_VIEWER_DIR}/node_modules/three)
+  message(FATAL_ERROR "viewer/node_modules is missing: run scripts/install-deps.sh (npm ci in viewer/)")
+endif()
+file(GLOB SWARMPLAN_VIEWER_SOURCES CONFIGURE_DEPENDS ${SWARMPLAN_VIEWER_DIR}/src/*.js)
+set(SWARMPLAN_REPLAY_SCRIPT_CC ${CMAKE_BINARY_DIR}/generated/replay_script.cc)
+add_custom_command(
+  OUTPUT ${SWARMPLAN_REPLAY_SCRIPT_CC}
+  COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/build.mjs ${CMAKE_BINARY_DIR}/generated/replay.js
+          ${SWARMPLAN_REPLAY_SCRIPT_CC}
+  DEPENDS ${SWARMPLAN_VIEWER_SOURCES} ${SWARMPLAN_VIEWER_DIR}/build.mjs
+          ${SWARMPLAN_VIEWER_DIR}/package-lock.json
+  COMMENT "Bundling the replay viewer (three.js) into replay_script.cc"
+  VERBATIM)
+target_sources(swarmplan PRIVATE ${SWARMPLAN_REPLAY_SCRIPT_CC})
+target_include_directories(swarmplan PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+# One literal of ~600 kB: longer than ISO C++'s minimum a compiler must accept, fine for GCC/Clang.
+set_source_files_properties(${SWARMPLAN_REPLAY_SCRIPT_CC} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+target_compile_definitions(swarmplan PRIVATE SWARMPLAN_VIEWER_DIR="${SWARMPLAN_VIEWER_DIR}"
+                           SWARMPLAN_NODE_EXECUTABLE="${SWARMPLAN_NODE}")
+# --- end viewer ---
+
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -121,6 +149,13 @@ target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE
                            SWARMPLAN_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(swarmplan_tests swarmplan)
 gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The viewer's tests (Node: headless Chromium via playwright-core, @mcap/core): each flies its own
+# short launch3 run with the CLI.
+add_test(NAME viewer.page COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/view_test.mjs
+         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_page)
+add_test(NAME viewer.export_mcap COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/mcap_test.mjs
+         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_mcap)
+set_tests_properties(viewer.page viewer.export_mcap PROPERTIES TIMEOUT 120)
 
 # The installed package, built and used by an outside project (examples/embed) as a user would.
 add_test(NAME Install.EmbedExampleBuildsAndRuns

@@ -5,6 +5,8 @@
 namespace swarmplan::setup {
 
 nlohmann::json toJson(const swarm::AgentStats& st) {
+  nlohmann::json events = nlohmann::json::array();  // stamped delay-check failures, brakes, ...
+  for (const auto& e : st.events) events.push_back({{"t", e.t_s}, {"kind", e.kind}});
   return {{"replans", st.replans},
           {"plan_failures", st.plan_failures},
           {"late_plans", st.late_plans},
@@ -21,7 +23,8 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
             {"p90", quantile(st.compute_ms, 0.9)},
             {"p99", quantile(st.compute_ms, 0.99)},
             {"count", st.compute_ms.size()}}},
-          {"last_plan_failure", st.last_failure}};
+          {"last_plan_failure", st.last_failure},
+          {"events", events}};
 }
 
 }  // namespace swarmplan::setup
