@@ -79,9 +79,10 @@ Command addPlanCommand(CLI::App& app) {
       opt.push_back(p.timing.optimize_ms);
       nlohmann::json cands = nlohmann::json::array();
       for (const auto& c : p.candidates) {
-        if (c.optimized) per_opt.push_back(c.optimize_ms);
-        cands.push_back({{"pruned_by_peers", c.pruned_by_peers},
-                         {"feasible", c.feasible},
+        if (c.optimized()) per_opt.push_back(c.optimize_ms);
+        cands.push_back({{"pruned_by_peers", c.prunedByPeers()},
+                         {"feasible", c.feasible()},
+                         {"verdict", planner::toString(c.verdict)},
                          {"cost", c.cost},
                          {"optimize_ms", c.optimize_ms},
                          {"note", c.note}});

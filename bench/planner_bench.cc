@@ -54,7 +54,7 @@ void BM_ReplanPaperTable1(benchmark::State& state) {
     planner::PlanResult res = planner.plan(r);
     cpu_ms.push_back(threadCpuMs() - t0);
     ok += res.ok() ? 1 : 0;
-    for (const auto& c : res.candidates) optimized += c.optimized ? 1 : 0;
+    for (const auto& c : res.candidates) optimized += c.optimized() ? 1 : 0;
     benchmark::DoNotOptimize(res);
   }
   const auto n = static_cast<double>(cpu_ms.size());

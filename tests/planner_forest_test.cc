@@ -60,7 +60,8 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
   EXPECT_LT(r.trajectory.acceleration(te).norm(), 1e-9);
   EXPECT_LT((r.trajectory.position(2.0) - req.start.pos_m).norm(), 1e-9);
   for (const auto& c : r.candidates) {
-    if (c.feasible) EXPECT_LE(r.candidates[static_cast<std::size_t>(r.chosen)].cost, c.cost + 1e-9);
+    if (c.feasible())
+      EXPECT_LE(r.candidates[static_cast<std::size_t>(r.chosen)].cost, c.cost + 1e-9);
   }
 }
 

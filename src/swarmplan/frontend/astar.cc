@@ -148,6 +148,98 @@ struct OpenGreater {
   }
 };
 
+/// The explored part of the grid: nodes with their parents, the goal's node if reached.
+struct SearchTree {
+  std::vector<NodeRecord> nodes;
+  int goal_node = -1;
+  int expansions = 0;
+  bool expansion_limit = false;  ///< stopped by max_expansions before reaching the goal
+};
+
+/// Weighted A* over the 26-connected free voxels from s_idx to g_idx (octile heuristic, no
+/// corner cutting).
+SearchTree expandSearch(const map::OccupancyGrid& grid, const Vec3i& s_idx, const Vec3i& g_idx,
+                        const AStarOptions& options) {
+  const double w = options.heuristic_weight;
+  SearchTree t;
+  std::vector<NodeRecord>& nodes = t.nodes;
+  const std::size_t reserve = static_cast<std::size_t>(std::min(options.max_expansions, 1 << 16));
+  NodeIndex index_of(grid.voxelCount(), options.max_dense_voxels, reserve);
+  nodes.reserve(reserve);
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenGreater> open;
+  const std::vector<Move> moves = makeMoves();
+
+  nodes.push_back({s_idx, 0.0, -1, false});
+  index_of.tryEmplace(grid.linear(s_idx), 0);
+  open.push({w * octile(s_idx, g_idx), 0.0, 0});
+
+  while (!open.empty()) {
+    const OpenEntry top = open.top();
+    open.pop();
+    NodeRecord& cur = nodes[top.node];
+    if (cur.closed || top.g > cur.g) continue;
+    cur.closed = true;
+    if (cur.idx == g_idx) {
+      t.goal_node = top.node;
+      break;
+    }
+    if (t.expansions >= options.max_expansions) {
+      t.expansion_limit = true;
+      break;
+    }
+    ++t.expansions;
+    const Vec3i cidx = cur.idx;
+    const double cg = cur.g;  // `cur` may dangle once nodes grows
+    // Occupancy of the 3x3x3 neighbourhood as a bit mask, read once per expansion.
+    std::uint32_t occupied_mask = 0;
+    for (int c = 0; c < 27; ++c) {
+      const Vec3i n = cidx + Vec3i(c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1);
+      if (grid.occupied(n)) occupied_mask |= 1u << c;
+    }
+    for (const Move& move : moves) {
+      // No corner cutting: every voxel of the block spanned by the move must be free.
+      if ((occupied_mask & move.required_free) != 0) continue;
+      const Vec3i n = cidx + move.delta;
+      const double ng = cg + move.cost;
+      const auto [node, inserted] =
+          index_of.tryEmplace(grid.linear(n), static_cast<int>(nodes.size()));
+      if (inserted) {
+        nodes.push_back({n, ng, top.node, false});
+      } else {
+        NodeRecord& rec = nodes[node];
+        if (rec.closed || ng >= rec.g) continue;
+        rec.g = ng;
+        rec.parent = top.node;
+      }
+      open.push({ng + w * octile(n, g_idx), ng, node});
+    }
+  }
+  return t;
+}
+
+/// The voxel path from the tree's root to its goal node, with the exact end points, optionally
+/// shortcut by visibility.
+Path tracePath(const SearchTree& t, const map::OccupancyGrid& grid, const Vec3& start_point,
+               const Vec3& goal_point, bool simplify) {
+  std::vector<Vec3i> voxels;
+  for (int n = t.goal_node; n >= 0; n = t.nodes[n].parent) voxels.push_back(t.nodes[n].idx);
+  std::reverse(voxels.begin(), voxels.end());
+  Path path;
+  path.reserve(voxels.size());
+  path.push_back(start_point);
+  for (std::size_t i = 1; i + 1 < voxels.size(); ++i) path.push_back(grid.toCenter(voxels[i]));
+  path.push_back(goal_point);
+  if (simplify) {
+    const VisibilityChecker vis(grid);
+    ShortcutOptions sc;
+    sc.push_clearance_m = 0.0;
+    sc.step_m = 1e9;  // candidates are the voxel centres themselves
+    sc.max_points = 0;
+    path = shortcutPath(path, vis, nullptr, sc);
+  }
+  return path;
+}
+
 }  // namespace
 
 AStar::AStar(AStarOptions options) : options_(options) {
@@ -204,86 +296,20 @@ AStarResult AStar::search(const Vec3& start, const Vec3& goal,
     return r;
   }
 
-  const double res = grid.resolution();
-  const double w = options_.heuristic_weight;
-  std::vector<NodeRecord> nodes;
-  const std::size_t reserve = static_cast<std::size_t>(std::min(options_.max_expansions, 1 << 16));
-  NodeIndex index_of(grid.voxelCount(), options_.max_dense_voxels, reserve);
-  nodes.reserve(reserve);
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenGreater> open;
-  const std::vector<Move> moves = makeMoves();
-
-  nodes.push_back({s_idx, 0.0, -1, false});
-  index_of.tryEmplace(grid.linear(s_idx), 0);
-  open.push({w * octile(s_idx, g_idx), 0.0, 0});
-
-  int goal_node = -1;
-  while (!open.empty()) {
-    const OpenEntry top = open.top();
-    open.pop();
-    NodeRecord& cur = nodes[top.node];
-    if (cur.closed || top.g > cur.g) continue;
-    cur.closed = true;
-    if (cur.idx == g_idx) {
-      goal_node = top.node;
-      break;
-    }
-    if (r.expansions >= options_.max_expansions) {
-      r.status = AStarStatus::kExpansionLimit;
-      r.reason = fmt::format("expansion limit {} reached", options_.max_expansions);
-      return r;
-    }
-    ++r.expansions;
-    const Vec3i cidx = cur.idx;
-    const double cg = cur.g;  // `cur` may dangle once nodes grows
-    // Occupancy of the 3x3x3 neighbourhood as a bit mask, read once per expansion.
-    std::uint32_t occupied_mask = 0;
-    for (int c = 0; c < 27; ++c) {
-      const Vec3i n = cidx + Vec3i(c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1);
-      if (grid.occupied(n)) occupied_mask |= 1u << c;
-    }
-    for (const Move& move : moves) {
-      // No corner cutting: every voxel of the block spanned by the move must be free.
-      if ((occupied_mask & move.required_free) != 0) continue;
-      const Vec3i n = cidx + move.delta;
-      const double ng = cg + move.cost;
-      const auto [node, inserted] =
-          index_of.tryEmplace(grid.linear(n), static_cast<int>(nodes.size()));
-      if (inserted) {
-        nodes.push_back({n, ng, top.node, false});
-      } else {
-        NodeRecord& rec = nodes[node];
-        if (rec.closed || ng >= rec.g) continue;
-        rec.g = ng;
-        rec.parent = top.node;
-      }
-      open.push({ng + w * octile(n, g_idx), ng, node});
-    }
+  const SearchTree tree = expandSearch(grid, s_idx, g_idx, options_);
+  r.expansions = tree.expansions;
+  if (tree.expansion_limit) {
+    r.status = AStarStatus::kExpansionLimit;
+    r.reason = fmt::format("expansion limit {} reached", options_.max_expansions);
+    return r;
   }
-  if (goal_node < 0) {
+  if (tree.goal_node < 0) {
     r.status = AStarStatus::kNoPath;
     r.reason = fmt::format("goal unreachable from start ({} voxels expanded)", r.expansions);
     return r;
   }
-
-  std::vector<Vec3i> voxels;
-  for (int n = goal_node; n >= 0; n = nodes[n].parent) voxels.push_back(nodes[n].idx);
-  std::reverse(voxels.begin(), voxels.end());
-  r.grid_cost_m = nodes[goal_node].g * res;
-  Path path;
-  path.reserve(voxels.size());
-  path.push_back(start_point);
-  for (std::size_t i = 1; i + 1 < voxels.size(); ++i) path.push_back(grid.toCenter(voxels[i]));
-  path.push_back(goal_point);
-  if (options_.simplify) {
-    const VisibilityChecker vis(grid);
-    ShortcutOptions sc;
-    sc.push_clearance_m = 0.0;
-    sc.step_m = 1e9;  // candidates are the voxel centres themselves
-    sc.max_points = 0;
-    path = shortcutPath(path, vis, nullptr, sc);
-  }
-  r.path = std::move(path);
+  r.grid_cost_m = tree.nodes[tree.goal_node].g * grid.resolution();
+  r.path = tracePath(tree, grid, start_point, goal_point, options_.simplify);
   r.status = AStarStatus::kSuccess;
   r.reason = fmt::format("{} waypoints, {} expansions", r.path.size(), r.expansions);
   return r;

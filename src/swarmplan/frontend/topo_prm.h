@@ -10,7 +10,9 @@
 // start->goal paths by a capped DFS (neighbours nearest the goal first). (4) Keep the
 // max_short_paths with fewest nodes, plus the straight line when start sees goal; shortcut
 // each; drop UVD-equivalent ones (the shorter survives); return up to max_paths, shortest first,
-// no longer than max_length_ratio times the shortest.
+// no longer than max_length_ratio times the shortest. Each step is a stage of topo_stages.h that
+// takes and returns values: sampleRoadmap (1), pruneDeadEnds (2), enumeratePaths (3),
+// keepFewestNodes, shortenAndFilter and selectK (4).
 //
 // The search is clock-free and deterministic for a given Rng state: its work is bounded by
 // max_samples / max_idle_samples (sampling), max_dfs_expansions / max_raw_paths (enumeration)

@@ -1,7 +1,9 @@
 // The request and the answer of one replan of one drone (Planner::plan).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,17 +33,39 @@ struct PlanRequest {
   std::uint64_t seed = 1;                   ///< front-end sampling seed of this replan
 };
 
+/// What happened to one topological candidate, one class per way it can end (the typed reason;
+/// CandidateOutcome::note holds the human explanation with the numbers).
+enum class CandidateVerdict {
+  kFeasible,               ///< optimized and passed every CHECK
+  kPrunedByPeers,          ///< dropped by Algorithm 1 (Pure) before optimization
+  kSkippedEnoughFeasible,  ///< not optimized: stop_after_feasible shorter candidates are feasible
+  kSkippedBudget,          ///< not optimized: the replan's evaluation budget is spent
+  kPathTooShort,           ///< too few control points to optimize (never reached the optimizer)
+  kOptimizerFailed,        ///< the optimizer returned no trajectory to CHECK
+  kLimits,                 ///< CHECK: v or a above the limits (+ tolerance)
+  kObstacle,               ///< CHECK: obstacle clearance below the required one
+  kPeer,                   ///< CHECK: closer to a peer than r_i + r_k + margin
+};
+inline constexpr std::size_t kVerdictCount = 9;
+static_assert(static_cast<std::size_t>(CandidateVerdict::kPeer) + 1 == kVerdictCount);
+const char* toString(CandidateVerdict verdict);
+
 /// What happened to one topological candidate.
 struct CandidateOutcome {
-  Path path;                     ///< the front-end path
-  bool pruned_by_peers = false;  ///< dropped by Algorithm 1 (Pure)
-  bool optimized = false;
-  bool feasible = false;  ///< within v_max/a_max (+5%) and clearances after optimization
-  double cost = 0.0;      ///< final J (eq. 5)
-  std::string note;       ///< optimizer status / why it was rejected
+  Path path;  ///< the front-end path
+  /// Why it ended as it did; a default-constructed outcome counts as an optimizer failure.
+  CandidateVerdict verdict = CandidateVerdict::kOptimizerFailed;
+  double cost = 0.0;  ///< final J (eq. 5)
+  std::string note;   ///< optimizer status / why it was rejected, with the numbers
   double optimize_ms = 0.0;
   int evaluations = 0;  ///< optimizer evaluations, summed over the slower retries
   traj::UniformBspline trajectory;
+  /// Within v_max/a_max (+5%) and clearances after optimization.
+  [[nodiscard]] bool feasible() const { return verdict == CandidateVerdict::kFeasible; }
+  /// Dropped by Algorithm 1 (Pure).
+  [[nodiscard]] bool prunedByPeers() const { return verdict == CandidateVerdict::kPrunedByPeers; }
+  /// The optimizer ran on it (whatever came out).
+  [[nodiscard]] bool optimized() const;
 };
 
 /// Wall-clock breakdown, filled only when the planner is given a clock (it has none of its own).
@@ -64,6 +88,19 @@ struct PlanResult {
   PlanTiming timing;
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }
 };
+
+/// The status of a replan none of whose candidates was chosen, from the candidates' verdicts: a
+/// peer CHECK failure wins over an obstacle CHECK failure, which wins over everything else
+/// (kOptimizationFailed). kFeasible verdicts are ignored (a feasible candidate that was not
+/// chosen, e.g. one with a NaN cost, does not make the replan a success).
+PlanStatus failureStatus(std::span<const CandidateVerdict> verdicts);
+/// The status of a replan whose front end produced these candidates: kSuccess when one is
+/// feasible, failureStatus otherwise.
+PlanStatus planStatus(std::span<const CandidateVerdict> verdicts);
+/// The verdicts of the candidates, in order.
+std::vector<CandidateVerdict> verdicts(const PlanResult& result);
+/// Candidates per verdict class, indexed by static_cast<std::size_t>(verdict).
+std::array<int, kVerdictCount> verdictCounts(const PlanResult& result);
 
 /// Anything that plans one drone's next trajectory (the real Planner, or a test double).
 class TrajectoryPlanner {

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "swarmplan/frontend/astar.h"
 #include "swarmplan/frontend/topo_prm.h"
@@ -71,14 +74,71 @@ class Planner final : public TrajectoryPlanner {
   [[nodiscard]] const PlannerOptions& options() const { return options_; }
 
  private:
+  /// The local goal after clampLocalGoal, with the direction the fallbacks step back along.
+  struct LocalGoal {
+    Vec3 goal;        ///< free (not in the inflated grid) unless the field says it is reachable
+    Vec3 back;        ///< start - (requested goal clamped to the map)
+    double back_len;  ///< |back|
+  };
+  /// What the front end hands on: candidate paths (shortest first) or why there are none.
+  struct FrontEnd {
+    std::vector<Path> paths;
+    Vec3 local_goal;  ///< where the paths end (A* may have stepped it back)
+    bool used_astar = false;
+    int topo_paths = 0;  ///< paths Topo-PRM returned (0 also when it did not run)
+    PlanStatus failure = PlanStatus::kSuccess;  ///< != kSuccess when paths is empty
+    std::string reason;
+  };
+  /// The A* fallback's answer and the goal it reached (the local goal when it failed).
+  struct AStarFallback {
+    frontend::AStarResult result;
+    Vec3 goal;
+  };
+  /// What a CHECK adds to a candidate.
+  struct CheckVerdict {
+    CandidateVerdict verdict = CandidateVerdict::kFeasible;
+    std::string note;  ///< "; CHECK: ..." on a failure, empty otherwise
+  };
+
   [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
-  /// Algorithm 1: does `path`, flown at the nominal speed from the request start, collide with
-  /// any peer trajectory?
+
+  // The stages of plan(), in order.
+  /// Clamps the requested goal to the map and slides it back towards the start out of the
+  /// inflated obstacles; nullopt when no free goal is left.
+  [[nodiscard]] std::optional<LocalGoal> clampLocalGoal(const PlanRequest& request) const;
+  /// Topo-PRM, falling back to A* (towards goals stepped back to the start) and to the straight
+  /// line (start inside the inflation margin only).
+  [[nodiscard]] FrontEnd runFrontEnd(const PlanRequest& request, const LocalGoal& goal) const;
+  /// A* towards the goal, then towards goals stepped back along `back` (goal in a pocket).
+  [[nodiscard]] AStarFallback astarFallback(const Vec3& start, const LocalGoal& goal) const;
+  /// Algorithm 1 ("Pure"): which paths collide with a peer at the nominal speed (never all).
+  [[nodiscard]] std::vector<bool> prunePaths(const std::vector<Path>& paths,
+                                             const PlanRequest& request) const;
+  /// The back end, shortest path first: skipped (enough feasible / budget spent), pruned, or
+  /// optimized and CHECKed; one outcome per path, in order.
+  [[nodiscard]] std::vector<CandidateOutcome> optimizeCandidates(std::vector<Path> paths,
+                                                                 const std::vector<bool>& pruned,
+                                                                 const PlanRequest& request) const;
+  /// Lowest feasible cost (the first of equal ones); -1 when none is feasible.
+  [[nodiscard]] static int chooseResult(const std::vector<CandidateOutcome>& candidates);
+
+  // Helpers of the stages.
+  /// Algorithm 1 for one path: does it, flown at the nominal speed from the request start,
+  /// collide with any peer trajectory?
   [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
-  /// Optimizes one candidate, re-timing it slower while it is infeasible and evaluations of the
-  /// replan's budget remain (the first attempt always runs).
-  CandidateOutcome optimizeCandidate(const Path& path, const PlanRequest& request,
+  /// Optimizes one candidate (optimizeWithRetries) and CHECKs the result: the verdict.
+  CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request,
                                      int evaluation_budget) const;
+  /// Minimizes J (eq. 5-7) from the path's initial spline, re-timing it slower while it is
+  /// infeasible and evaluations of the replan's budget remain (the first attempt always runs).
+  /// Verdict kPathTooShort when the optimizer never ran, kOptimizerFailed (to be CHECKed)
+  /// otherwise; the path is not copied into the outcome.
+  [[nodiscard]] CandidateOutcome optimizeWithRetries(const Path& path, const PlanRequest& request,
+                                                     int evaluation_budget) const;
+  /// CHECK of an optimized trajectory: limits, obstacle clearance, peer distance (first failure
+  /// wins).
+  [[nodiscard]] CheckVerdict check(const traj::UniformBspline& trajectory,
+                                   const PlanRequest& request) const;
 
   PlannerOptions options_;
   const map::OccupancyGrid* inflated_;

@@ -1,0 +1,98 @@
+#include "swarmplan/planner/plan_types.h"
+
+#include <algorithm>
+
+namespace swarmplan::planner {
+
+const char* toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess:
+      return "success";
+    case PlanStatus::kStartInCollision:
+      return "start in collision";
+    case PlanStatus::kGoalUnreachable:
+      return "goal unreachable";
+    case PlanStatus::kNoPath:
+      return "no path";
+    case PlanStatus::kOptimizationFailed:
+      return "optimization failed";
+    case PlanStatus::kCollidesWithObstacle:
+      return "collides with obstacle";
+    case PlanStatus::kCollidesWithPeer:
+      return "collides with peer";
+    case PlanStatus::kInvalidRequest:
+      return "invalid request";
+  }
+  return "unknown";
+}
+
+const char* toString(CandidateVerdict verdict) {
+  switch (verdict) {
+    case CandidateVerdict::kFeasible:
+      return "feasible";
+    case CandidateVerdict::kPrunedByPeers:
+      return "pruned by peers";
+    case CandidateVerdict::kSkippedEnoughFeasible:
+      return "skipped: enough feasible";
+    case CandidateVerdict::kSkippedBudget:
+      return "skipped: budget";
+    case CandidateVerdict::kPathTooShort:
+      return "path too short";
+    case CandidateVerdict::kOptimizerFailed:
+      return "optimizer failed";
+    case CandidateVerdict::kLimits:
+      return "CHECK limits";
+    case CandidateVerdict::kObstacle:
+      return "CHECK obstacle";
+    case CandidateVerdict::kPeer:
+      return "CHECK peer";
+  }
+  return "unknown";
+}
+
+bool CandidateOutcome::optimized() const {
+  switch (verdict) {
+    case CandidateVerdict::kPrunedByPeers:
+    case CandidateVerdict::kSkippedEnoughFeasible:
+    case CandidateVerdict::kSkippedBudget:
+    case CandidateVerdict::kPathTooShort:
+      return false;
+    case CandidateVerdict::kFeasible:
+    case CandidateVerdict::kOptimizerFailed:
+    case CandidateVerdict::kLimits:
+    case CandidateVerdict::kObstacle:
+    case CandidateVerdict::kPeer:
+      return true;
+  }
+  return false;
+}
+
+PlanStatus failureStatus(std::span<const CandidateVerdict> verdicts) {
+  const auto any = [&](CandidateVerdict v) {
+    return std::find(verdicts.begin(), verdicts.end(), v) != verdicts.end();
+  };
+  if (any(CandidateVerdict::kPeer)) return PlanStatus::kCollidesWithPeer;
+  if (any(CandidateVerdict::kObstacle)) return PlanStatus::kCollidesWithObstacle;
+  return PlanStatus::kOptimizationFailed;
+}
+
+PlanStatus planStatus(std::span<const CandidateVerdict> verdicts) {
+  const bool feasible =
+      std::find(verdicts.begin(), verdicts.end(), CandidateVerdict::kFeasible) != verdicts.end();
+  return feasible ? PlanStatus::kSuccess : failureStatus(verdicts);
+}
+
+std::vector<CandidateVerdict> verdicts(const PlanResult& result) {
+  std::vector<CandidateVerdict> v;
+  v.reserve(result.candidates.size());
+  for (const CandidateOutcome& c : result.candidates) v.push_back(c.verdict);
+  return v;
+}
+
+std::array<int, kVerdictCount> verdictCounts(const PlanResult& result) {
+  std::array<int, kVerdictCount> counts{};
+  for (const CandidateOutcome& c : result.candidates) ++counts[static_cast<std::size_t>(c.verdict)];
+  return counts;
+}
+
+}  // namespace swarmplan::planner

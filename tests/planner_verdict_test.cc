@@ -1,0 +1,187 @@
+// Typed candidate verdicts (plan_types.h): the PlanStatus derived from them, the per-class
+// counts, and the verdicts Planner::plan gives in small scenes (CHECK against a peer, Algorithm 1).
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "frontend_test_util.h"
+#include "swarmplan/planner/planner.h"
+
+namespace swarmplan::planner {
+namespace {
+
+using V = CandidateVerdict;
+
+constexpr V kAll[] = {V::kFeasible,      V::kPrunedByPeers, V::kSkippedEnoughFeasible,
+                      V::kSkippedBudget, V::kPathTooShort,  V::kOptimizerFailed,
+                      V::kLimits,        V::kObstacle,      V::kPeer};
+static_assert(std::size(kAll) == kVerdictCount);
+
+TEST(PlanVerdict, EveryVerdictHasItsOwnName) {
+  std::set<std::string> names;
+  for (const V v : kAll) {
+    const std::string name = toString(v);
+    EXPECT_NE(name, "unknown");
+    names.insert(name);
+  }
+  EXPECT_EQ(names.size(), kVerdictCount);
+}
+
+TEST(PlanVerdict, OnlyOptimizedVerdictsCountAsOptimized) {
+  const std::set<V> optimized = {V::kFeasible, V::kOptimizerFailed, V::kLimits, V::kObstacle,
+                                 V::kPeer};
+  for (const V v : kAll) {
+    CandidateOutcome c;
+    c.verdict = v;
+    EXPECT_EQ(c.optimized(), optimized.count(v) == 1) << toString(v);
+    EXPECT_EQ(c.feasible(), v == V::kFeasible) << toString(v);
+    EXPECT_EQ(c.prunedByPeers(), v == V::kPrunedByPeers) << toString(v);
+  }
+}
+
+TEST(PlanVerdict, StatusOfEachClassAlone) {
+  for (const V v : kAll) {
+    const std::vector<V> one = {v};
+    const PlanStatus expected = v == V::kFeasible   ? PlanStatus::kSuccess
+                                : v == V::kPeer     ? PlanStatus::kCollidesWithPeer
+                                : v == V::kObstacle ? PlanStatus::kCollidesWithObstacle
+                                                    : PlanStatus::kOptimizationFailed;
+    EXPECT_EQ(planStatus(one), expected) << toString(v);
+    // Without a chosen candidate a feasible verdict does not count.
+    EXPECT_EQ(failureStatus(one), v == V::kFeasible ? PlanStatus::kOptimizationFailed : expected)
+        << toString(v);
+  }
+  EXPECT_EQ(planStatus({}), PlanStatus::kOptimizationFailed);
+  EXPECT_EQ(failureStatus({}), PlanStatus::kOptimizationFailed);
+}
+
+TEST(PlanVerdict, PeerBeatsObstacleBeatsTheRestAndFeasibleBeatsAll) {
+  const std::vector<V> rest = {V::kPrunedByPeers, V::kSkippedEnoughFeasible, V::kSkippedBudget,
+                               V::kPathTooShort,  V::kOptimizerFailed,       V::kLimits};
+  EXPECT_EQ(failureStatus(rest), PlanStatus::kOptimizationFailed);
+  std::vector<V> with_obstacle = rest;
+  with_obstacle.insert(with_obstacle.begin() + 2, V::kObstacle);
+  EXPECT_EQ(failureStatus(with_obstacle), PlanStatus::kCollidesWithObstacle);
+  std::vector<V> with_peer = with_obstacle;
+  with_peer.push_back(V::kPeer);
+  EXPECT_EQ(failureStatus(with_peer), PlanStatus::kCollidesWithPeer);
+  EXPECT_EQ(planStatus(with_peer), PlanStatus::kCollidesWithPeer);
+  with_peer.push_back(V::kFeasible);
+  EXPECT_EQ(planStatus(with_peer), PlanStatus::kSuccess);
+  EXPECT_EQ(failureStatus(with_peer), PlanStatus::kCollidesWithPeer);
+}
+
+TEST(PlanVerdict, CountsByClass) {
+  PlanResult r;
+  for (const V v : {V::kPeer, V::kFeasible, V::kPeer, V::kSkippedBudget, V::kPeer, V::kLimits}) {
+    r.candidates.emplace_back();
+    r.candidates.back().verdict = v;
+  }
+  const auto counts = verdictCounts(r);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kPeer)], 3);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kFeasible)], 1);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kSkippedBudget)], 1);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kLimits)], 1);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kObstacle)], 0);
+  int total = 0;
+  for (const int n : counts) total += n;
+  EXPECT_EQ(total, 6);
+  EXPECT_EQ(verdictCounts(PlanResult{}), (std::array<int, kVerdictCount>{}));
+  EXPECT_EQ(verdicts(r).size(), 6u);
+  EXPECT_EQ(verdicts(r)[3], V::kSkippedBudget);
+}
+
+// ---- Verdicts of Planner::plan in small scenes. ----
+
+using frontend::testing::TestWorld;
+
+/// A peer flying from `from` to `to` in `duration_s`, from t = 0, at rest at its ends.
+traj::PeerTrajectory movingPeer(const Vec3& from, const Vec3& to, double duration_s) {
+  traj::PathFitOptions fit;
+  fit.nominal_speed_mps = (to - from).norm() / duration_s;
+  fit.knot_span_s = 0.15;
+  traj::KinematicState s;
+  s.pos_m = from;
+  traj::PeerTrajectory p;
+  p.traj = traj::pathToBspline({from, to}, s, 0.0, fit);
+  p.agent_id = 1;
+  return p;
+}
+
+PlannerOptions sceneOptions() {
+  PlannerOptions o;
+  o.optimizer.cost.v_max_mps = 2.0;
+  o.optimizer.cost.a_max_mps2 = 3.0;
+  return o;
+}
+
+PlanRequest straightRequest(const Vec3& start, const Vec3& goal) {
+  PlanRequest req;
+  req.start.pos_m = start;
+  req.local_goal = goal;
+  req.seed = 3;
+  return req;
+}
+
+TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
+  // Open space; a peer flies head-on along the same line. With J_w off the optimizer keeps the
+  // line, so the CHECK (not the optimizer) has to catch the peer.
+  const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
+  PlannerOptions o = sceneOptions();
+  o.optimizer.cost.lambda_swarm = 0.0;
+  Planner planner(o, &w.inflated, &w.field);
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
+  req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
+  const PlanResult r = planner.plan(req);
+  EXPECT_EQ(r.status, PlanStatus::kCollidesWithPeer) << r.reason;
+  EXPECT_LT(r.chosen, 0);
+  ASSERT_FALSE(r.candidates.empty());
+  const auto counts = verdictCounts(r);
+  EXPECT_GE(counts[static_cast<std::size_t>(V::kPeer)], 1);
+  EXPECT_EQ(counts[static_cast<std::size_t>(V::kFeasible)], 0);
+  for (const CandidateOutcome& c : r.candidates) {
+    if (c.verdict == V::kPeer) {
+      EXPECT_TRUE(c.optimized());
+      EXPECT_NE(c.note.find("CHECK: peer"), std::string::npos) << c.note;
+    }
+  }
+  EXPECT_EQ(r.status, failureStatus(verdicts(r)));
+
+  // The same scene with the peer out of the way: feasible, success.
+  req.peers = {movingPeer(Vec3(6, 3, 1), Vec3(0, 3, 1), 4.0)};
+  const PlanResult ok = planner.plan(req);
+  ASSERT_TRUE(ok.ok()) << ok.reason;
+  EXPECT_EQ(ok.candidates[static_cast<std::size_t>(ok.chosen)].verdict, V::kFeasible);
+  EXPECT_EQ(planStatus(verdicts(ok)), PlanStatus::kSuccess);
+}
+
+TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {
+  // One box between start and goal: a path on either side. A peer parked beside the box on the
+  // left (y > 0) blocks that side at the nominal speed; the right side stays.
+  const TestWorld w({Vec3(-5, -5, 0), Vec3(5, 5, 2)}, 0.1,
+                    {frontend::testing::box(Vec3(-0.5, -1, 0), Vec3(0.5, 1, 2))});
+  PlannerOptions o = sceneOptions();
+  o.stop_after_feasible = 0;  // optimize every survivor, so none is skipped
+  Planner planner(o, &w.inflated, &w.field);
+  PlanRequest req = straightRequest(Vec3(-3, 0, 1), Vec3(3, 0, 1));
+  req.peers.push_back(movingPeer(Vec3(0, 1.6, 1), Vec3(0, 1.7, 1), 30.0));
+  const PlanResult r = planner.plan(req);
+  ASSERT_GE(r.candidates.size(), 2u) << r.reason;
+  const auto counts = verdictCounts(r);
+  EXPECT_GE(counts[static_cast<std::size_t>(V::kPrunedByPeers)], 1) << r.reason;
+  for (const CandidateOutcome& c : r.candidates) {
+    if (!c.prunedByPeers()) continue;
+    EXPECT_FALSE(c.optimized());
+    EXPECT_NE(c.note.find("Algorithm 1"), std::string::npos);
+    double max_y = -1e9;
+    for (const Vec3& p : c.path) max_y = std::max(max_y, p.y());
+    EXPECT_GT(max_y, 0.5);  // the left detour
+  }
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_FALSE(r.candidates[static_cast<std::size_t>(r.chosen)].prunedByPeers());
+}
+
+}  // namespace
+}  // namespace swarmplan::planner
