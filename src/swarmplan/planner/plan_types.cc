@@ -1,3 +1,4 @@
+// Names of the statuses and verdicts, and the PlanStatus derived from the verdicts.
 #include "swarmplan/planner/plan_types.h"
 
 #include <algorithm>

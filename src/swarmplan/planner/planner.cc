@@ -1,45 +1,26 @@
+// Planner::plan (planner.h) as its stages, and the first ones: the local goal, the front end
+// (Topo-PRM, A* fallback) and Algorithm 1. The back end is in planner_back_end.cc.
 #include "swarmplan/planner/planner.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/frontend/path_utils.h"
-#include "swarmplan/optim/trajectory_checks.h"
-#include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::planner {
-
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool finiteRequest(const PlanRequest& req) {
   return req.start.pos_m.allFinite() && req.start.vel_mps.allFinite() &&
          req.start.acc_mps2.allFinite() && req.local_goal.allFinite() &&
          std::isfinite(req.start_time_s);
-}
-
-/// A candidate the back end did not optimize (skipped or pruned), with its explanation.
-CandidateOutcome notOptimized(Path path, CandidateVerdict verdict, int feasible, int evaluations) {
-  CandidateOutcome c;
-  c.path = std::move(path);
-  c.verdict = verdict;
-  switch (verdict) {
-    case CandidateVerdict::kSkippedEnoughFeasible:
-      c.note = fmt::format("skipped: {} shorter candidates are feasible", feasible);
-      break;
-    case CandidateVerdict::kSkippedBudget:
-      c.note = fmt::format("skipped: evaluation budget spent ({} evals)", evaluations);
-      break;
-    default:
-      c.note = "pruned by Algorithm 1 (collides with a peer at nominal speed)";
-      break;
-  }
-  return c;
 }
 
 /// The notes of every candidate, " | "-separated: the reason of a failed replan.
@@ -209,138 +190,6 @@ bool Planner::collidesWithPeers(const Path& path, const PlanRequest& req) const 
     }
   }
   return false;
-}
-
-std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> paths,
-                                                          const std::vector<bool>& pruned,
-                                                          const PlanRequest& req) const {
-  // Back end: one optimization per surviving candidate, shortest first, until
-  // stop_after_feasible are feasible or the evaluation budget is spent.
-  std::vector<CandidateOutcome> out;
-  out.reserve(paths.size());
-  int feasible = 0, evaluations = 0;
-  for (std::size_t i = 0; i < paths.size(); ++i) {
-    const bool enough =
-        options_.stop_after_feasible > 0 && feasible >= options_.stop_after_feasible;
-    const bool spent =
-        options_.max_evaluations_per_plan > 0 && evaluations >= options_.max_evaluations_per_plan;
-    if (enough || spent || pruned[i]) {
-      const CandidateVerdict v = enough  ? CandidateVerdict::kSkippedEnoughFeasible
-                                 : spent ? CandidateVerdict::kSkippedBudget
-                                         : CandidateVerdict::kPrunedByPeers;
-      out.push_back(notOptimized(std::move(paths[i]), v, feasible, evaluations));
-      continue;
-    }
-    const int budget = options_.max_evaluations_per_plan > 0
-                           ? options_.max_evaluations_per_plan - evaluations
-                           : std::numeric_limits<int>::max();
-    CandidateOutcome c = optimizeCandidate(std::move(paths[i]), req, budget);
-    evaluations += c.evaluations;
-    if (c.feasible()) ++feasible;
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
-int Planner::chooseResult(const std::vector<CandidateOutcome>& candidates) {
-  double best = kInf;
-  int chosen = -1;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (candidates[i].feasible() && candidates[i].cost < best) {
-      best = candidates[i].cost;
-      chosen = static_cast<int>(i);
-    }
-  }
-  return chosen;
-}
-
-CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
-                                            int evaluation_budget) const {
-  const double t_begin = now();
-  CandidateOutcome c = optimizeWithRetries(path, req, evaluation_budget);
-  c.path = std::move(path);
-  if (c.verdict == CandidateVerdict::kOptimizerFailed && !c.trajectory.empty()) {
-    CheckVerdict checked = check(c.trajectory, req);
-    c.verdict = checked.verdict;
-    c.note += checked.note;
-  }
-  c.optimize_ms = (now() - t_begin) * 1e3;
-  return c;
-}
-
-CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanRequest& req,
-                                              int evaluation_budget) const {
-  CandidateOutcome c;
-  c.verdict = CandidateVerdict::kPathTooShort;  // until the optimizer runs
-  optim::BsplineOptimizer optimizer(options_.optimizer);
-  double speed = options_.nominal_speed_mps;
-  for (int attempt = 0; attempt <= options_.max_speed_reductions; ++attempt) {
-    if (attempt > 0 && c.evaluations >= evaluation_budget) {
-      c.note += "; no slower retry: evaluation budget of the replan spent";
-      break;
-    }
-    traj::PathFitOptions fit;
-    fit.nominal_speed_mps = speed;
-    fit.nominal_acceleration_mps2 = options_.nominal_accel_mps2;
-    fit.knot_span_s = options_.knot_span_s;
-    const traj::UniformBspline initial =
-        traj::pathToBspline(path, req.start, req.start_time_s, fit);
-    if (initial.numControlPoints() <= optim::BsplineOptimizer::kFixedControlPoints) {
-      c.note = "path too short to optimize";
-      break;
-    }
-    // Minimizes J = λs·J_s + λc·J_c + λd·J_d + λw·J_w (eq. 5), J_w against the peers (eq. 6-7).
-    optim::OptimizeResult r = optimizer.optimize(initial, field_, req.peers, req.local_goal);
-    c.verdict = CandidateVerdict::kOptimizerFailed;  // until the CHECK says otherwise
-    c.cost = r.cost.total;
-    c.trajectory = r.spline;
-    c.evaluations += r.evaluations;
-    c.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
-    if (r.usable()) break;
-    if (r.status != optim::OptimizeStatus::kInfeasible) break;
-    speed *= options_.speed_reduction;
-  }
-  return c;
-}
-
-Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
-                                     const PlanRequest& req) const {
-  const auto& co = options_.optimizer.cost;
-  const auto limits =
-      optim::checkLimits(trajectory, co.v_max_mps, co.a_max_mps2,
-                         0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
-                         0.5 * options_.check_step_s);
-  if (!limits.ok) {
-    return {CandidateVerdict::kLimits,
-            fmt::format("; CHECK: limits v {:.2f} a {:.2f}", limits.max_velocity_mps,
-                        limits.max_acceleration_mps2)};
-  }
-  const map::DistanceField& check_field = check_field_ != nullptr ? *check_field_ : *field_;
-  const double required =
-      optim::relaxedClearance(options_.requiredClearanceM(), options_.floorClearanceM(),
-                              check_field.distance(req.start.pos_m));
-  const auto clear =
-      optim::checkClearance(trajectory, check_field, required, options_.check_step_s);
-  if (!clear.ok) {
-    return {CandidateVerdict::kObstacle,
-            fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m", clear.min_clearance_m,
-                        required)};
-  }
-  // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends.
-  double min_peer = kInf;
-  double min_sep_violation = kInf;
-  for (const auto& peer : req.peers) {
-    const double sep = options_.radius_m + peer.radius_m + options_.safety_margin_m;
-    const double t_to = std::max(trajectory.endTime(), peer.traj.endTime());
-    const double d =
-        traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to, options_.check_step_s);
-    min_peer = std::min(min_peer, d);
-    min_sep_violation = std::min(min_sep_violation, d - sep);
-  }
-  if (min_sep_violation < 0.0) {
-    return {CandidateVerdict::kPeer, fmt::format("; CHECK: peer distance {:.3f} m", min_peer)};
-  }
-  return {};
 }
 
 }  // namespace swarmplan::planner

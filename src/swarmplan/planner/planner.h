@@ -2,6 +2,11 @@
 // fallback), Algorithm 1 ("Pure") against the peers' trajectories, one B-spline optimization
 // per surviving candidate (eq. 5-7, NLopt L-BFGS), CHECK of every result, lowest feasible cost
 // wins. Clock-free: timings are recorded only through an injected clock.
+//
+// plan() runs named stages that pass values: clampLocalGoal -> runFrontEnd -> prunePaths
+// (Algorithm 1) -> optimizeCandidates (back end + CHECK, planner_back_end.cc) -> chooseResult.
+// Every candidate ends with a CandidateVerdict; a failed replan's PlanStatus is failureStatus of
+// the verdicts.
 #pragma once
 
 #include <algorithm>
@@ -76,7 +81,7 @@ class Planner final : public TrajectoryPlanner {
  private:
   /// The local goal after clampLocalGoal, with the direction the fallbacks step back along.
   struct LocalGoal {
-    Vec3 goal;        ///< free (not in the inflated grid) unless the field says it is reachable
+    Vec3 goal;        ///< free in the inflated grid, or at least radius_m from any obstacle
     Vec3 back;        ///< start - (requested goal clamped to the map)
     double back_len;  ///< |back|
   };
