@@ -10,6 +10,7 @@
 #include "swarmplan/comm/link_model.h"
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/perception/fused_map.h"
+#include "swarmplan/planner/plan_types.h"
 #include "swarmplan/swarm/delay_mode.h"
 
 namespace swarmplan {
@@ -36,6 +37,8 @@ TEST(EnumNames, EveryTableRoundTrips) {
   expectRoundTrip<config::ComputeModel>();
   expectRoundTrip<perception::UnknownPolicy>();
   expectRoundTrip<bench::StatesPolicy>();
+  expectRoundTrip<planner::PlanStatus>();
+  expectRoundTrip<planner::CandidateVerdict>();
 }
 
 TEST(EnumNames, JoinedListsTheAllowedValuesInTableOrder) {

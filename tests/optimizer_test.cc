@@ -35,6 +35,9 @@ TEST(BsplineOptimizer, AvoidsSphereWithinLimitsAndReachesGoal) {
   opt.cost.safe_distance_m = 0.5;
   opt.cost.v_max_mps = 2.0;
   opt.cost.a_max_mps2 = 2.0;
+  // A light feasibility weight (the flown default is 50): this unit test pins the obstacle term's
+  // pull against the limits; time reallocation then restores the limits.
+  opt.cost.lambda_feasibility = 1.0;
   const OptimizeResult r = BsplineOptimizer(opt).optimize(initial, &field, {}, goal);
   EXPECT_TRUE(r.usable()) << toString(r.status) << ": " << r.reason << " evals " << r.evaluations
                           << " solves " << r.solves;

@@ -17,6 +17,7 @@
 #include "swarmplan/perception/fused_map.h"
 #include "swarmplan/frontend/topo_prm.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/sim/quadrotor_dynamics.h"
 #include "swarmplan/swarm/agent.h"
 #include "swarmplan/swarm/delay_check.h"
 
@@ -35,12 +36,13 @@ struct MapSpec {
   std::vector<map::Obstacle> obstacles;          ///< map.obstacles: explicit shapes
 };
 
+/// vehicle: defaults from the modules that use them (planner radius, cost limits, dynamics).
 struct VehicleSpec {
-  double radius_m = 0.2;    ///< body radius used for collisions and inflation
-  double v_max_mps = 2.0;   ///< v_max
-  double a_max_mps2 = 2.0;  ///< a_max
-  double mass_kg = 0.98;    ///< m in eq. (2)
-  Vec3 inertia_kgm2 = Vec3(0.0025, 0.0021, 0.0043);  ///< diagonal of J in eq. (4)
+  double radius_m = planner::PlannerOptions{}.radius_m;  ///< body radius: collisions, inflation
+  double v_max_mps = optim::CostOptions{}.v_max_mps;     ///< v_max
+  double a_max_mps2 = optim::CostOptions{}.a_max_mps2;   ///< a_max
+  double mass_kg = sim::VehicleParams{}.mass_kg;       ///< m in eq. (2)
+  Vec3 inertia_kgm2 = sim::VehicleParams{}.inertia_kgm2;  ///< diagonal of J in eq. (4)
 };
 
 struct AgentSpec {
@@ -89,7 +91,7 @@ enum class ComputeModel { kFixed, kMeasured };
 
 struct SimulationSpec {
   double time_limit_s = 60.0;
-  double goal_tolerance_m = 0.3;
+  double goal_tolerance_m = swarm::AgentOptions{}.goal_tolerance_m;  ///< at the goal: this close
   double control_rate_hz = 500.0;  ///< RK4 + controller rate
   double log_rate_hz = 100.0;      ///< states.csv rate
   ComputeModel compute_model = ComputeModel::kFixed;

@@ -5,51 +5,10 @@
 
 namespace swarmplan::planner {
 
-const char* toString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kSuccess:
-      return "success";
-    case PlanStatus::kStartInCollision:
-      return "start in collision";
-    case PlanStatus::kGoalUnreachable:
-      return "goal unreachable";
-    case PlanStatus::kNoPath:
-      return "no path";
-    case PlanStatus::kOptimizationFailed:
-      return "optimization failed";
-    case PlanStatus::kCollidesWithObstacle:
-      return "collides with obstacle";
-    case PlanStatus::kCollidesWithPeer:
-      return "collides with peer";
-    case PlanStatus::kInvalidRequest:
-      return "invalid request";
-  }
-  return "unknown";
-}
+// The names are the tables in plan_types.h; string literals, so data() is null-terminated.
+const char* toString(PlanStatus status) { return enumName(status).data(); }
 
-const char* toString(CandidateVerdict verdict) {
-  switch (verdict) {
-    case CandidateVerdict::kFeasible:
-      return "feasible";
-    case CandidateVerdict::kPrunedByPeers:
-      return "pruned by peers";
-    case CandidateVerdict::kSkippedEnoughFeasible:
-      return "skipped: enough feasible";
-    case CandidateVerdict::kSkippedBudget:
-      return "skipped: budget";
-    case CandidateVerdict::kPathTooShort:
-      return "path too short";
-    case CandidateVerdict::kOptimizerFailed:
-      return "optimizer failed";
-    case CandidateVerdict::kLimits:
-      return "CHECK limits";
-    case CandidateVerdict::kObstacle:
-      return "CHECK obstacle";
-    case CandidateVerdict::kPeer:
-      return "CHECK peer";
-  }
-  return "unknown";
-}
+const char* toString(CandidateVerdict verdict) { return enumName(verdict).data(); }
 
 bool CandidateOutcome::optimized() const {
   switch (verdict) {

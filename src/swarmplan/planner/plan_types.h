@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/traj/peer_trajectory.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -110,3 +111,32 @@ class TrajectoryPlanner {
 };
 
 }  // namespace swarmplan::planner
+
+namespace swarmplan {
+template <>
+struct EnumNames<planner::PlanStatus> {
+  using S = planner::PlanStatus;
+  static constexpr std::array table{NamedValue{S::kSuccess, "success"},
+                                    NamedValue{S::kStartInCollision, "start in collision"},
+                                    NamedValue{S::kGoalUnreachable, "goal unreachable"},
+                                    NamedValue{S::kNoPath, "no path"},
+                                    NamedValue{S::kOptimizationFailed, "optimization failed"},
+                                    NamedValue{S::kCollidesWithObstacle, "collides with obstacle"},
+                                    NamedValue{S::kCollidesWithPeer, "collides with peer"},
+                                    NamedValue{S::kInvalidRequest, "invalid request"}};
+};
+template <>
+struct EnumNames<planner::CandidateVerdict> {
+  using V = planner::CandidateVerdict;
+  static constexpr std::array table{NamedValue{V::kFeasible, "feasible"},
+                                    NamedValue{V::kPrunedByPeers, "pruned by peers"},
+                                    NamedValue{V::kSkippedEnoughFeasible, "skipped: enough feasible"},
+                                    NamedValue{V::kSkippedBudget, "skipped: budget"},
+                                    NamedValue{V::kPathTooShort, "path too short"},
+                                    NamedValue{V::kOptimizerFailed, "optimizer failed"},
+                                    NamedValue{V::kLimits, "CHECK limits"},
+                                    NamedValue{V::kObstacle, "CHECK obstacle"},
+                                    NamedValue{V::kPeer, "CHECK peer"}};
+  static_assert(table.size() == planner::kVerdictCount);
+};
+}  // namespace swarmplan
