@@ -93,46 +93,46 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
   cmd->add_option("--id", a->id, "Drone id: index into the scenario's agents")
       ->required()
-      ->check(CLI::Range(0, 100000));
+      ->check(FiniteRange(0, 100000));
   cmd->add_option("--domain", a->domain, "DDS domain id (every drone of a swarm uses the same)")
-      ->check(CLI::Range(0, 230))
+      ->check(FiniteRange(0, 230))
       ->capture_default_str();
   cmd->add_option("--dds-config", a->dds_config,
                   "Cyclone DDS XML file (or file:// URI); default: $CYCLONEDDS_URI if set, else "
                   "configs/dds/loopback.xml (one host). configs/dds/multi_host.xml: several hosts");
   cmd->add_option("--timeout-s", a->timeout_s,
                   "Give up after this many wall seconds (default: simulation.time_limit_s + 10)")
-      ->check(CLI::Range(0.1, 36000.0));
+      ->check(FiniteRange(0.1, 36000.0));
   cmd->add_option("--linger-s", a->linger_s,
                   "Stay this long at the goal so the others still see this drone")
-      ->check(CLI::Range(0.0, 600.0))
+      ->check(FiniteRange(0.0, 600.0))
       ->capture_default_str();
   cmd->add_option("--epoch-s", a->epoch_s,
                   "Time origin (wall-clock seconds since 1970) shared by every drone of a run; "
                   "0: plain wall clock")
-      ->check(CLI::Range(0.0, 1e11))
+      ->check(FiniteRange(0.0, 1e11))
       ->capture_default_str();
   cmd->add_option("--plan-budget-ms", a->plan_budget_ms,
                   "Planning time reserved ahead of the replanning point A")
-      ->check(CLI::Range(1.0, 5000.0))
+      ->check(FiniteRange(1.0, 5000.0))
       ->capture_default_str();
   cmd->add_option("--state-rate-hz", a->state_rate_hz, "DroneState publication rate")
-      ->check(CLI::Range(20.0, 1000.0))
+      ->check(FiniteRange(20.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--peer-timeout-s", a->peer_timeout_s,
                   "State silence after which a peer counts as lost")
-      ->check(CLI::Range(0.05, 600.0))
+      ->check(FiniteRange(0.05, 600.0))
       ->capture_default_str();
   cmd->add_option("--wait-peers-s", a->wait_peers_s,
                   "Wait at most this long to hear every other drone before flying")
-      ->check(CLI::Range(0.0, 600.0))
+      ->check(FiniteRange(0.0, 600.0))
       ->capture_default_str();
   cmd->add_option("--mode", a->mode, "Delay handling: none, all, cdd (default: the scenario's)")
       ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Injected one-way delay (ms), default: the scenario's")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--out", a->out, "Also write the counters (JSON) to this file");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   return [cmd, a]() {

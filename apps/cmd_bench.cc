@@ -145,13 +145,13 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option(
          "--trials", a->trials,
          "Trials per (scenario, mode, delay[, perception]) cell, overriding the suite's 'trials'")
-      ->check(CLI::Range(1, 100000));
+      ->check(FiniteRange(1, 100000));
   cmd->add_option("--jobs,-j", a->jobs,
                   "Runs flown at once, each in its own worker process (default: the number of "
                   "cores). With compute: measured, concurrent runs share the cores and slow each "
                   "other's planning, which the simulation charges as planning time; use --jobs 1 "
                   "for undisturbed timing")
-      ->check(CLI::Range(1, 1024));
+      ->check(FiniteRange(1, 1024));
   cmd->add_option("--aggregate-only", a->aggregate_only,
                   "Fly nothing: rebuild DIR/results.csv, table.md and plots from the run "
                   "directories under DIR/runs");

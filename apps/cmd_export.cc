@@ -94,7 +94,7 @@ Command addExportCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output file (default: RUN_DIR/replay.mcap)");
   cmd->add_option("--state-step-s", args->state_step_s,
                   "One /drones scene update every this many s")
-      ->check(CLI::Range(0.01, 1.0))
+      ->check(FiniteRange(0.01, 1.0))
       ->capture_default_str();
   return [cmd, args]() {
     if (!cmd->parsed()) return -1;

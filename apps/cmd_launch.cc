@@ -362,32 +362,32 @@ Command addLaunchCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
   cmd->add_option("--timeout-s", a->timeout_s,
                   "Wall seconds before the drones are stopped (default: time_limit_s + 20)")
-      ->check(CLI::Range(0.1, 36000.0));
+      ->check(FiniteRange(0.1, 36000.0));
   cmd->add_option("--domain", a->domain, "DDS domain id")
-      ->check(CLI::Range(0, 230))
+      ->check(FiniteRange(0, 230))
       ->capture_default_str();
   cmd->add_option("--dds-config", a->dds_config,
                   "Cyclone DDS XML file; default: $CYCLONEDDS_URI if set, else "
                   "configs/dds/loopback.xml");
   cmd->add_option("--kill-agent", a->kill_agent,
                   "Fault injection: SIGKILL this drone's process after --kill-after-s")
-      ->check(CLI::Range(0, 100000));
+      ->check(FiniteRange(0, 100000));
   cmd->add_option("--kill-after-s", a->kill_after_s, "When to kill --kill-agent (wall s)")
-      ->check(CLI::Range(0.0, 36000.0))
+      ->check(FiniteRange(0.0, 36000.0))
       ->capture_default_str();
   cmd->add_option("--plan-budget-ms", a->plan_budget_ms,
                   "Planning time each drone reserves ahead of its replanning point")
-      ->check(CLI::Range(1.0, 5000.0))
+      ->check(FiniteRange(1.0, 5000.0))
       ->capture_default_str();
   cmd->add_option("--linger-s", a->linger_s, "Drones stay this long at their goal")
-      ->check(CLI::Range(0.0, 600.0))
+      ->check(FiniteRange(0.0, 600.0))
       ->capture_default_str();
   cmd->add_option("--mode", a->mode, "Delay handling: none, all, cdd (default: the scenario's)")
       ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Injected one-way delay (ms)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteRange(0.0, 10000.0));
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;

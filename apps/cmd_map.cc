@@ -42,7 +42,7 @@ Command addMapCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--px-per-m", args->px_per_m, "Picture scale in pixels per metre")
-      ->check(CLI::Range(1.0, 200.0))
+      ->check(FiniteRange(1.0, 200.0))
       ->capture_default_str();
   return [cmd, args]() {
     if (!cmd->parsed()) return -1;

@@ -45,7 +45,9 @@ Command addPlanCommand(CLI::App& app) {
       "replanning (Topo-PRM + B-spline optimization, perfect tracking, no dynamics). Writes "
       "DIR/map.json, trajectories.jsonl, plan.png (candidates thin, chosen bold) and timing.json");
   cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--agent", a->agent, "Index of the drone to fly")->capture_default_str();
+  cmd->add_option("--agent", a->agent, "Index of the drone to fly")
+      ->check(FiniteRange(0, 100000))
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;

@@ -107,17 +107,19 @@ Command addSimCommand(CLI::App& app) {
                   "default: the scenario's planner.mode")
       ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Fixed one-way network delay (ms)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Network jitter bound (ms)")
-      ->check(CLI::Range(0.0, 10000.0));
-  cmd->add_option("--seed", a->seed, "Simulation seed (network and planner streams)");
-  cmd->add_option("--map-seed", a->map_seed, "Forest generator seed (default: the scenario's)");
+      ->check(FiniteRange(0.0, 10000.0));
+  cmd->add_option("--seed", a->seed, "Simulation seed (network and planner streams)")
+      ->check(SeedDigits());
+  cmd->add_option("--map-seed", a->map_seed, "Forest generator seed (default: the scenario's)")
+      ->check(SeedDigits());
   cmd->add_option("--compute", a->compute,
                   "Planning time charged to simulated time: fixed (deterministic) or measured "
                   "(wall time of each plan call)")
       ->check(CLI::IsMember(enumNames<config::ComputeModel>()));
   cmd->add_option("--time-limit-s", a->time_limit_s, "Simulated time limit (s)")
-      ->check(CLI::Range(0.1, 36000.0));
+      ->check(FiniteRange(0.1, 36000.0));
   cmd->add_option("--perception", a->perception,
                   "on: every drone senses the forest with its own depth camera and plans in the "
                   "map it fused; off: all planners share the ground-truth map; default: the "

@@ -37,11 +37,11 @@ Command addViewCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", args->out, "Output HTML file (default: RUN_DIR/view.html)");
   cmd->add_option("--state-step-s", args->state_step_s, "Keep the drones' states every this many s")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(FiniteRange(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--trajectory-step-s", args->trajectory_step_s,
                   "Sample each published trajectory every this many s")
-      ->check(CLI::Range(0.01, 1.0))
+      ->check(FiniteRange(0.01, 1.0))
       ->capture_default_str();
   return [cmd, args]() {
     if (!cmd->parsed()) return -1;

@@ -175,6 +175,9 @@ TEST(Agent, FailingPlannerKeepsASafeStop) {
   for (int k = 0; k <= 100; ++k) agent.step(k * 0.01, {});
   EXPECT_GT(agent.stats().plan_failures, 0);
   EXPECT_NE(agent.stats().last_failure.find("scripted failure"), std::string::npos);
+  // Counted by class: every failure here is a "no path".
+  ASSERT_EQ(agent.stats().plan_failures_by_reason.size(), 1u);
+  EXPECT_EQ(agent.stats().plan_failures_by_reason.at("no path"), agent.stats().plan_failures);
   EXPECT_LT(agent.committed().velocity(1.0).norm(), 1e-12);  // at rest where it started
   EXPECT_LT((agent.committed().position(1.0) - Vec3(0, 0, 1)).norm(), 1e-12);
 }

@@ -7,8 +7,15 @@ namespace swarmplan::setup {
 nlohmann::json toJson(const swarm::AgentStats& st) {
   nlohmann::json events = nlohmann::json::array();  // stamped delay-check failures, brakes, ...
   for (const auto& e : st.events) events.push_back({{"t", e.t_s}, {"kind", e.kind}});
+  nlohmann::json verdicts = nlohmann::json::object();  // candidates by typed verdict
+  for (std::size_t v = 0; v < st.candidate_verdicts.size(); ++v) {
+    verdicts[planner::toString(static_cast<planner::CandidateVerdict>(v))] =
+        st.candidate_verdicts[v];
+  }
   return {{"replans", st.replans},
           {"plan_failures", st.plan_failures},
+          {"plan_failures_by_reason", st.plan_failures_by_reason},
+          {"candidate_verdicts", verdicts},
           {"late_plans", st.late_plans},
           {"delay_check_failures", st.delay_check_failures},
           {"commits", st.commits},

@@ -26,8 +26,10 @@
 //   delay check --conflict--> keep the committed trajectory, publish it again
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -92,6 +94,11 @@ struct AgentStats {
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
   std::string last_failure;        ///< reason of the last failed plan
+  /// Failed plan calls by class: a PlanStatus name, or the agent's own "off knot grid" and
+  /// "leaves reach into a far peer". Sums to plan_failures.
+  std::map<std::string, int> plan_failures_by_reason;
+  /// Topological candidates of every plan call by verdict (index: planner::CandidateVerdict).
+  std::array<int, planner::kVerdictCount> candidate_verdicts{};
   /// Delay check failures, emergency stops and detours, in time order.
   std::vector<AgentEvent> events;
 };
