@@ -21,6 +21,7 @@ build: deps $(BUILD)/CMakeCache.txt
 run: build
 	./$(BUILD)/swarmplan map $(SCENARIO) --out $(OUT)/map
 	./$(BUILD)/swarmplan sim $(SCENARIO) --mode cdd --delay-ms 50 --out $(OUT)/sim
+	./$(BUILD)/swarmplan view $(OUT)/sim
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
