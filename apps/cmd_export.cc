@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "output_dir.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/viz/replay_data.h"
@@ -105,7 +106,7 @@ Command addExportCommand(CLI::App& app) {
     const fs::path script = findScript();
     const std::string out = args->out.empty() ? args->run_dir + "/replay.mcap" : args->out;
     const fs::path parent = fs::path(out).parent_path();
-    if (!parent.empty()) fs::create_directories(parent);
+    if (!parent.empty()) makeOutputDir(parent.string());
     const std::string tmp = out + ".replay.json";
     {
       std::ofstream f(tmp);

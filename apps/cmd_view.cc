@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.h"
+#include "output_dir.h"
 #include "replay_script.h"
 #include "swarmplan/viz/replay_data.h"
 #include "swarmplan/viz/replay_page.h"
@@ -51,7 +52,7 @@ Command addViewCommand(CLI::App& app) {
     const nlohmann::json data = viz::loadReplayData(args->run_dir, options);
     const std::string out = args->out.empty() ? args->run_dir + "/view.html" : args->out;
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
+    if (!parent.empty()) makeOutputDir(parent.string());
     {
       std::ofstream f(out, std::ios::binary);
       f << viz::replayPageHtml(data, replayScript());

@@ -16,6 +16,7 @@
 #include "swarmplan/run/perception_summary.h"
 #include "swarmplan/run/run_summary.h"
 #include "swarmplan/setup/agent_stats_json.h"
+#include "swarmplan/setup/delay_parameters.h"
 #include "swarmplan/setup/drone_options.h"
 #include "swarmplan/setup/perception_options.h"
 #include "swarmplan/setup/world_maps.h"
@@ -125,11 +126,7 @@ sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec&
 comm::SimNetworkOptions networkOptions(const config::Scenario& s) {
   comm::SimNetworkOptions net;
   net.seed = s.network.seed ^ (s.simulation.seed * 0x9E3779B97F4A7C15ULL);
-  net.default_link.fixed_delay_s = s.network.delay_ms * 1e-3;
-  net.default_link.jitter_s = s.network.jitter_ms * 1e-3;
-  net.default_link.jitter_kind = s.network.jitter;
-  if (s.network.jitter_ms <= 0.0) net.default_link.jitter_kind = comm::JitterKind::kNone;
-  net.default_link.loss_probability = s.network.loss_probability;
+  net.default_link = setup::linkModel(s.network);
   return net;
 }
 

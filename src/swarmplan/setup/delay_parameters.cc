@@ -2,12 +2,16 @@
 
 namespace swarmplan::setup {
 
-double maxNetworkDelayS(const config::NetworkSpec& net) {
-  const double jitter = net.jitter == config::JitterKind::kNone     ? 0.0
-                        : net.jitter == config::JitterKind::kNormal ? 3.0 * net.jitter_ms
-                                                                    : net.jitter_ms;
-  return (net.delay_ms + jitter) * 1e-3;
+comm::LinkModel linkModel(const config::NetworkSpec& net) {
+  comm::LinkModel m;
+  m.fixed_delay_s = net.delay_ms * 1e-3;
+  m.jitter_s = net.jitter_ms * 1e-3;
+  m.jitter_kind = net.jitter_ms > 0.0 ? net.jitter : comm::JitterKind::kNone;
+  m.loss_probability = net.loss_probability;
+  return m;
 }
+
+double maxNetworkDelayS(const config::NetworkSpec& net) { return linkModel(net).maxDelayS(); }
 
 double deltaDcS(const config::Scenario& s) {
   if (s.planner.mode == swarm::DelayMode::kNone) return 0.0;

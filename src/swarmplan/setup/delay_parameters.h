@@ -2,12 +2,15 @@
 // delay, δ_DC (the Delay Check window) and t_max (the CDD set's look-ahead), see README "CDD".
 #pragma once
 
+#include "swarmplan/comm/link_model.h"
 #include "swarmplan/config/scenario.h"
 
 namespace swarmplan::setup {
 
-/// Largest one-way delay the scenario's network can produce, seconds: delay + the jitter's bound
-/// (3 sigma for a normal jitter).
+/// The link model of every simulated link (network.delay_ms, jitter, loss_probability).
+comm::LinkModel linkModel(const config::NetworkSpec& net);
+/// Largest one-way delay the scenario's network can produce, seconds: the link model's bound
+/// (delay + the jitter's bound, 3 sigma for a normal jitter).
 double maxNetworkDelayS(const config::NetworkSpec& net);
 /// δ_DC actually used: planner.delta_dc_ms, or max delay + 50 ms (0 in mode none).
 double deltaDcS(const config::Scenario& s);

@@ -260,21 +260,17 @@ void Agent::startPlan(TimeS now) {
   const auto verdicts = planner::verdictCounts(result);
   for (std::size_t v = 0; v < verdicts.size(); ++v) stats_.candidate_verdicts[v] += verdicts[v];
   if (!result.ok()) {
-    ++stats_.plan_failures;
-    ++stats_.plan_failures_by_reason[planner::toString(result.status)];
-    stats_.last_failure = std::string(planner::toString(result.status)) + ": " + result.reason;
+    countPlanFailure(planner::toString(result.status),
+                     std::string(planner::toString(result.status)) + ": " + result.reason);
     // Retry as soon as this computation would have ended.
     next_replan_s_ = now + std::max(compute_s, 0.5 * options_.replan_period_s);
   } else if (std::abs(result.trajectory.knotSpan() - dt) > 1e-9 ||
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
-    ++stats_.plan_failures;
-    ++stats_.plan_failures_by_reason["off knot grid"];
-    stats_.last_failure = "planner returned a trajectory off the agent's knot grid";
+    countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
   } else if (conflictsBeyondReach(result.trajectory, req.start.pos_m, reach_m, far,
                                   options_.separation_m)) {
-    ++stats_.plan_failures;
-    ++stats_.plan_failures_by_reason["leaves reach into a far peer"];
-    stats_.last_failure = "the trajectory left the planning neighbourhood into a far peer's path";
+    countPlanFailure("leaves reach into a far peer",
+                     "the trajectory left the planning neighbourhood into a far peer's path");
   } else {
     pending_ = result.trajectory;
     ready_s_ = now + compute_s;
@@ -282,6 +278,12 @@ void Agent::startPlan(TimeS now) {
     phase_ = AgentPhase::kComputing;
   }
   last_plan_ = std::move(result);
+}
+
+void Agent::countPlanFailure(const std::string& reason_class, std::string text) {
+  ++stats_.plan_failures;
+  ++stats_.plan_failures_by_reason[reason_class];
+  stats_.last_failure = std::move(text);
 }
 
 void Agent::watchProgress(double d, TimeS now) {

@@ -156,6 +156,8 @@ class Agent {
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
   void trimHistory(TimeS now);
+  /// A plan call without a trajectory to watch: counted in total and by class, text kept.
+  void countPlanFailure(const std::string& reason_class, std::string text);
   /// Stall watch at a plan start `d` from the goal: progress resets it; no progress for
   /// stall.time_s starts a detour.
   void watchProgress(double d, TimeS now);

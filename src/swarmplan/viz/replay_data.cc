@@ -13,6 +13,7 @@
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/map/map_json.h"
+#include "swarmplan/map/obstacle_field.h"
 #include "swarmplan/traj/trajectory_msg.h"
 
 namespace swarmplan::viz {
@@ -104,12 +105,15 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
                     const std::vector<double>& radius, const map::WorldMap& world,
                     nlohmann::json& events) {
   const std::size_t n = radius.size();
+  // Bucketed exact distances (capped beyond every radius: only contacts are reported).
+  const double cap_m = 0.5 + (n > 0 ? *std::max_element(radius.begin(), radius.end()) : 0.0);
+  const map::ObstacleField field(world.obstacles, world.bounds, cap_m);
   std::vector<char> pair_contact(n * n, 0), obstacle_contact(n, 0);
   double closest = std::numeric_limits<double>::infinity(), closest_t = 0.0;
   int ci = -1, cj = -1;
   for (const auto& s : states) {
     for (std::size_t i = 0; i < n; ++i) {
-      const double clearance = map::signedDistance(world.obstacles, s.positions[i]);
+      const double clearance = field.distance(s.positions[i]);
       const bool hit = clearance < radius[i];
       if (hit && !obstacle_contact[i]) {
         events.push_back(event(s.t_s, "obstacle_collision", {static_cast<int>(i)},
