@@ -25,8 +25,8 @@ inline CLI::Validator FiniteRange(double lo, double hi) {
           return "'" + text + "' is not a number";
         }
         if (!std::isfinite(v) || v < lo || v > hi) {
-          return "'" + text + "' is not a finite number in [" + CLI::detail::to_string(lo) +
-                 ", " + CLI::detail::to_string(hi) + "]";
+          return "'" + text + "' is not a finite number in [" + CLI::detail::to_string(lo) + ", " +
+                 CLI::detail::to_string(hi) + "]";
         }
         return {};
       },

@@ -65,8 +65,8 @@ TEST(Layers, IncludeDirections) {
       for (int n = 1; std::getline(in, line); ++n) {
         std::smatch m;
         if (std::regex_search(line, m, include_re) && !allowed.count(m[1].str())) {
-          ADD_FAILURE() << f.path().string() << ":" << n << ": module '" << module
-                        << "' includes '" << m[1].str() << "', which is not among its layers";
+          ADD_FAILURE() << f.path().string() << ":" << n << ": module '" << module << "' includes '"
+                        << m[1].str() << "', which is not among its layers";
         }
       }
     }
@@ -130,7 +130,8 @@ std::string stripCommentsAndStrings(const std::string& t) {
 /// (the text since the previous ';', '{' or '}') has a '(' before any '=' is a function.
 std::vector<std::string> longFunctions(const fs::path& dir, int max_lines) {
   std::vector<std::string> out;
-  const std::regex type_head(R"re(^\s*(template\s*<.*>\s*)?(namespace|struct|class|union|enum|extern)\b)re");
+  const std::regex type_head(
+      R"re(^\s*(template\s*<.*>\s*)?(namespace|struct|class|union|enum|extern)\b)re");
   for (const auto& f : fs::recursive_directory_iterator(dir)) {
     const auto ext = f.path().extension();
     if (ext != ".cc" && ext != ".h") continue;

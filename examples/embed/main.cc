@@ -120,9 +120,10 @@ int main() {
     const auto& st = agents[i]->stats();
     const Vec3 end = agents[i]->committed().position(30.0);
     const bool home = (end - starts[1 - i]).norm() < 0.3;
-    std::printf("agent %d %s: %d replans, %d failed, %d delay-check failures, end (%.2f, %.2f, %.2f)\n",
-                i, home ? "at goal" : "NOT at goal", st.replans, st.plan_failures,
-                st.delay_check_failures, end.x(), end.y(), end.z());
+    std::printf(
+        "agent %d %s: %d replans, %d failed, %d delay-check failures, end (%.2f, %.2f, %.2f)\n", i,
+        home ? "at goal" : "NOT at goal", st.replans, st.plan_failures, st.delay_check_failures,
+        end.x(), end.y(), end.z());
   }
   std::printf("closest approach: %.3f m (radii sum %.2f m)\n", min_distance_m, 2 * po.radius_m);
   return min_distance_m > 2 * po.radius_m ? 0 : 1;

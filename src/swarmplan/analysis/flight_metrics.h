@@ -1,6 +1,7 @@
-// Flight metrics with RMADER's definitions (docs/design.md, "Outputs as evidence"), computed from sampled states. The same
-// accumulator runs online at the integration rate inside the simulator and offline over a run's
-// states.csv, so every summary can be recomputed from the states it was written with.
+// Flight metrics with RMADER's definitions (docs/design.md, "Outputs as evidence"), computed from
+// sampled states. The same accumulator runs online at the integration rate inside the simulator and
+// offline over a run's states.csv, so every summary can be recomputed from the states it was
+// written with.
 #pragma once
 
 #include <limits>

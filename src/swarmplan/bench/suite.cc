@@ -102,15 +102,17 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
         resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
     s.scenario_perception.emplace_back();
   }
-  const YAML::Node modes = requireList(r, "modes", "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
+  const YAML::Node modes =
+      requireList(r, "modes", "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
   std::set<std::string> seen_modes;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const std::string path = fmt::format("modes[{}]", i);
     const std::string m = scalarAt(modes[i], source, path);
     const std::optional<swarm::DelayMode> mode = parseEnum<swarm::DelayMode>(m);
     if (!mode) {
-      failAt(source, modes[i], path,
-             fmt::format("'{}' is not allowed (allowed: {})", m, enumNamesJoined<swarm::DelayMode>()));
+      failAt(
+          source, modes[i], path,
+          fmt::format("'{}' is not allowed (allowed: {})", m, enumNamesJoined<swarm::DelayMode>()));
     }
     if (!seen_modes.insert(m).second) failAt(source, modes[i], path, fmt::format("'{}' twice", m));
     s.modes.push_back(*mode);

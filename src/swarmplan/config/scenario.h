@@ -10,12 +10,12 @@
 #include "swarmplan/comm/link_model.h"
 #include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/types.h"
+#include "swarmplan/frontend/topo_prm.h"
 #include "swarmplan/map/forest_generator.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/optim/cost_options.h"
 #include "swarmplan/perception/depth_camera.h"
 #include "swarmplan/perception/fused_map.h"
-#include "swarmplan/frontend/topo_prm.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/sim/quadrotor_dynamics.h"
 #include "swarmplan/swarm/agent.h"
@@ -38,10 +38,10 @@ struct MapSpec {
 
 /// vehicle: defaults from the modules that use them (planner radius, cost limits, dynamics).
 struct VehicleSpec {
-  double radius_m = planner::PlannerOptions{}.radius_m;  ///< body radius: collisions, inflation
-  double v_max_mps = optim::CostOptions{}.v_max_mps;     ///< v_max
-  double a_max_mps2 = optim::CostOptions{}.a_max_mps2;   ///< a_max
-  double mass_kg = sim::VehicleParams{}.mass_kg;       ///< m in eq. (2)
+  double radius_m = planner::PlannerOptions{}.radius_m;   ///< body radius: collisions, inflation
+  double v_max_mps = optim::CostOptions{}.v_max_mps;      ///< v_max
+  double a_max_mps2 = optim::CostOptions{}.a_max_mps2;    ///< a_max
+  double mass_kg = sim::VehicleParams{}.mass_kg;          ///< m in eq. (2)
   Vec3 inertia_kgm2 = sim::VehicleParams{}.inertia_kgm2;  ///< diagonal of J in eq. (4)
 };
 
@@ -77,7 +77,7 @@ struct PlannerSpec {
   /// Optimize shortest first until this many are feasible (0: all).
   int stop_after_feasible = planner::PlannerOptions{}.stop_after_feasible;
   double horizon_m = swarm::AgentOptions{}.horizon_m;  ///< local goal distance towards the goal
-  double replan_period_s = swarm::AgentOptions{}.replan_period_s;  ///< between two replans
+  double replan_period_s = swarm::AgentOptions{}.replan_period_s;      ///< between two replans
   double safety_margin_m = planner::PlannerOptions{}.safety_margin_m;  ///< beyond the radii sum
   swarm::StallOptions stall;  ///< stall_time_s, detour_angle_deg, detour_time_s
   std::uint64_t seed = 11;    ///< front-end sampling seed
@@ -92,8 +92,8 @@ enum class ComputeModel { kFixed, kMeasured };
 struct SimulationSpec {
   double time_limit_s = 60.0;
   double goal_tolerance_m = swarm::AgentOptions{}.goal_tolerance_m;  ///< at the goal: this close
-  double control_rate_hz = 500.0;  ///< RK4 + controller rate
-  double log_rate_hz = 100.0;      ///< states.csv rate
+  double control_rate_hz = 500.0;                                    ///< RK4 + controller rate
+  double log_rate_hz = 100.0;                                        ///< states.csv rate
   ComputeModel compute_model = ComputeModel::kFixed;
   double fixed_compute_ms = 10.0;  ///< charged per plan call under the fixed model
   std::uint64_t seed = 1;

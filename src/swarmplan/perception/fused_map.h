@@ -30,9 +30,9 @@
 #include <optional>
 #include <vector>
 
+#include "swarmplan/common/enum_names.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/esdf.h"
-#include "swarmplan/common/enum_names.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/perception/depth_camera.h"

@@ -128,15 +128,16 @@ struct EnumNames<planner::PlanStatus> {
 template <>
 struct EnumNames<planner::CandidateVerdict> {
   using V = planner::CandidateVerdict;
-  static constexpr std::array table{NamedValue{V::kFeasible, "feasible"},
-                                    NamedValue{V::kPrunedByPeers, "pruned by peers"},
-                                    NamedValue{V::kSkippedEnoughFeasible, "skipped: enough feasible"},
-                                    NamedValue{V::kSkippedBudget, "skipped: budget"},
-                                    NamedValue{V::kPathTooShort, "path too short"},
-                                    NamedValue{V::kOptimizerFailed, "optimizer failed"},
-                                    NamedValue{V::kLimits, "CHECK limits"},
-                                    NamedValue{V::kObstacle, "CHECK obstacle"},
-                                    NamedValue{V::kPeer, "CHECK peer"}};
+  static constexpr std::array table{
+      NamedValue{V::kFeasible, "feasible"},
+      NamedValue{V::kPrunedByPeers, "pruned by peers"},
+      NamedValue{V::kSkippedEnoughFeasible, "skipped: enough feasible"},
+      NamedValue{V::kSkippedBudget, "skipped: budget"},
+      NamedValue{V::kPathTooShort, "path too short"},
+      NamedValue{V::kOptimizerFailed, "optimizer failed"},
+      NamedValue{V::kLimits, "CHECK limits"},
+      NamedValue{V::kObstacle, "CHECK obstacle"},
+      NamedValue{V::kPeer, "CHECK peer"}};
   static_assert(table.size() == planner::kVerdictCount);
 };
 }  // namespace swarmplan

@@ -12,8 +12,7 @@ namespace {
 template <typename E>
 E parseOrThrow(const std::string& text, const char* what) {
   if (const auto v = parseEnum<E>(text)) return *v;
-  throw UsageError(
-      fmt::format("unknown {} '{}' (allowed: {})", what, text, enumNamesJoined<E>()));
+  throw UsageError(fmt::format("unknown {} '{}' (allowed: {})", what, text, enumNamesJoined<E>()));
 }
 }  // namespace
 

@@ -312,7 +312,8 @@ Vec3 Agent::localGoal(const Vec3& from, TimeS now) const {
   // Right-hand detour: the horizontal goal direction turned clockwise (seen from above).
   // A detour that did not help turns further: k detours in a row turn k times the angle, at most
   // 90 degrees.
-  const double deg = std::min(90.0, options_.stall.detour_angle_deg * std::max(1, stalls_in_a_row_));
+  const double deg =
+      std::min(90.0, options_.stall.detour_angle_deg * std::max(1, stalls_in_a_row_));
   const double a = -deg * std::numbers::pi / 180.0;
   const Vec3 u = flat.normalized();
   const Vec3 turned(std::cos(a) * u.x() - std::sin(a) * u.y(),

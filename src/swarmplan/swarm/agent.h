@@ -1,7 +1,7 @@
 // One drone's decentralized planning loop as a clock-free, transport-free state machine
-// (docs/design.md, "The Agent"): it is fed (time, received messages) and answers with the messages to publish;
-// the trajectory to track is committed(). The simulator drives it in simulated time, the DDS
-// runtime with the wall clock.
+// (docs/design.md, "The Agent"): it is fed (time, received messages) and answers with the messages
+// to publish; the trajectory to track is committed(). The simulator drives it in simulated time,
+// the DDS runtime with the wall clock.
 //
 // Replanning (Algorithm 3): the new trajectory starts at a point A ahead on the committed one, on
 // one of its knots, far enough ahead that planning (plan_budget_s) and the delay check (δ_DC) end
@@ -18,8 +18,8 @@
 // Deadlock breaking: a drone that has not come stall.progress_m closer to its goal within
 // stall.time_s (e.g. drones meeting head-on in a symmetric crowd, where each one's only path is
 // blocked by the others) aims its local goal stall.detour_angle_deg to the right of the goal
-// direction for stall.detour_time_s (k stalls in a row: k times the angle, at most 90 degrees). With every drone
-// keeping right the crowd turns into a roundabout.
+// direction for stall.detour_time_s (k stalls in a row: k times the angle, at most 90 degrees).
+// With every drone keeping right the crowd turns into a roundabout.
 //
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
 //   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
@@ -63,11 +63,11 @@ struct AgentOptions {
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
   double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
   double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;       ///< required centre distance in conflict checks
-  double history_s = 1.0;          ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
-  StallOptions stall;              ///< deadlock breaking
+  double separation_m = 0.5;      ///< required centre distance in conflict checks
+  double history_s = 1.0;         ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
+  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
+  StallOptions stall;             ///< deadlock breaking
   std::uint64_t seed = 1;
   PeerStoreOptions peers;
 };
