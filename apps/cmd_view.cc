@@ -31,7 +31,7 @@ Command addViewCommand(CLI::App& app) {
       "Write one self-contained HTML page (no network needed to open it) that replays a run of "
       "sim, launch or bench in 3D: obstacles, drones with trails, every drone's committed and new "
       "trajectories as known at each instant, a timeline of events (delay check failures, "
-      "brakes, detours, collisions, closest approach); time slider, play/pause, speed, orbit "
+      "brakes, give-ways, collisions, closest approach); time slider, play/pause, speed, orbit "
       "camera, click a drone for its state and counters");
   cmd->add_option("run_dir", args->run_dir,
                   "Run directory (summary.json, states.csv, trajectories.jsonl, map.json)")

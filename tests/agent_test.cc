@@ -71,10 +71,14 @@ TEST(Agent, DelayCheckPublishesNewThenCommitted) {
   for (int k = 0; k <= 40; ++k) {
     for (auto& m : agent.step(k * 0.01, {})) all.push_back(m);
   }
-  ASSERT_GE(all.size(), 2u);
-  EXPECT_EQ(all[0].kind, traj::TrajectoryMsg::Kind::kNew);
-  EXPECT_EQ(all[1].kind, traj::TrajectoryMsg::Kind::kCommitted);
-  EXPECT_NEAR(all[1].stamp_s - all[0].stamp_s, 0.15, 0.011);  // δ_DC later
+  ASSERT_GE(all.size(), 3u);
+  // The first step announces the hover at the start (peers know the drone before it plans).
+  EXPECT_EQ(all[0].kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_DOUBLE_EQ(all[0].stamp_s, 0.0);
+  for (const Vec3& q : all[0].control_points) EXPECT_LT((q - Vec3(0, 0, 1)).norm(), 1e-12);
+  EXPECT_EQ(all[1].kind, traj::TrajectoryMsg::Kind::kNew);
+  EXPECT_EQ(all[2].kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_NEAR(all[2].stamp_s - all[1].stamp_s, 0.15, 0.011);  // δ_DC later
   EXPECT_EQ(agent.stats().delay_check_failures, 0);
   // The committed trajectory is continuous at point A: it still starts where the drone was.
   EXPECT_LT((agent.committed().position(0.0) - Vec3(0, 0, 1)).norm(), 1e-9);

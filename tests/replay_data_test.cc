@@ -61,7 +61,7 @@ std::string writeRun(const std::string& name) {
   nlohmann::json summary;
   summary["scenario"] = "hand</script>made";
   summary["mode"] = "cdd";
-  summary["agents"] = {{{"id", 0}, {"replans", 3}, {"events", {{{"t", 2.5}, {"kind", "detour"}}}}},
+  summary["agents"] = {{{"id", 0}, {"replans", 3}, {"events", {{{"t", 2.5}, {"kind", "give_way"}}}}},
                        {{"id", 1}, {"replans", 4}}};
   std::ofstream(dir + "/summary.json") << summary.dump();
   return dir;
@@ -96,7 +96,7 @@ TEST(ReplayData, ReadsARunDirectory) {
   EXPECT_DOUBLE_EQ(msgs[0]["t0"].get<double>(), 0.1);
 
   // Events in time order: one collision (from the first instant closer than 0.5 m), the
-  // closest approach where they meet, the detour summary.json stamped; no obstacle contact.
+  // closest approach where they meet, the give-way summary.json stamped; no obstacle contact.
   std::map<std::string, std::vector<double>> at;
   double last = -1.0;
   for (const auto& e : d["events"]) {
@@ -108,8 +108,8 @@ TEST(ReplayData, ReadsARunDirectory) {
   EXPECT_NEAR(at["collision"][0], 1.76, 1e-9);
   ASSERT_EQ(at["closest_approach"].size(), 1u);
   EXPECT_NEAR(at["closest_approach"][0], 2.0, 1e-9);
-  ASSERT_EQ(at["detour"].size(), 1u);
-  EXPECT_DOUBLE_EQ(at["detour"][0], 2.5);
+  ASSERT_EQ(at["give_way"].size(), 1u);
+  EXPECT_DOUBLE_EQ(at["give_way"][0], 2.5);
   EXPECT_TRUE(at["obstacle_collision"].empty());
 }
 

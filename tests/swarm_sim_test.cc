@@ -92,24 +92,59 @@ TEST(SwarmSim, CddZeroCollisionsOnCircle10) {
   }
 }
 
-TEST(SwarmSim, RightHandDetoursBreakTheCircleDeadlock) {
-  // circle10 without delay: all ten drones meet at the centre at once and, each one's path
-  // blocked by the others, stop there. Drones that stall keep right and the jam unwinds.
-  config::Scenario s = load("configs/scenarios/circle10.yaml");
-  s.simulation.time_limit_s = 45.0;
-  const auto r = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
+/// Every drone home and no collision, with the give-ways counted.
+int expectEveryDroneHome(const run::RunOutcome& r) {
   EXPECT_TRUE(r.result.metrics.collisionFree())
       << "min distance " << r.result.metrics.min_inter_agent_distance_m;
   EXPECT_TRUE(r.result.metrics.allReachedGoal());
-  int detours = 0;
-  for (const auto& a : r.summary["agents"]) detours += a["detours"].get<int>();
-  EXPECT_GT(detours, 0);
+  int give_ways = 0;
+  for (const auto& a : r.summary["agents"]) give_ways += a["give_ways"].get<int>();
+  return give_ways;
+}
+
+TEST(SwarmSim, CircleCrowdUnjams) {
+  // circle10 without delay: all ten drones meet at the centre at once.
+  config::Scenario s = load("configs/scenarios/circle10.yaml");
+  s.simulation.time_limit_s = 45.0;
+  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 0.0, 1));
+}
+
+TEST(SwarmSim, StackedGoalCorridorSwapEveryDroneArrives) {
+  // 8 drones swap ends of a 2.4 m corridor on two layers, goals stacked 1 m apart vertically
+  // (issue 13: 4 of 8 never arrived). ASan's small scale flies the first 4 drones.
+  config::Scenario s = load("configs/scenarios/live_corridor.yaml");
+  if (testing::smallScale()) s.agents.resize(4);
+  for (std::uint64_t seed : {1ULL, 2ULL}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, seed));
+    if (testing::smallScale()) break;
+  }
+}
+
+TEST(SwarmSim, NarrowGapSwapEveryDroneArrives) {
+  // 6 drones swap sides of a wall through one 1.2 m gap: one at a time.
+  config::Scenario s = load("configs/scenarios/live_gap.yaml");
+  if (testing::smallScale()) s.agents.resize(4);
+  for (std::uint64_t seed : {1ULL, 2ULL}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, seed));
+    if (testing::smallScale()) break;
+  }
+}
+
+TEST(SwarmSim, MazeNeedsTheGuide) {
+  // The straight line to the goal leads into the maze's walls: with the guide every drone gets
+  // through, without it the drones that must wind through the maze never arrive.
+  config::Scenario s = load("configs/scenarios/live_maze.yaml");
+  s.agents.resize(2);  // the two that cross from the west hall to the east hall
+  s.simulation.time_limit_s = 60.0;
+  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 1));
   if (testing::smallScale()) return;
-  s.planner.stall.time_s = 0.0;  // no deadlock breaking: nobody gets through
-  s.simulation.time_limit_s = 25.0;
-  const auto jammed = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
-  EXPECT_TRUE(jammed.result.metrics.collisionFree());
-  EXPECT_FALSE(jammed.result.metrics.allReachedGoal());
+  s.planner.guide = false;
+  s.simulation.time_limit_s = 30.0;
+  const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 1);
+  EXPECT_TRUE(lost.result.metrics.collisionFree());
+  EXPECT_FALSE(lost.result.metrics.allReachedGoal());
 }
 
 TEST(SwarmSim, FixedComputeIsDeterministic) {
@@ -162,7 +197,7 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   st.published = 6;
   st.replan_requests = 7;
   st.emergency_stops = 8;
-  st.detours = 9;
+  st.give_ways = 9;
   st.planned_peer_trajectories = 10;
   st.compute_ms = {1.0, 2.0, 3.0};
   st.last_failure = "no path";
@@ -175,7 +210,7 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   EXPECT_EQ(j["published"], 6);
   EXPECT_EQ(j["replan_requests"], 7);
   EXPECT_EQ(j["emergency_stops"], 8);
-  EXPECT_EQ(j["detours"], 9);
+  EXPECT_EQ(j["give_ways"], 9);
   EXPECT_DOUBLE_EQ(j["mean_peer_trajectories_per_plan"].get<double>(), 2.5);
   EXPECT_DOUBLE_EQ(j["compute_ms"]["median"].get<double>(), 2.0);
   EXPECT_EQ(j["compute_ms"]["count"], 3);

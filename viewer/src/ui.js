@@ -7,7 +7,7 @@ export const EVENT_COLORS = {
   closest_approach: '#9467bd',
   delay_check_failure: '#ff7f0e',
   emergency_stop: '#e31a8c',
-  detour: '#2ca02c',
+  give_way: '#2ca02c',
 };
 
 const CSS = `

@@ -79,9 +79,12 @@ struct PlannerSpec {
   double horizon_m = swarm::AgentOptions{}.horizon_m;  ///< local goal distance towards the goal
   double replan_period_s = swarm::AgentOptions{}.replan_period_s;      ///< between two replans
   double safety_margin_m = planner::PlannerOptions{}.safety_margin_m;  ///< beyond the radii sum
-  swarm::StallOptions stall;  ///< stall_time_s, detour_angle_deg, detour_time_s
-  std::uint64_t seed = 11;    ///< front-end sampling seed
-  /// Back end, eq. (5): λ_s, λ_c, λ_d, λ_w, λ_t, J_c's safe distance and J_w's margin are read
+  /// give_way (on|off), give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h)
+  swarm::GiveWayOptions give_way;
+  bool guide = true;        ///< guide (on|off): aim along a route to the goal (GuidePath)
+  std::uint64_t seed = 11;  ///< front-end sampling seed
+  /// Back end, eq. (5): λ_s, λ_c, λ_d, λ_w, λ_t, J_c's safe distance, J_w's margin and
+  /// swarm_relax (on|off, the relaxed J_w thresholds) are read
   /// here; the vehicle fields (v_max, a_max, radius) are set from `vehicle` by setup/.
   optim::CostOptions cost;
   double nominal_speed_fraction = 0.85;  ///< initial timing speed as a fraction of v_max
@@ -97,6 +100,9 @@ struct SimulationSpec {
   ComputeModel compute_model = ComputeModel::kFixed;
   double fixed_compute_ms = 10.0;  ///< charged per plan call under the fixed model
   std::uint64_t seed = 1;
+  /// Each drone's first plan waits a seeded uniform delay in [0, start_stagger_s] (RMADER
+  /// staggers its circle by 0.25 s): trials of a scene without a forest differ by their seed.
+  double start_stagger_s = 0.0;
 };
 
 /// perception: every drone senses the forest with its own depth camera and plans in the map it

@@ -166,6 +166,12 @@ NetworkSpec readNetwork(YamlReader r) {
   return s;
 }
 
+/// on | off (also true | false, which YAML spells the same way).
+bool readSwitch(YamlReader& r, const std::string& key, bool fallback) {
+  const std::string v = r.getChoice(key, fallback ? "on" : "off", {"on", "off", "true", "false"});
+  return v == "on" || v == "true";
+}
+
 PlannerSpec readPlanner(YamlReader r) {
   PlannerSpec p;
   p.mode = r.getEnum("mode", p.mode);
@@ -177,9 +183,13 @@ PlannerSpec readPlanner(YamlReader r) {
   p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
   p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
   p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
-  p.stall.time_s = r.getDouble("stall_time_s", p.stall.time_s, 0.0, 60.0);
-  p.stall.detour_angle_deg = r.getDouble("detour_angle_deg", p.stall.detour_angle_deg, 0.0, 120.0);
-  p.stall.detour_time_s = r.getDouble("detour_time_s", p.stall.detour_time_s, 0.1, 60.0);
+  swarm::GiveWayOptions& g = p.give_way;
+  g.enabled = readSwitch(r, "give_way", g.enabled);
+  g.lane_m = r.getDouble("give_way_lane_m", g.lane_m, 0.0, 20.0);
+  g.aside_m = r.getDouble("give_way_aside_m", g.aside_m, 0.1, 20.0);
+  g.hold_s = r.getDouble("give_way_hold_s", g.hold_s, 0.1, 60.0);
+  p.guide = readSwitch(r, "guide", p.guide);
+  p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
   p.seed = r.getSeed("seed", p.seed);
   optim::CostOptions& c = p.cost;
   c.lambda_smooth = r.getDouble("lambda_smooth", c.lambda_smooth, 0.0, 1e6);
@@ -204,15 +214,11 @@ SimulationSpec readSimulation(YamlReader r) {
   s.compute_model = r.getEnum("compute_model", s.compute_model);
   s.fixed_compute_ms = r.getDouble("fixed_compute_ms", s.fixed_compute_ms, 0.0, 10000.0);
   s.seed = r.getSeed("seed", s.seed);
+  s.start_stagger_s = r.getDouble("start_stagger_s", s.start_stagger_s, 0.0, 60.0);
   r.finish();
   return s;
 }
 
-/// on | off (also true | false, which YAML spells the same way).
-bool readSwitch(YamlReader& r, const std::string& key, bool fallback) {
-  const std::string v = r.getChoice(key, fallback ? "on" : "off", {"on", "off", "true", "false"});
-  return v == "on" || v == "true";
-}
 
 perception::DepthCameraOptions readCamera(YamlReader r) {
   perception::DepthCameraOptions c;

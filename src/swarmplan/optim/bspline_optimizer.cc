@@ -204,6 +204,31 @@ UniformBspline reallocate(const UniformBspline& s, double factor, const Kinemati
   return stretched;
 }
 
+/// The limits polish (OptimizerOptions::polish_*): re-solves *spline with a stiffer J_d when it
+/// exceeds the limits by more than polish_tolerance; keeps the old spline if that solve fails.
+/// Returns the evaluations spent.
+int polishLimits(const OptimizerOptions& options, const map::DistanceField* field,
+                 std::span<const traj::PeerTrajectory> peers, const Vec3& goal,
+                 UniformBspline* spline) {
+  const CostOptions& co = options.cost;
+  if (options.polish_max_evaluations <= 0) return 0;
+  const LimitsReport before = checkLimits(*spline, co.v_max_mps, co.a_max_mps2,
+                                          options.polish_tolerance,
+                                          options.check_step_fraction * spline->knotSpan());
+  if (before.ok) return 0;
+  OptimizerOptions stiff = options;
+  stiff.cost.lambda_feasibility *= options.polish_feasibility_factor;
+  stiff.cost.lambda_swarm *= options.polish_feasibility_factor;  // keeps the peers as they were
+  stiff.max_evaluations = options.polish_max_evaluations;
+  TrajectoryCost cost(stiff.cost, field, peers, goal);
+  UniformBspline polished = *spline;
+  const SolveOutcome so = solve(cost, stiff, &polished);
+  if (so.status == SolveStatus::kConverged || so.status == SolveStatus::kMaxEvaluations) {
+    *spline = polished;
+  }
+  return so.evaluations;
+}
+
 }  // namespace
 
 const char* toString(OptimizeStatus status) {
@@ -270,6 +295,7 @@ OptimizeResult BsplineOptimizer::optimize(const UniformBspline& initial,
       result.reason = fmt::format("solve {}: {}{}", attempt + 1, so.detail, history);
       break;  // result.spline keeps the last good spline
     }
+    result.evaluations += polishLimits(options_, field, peers, goal, &current);
     result.spline = current;
     const LimitsReport limits =
         checkLimits(current, co.v_max_mps, co.a_max_mps2, options_.limit_tolerance,

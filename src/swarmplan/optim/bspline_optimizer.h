@@ -39,6 +39,12 @@ struct OptimizerOptions {
   bool end_at_rest = true;
   /// Sampling step of the limit check, as a fraction of dt.
   double check_step_fraction = 0.1;
+  /// Limits polish: a solve that ends above polish_tolerance of v_max / a_max (J_d is a soft
+  /// hinge, and next to peers J_w and J_t outweigh it) is solved again from its result with λd
+  /// times polish_feasibility_factor, for at most polish_max_evaluations (0: no polish).
+  int polish_max_evaluations = 60;
+  double polish_feasibility_factor = 20.0;
+  double polish_tolerance = 0.03;
 };
 
 enum class OptimizeStatus {

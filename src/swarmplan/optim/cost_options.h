@@ -41,6 +41,13 @@ struct CostOptions {
   double ellipsoid_c = 4.0;
   /// J_w: samples per knot span for the time integral of eq. (6).
   int swarm_samples_per_segment = 3;
+  /// J_w relaxation (docs/design.md, "Liveness"): a peer already closer than C at the start of
+  /// the plan gets C_k = its distance then (minus swarm_relax_epsilon_m), and a peer resting
+  /// closer than C to the local goal gets C_k = that distance, never below the hard separation
+  /// own_radius_m + peer radius + swarm_hard_margin_m. Off: C_k = C (the paper).
+  bool swarm_relax = true;
+  double swarm_hard_margin_m = 0.1;  ///< the CHECK's margin (planner.safety_margin_m)
+  double swarm_relax_epsilon_m = 0.05;
 
   /// J_b: keep control points inside [bounds_min_m + margin, bounds_max_m - margin] per axis.
   bool use_bounds = false;

@@ -1,10 +1,15 @@
 #include "swarmplan/optim/cost_terms.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "swarmplan/common/check.h"
 
 namespace swarmplan::optim {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 namespace {
 
 using traj::UniformBspline;
@@ -115,9 +120,19 @@ bool SwarmSamples::matches(const UniformBspline& spline) const {
          num_control_points == spline.numControlPoints();
 }
 
+double relaxedSwarmClearance(const CostOptions& options, double peer_radius_m, double e_start_m,
+                             double e_goal_m) {
+  const double c = options.swarmClearance(peer_radius_m);
+  const double touching = options.own_radius_m + peer_radius_m;
+  const double hard = touching + options.swarm_hard_margin_m;
+  const double eps = options.swarm_relax_epsilon_m;
+  const double relaxed = std::min({c, e_start_m - eps, std::max(hard, e_goal_m - eps)});
+  return std::max(touching, relaxed);
+}
+
 SwarmSamples prepareSwarmSamples(const UniformBspline& spline,
                                  std::span<const traj::PeerTrajectory> peers,
-                                 const CostOptions& options) {
+                                 const CostOptions& options, const SwarmAnchors* anchors) {
   const int per_segment = options.swarm_samples_per_segment;
   SP_CHECK(per_segment >= 1, "swarm_samples_per_segment = {} must be >= 1", per_segment);
   SwarmSamples out;
@@ -130,8 +145,20 @@ SwarmSamples prepareSwarmSamples(const UniformBspline& spline,
   out.segment.resize(static_cast<size_t>(num_samples));
   out.weights.resize(static_cast<size_t>(num_samples));
   out.peer_positions.resize(static_cast<size_t>(num_samples) * peers.size());
+  const double ez = 1.0 / std::sqrt(options.ellipsoid_c);
+  auto ellipsoidal = [ez](const Vec3& d) { return Vec3(d.x(), d.y(), ez * d.z()).norm(); };
   for (const traj::PeerTrajectory& peer : peers) {
-    out.clearance_m.push_back(options.swarmClearance(peer.radius_m));
+    if (anchors == nullptr || !options.swarm_relax) {
+      out.clearance_m.push_back(options.swarmClearance(peer.radius_m));
+      continue;
+    }
+    const Vec3 peer_start = peer.traj.position(out.t0_s);
+    const Vec3 peer_end = peer.traj.position(peer.traj.endTime());
+    const double e_start = ellipsoidal(peer_start - anchors->start);
+    // Only a peer resting for the whole plan (parked, or stopped) relaxes C_k at the goal.
+    const bool resting = (peer_end - peer_start).norm() < 1e-3;
+    const double e_goal = resting ? ellipsoidal(peer_end - anchors->goal) : kInf;
+    out.clearance_m.push_back(relaxedSwarmClearance(options, peer.radius_m, e_start, e_goal));
   }
   for (int j = 0; j < num_samples; ++j) {
     const double t = out.t0_s + j * out.h_s;

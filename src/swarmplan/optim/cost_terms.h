@@ -65,9 +65,26 @@ struct SwarmSamples {
   [[nodiscard]] bool matches(const traj::UniformBspline& spline) const;
 };
 
+/// Where the relaxed C_k are measured from: the plan's start position (fixed during a solve)
+/// and its local goal.
+struct SwarmAnchors {
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+};
+
+/// C_k of a peer of radius peer_radius_m (options.swarm_relax): min(C, e_start - ε,
+/// max(hard, e_goal - ε)), at least the touching distance, with e_start the ellipsoidal distance
+/// from anchors.start to the peer at the start time and e_goal from anchors.goal to the peer's
+/// end point.
+double relaxedSwarmClearance(const CostOptions& options, double peer_radius_m, double e_start_m,
+                             double e_goal_m);
+
+/// The grid for `spline`'s timing; with anchors (and options.swarm_relax) each C_k is relaxed
+/// by relaxedSwarmClearance, else C_k = options.swarmClearance.
 SwarmSamples prepareSwarmSamples(const traj::UniformBspline& spline,
                                  std::span<const traj::PeerTrajectory> peers,
-                                 const CostOptions& options);
+                                 const CostOptions& options,
+                                 const SwarmAnchors* anchors = nullptr);
 
 /// J_w from a prepared grid (samples.matches(spline) must hold; throws UsageError otherwise).
 double swarmCost(const traj::UniformBspline& spline, const SwarmSamples& samples,

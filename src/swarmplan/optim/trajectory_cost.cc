@@ -15,7 +15,8 @@ TrajectoryCost::TrajectoryCost(const CostOptions& options, const map::DistanceFi
 }
 
 void TrajectoryCost::prepare(const traj::UniformBspline& spline) {
-  swarm_samples_ = prepareSwarmSamples(spline, peers_, options_);
+  const SwarmAnchors anchors{spline.position(spline.startTime()), goal_};
+  swarm_samples_ = prepareSwarmSamples(spline, peers_, options_, &anchors);
 }
 
 double TrajectoryCost::evaluate(const traj::UniformBspline& spline, Eigen::Matrix3Xd* grad,

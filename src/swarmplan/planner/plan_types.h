@@ -32,6 +32,11 @@ struct PlanRequest {
   Vec3 local_goal = Vec3::Zero();
   std::vector<traj::PeerTrajectory> peers;  ///< other drones' stored trajectories (J_w, CHECK)
   std::uint64_t seed = 1;                   ///< front-end sampling seed of this replan
+  /// The final goal: when set (and the planner's guide is on), the planner aims at the point
+  /// of its route to this goal that lies at most horizon_m of route ahead (GuidePath) instead of
+  /// local_goal; local_goal stays the fallback when no route exists.
+  std::optional<Vec3> goal;
+  double horizon_m = 7.0;
 };
 
 /// What happened to one topological candidate, one class per way it can end (the typed reason;

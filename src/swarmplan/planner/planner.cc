@@ -46,6 +46,7 @@ Planner::Planner(PlannerOptions options, const map::OccupancyGrid* inflated,
            options_.nominal_speed_mps);
   auto& cost = options_.optimizer.cost;
   cost.own_radius_m = options_.radius_m;
+  cost.swarm_hard_margin_m = options_.safety_margin_m;
   cost.use_bounds = true;
   cost.bounds_min_m = inflated_->bounds().min;
   cost.bounds_max_m = inflated_->bounds().max;
@@ -67,7 +68,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
   if (!finiteRequest(req)) {
     return finish(PlanStatus::kInvalidRequest, "non-finite start state, goal or time");
   }
-  const std::optional<LocalGoal> goal = clampLocalGoal(req);
+  const std::optional<LocalGoal> goal = clampLocalGoal(req, aimPoint(req));
   if (!goal) {
     return finish(PlanStatus::kGoalUnreachable,
                   "no free local goal between the start and the goal");
@@ -98,18 +99,38 @@ PlanResult Planner::plan(const PlanRequest& req) {
   return finish(PlanStatus::kSuccess, chosen.note);
 }
 
-std::optional<Planner::LocalGoal> Planner::clampLocalGoal(const PlanRequest& req) const {
+Vec3 Planner::aimPoint(const PlanRequest& req) {
+  if (!options_.guide.enabled || !req.goal || !req.goal->allFinite()) return req.local_goal;
+  constexpr std::size_t kRoutesKept = 8;
+  std::size_t k = 0;
+  while (k < guide_goals_.size() && (guide_goals_[k] - *req.goal).norm() > 1e-9) ++k;
+  if (k == guide_goals_.size()) {
+    if (guides_.size() >= kRoutesKept) {
+      guides_.erase(guides_.begin());
+      guide_goals_.erase(guide_goals_.begin());
+      --k;
+    }
+    guides_.emplace_back(options_.guide);
+    guide_goals_.push_back(*req.goal);
+  }
+  const std::optional<Vec3> aim =
+      guides_[k].localGoal(req.start.pos_m, *req.goal, req.horizon_m, *inflated_);
+  return aim.value_or(req.local_goal);
+}
+
+std::optional<Planner::LocalGoal> Planner::clampLocalGoal(const PlanRequest& req,
+                                                          const Vec3& aim) const {
   // A local goal inside an (inflated) obstacle slides back towards the start until it is free.
   // (The slide starts from the requested goal, the direction from the clamped one.)
   LocalGoal g;
-  g.goal = req.local_goal.cwiseMax(inflated_->bounds().min).cwiseMin(inflated_->bounds().max);
+  g.goal = aim.cwiseMax(inflated_->bounds().min).cwiseMin(inflated_->bounds().max);
   g.back = req.start.pos_m - g.goal;
   g.back_len = g.back.norm();
   const double step = inflated_->resolution();
   double moved = 0.0;
   while (inflated_->occupiedAt(g.goal) && moved < g.back_len) {
     moved += step;
-    g.goal = req.local_goal + g.back.normalized() * std::min(moved, g.back_len);
+    g.goal = aim + g.back.normalized() * std::min(moved, g.back_len);
   }
   if (inflated_->occupiedAt(g.goal) && field_->distance(g.goal) < options_.radius_m) {
     return std::nullopt;

@@ -20,6 +20,7 @@
 #include "swarmplan/map/distance_field.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/optim/bspline_optimizer.h"
+#include "swarmplan/planner/guide_path.h"
 #include "swarmplan/planner/plan_types.h"
 
 namespace swarmplan::planner {
@@ -59,6 +60,7 @@ struct PlannerOptions {
   double speed_reduction = 0.75;  ///< nominal speed factor per reduction
   double pure_step_s = 0.05;      ///< Algorithm 1 sampling step
   double check_step_s = 0.02;     ///< CHECK sampling step
+  GuideOptions guide;             ///< the route to PlanRequest::goal (GuidePath)
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -110,7 +112,10 @@ class Planner final : public TrajectoryPlanner {
   // The stages of plan(), in order.
   /// Clamps the requested goal to the map and slides it back towards the start out of the
   /// inflated obstacles; nullopt when no free goal is left.
-  [[nodiscard]] std::optional<LocalGoal> clampLocalGoal(const PlanRequest& request) const;
+  /// The point aimed at: along the guide's route when the request has a goal, else local_goal.
+  [[nodiscard]] Vec3 aimPoint(const PlanRequest& request);
+  [[nodiscard]] std::optional<LocalGoal> clampLocalGoal(const PlanRequest& request,
+                                                        const Vec3& aim) const;
   /// Topo-PRM, falling back to A* (towards goals stepped back to the start) and to the straight
   /// line (start inside the inflation margin only).
   [[nodiscard]] FrontEnd runFrontEnd(const PlanRequest& request, const LocalGoal& goal) const;
@@ -152,6 +157,9 @@ class Planner final : public TrajectoryPlanner {
   Clock clock_;
   frontend::TopoPrm topo_;
   frontend::AStar astar_;
+  /// Routes to the last few final goals (a replayed benchmark alternates between drones).
+  std::vector<GuidePath> guides_;
+  std::vector<Vec3> guide_goals_;
 };
 
 }  // namespace swarmplan::planner

@@ -154,11 +154,17 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
             fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m", clear.min_clearance_m,
                         required)};
   }
-  // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends.
+  // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends; a peer
+  // already closer at the start must not come closer than it is (as relaxedClearance does for
+  // obstacles), never below touching.
   double min_peer = kInf;
   double min_sep_violation = kInf;
   for (const auto& peer : req.peers) {
-    const double sep = options_.radius_m + peer.radius_m + options_.safety_margin_m;
+    const double touching = options_.radius_m + peer.radius_m;
+    const double d_start =
+        (trajectory.position(req.start_time_s) - peer.traj.position(req.start_time_s)).norm();
+    const double sep = std::min(touching + options_.safety_margin_m,
+                                std::max(touching + 1e-3, d_start - 0.01));
     const double t_to = std::max(trajectory.endTime(), peer.traj.endTime());
     const double d =
         traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to, options_.check_step_s);

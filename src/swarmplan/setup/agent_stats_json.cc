@@ -22,7 +22,7 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
           {"published", st.published},
           {"replan_requests", st.replan_requests},
           {"emergency_stops", st.emergency_stops},
-          {"detours", st.detours},
+          {"give_ways", st.give_ways},
           {"mean_peer_trajectories_per_plan",
            st.replans > 0 ? static_cast<double>(st.planned_peer_trajectories) / st.replans : 0.0},
           {"compute_ms",

@@ -9,7 +9,7 @@
 namespace swarmplan::setup {
 
 /// replans, plan_failures, late_plans, delay_check_failures, commits, published,
-/// replan_requests, emergency_stops, detours, mean_peer_trajectories_per_plan, compute_ms
+/// replan_requests, emergency_stops, give_ways, mean_peer_trajectories_per_plan, compute_ms
 /// (median / p90 / p99 / count of the charged plan times) and last_plan_failure.
 nlohmann::json toJson(const swarm::AgentStats& st);
 

@@ -1,5 +1,6 @@
 #include "swarmplan/setup/drone_options.h"
 
+#include "swarmplan/common/rng.h"
 #include "swarmplan/setup/delay_parameters.h"
 
 namespace swarmplan::setup {
@@ -19,6 +20,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
     p.obstacle_floor_margin_m = 0.0;
   }
   p.astar.max_expansions = 60000;     // bounds a failing replan's latency
+  p.guide.enabled = s.planner.guide;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
@@ -46,8 +48,14 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
-  a.stall = s.planner.stall;
+  a.give_way = s.planner.give_way;
+  for (const auto& peer : s.agents) {
+    if (peer.id != id) a.peer_goals[peer.id] = peer.goal;
+  }
   a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
+  if (s.simulation.start_stagger_s > 0.0) {
+    a.start_delay_s = Rng(a.seed ^ 0x57A6ULL).uniform(0.0, s.simulation.start_stagger_s);
+  }
   return a;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/polyline.h"
@@ -67,9 +66,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
   // Hover at the start: four equal control points are a spline at rest.
   committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
-  next_replan_s_ = t0;
-  best_goal_distance_m_ = (options_.goal - start).norm();
-  last_progress_s_ = t0;
+  next_replan_s_ = t0 + options_.start_delay_s;
 }
 
 bool Agent::committedToGoal() const {
@@ -81,7 +78,9 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   std::vector<TrajectoryMsg> out;
   peers_.expire(now);
   for (const auto& msg : inbox) onMessage(msg, now);
-  if (publish_committed_) {
+  // The first step announces the hover at the start: a drone whose first replans fail is still
+  // known to its peers (else they would plan through it).
+  if (publish_committed_ || stats_.published == 0) {
     out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
     publish_committed_ = false;
   }
@@ -115,6 +114,15 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   }
   if (phase_ == AgentPhase::kIdle && committedToGoal() && !replan_requested_) {
     phase_ = AgentPhase::kDone;
+  }
+  if (phase_ == AgentPhase::kDone && now >= next_parked_check_s_) {
+    // Parked at the goal: wake up to give way to a waiting peer this drone blocks.
+    next_parked_check_s_ = now + options_.replan_period_s;
+    if (askGiveWay(committed_.position(now), now)) {
+      phase_ = AgentPhase::kIdle;
+      replan_requested_ = true;
+      next_replan_s_ = now;
+    }
   }
   if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) startPlan(now);
   return out;
@@ -235,8 +243,7 @@ void Agent::startPlan(TimeS now) {
   req.start.pos_m = committed_.position(point_a_s_);
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
-  watchProgress((options_.goal - req.start.pos_m).norm(), now);
-  req.local_goal = localGoal(req.start.pos_m, now);
+  aim(&req, now);
   // Peers that cannot come near the new trajectory stay out of the plan: Alg. 1, J_w and the
   // CHECK cost grows with every peer, and with many drones most are far away. The new
   // trajectory is expected within reach of A (checked below).
@@ -286,39 +293,43 @@ void Agent::countPlanFailure(const std::string& reason_class, std::string text) 
   stats_.last_failure = std::move(text);
 }
 
-void Agent::watchProgress(double d, TimeS now) {
-  if (d < best_goal_distance_m_ - options_.stall.progress_m) {
-    best_goal_distance_m_ = d;
-    last_progress_s_ = now;
-    stalls_in_a_row_ = 0;
-  } else if (options_.stall.time_s > 0.0 && now - last_progress_s_ > options_.stall.time_s &&
-             d > options_.goal_tolerance_m) {
-    detour_until_s_ = now + options_.stall.detour_time_s;
-    last_progress_s_ = now;  // watch again from here
-    best_goal_distance_m_ = d;
-    ++stalls_in_a_row_;
-    ++stats_.detours;
-    stats_.events.push_back({now, "detour"});
+std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
+  std::vector<PeerIntent> out;
+  for (const auto& p : peers_.trajectories()) {
+    const auto goal = options_.peer_goals.find(p.agent_id);
+    if (goal == options_.peer_goals.end()) continue;
+    out.push_back({p.agent_id, p.traj.position(now), p.traj.position(p.traj.endTime()),
+                   goal->second});
   }
+  return out;
 }
 
-Vec3 Agent::localGoal(const Vec3& from, TimeS now) const {
-  const Vec3 to_goal = options_.goal - from;
+std::optional<GiveWay> Agent::askGiveWay(const Vec3& from, TimeS now) const {
+  const GiveWayQuery me{options_.id, from, options_.goal, options_.goal_tolerance_m};
+  const std::vector<PeerIntent> peers = peerIntents(now);
+  return giveWay(me, peers, options_.give_way);
+}
+
+void Agent::aim(planner::PlanRequest* req, TimeS now) {
+  if (now >= aside_until_s_) {
+    if (const auto gw = askGiveWay(committed_.position(now), now)) {
+      aside_ = gw->aim;
+      aside_until_s_ = now + options_.give_way.hold_s;
+      ++stats_.give_ways;
+      stats_.events.push_back({now, "give_way"});
+    }
+  }
+  if (now < aside_until_s_) {
+    req->local_goal = aside_;
+    return;
+  }
+  const Vec3 to_goal = options_.goal - req->start.pos_m;
   const double d = to_goal.norm();
-  const Vec3 direct =
-      d <= options_.horizon_m ? options_.goal : Vec3(from + to_goal / d * options_.horizon_m);
-  const Vec3 flat(to_goal.x(), to_goal.y(), 0.0);
-  if (now >= detour_until_s_ || flat.norm() < 1e-6) return direct;
-  // Right-hand detour: the horizontal goal direction turned clockwise (seen from above).
-  // A detour that did not help turns further: k detours in a row turn k times the angle, at most
-  // 90 degrees.
-  const double deg =
-      std::min(90.0, options_.stall.detour_angle_deg * std::max(1, stalls_in_a_row_));
-  const double a = -deg * std::numbers::pi / 180.0;
-  const Vec3 u = flat.normalized();
-  const Vec3 turned(std::cos(a) * u.x() - std::sin(a) * u.y(),
-                    std::sin(a) * u.x() + std::cos(a) * u.y(), 0.0);
-  return from + turned * std::min(options_.horizon_m, std::max(d, 2.0));
+  req->local_goal = d <= options_.horizon_m
+                        ? options_.goal
+                        : Vec3(req->start.pos_m + to_goal / d * options_.horizon_m);
+  req->goal = options_.goal;
+  req->horizon_m = options_.horizon_m;
 }
 
 void Agent::commit(TimeS now) {

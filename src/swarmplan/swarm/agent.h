@@ -15,11 +15,10 @@
 // commits a stop along its path at brake_decel_mps2, at once and without a delay
 // check: stopping short is always preferred to flying into a seen obstacle.
 //
-// Deadlock breaking: a drone that has not come stall.progress_m closer to its goal within
-// stall.time_s (e.g. drones meeting head-on in a symmetric crowd, where each one's only path is
-// blocked by the others) aims its local goal stall.detour_angle_deg to the right of the goal
-// direction for stall.detour_time_s (k stalls in a row: k times the angle, at most 90 degrees).
-// With every drone keeping right the crowd turns into a roundabout.
+// Liveness (docs/design.md, "Liveness"): every plan aims along the planner's route to the goal
+// (PlanRequest::goal), except while the drone gives way (give_way.h) to a waiting peer it
+// blocks: then it aims aside for give_way.hold_s. A drone parked at its goal wakes up to give
+// way, and returns when nobody needs the space.
 //
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
 //   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
@@ -38,19 +37,12 @@
 
 #include "swarmplan/planner/plan_types.h"
 #include "swarmplan/swarm/delay_check.h"
+#include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
 
 namespace swarmplan::swarm {
-
-/// Deadlock breaking (docs/design.md, "Liveness"): the stall watch and the right-hand detour.
-struct StallOptions {
-  double time_s = 2.0;             ///< no progress for this long is a stall (0: never detour)
-  double progress_m = 0.3;         ///< progress: the distance to the goal shrank by this much
-  double detour_angle_deg = 30.0;  ///< local goal direction turned right (about +z) by this
-  double detour_time_s = 2.0;      ///< a detour lasts this long
-};
 
 struct AgentOptions {
   int id = 0;
@@ -67,13 +59,15 @@ struct AgentOptions {
   double history_s = 1.0;         ///< committed trajectory kept behind the current time
   double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
   double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
-  StallOptions stall;             ///< deadlock breaking
+  GiveWayOptions give_way;        ///< liveness: stepping aside for waiting peers
+  std::map<int, Vec3> peer_goals; ///< the mission's goals of the other drones (by id)
+  double start_delay_s = 0.0;     ///< the first plan waits this long after t0 (start stagger)
   std::uint64_t seed = 1;
   PeerStoreOptions peers;
 };
 
 /// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
-/// "emergency_stop" or "detour".
+/// "emergency_stop" or "give_way".
 struct AgentEvent {
   double t_s = 0.0;
   const char* kind = "";
@@ -89,7 +83,7 @@ struct AgentStats {
   int published = 0;
   int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
   int emergency_stops = 0;  ///< brakes committed by onTrajectoryUnsafe()
-  int detours = 0;          ///< stalls answered by a right-hand detour
+  int give_ways = 0;        ///< steps aside for a waiting peer (give_way.h)
   /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
@@ -99,7 +93,7 @@ struct AgentStats {
   std::map<std::string, int> plan_failures_by_reason;
   /// Topological candidates of every plan call by verdict (index: planner::CandidateVerdict).
   std::array<int, planner::kVerdictCount> candidate_verdicts{};
-  /// Delay check failures, emergency stops and detours, in time order.
+  /// Delay check failures, emergency stops and give-ways, in time order.
   std::vector<AgentEvent> events;
 };
 
@@ -158,12 +152,13 @@ class Agent {
   void trimHistory(TimeS now);
   /// A plan call without a trajectory to watch: counted in total and by class, text kept.
   void countPlanFailure(const std::string& reason_class, std::string text);
-  /// Stall watch at a plan start `d` from the goal: progress resets it; no progress for
-  /// stall.time_s starts a detour.
-  void watchProgress(double d, TimeS now);
-  /// The local goal of a plan from `from` at `now`: along the goal direction, or turned right
-  /// during a detour.
-  [[nodiscard]] Vec3 localGoal(const Vec3& from, TimeS now) const;
+  /// What this drone knows of its peers at `now` for giving way (peers with a known goal).
+  [[nodiscard]] std::vector<PeerIntent> peerIntents(TimeS now) const;
+  /// The give-way rule at `now` from `from`; starts a step aside (counted) when it answers.
+  [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;
+  /// Sets the aim of a plan from `from` at `now`: aside while giving way, else the route to the
+  /// goal (req->goal) with the straight-line point horizon_m ahead as fallback.
+  void aim(planner::PlanRequest* req, TimeS now);
 
   AgentOptions options_;
   DelayCheck delay_check_;
@@ -180,10 +175,9 @@ class Agent {
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
   bool publish_committed_ = false;     // an emergency stop waits to be published
-  double best_goal_distance_m_ = 0.0;  // closest to the goal at a plan start so far
-  TimeS last_progress_s_ = 0.0;        // when best_goal_distance_m_ last shrank by the progress
-  TimeS detour_until_s_ = -1.0;
-  int stalls_in_a_row_ = 0;  // detours since the last progress
+  Vec3 aside_ = Vec3::Zero();     // aim while giving way
+  TimeS aside_until_s_ = -1.0;    // giving way until then
+  TimeS next_parked_check_s_ = 0.0;  // a parked drone asks the give-way rule then
   std::uint64_t seq_ = 0;
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;

@@ -155,7 +155,7 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
 std::string eventText(const std::string& kind) {
   if (kind == "delay_check_failure") return "delay check failed, new trajectory dropped";
   if (kind == "emergency_stop") return "emergency stop (brake)";
-  if (kind == "detour") return "stalled, right-hand detour";
+  if (kind == "give_way") return "gave way to a waiting peer";
   return kind;
 }
 
