@@ -2,13 +2,13 @@
 // time over Cyclone DDS (dds/drone_runtime.h).
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "commands.h"
 #include "dds_config.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/version.h"
 #include "swarmplan/config/scenario_loader.h"
@@ -35,6 +35,7 @@ struct AgentArgs {
   std::optional<double> delay_ms;
   std::optional<double> jitter_ms;
   std::string out;
+  std::optional<int> parent_pid;
   bool quiet = false;
 };
 
@@ -64,17 +65,16 @@ int runAgent(const AgentArgs& a) {
   o.wait_peers_s = a.wait_peers_s;
   o.verbose = !a.quiet;
   runtime::installStopHandlers();
+  if (a.parent_pid && !runtime::stopWhenParentDies(*a.parent_pid)) {
+    fmt::print(stderr, "agent {}: launcher (pid {}) is gone: stopping\n", a.id, *a.parent_pid);
+  }
   nlohmann::json j = dds::runDrone(s, o);
   j["scenario"] = s.name;
   j["scenario_file"] = s.source_file;
   j["runtime"] = "dds";
   j["domain"] = a.domain;
   j["git_commit"] = gitCommit();
-  if (!a.out.empty()) {
-    std::ofstream f(a.out);
-    f << j.dump(2) << '\n';
-    if (!f) throw std::runtime_error(fmt::format("cannot write {}", a.out));
-  }
+  if (!a.out.empty()) writeFileAtomically(a.out, j.dump(2) + "\n");
   if (!a.quiet) fmt::print("{}\n", j.dump(2));
   return 0;
 }
@@ -134,6 +134,10 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
       ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--out", a->out, "Also write the counters (JSON) to this file");
+  cmd->add_option("--parent-pid", a->parent_pid,
+                  "Supervisor's pid ('swarmplan launch' passes its own): when it dies the drone "
+                  "stops (SIGTERM via PR_SET_PDEATHSIG) and writes what it has")
+      ->check(FiniteRange(1, 4194304));
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;

@@ -3,6 +3,7 @@
 // `swarmplan sim`.
 #include <fmt/format.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "launch_summary.h"
 #include "output_dir.h"
 #include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
@@ -97,7 +99,9 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
                                    "--plan-budget-ms",
                                    num(a.plan_budget_ms),
                                    "--out",
-                                   fmt::format("{}/agents/agent_{}.json", a.out, i)};
+                                   fmt::format("{}/agents/agent_{}.json", a.out, i),
+                                   "--parent-pid",
+                                   std::to_string(::getpid())};
   if (!l.dds_config.empty()) {
     args.push_back("--dds-config");
     args.push_back(l.dds_config);
@@ -108,14 +112,16 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   return args;
 }
 
-/// One `swarmplan agent` process per drone, its log in agents/agent_I.log.
+/// One `swarmplan agent` process per drone, its log in agents/agent_I.log. Called before this
+/// process creates any DDS entity (a child would inherit its sockets); each agent gets SIGTERM
+/// when the launcher dies (PR_SET_PDEATHSIG), so it ends its run cleanly instead of flying on.
 std::vector<runtime::ChildProcess> spawnAgents(const LaunchArgs& a, const LaunchSetup& l,
                                                double epoch) {
   const std::string exe = runtime::selfExecutable();
   std::vector<runtime::ChildProcess> children;
   for (int i = 0; i < static_cast<int>(l.scenario.agents.size()); ++i) {
     children.emplace_back(exe, agentArgs(a, l, epoch, i),
-                          fmt::format("{}/agents/agent_{}.log", a.out, i));
+                          fmt::format("{}/agents/agent_{}.log", a.out, i), SIGTERM);
   }
   return children;
 }
@@ -242,21 +248,23 @@ std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
   return states.resample(0.0, end_s, rate);
 }
 
-/// Writes states.csv; returns the flown paths (for flight.png).
+/// Writes states.csv (atomically); returns the flown paths (for flight.png).
 std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
                                  const std::vector<analysis::StateSample>& grid) {
   std::vector<Path> paths(drones);
-  std::ofstream csv(out + "/states.csv");
+  AtomicFile file(out + "/states.csv");
+  std::ostream& csv = file.stream();
   analysis::writeStatesHeader(csv);
   for (const auto& sample : grid) {
     analysis::writeStates(csv, sample);
+    file.check();
     for (std::size_t i = 0; i < sample.positions.size(); ++i) {
       if (paths[i].empty() || (paths[i].back() - sample.positions[i]).norm() > 0.02) {
         paths[i].push_back(sample.positions[i]);
       }
     }
   }
-  if (!csv) throw std::runtime_error(fmt::format("cannot write {}/states.csv", out));
+  file.commit();
   return paths;
 }
 
@@ -301,21 +309,22 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       out);
 }
 
-/// states.csv, map.json, summary.json (launchSummary) and flight.png.
+/// states.csv, map.json, flight.png and, last, summary.json (launchSummary): the summary only
+/// exists when everything it describes was written.
 void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
-                    const dds::SwarmRecorder& recorder,
-                    const std::vector<AgentProcessReport>& reports) {
+                    dds::SwarmRecorder& recorder, const std::vector<AgentProcessReport>& reports) {
   const dds::RecorderCounts counts = recorder.counts();
   const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s);
   const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
-  std::ofstream(a.out + "/map.json") << map::toJson(s.world).dump(1) << '\n';
+  recorder.commitTrajectories();
+  writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
   const nlohmann::json j =
       launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid));
-  writeJson(a.out, "summary.json", j);
   run::drawFlight(s, paths, a.out + "/flight.png",
                   fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
                               s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
                               j["collision_free"].get<bool>() ? "yes" : "NO"));
+  writeJson(a.out, "summary.json", j);
   if (!a.quiet) printLaunchResult(a.out, j, r.wall_time_s);
 }
 
@@ -328,6 +337,16 @@ int runLaunch(const LaunchArgs& a) {
 
   const double epoch = dds::wallClockS();
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
+  if (!a.quiet) {
+    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
+               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+               a.domain, l.timeout_s);
+    std::fflush(stdout);
+  }
+  // The agents first, then the recorder's participant: a child forked after a DDS entity exists
+  // would share its sockets. The agents load the scenario, build their maps and wait for each
+  // other (--wait-peers-s) before flying, so the recorder is listening long before they move.
+  std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
   for (const auto& spec : s.agents) starts.push_back(spec.start);
   dds::ParticipantOptions popt;
@@ -335,12 +354,6 @@ int runLaunch(const LaunchArgs& a) {
   popt.config = l.dds_config;
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
   recorder.start();
-  if (!a.quiet) {
-    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
-               a.domain, l.timeout_s);
-  }
-  std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
   writeLaunchRun(a, s, r, recorder, reports);

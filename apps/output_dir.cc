@@ -5,8 +5,8 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/version.h"
 
 namespace swarmplan::apps {
@@ -20,10 +20,7 @@ void makeOutputDir(const std::string& dir) {
 }
 
 void writeJson(const std::string& dir, const std::string& name, const nlohmann::json& j) {
-  const std::string path = (std::filesystem::path(dir) / name).string();
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  writeFileAtomically((std::filesystem::path(dir) / name).string(), j.dump(2) + "\n");
 }
 
 nlohmann::json runInfo(const std::string& command, const std::string& scenario_file) {

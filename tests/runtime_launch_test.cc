@@ -3,11 +3,18 @@
 // writes the run directory of `swarmplan sim`.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
 
 #include "cli_test_util.h"
 #include "dds_test_util.h"
@@ -15,6 +22,7 @@
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/run_summary.h"
+#include "swarmplan/runtime/child_process.h"
 #include "swarmplan/setup/agent_stats_json.h"
 #include "test_scale.h"
 
@@ -131,6 +139,88 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   EXPECT_TRUE(acc.result().collisionFree());
   EXPECT_TRUE(acc.result().obstacleCollisionFree());
   if (HasFailure()) std::cerr << r.output << '\n' << j.dump(2) << '\n';
+}
+
+/// The pids whose parent is `parent` (from /proc/PID/stat).
+std::vector<pid_t> childrenOf(pid_t parent) {
+  std::vector<pid_t> kids;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    std::getline(in, stat);
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) kids.push_back(std::stoi(name));
+  }
+  return kids;
+}
+
+TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
+  // SIGKILL of the launcher must not leave its drones flying unobserved: each agent gets SIGTERM
+  // (PR_SET_PDEATHSIG), ends its run cleanly and writes its counters. This test process becomes
+  // the subreaper, so the orphaned agents are reparented to it and can be waited for.
+  const std::string out = tempDir("launch3_launcher_killed");
+  const int domain = useLoopbackDomain();
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  std::vector<std::string> args = {"launch",       sourcePath("configs/scenarios/launch3.yaml"),
+                                   "--out",        out,
+                                   "--domain",     std::to_string(domain),
+                                   "--dds-config", sourcePath("configs/dds/loopback.xml"),
+                                   "--timeout-s",  "120",
+                                   "--linger-s",
+                                   "60",  // without a stop they would stay for a minute
+                                   "--quiet"};
+  runtime::ChildProcess launcher(SWARMPLAN_CLI, args, out + "/launcher.log");
+  std::vector<pid_t> agents;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        agents = childrenOf(launcher.pid());
+        return agents.size() == 3;
+      },
+      scaled(20, 60)))
+      << "the launcher did not start 3 agents";
+  // Let them start flying (they wait for each other first), then kill the launcher.
+  std::this_thread::sleep_for(std::chrono::seconds(scaled(4, 8)));
+  launcher.signal(SIGKILL);
+  ASSERT_TRUE(waitFor([&] { return launcher.poll().has_value(); }, 5.0));
+  const double killed_at = dds::steadyClockS();
+  std::map<pid_t, int> exits;  // pid -> wait status
+  const bool all_ended = waitFor(
+      [&] {
+        for (pid_t p : agents) {
+          int status = 0;
+          if (!exits.contains(p) && waitpid(p, &status, WNOHANG) == p) exits[p] = status;
+        }
+        return exits.size() == agents.size();
+      },
+      scaled(10, 30));
+  const double took = dds::steadyClockS() - killed_at;
+  for (pid_t p : agents) {
+    if (!exits.contains(p)) {
+      kill(p, SIGKILL);
+      waitpid(p, nullptr, 0);
+    }
+  }
+  prctl(PR_SET_CHILD_SUBREAPER, 0);
+  ASSERT_TRUE(all_ended) << "agents still flying " << took << " s after the launcher died";
+  for (const auto& [pid, status] : exits) {
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << "agent " << pid << " did not end cleanly: status " << status;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const std::string f = fmt::format("{}/agents/agent_{}.json", out, i);
+    ASSERT_TRUE(std::filesystem::exists(f)) << f;
+    const nlohmann::json j = readJson(f);
+    EXPECT_EQ(j["exit_reason"], "signal 15") << j.dump(2);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/summary.json")) << "the launcher never finished";
+  EXPECT_FALSE(std::filesystem::exists(out + "/states.csv"));
 }
 
 TEST(RuntimeCli, PerceptionIsRefused) {

@@ -22,10 +22,7 @@ SwarmRecorder::SwarmRecorder(const ParticipantOptions& participant, std::vector<
       participant_(participant),
       transport_(participant_, listenerOptions()),
       resampler_(std::move(starts)) {
-  if (!trajectories_jsonl.empty()) {
-    trajs_.open(trajectories_jsonl);
-    if (!trajs_) throw std::runtime_error(fmt::format("cannot write {}", trajectories_jsonl));
-  }
+  if (!trajectories_jsonl.empty()) trajs_ = std::make_unique<AtomicFile>(trajectories_jsonl);
 }
 
 SwarmRecorder::~SwarmRecorder() { stop(); }
@@ -37,7 +34,23 @@ void SwarmRecorder::start() {
 void SwarmRecorder::stop() {
   quit_.store(true);
   if (thread_.joinable()) thread_.join();
-  if (trajs_.is_open()) trajs_.flush();
+}
+
+void SwarmRecorder::commitTrajectories() {
+  stop();
+  if (!trajs_) return;
+  if (!trajs_error_.empty()) throw IoError(trajs_error_);
+  trajs_->commit();
+}
+
+void SwarmRecorder::writeTrajectory(const traj::TrajectoryMsg& m) {
+  try {
+    trajs_->stream() << traj::toJsonString(m) << '\n';
+    trajs_->check();
+  } catch (const IoError& e) {
+    trajs_error_ = e.what();  // reported now, thrown by commitTrajectories()
+    fmt::print(stderr, "error: {}\n", trajs_error_);
+  }
 }
 
 void SwarmRecorder::loop() {
@@ -47,7 +60,7 @@ void SwarmRecorder::loop() {
     auto states = transport_.pollStates(now);
     auto msgs = transport_.poll(now);
     for (const auto& m : msgs) {
-      if (trajs_.is_open()) trajs_ << traj::toJsonString(m) << '\n';
+      if (trajs_ && trajs_error_.empty()) writeTrajectory(m);
     }
     std::lock_guard<std::mutex> lock(mutex_);
     for (const DroneStateMsg& s : states) {

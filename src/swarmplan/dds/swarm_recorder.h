@@ -5,14 +5,15 @@
 #pragma once
 
 #include <atomic>
-#include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/participant.h"
 #include "swarmplan/runtime/state_resampler.h"
@@ -37,6 +38,9 @@ class SwarmRecorder {
 
   void start();
   void stop();
+  /// stop(), then moves trajectories.jsonl into place; throws IoError when a write failed (the
+  /// failure was also printed when it happened). Without it the file is not left behind.
+  void commitTrajectories();
 
   /// Copies under the lock (call after stop() for the final figures, or any time for progress).
   [[nodiscard]] runtime::StateResampler states() const;
@@ -46,11 +50,13 @@ class SwarmRecorder {
 
  private:
   void loop();
+  void writeTrajectory(const traj::TrajectoryMsg& m);
 
   std::function<double()> clock_;
   Participant participant_;
   DdsTransport transport_;
-  std::ofstream trajs_;
+  std::unique_ptr<AtomicFile> trajs_;  ///< trajectories.jsonl, written by the thread
+  std::string trajs_error_;            ///< the first write error, by the thread
   mutable std::mutex mutex_;
   runtime::StateResampler resampler_;
   RecorderCounts counts_;

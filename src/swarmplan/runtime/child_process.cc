@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,7 +24,7 @@ std::string ChildExit::describe() const {
 }
 
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
-                           const std::string& log_file) {
+                           const std::string& log_file, int parent_death_signal) {
   std::vector<std::string> argv_s;
   argv_s.push_back(program);
   argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -37,6 +38,7 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
       throw std::runtime_error(fmt::format("cannot open {}: {}", log_file, std::strerror(errno)));
     }
   }
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) {
     if (log_fd >= 0) ::close(log_fd);
@@ -48,9 +50,18 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (parent_death_signal != 0) {
+      ::prctl(PR_SET_PDEATHSIG, parent_death_signal);
+      if (::getppid() != parent) _exit(125);  // the parent died before prctl
+    }
     if (log_fd >= 0) {
       ::dup2(log_fd, STDOUT_FILENO);
       ::dup2(log_fd, STDERR_FILENO);
+    }
+    // Nothing else of the parent's reaches the child: its DDS sockets (participants created
+    // before a fork would share the ports), its half-written output files.
+    if (::close_range(3, ~0U, 0) != 0) {
+      for (int fd = 3; fd < 4096; ++fd) ::close(fd);
     }
     ::execv(program.c_str(), argv.data());
     _exit(127);

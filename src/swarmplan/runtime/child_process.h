@@ -27,9 +27,13 @@ struct ChildExit {
 class ChildProcess {
  public:
   /// Starts `program` with `args` (argv[1..]); stdout/stderr inherited, or stderr/stdout
-  /// redirected to log_file (appended) when not empty. Throws std::runtime_error when fork fails.
+  /// redirected to log_file (appended) when not empty. The child inherits no other descriptor
+  /// (no socket, no output file of this process). With parent_death_signal != 0 the child gets
+  /// that signal when this process dies (PR_SET_PDEATHSIG, set before exec; a parent that died
+  /// before it was set is noticed by getppid and the child exits 125 without running `program`).
+  /// Throws std::runtime_error when fork fails.
   ChildProcess(const std::string& program, const std::vector<std::string>& args,
-               const std::string& log_file = {});
+               const std::string& log_file = {}, int parent_death_signal = 0);
   ChildProcess(ChildProcess&&) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;
   ChildProcess(const ChildProcess&) = delete;

@@ -1,6 +1,8 @@
 #include "swarmplan/runtime/stop_signal.h"
 
 #include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include <atomic>
 
@@ -31,5 +33,13 @@ void installStopHandlers() {
 bool stopRequested() { return g_stop.load(); }
 int stopSignal() { return g_signal.load(); }
 void requestStop() { g_stop.store(true); }
+
+bool stopWhenParentDies(int parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() == parent) return true;
+  g_signal.store(SIGTERM);
+  g_stop.store(true);
+  return false;
+}
 
 }  // namespace swarmplan::runtime

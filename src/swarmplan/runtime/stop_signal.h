@@ -12,5 +12,11 @@ void installStopHandlers();
 /// The signal that asked to stop, 0 if none (or requestStop()).
 [[nodiscard]] int stopSignal();
 void requestStop();
+/// For a process started by a supervisor (the drones of `swarmplan launch`): asks the kernel to
+/// send SIGTERM when the supervisor `parent` dies (PR_SET_PDEATHSIG), so the stop handler ends
+/// the run cleanly instead of flying on unobserved. When `parent` is already gone (it died
+/// before this call: getppid() differs), requests the stop at once and returns false. Call after
+/// installStopHandlers().
+bool stopWhenParentDies(int parent);
 
 }  // namespace swarmplan::runtime
