@@ -18,7 +18,9 @@
 #include "swarmplan/bench/report.h"
 #include "swarmplan/bench/runner.h"
 #include "swarmplan/bench/suite.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
+#include "swarmplan/common/safe_path.h"
 #include "swarmplan/config/scenario_loader.h"
 
 namespace swarmplan::apps {
@@ -67,7 +69,7 @@ int runBench(const BenchArgs& a) {
   const bench::Suite suite = bench::loadSuite(a.suite);
   std::vector<config::Scenario> scenarios;
   for (const auto& file : suite.scenario_files) scenarios.push_back(config::loadScenario(file));
-  const std::string out = a.out.empty() ? "out/bench/" + suite.name : a.out;
+  const std::string out = a.out.empty() ? "out/bench/" + safePathComponent(suite.name) : a.out;
   const std::vector<bench::RunSpec> runs = bench::expandGrid(suite, scenarios, out, a.trials);
   makeOutputDir(out);
 
@@ -80,11 +82,12 @@ int runBench(const BenchArgs& a) {
                "aggregated)\n",
                suite_copy, a.suite);
   }
-  std::ofstream(suite_copy) << text;
+  writeFileAtomically(suite_copy, text);
   makeOutputDir((fs::path(out) / "scenarios").string());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    std::ofstream((fs::path(out) / "scenarios" / (scenarios[i].name + ".yaml")).string())
-        << readFile(suite.scenario_files[i]);
+    writeFileAtomically(
+        (fs::path(out) / "scenarios" / (safePathComponent(scenarios[i].name) + ".yaml")).string(),
+        readFile(suite.scenario_files[i]));
   }
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   nlohmann::json info = runInfo("bench", a.suite);

@@ -7,13 +7,13 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "commands.h"
 #include "output_dir.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/viz/replay_data.h"
@@ -107,20 +107,22 @@ Command addExportCommand(CLI::App& app) {
     const std::string out = args->out.empty() ? args->run_dir + "/replay.mcap" : args->out;
     const fs::path parent = fs::path(out).parent_path();
     if (!parent.empty()) makeOutputDir(parent.string());
-    const std::string tmp = out + ".replay.json";
-    {
-      std::ofstream f(tmp);
-      f << data.dump();
-      if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp));
-    }
-    runtime::ChildProcess child(node, {script.string(), tmp, out});
+    // Node reads the data from one temporary file and writes the MCAP to another; the MCAP is
+    // renamed into place only when node succeeded (README "Bad input and outputs").
+    const std::string tmp = temporaryPathBeside(out + ".replay.json");
+    const std::string tmp_out = temporaryPathBeside(out);
+    writeFileAtomically(tmp, data.dump());
+    runtime::ChildProcess child(node, {script.string(), tmp, tmp_out});
     while (!child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     fs::remove(tmp);
     const runtime::ChildExit& e = *child.exit();
     if (e.exit_code != 0) {
+      std::error_code ec;
+      fs::remove(tmp_out, ec);
       throw std::runtime_error(
           fmt::format("{} {} failed: {}", node, script.string(), e.describe()));
     }
+    renameOver(tmp_out, out);
     fmt::print("export: {} drones, {} obstacles -> {} ({:.1f} MB)\n",
                data["run"]["num_agents"].get<int>(), data["obstacles"].size(), out,
                static_cast<double>(fs::file_size(out)) / 1e6);

@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <fstream>
 #include <memory>
 #include <string>
 
 #include "commands.h"
 #include "output_dir.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/stats.h"
 #include "swarmplan/common/version.h"
 #include "swarmplan/config/config_error.h"
@@ -64,14 +64,15 @@ Command addPlanCommand(CLI::App& app) {
     const run::SingleFlight f = run::flySingle(s, a->agent, 0.01, clock);
     writeJson(a->out, "map.json", map::toJson(s.world));
     {
-      std::ofstream out(a->out + "/trajectories.jsonl");
+      AtomicFile out(a->out + "/trajectories.jsonl");
       std::uint64_t seq = 0;
       for (const auto& c : f.committed) {
-        out << traj::toJsonString(traj::TrajectoryMsg::fromBspline(
-                   c, a->agent, ++seq, traj::TrajectoryMsg::Kind::kCommitted, c.startTime(),
-                   s.vehicle.radius_m))
-            << '\n';
+        out.write(traj::toJsonString(traj::TrajectoryMsg::fromBspline(
+                      c, a->agent, ++seq, traj::TrajectoryMsg::Kind::kCommitted, c.startTime(),
+                      s.vehicle.radius_m)) +
+                  "\n");
       }
+      out.commit();
     }
     std::vector<double> total, front, opt, per_opt;
     nlohmann::json replans = nlohmann::json::array();

@@ -2,13 +2,13 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
 #include "commands.h"
 #include "output_dir.h"
 #include "replay_script.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/viz/replay_data.h"
 #include "swarmplan/viz/replay_page.h"
 
@@ -53,11 +53,7 @@ Command addViewCommand(CLI::App& app) {
     const std::string out = args->out.empty() ? args->run_dir + "/view.html" : args->out;
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) makeOutputDir(parent.string());
-    {
-      std::ofstream f(out, std::ios::binary);
-      f << viz::replayPageHtml(data, replayScript());
-      if (!f) throw std::runtime_error(fmt::format("cannot write {}", out));
-    }
+    writeFileAtomically(out, viz::replayPageHtml(data, replayScript()));
     fmt::print("view: {} drones, {} obstacles, {} events, t = {:.2f}..{:.2f} s -> {} ({:.1f} MB)\n",
                data["run"]["num_agents"].get<int>(), data["obstacles"].size(),
                data["events"].size(), data["run"]["t_start"].get<double>(),

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/stats.h"
 
 namespace swarmplan::bench {
@@ -80,8 +81,8 @@ std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records) {
 
 void writeTableMd(const std::string& path, const std::string& title,
                   const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   std::set<std::string> commits, models;
   for (const auto& r : records) {
     commits.insert(r.git_commit);
@@ -125,7 +126,7 @@ void writeTableMd(const std::string& path, const std::string& title,
         c.delay_check_failures_mean, c.real_time_factor_mean,
         c.peak_rss_mb_max ? fmt::format("{:.0f}", *c.peak_rss_mb_max) : "-");
   }
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  file.commit();
 }
 
 }  // namespace swarmplan::bench

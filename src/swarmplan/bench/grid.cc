@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
+#include "swarmplan/common/safe_path.h"
 #include "swarmplan/config/config_error.h"
+#include "swarmplan/config/scenario_loader.h"
 
 namespace swarmplan::bench {
 
@@ -13,11 +16,32 @@ std::string delayLabel(double delay_ms) { return fmt::format("{}", delay_ms); }
 
 std::string runDir(const std::string& out_dir, const std::string& scenario, swarm::DelayMode mode,
                    double delay_ms, int trial, std::optional<bool> perception) {
-  std::filesystem::path p = std::filesystem::path(out_dir) / "runs" / scenario /
+  std::filesystem::path p = std::filesystem::path(out_dir) / "runs" / safePathComponent(scenario) /
                             swarm::toString(mode) / fmt::format("delay_{}ms", delayLabel(delay_ms));
   if (perception) p /= *perception ? "perception_on" : "perception_off";
   return (p / fmt::format("trial_{}", trial)).string();
 }
+
+namespace {
+
+/// A scenario that the suite flies with perception on needs a fused map per drone: refuse it
+/// when that exceeds the cap (the loader checked the scenario's own setting only).
+void requireMapMemory(const config::Scenario& sc, const std::vector<std::optional<bool>>& axis) {
+  const bool on = std::any_of(axis.begin(), axis.end(), [&](const std::optional<bool>& p) {
+    return p.value_or(sc.perception.enabled);
+  });
+  const double bytes = config::mapMemoryBytes(sc.map, on, sc.agents.size());
+  if (bytes > config::kMapMemoryCapBytes) {
+    throw config::ConfigError(fmt::format(
+        "{}: map.resolution_m: with perception on, the maps of {} drones would take about "
+        "{:.1f} GiB (allowed: at most {:.0f} GiB; use a coarser map.resolution_m or fly it "
+        "with perception off)",
+        sc.source_file, sc.agents.size(), bytes / (1024.0 * 1024 * 1024),
+        config::kMapMemoryCapBytes / (1024.0 * 1024 * 1024)));
+  }
+}
+
+}  // namespace
 
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                                 const std::string& out_dir, int trials) {
@@ -26,16 +50,26 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
     const config::Scenario& s = scenarios[i];
     const std::optional<bool> entry =
         i < suite.scenario_perception.size() ? suite.scenario_perception[i] : std::nullopt;
-    if (!names.insert({s.name, entry ? static_cast<int>(*entry) : -1}).second) {
+    const int entry_key = entry.has_value() ? (entry.value() ? 1 : 0) : -1;
+    if (!names.insert({safePathComponent(s.name), entry_key}).second) {
       throw config::ConfigError(
           fmt::format("{}: scenarios: two scenarios are named '{}' (run directories would collide)",
-                      suite.source_file, s.name));
+                      suite.source_file, safePathComponent(s.name)));
     }
   }
   const int n = trials > 0 ? trials : suite.trials;
   // No perception axis: one pass that keeps the scenario's own setting (or its entry's).
   std::vector<std::optional<bool>> axis;
   for (const bool p : suite.perception) axis.emplace_back(p);
+  const double total = static_cast<double>(scenarios.size()) * suite.delays_ms.size() *
+                       suite.modes.size() * std::max<std::size_t>(1, axis.size()) * n;
+  if (total > kMaxGridRuns) {
+    throw config::ConfigError(fmt::format(
+        "{}: the grid has {:.0f} runs ({} scenarios x {} delays x {} modes x {} perception x {} "
+        "trials) (allowed: at most {} runs; split the suite or lower trials)",
+        suite.source_file, total, scenarios.size(), suite.delays_ms.size(), suite.modes.size(),
+        std::max<std::size_t>(1, axis.size()), n, kMaxGridRuns));
+  }
   std::vector<RunSpec> runs;
   for (std::size_t si = 0; si < scenarios.size(); ++si) {
     const config::Scenario& sc = scenarios[si];
@@ -44,6 +78,7 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
       perception.push_back(si < suite.scenario_perception.size() ? suite.scenario_perception[si]
                                                                  : std::nullopt);
     }
+    requireMapMemory(sc, perception);
     for (std::size_t di = 0; di < suite.delays_ms.size(); ++di) {
       for (const swarm::DelayMode mode : suite.modes) {
         for (const std::optional<bool> per : perception) {

@@ -26,16 +26,21 @@ struct RunSpec {
   std::string run_dir;
 };
 
+/// The most runs one suite may expand to (scenarios x delays x modes x perception x trials):
+/// 100 000 runs is about a day of the quick suite's runs on 2 cores and 100 000 directories.
+inline constexpr int kMaxGridRuns = 100000;
+
 /// "50" for 50 ms, "12.5" for 12.5 ms: the X of delay_<X>ms.
 std::string delayLabel(double delay_ms);
-/// DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]trial_<i>.
+/// DIR/runs/<scenario>/<mode>/delay_<X>ms/[perception_<on|off>/]trial_<i>, the scenario name
+/// through safePathComponent.
 std::string runDir(const std::string& out_dir, const std::string& scenario, swarm::DelayMode mode,
                    double delay_ms, int trial, std::optional<bool> perception = std::nullopt);
 
 /// All runs in grid order (scenario, delay, mode, perception, trial). Trial i flies simulation seed
 /// i and, for generated forests with vary_map_seed, map seed (scenario's seed + i). `trials`
 /// overrides the suite's count when > 0. Throws config::ConfigError when two scenarios share a
-/// name.
+/// (path-safe) name or the grid has more than kMaxGridRuns runs.
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                                 const std::string& out_dir, int trials);
 

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "swarmplan/bench/results.h"
+#include "swarmplan/common/safe_path.h"
 #include "swarmplan/swarm/delay_mode.h"
 #include "swarmplan/viz/chart.h"
 
@@ -66,7 +67,8 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
   for (const auto& c : cells) by_scenario[c.scenario].push_back(&c);
   std::vector<std::string> files;
   for (const auto& [scenario, sc] : by_scenario) {
-    const std::string base = (std::filesystem::path(plot_dir) / scenario).string();
+    const std::string base =
+        (std::filesystem::path(plot_dir) / safePathComponent(scenario)).string();
     const int runs = sc.front()->n;
     viz::ChartOptions o;
     o.x_label = "one-way network delay (ms)";

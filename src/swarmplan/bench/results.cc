@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/swarm/delay_mode.h"
 
 namespace swarmplan::bench {
@@ -109,8 +110,8 @@ std::vector<RunRecord> collectRuns(const std::string& out_dir) {
 }
 
 void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& records) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out << "scenario,mode,perception,delay_ms,delta_dc_ms,trial,seed,map_seed,num_agents,collision_"
          "free,"
          "obstacle_collision_free,all_reached_goal,mean_travel_time_s,mean_stops,"
@@ -132,7 +133,7 @@ void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& reco
         r.peak_rss_mb ? fmt::format("{:.1f}", *r.peak_rss_mb) : "", r.compute_model, r.git_commit,
         csvField(r.run_dir));
   }
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+  file.commit();
 }
 
 }  // namespace swarmplan::bench

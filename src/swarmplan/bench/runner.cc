@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "swarmplan/bench/progress.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/run/scenario_run.h"
 
@@ -73,6 +74,7 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
   ro.write_states = spec.full_outputs;
   ro.write_trajectories = spec.full_outputs;
   ro.write_picture = spec.full_outputs;
+  ro.write_summary = false;  // written below, with the bench block
   run::RunOutcome out = run::runSimulation(s, ro);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -84,14 +86,8 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
                           {"peak_rss_scope", "worker process (one run)"},
                           {"jobs", jobs},
                           {"hardware_threads", std::thread::hardware_concurrency()}};
-  // Written to a temporary name and renamed: summary.json is the completion marker.
-  const std::string tmp = spec.run_dir + "/summary.json.tmp";
-  {
-    std::ofstream f(tmp);
-    f << out.summary.dump(2) << '\n';
-    if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp));
-  }
-  fs::rename(tmp, spec.run_dir + "/summary.json");
+  // Atomically, last: summary.json is the completion marker.
+  writeFileAtomically(spec.run_dir + "/summary.json", out.summary.dump(2) + "\n");
 }
 
 RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
@@ -140,7 +136,11 @@ RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& sc
         try {
           runOne(suite, scenarios.at(spec->scenario_index), *spec, jobs);
         } catch (const std::exception& e) {
-          std::ofstream(spec->run_dir + "/error.txt") << e.what() << '\n';
+          try {
+            writeFileAtomically(spec->run_dir + "/error.txt", std::string(e.what()) + "\n");
+          } catch (const IoError& w) {
+            std::fprintf(stderr, "%s\n%s\n", e.what(), w.what());
+          }
           rc = 1;
         }
         std::fflush(stdout);

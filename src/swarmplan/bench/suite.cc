@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -63,18 +64,29 @@ std::string resolveScenario(const std::string& rel, const std::string& suite_fil
                      rel, beside.string()));
 }
 
+/// The same scenario file twice with the same perception setting is refused (its runs would
+/// collide); with `{file, perception}` entries of different settings it is one scenario, two ways.
+void refuseRepeatedScenarios(const Suite& s, const YAML::Node& scen) {
+  for (std::size_t j = 1; j < s.scenario_files.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      std::error_code ec;
+      const bool same = s.scenario_files[i] == s.scenario_files[j] ||
+                        fs::equivalent(s.scenario_files[i], s.scenario_files[j], ec);
+      if (same && s.scenario_perception[i] == s.scenario_perception[j]) {
+        failAt(s.source_file, scen[j], fmt::format("scenarios[{}]", j),
+               fmt::format("'{}' is already scenarios[{}] (allowed: each scenario once)",
+                           s.scenario_files[j], i));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string toString(StatesPolicy policy) { return std::string(enumName(policy)); }
 
 Suite parseSuite(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw config::ConfigError(
-        fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = config::loadYamlDocument(yaml_text, source);
   if (!root.IsDefined() || root.IsNull()) {
     throw config::ConfigError(fmt::format("{}: empty suite file", source));
   }
@@ -102,6 +114,7 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
         resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
     s.scenario_perception.emplace_back();
   }
+  refuseRepeatedScenarios(s, scen);
   const YAML::Node modes =
       requireList(r, "modes", "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
   std::set<std::string> seen_modes;
@@ -119,7 +132,12 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   }
   const YAML::Node delays = requireList(r, "delays_ms", "one-way delays in ms");
   for (std::size_t i = 0; i < delays.size(); ++i) {
-    s.delays_ms.push_back(numberAt(delays[i], source, fmt::format("delays_ms[{}]", i), 0, 10000));
+    const std::string path = fmt::format("delays_ms[{}]", i);
+    const double d = numberAt(delays[i], source, path, 0, 10000);
+    if (std::find(s.delays_ms.begin(), s.delays_ms.end(), d) != s.delays_ms.end()) {
+      failAt(source, delays[i], path, fmt::format("{} ms twice (allowed: each delay once)", d));
+    }
+    s.delays_ms.push_back(d);
   }
   const YAML::Node dc = r.node("delta_dc_ms");
   if (dc.IsDefined() && !dc.IsNull()) {

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "swarmplan/common/safe_path.h"
 #include "swarmplan/config/yaml_reader.h"
 #include "swarmplan/map/forest_generator.h"
 
@@ -18,14 +19,17 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxAgents = 1000;
+/// Every coordinate of the map (bounds, shapes) lies within +-100 km: a sane range that keeps
+/// every extent, distance and voxel index finite.
+constexpr double kCoordLimitM = 1e5;
 
 map::Obstacle readObstacle(const YAML::Node& n, const std::string& file, const std::string& path) {
   YamlReader r(n, file, path);
   const std::string type = r.getChoice("type", "", {"box", "cylinder"});
   if (type == "box") {
     map::Box b;
-    b.min = r.requireVec3("min");
-    b.max = r.requireVec3("max");
+    b.min = r.requireVec3("min", -kCoordLimitM, kCoordLimitM);
+    b.max = r.requireVec3("max", -kCoordLimitM, kCoordLimitM);
     if (!((b.max.array() > b.min.array()).all())) {
       r.fail("max", "must be greater than min on every axis");
     }
@@ -34,9 +38,13 @@ map::Obstacle readObstacle(const YAML::Node& n, const std::string& file, const s
   }
   map::Cylinder c;
   c.center = r.requireVec2("center");
-  c.radius_m = r.requireDouble("radius_m", 1e-3, kInf);
-  c.z_min_m = r.requireDouble("z_min_m", -kInf, kInf);
-  c.z_max_m = r.requireDouble("z_max_m", -kInf, kInf);
+  if (c.center.cwiseAbs().maxCoeff() > kCoordLimitM) {
+    r.fail("center", fmt::format("[{}, {}] is out of range (allowed: every entry in [{}, {}])",
+                                 c.center.x(), c.center.y(), -kCoordLimitM, kCoordLimitM));
+  }
+  c.radius_m = r.requireDouble("radius_m", 1e-3, kCoordLimitM);
+  c.z_min_m = r.requireDouble("z_min_m", -kCoordLimitM, kCoordLimitM);
+  c.z_max_m = r.requireDouble("z_max_m", -kCoordLimitM, kCoordLimitM);
   if (c.z_max_m <= c.z_min_m) r.fail("z_max_m", "must be greater than z_min_m");
   r.finish();
   return c;
@@ -46,8 +54,8 @@ MapSpec readMap(YamlReader r) {
   MapSpec m;
   if (r.has("bounds")) {
     YamlReader b = r.child("bounds");
-    m.bounds.min = b.requireVec3("min");
-    m.bounds.max = b.requireVec3("max");
+    m.bounds.min = b.requireVec3("min", -kCoordLimitM, kCoordLimitM);
+    m.bounds.max = b.requireVec3("max", -kCoordLimitM, kCoordLimitM);
     if (!((m.bounds.max.array() > m.bounds.min.array()).all())) {
       b.fail("max", "must be greater than min on every axis");
     }
@@ -290,7 +298,39 @@ PerceptionSpec readPerception(YamlReader& root) {
   return p;
 }
 
+double voxelCount(const map::Bounds& bounds, double resolution_m) {
+  double count = 1.0;
+  for (int a = 0; a < 3; ++a) count *= std::ceil((bounds.max[a] - bounds.min[a]) / resolution_m);
+  return count;
+}
+
+/// Refuses maps whose grids would not fit in kMapMemoryCapBytes, before anything is allocated.
+void checkMapMemory(const Scenario& s, const YAML::Node& root) {
+  const double bytes = mapMemoryBytes(s.map, s.perception.enabled, s.agents.size());
+  if (bytes <= kMapMemoryCapBytes) return;
+  const Vec3 e = s.map.bounds.size();
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  YamlReader(root["map"], s.source_file, "map")
+      .fail(
+          "resolution_m",
+          fmt::format("{} m over the bounds {} x {} x {} m is {:.0f} voxels: the maps would take "
+                      "about {:.1f} GiB ({} bytes per voxel{}) (allowed: at most {:.0f} GiB; use "
+                      "a coarser map.resolution_m or smaller map.bounds)",
+                      s.map.resolution_m, e.x(), e.y(), e.z(),
+                      voxelCount(s.map.bounds, s.map.resolution_m), bytes / gib, kMapBytesPerVoxel,
+                      s.perception.enabled
+                          ? fmt::format(" + {} per drone with perception", kFusedBytesPerVoxel)
+                          : "",
+                      kMapMemoryCapBytes / gib));
+}
+
 }  // namespace
+
+double mapMemoryBytes(const MapSpec& map, bool perception, std::size_t agents) {
+  const double per_voxel =
+      kMapBytesPerVoxel + (perception ? kFusedBytesPerVoxel * static_cast<double>(agents) : 0.0);
+  return voxelCount(map.bounds, map.resolution_m) * per_voxel;
+}
 
 map::WorldMap buildWorld(const Scenario& s) {
   map::WorldMap world;
@@ -362,16 +402,19 @@ void validateScenario(const Scenario& s) {
 }
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+  if (!isValidUtf8(source)) {
+    throw ConfigError(
+        fmt::format("{}: the file name is not valid UTF-8 (allowed: UTF-8 paths)", source));
   }
+  const YAML::Node root = loadYamlDocument(yaml_text, source);
   YamlReader r(root, source, "");
   Scenario s;
   s.source_file = source;
   s.name = r.getString("name", std::filesystem::path(source).stem().string());
+  if (s.name.empty() || s.name.size() > kMaxNameBytes) {
+    r.fail("name", fmt::format("'{}' has {} bytes (allowed: 1 to {} bytes of UTF-8 text)", s.name,
+                               s.name.size(), kMaxNameBytes));
+  }
   s.map = readMap(r.child("map"));
   s.vehicle = readVehicle(r.child("vehicle"));
   s.agents = readAgents(r.node("agents"), source);
@@ -386,6 +429,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source) 
         source, s.perception.camera.rate_hz, s.simulation.control_rate_hz));
   }
   r.finish();
+  checkMapMemory(s, root);
   s.world = buildWorld(s);
   validateScenario(s);
   return s;

@@ -9,7 +9,24 @@
 
 namespace swarmplan::config {
 
-/// Loads, validates and builds the world of a scenario file. Throws ConfigError.
+/// The grids of a run may take at most this much memory (2 GiB); larger maps are refused at load.
+inline constexpr double kMapMemoryCapBytes = 2.0 * 1024 * 1024 * 1024;
+/// Bytes per voxel of the ground-truth maps: inflated occupancy (1), the ESDF's occupancy (1) and
+/// its three float fields (12), rounded up.
+inline constexpr double kMapBytesPerVoxel = 14;
+/// Bytes per voxel of one drone's fused map with perception (log-odds, flags, touched list, own
+/// occupancy, inflation and ESDF), rounded up.
+inline constexpr double kFusedBytesPerVoxel = 24;
+/// Longest scenario name (bytes of UTF-8).
+inline constexpr std::size_t kMaxNameBytes = 200;
+
+/// Estimated memory of a run's maps: voxels x (kMapBytesPerVoxel + kFusedBytesPerVoxel per drone
+/// with perception).
+[[nodiscard]] double mapMemoryBytes(const MapSpec& map, bool perception, std::size_t agents);
+
+/// Loads, validates and builds the world of a scenario file. Throws ConfigError (also for a
+/// duplicate key, a second YAML document, a name that is not printable UTF-8, bounds beyond
+/// +-100 km, maps over kMapMemoryCapBytes).
 Scenario loadScenario(const std::string& path);
 /// Same from YAML text; `source` names it in messages.
 Scenario parseScenario(const std::string& yaml_text, const std::string& source);

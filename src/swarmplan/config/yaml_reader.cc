@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string_view>
+#include <vector>
+
+#include "swarmplan/common/safe_path.h"
 
 namespace swarmplan::config {
 namespace {
@@ -31,7 +37,96 @@ std::string rangeText(double lo, double hi) {
   return fmt::format("in [{}, {}]", lo, hi);
 }
 
+constexpr int kMaxDepth = 64;
+
+/// Line (1-based) of the "---" that starts the second document, 0 if none is found.
+int secondDocumentLine(const std::string& text) {
+  int line = 0;
+  bool content_seen = false;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    const std::string_view l(text.data() + pos, end - pos);
+    ++line;
+    const bool marker = l.starts_with("---") && (l.size() == 3 || l[3] == ' ' || l[3] == '\r');
+    if (marker && content_seen) return line;
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (marker || (first != std::string_view::npos && l[first] != '#' && !l.starts_with("%"))) {
+      content_seen = true;
+    }
+    pos = end + 1;
+  }
+  return 0;
+}
+
+std::string childPath(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+/// Every mapping under `n` has each key once.
+void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::string& path,
+                     int depth) {
+  if (depth > kMaxDepth) {
+    failAt(file, n, path.empty() ? "(top level)" : path,
+           fmt::format("nested deeper than {} levels", kMaxDepth));
+  }
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      checkUniqueKeys(n[i], file, fmt::format("{}[{}]", path, i), depth + 1);
+    }
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> seen;  // key -> line of its first occurrence
+  for (const auto& kv : n) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+    const int line = kv.first.Mark().line + 1;
+    if (kv.first.IsScalar()) {
+      const auto [it, fresh] = seen.emplace(key, line);
+      if (!fresh) {
+        throw ConfigError(fmt::format(
+            "{}:{}: {}: duplicate key (first at line {}; allowed: each key once per mapping)", file,
+            line, childPath(path, key), it->second));
+      }
+    }
+    checkUniqueKeys(kv.second, file, childPath(path, key), depth + 1);
+  }
+}
+
 }  // namespace
+
+YAML::Node loadYamlDocument(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+  }
+  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
+  if (docs.size() > 1) {
+    int line = secondDocumentLine(text);
+    if (line == 0 && docs[1].Mark().line >= 0) line = docs[1].Mark().line + 1;
+    throw ConfigError(
+        fmt::format("{}:{}: a second YAML document starts here (allowed: one document per file)",
+                    source, line));
+  }
+  checkUniqueKeys(docs[0], source, "", 0);
+  return docs[0];
+}
+
+void requirePrintableUtf8(const std::string& value, const std::string& file, const YAML::Node& node,
+                          const std::string& key) {
+  if (!isValidUtf8(value)) {
+    failAt(file, node, key, "is not valid UTF-8 (allowed: UTF-8 text)");
+  }
+  for (const char c : value) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
+      failAt(file, node, key,
+             fmt::format("contains the control character 0x{:02X} (allowed: printable UTF-8 text)",
+                         static_cast<unsigned>(static_cast<unsigned char>(c))));
+    }
+  }
+}
 
 void failAt(const std::string& file, const YAML::Node& node, const std::string& path,
             const std::string& message) {
@@ -146,6 +241,7 @@ std::string YamlReader::getString(const std::string& key, const std::string& fal
   if (!has(key)) return fallback;
   const YAML::Node n = node_[key];
   if (!n.IsScalar()) fail(key, fmt::format("expected a string, got {}", typeName(n)));
+  requirePrintableUtf8(n.Scalar(), file_, n, keyPath(key));
   return n.Scalar();
 }
 
@@ -168,6 +264,17 @@ Vec3 YamlReader::requireVec3(const std::string& key) {
     fail(key, fmt::format("expected [x, y, z], got {}", typeName(n)));
   Vec3 v;
   for (int i = 0; i < 3; ++i) v[i] = toDouble(n[i], key);
+  return v;
+}
+
+Vec3 YamlReader::requireVec3(const std::string& key, double lo, double hi) {
+  const Vec3 v = requireVec3(key);
+  for (int i = 0; i < 3; ++i) {
+    if (v[i] < lo || v[i] > hi) {
+      fail(key, fmt::format("[{}, {}, {}] has an entry out of range (allowed: every entry {})",
+                            v.x(), v.y(), v.z(), rangeText(lo, hi)));
+    }
+  }
   return v;
 }
 

@@ -45,6 +45,8 @@ class YamlReader {
     return *parseEnum<E>(text);
   }
   Vec3 requireVec3(const std::string& key);
+  /// [x, y, z] with every entry in [lo, hi].
+  Vec3 requireVec3(const std::string& key, double lo, double hi);
   Vec2 requireVec2(const std::string& key);
 
   /// Throws for every key present in the mapping that was never read.
@@ -64,6 +66,16 @@ class YamlReader {
   std::string path_;
   mutable std::set<std::string> read_;
 };
+
+/// Parses YAML text that must hold one document (an empty text is a null node). Throws ConfigError
+/// "FILE:LINE: ..." for a syntax error, a second document ("---"), a mapping that has a key twice
+/// (yaml-cpp would silently keep the first) or nesting deeper than 64 levels.
+[[nodiscard]] YAML::Node loadYamlDocument(const std::string& text, const std::string& source);
+
+/// Throws ConfigError "FILE:LINE: KEY: ..." unless `value` is valid UTF-8 without control
+/// characters (every string read from a file ends up in JSON outputs, which must be UTF-8).
+void requirePrintableUtf8(const std::string& value, const std::string& file, const YAML::Node& node,
+                          const std::string& key);
 
 /// "FILE:LINE: PATH: message" for a node that is not under a reader (list items).
 [[noreturn]] void failAt(const std::string& file, const YAML::Node& node, const std::string& path,

@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/map/map_json.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/planner/recording_planner.h"
@@ -29,23 +29,25 @@ double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-/// Writes states.csv and trajectories.jsonl as the run goes, and keeps the flown paths.
+/// Writes states.csv and trajectories.jsonl as the run goes (each through an AtomicFile: a
+/// failed write stops the run at once; commit() moves both into place), and keeps the flown
+/// paths.
 class FileRecorder final : public sim::SwarmRecorder {
  public:
   FileRecorder(const std::string& dir, const RunOptions& o, std::size_t agents) : paths(agents) {
     if (dir.empty()) return;
     if (o.write_states) {
-      states_.open(dir + "/states.csv");
-      if (!states_) throw std::runtime_error(fmt::format("cannot write {}/states.csv", dir));
-      analysis::writeStatesHeader(states_);
+      states_ = std::make_unique<AtomicFile>(dir + "/states.csv");
+      analysis::writeStatesHeader(states_->stream());
+      states_->check();
     }
-    if (o.write_trajectories) {
-      trajs_.open(dir + "/trajectories.jsonl");
-      if (!trajs_) throw std::runtime_error(fmt::format("cannot write {}/trajectories.jsonl", dir));
-    }
+    if (o.write_trajectories) trajs_ = std::make_unique<AtomicFile>(dir + "/trajectories.jsonl");
   }
   void onState(const analysis::StateSample& s) override {
-    if (states_.is_open()) analysis::writeStates(states_, s);
+    if (states_) {
+      analysis::writeStates(states_->stream(), s);
+      states_->check();
+    }
     for (std::size_t i = 0; i < s.positions.size(); ++i) {
       if (paths[i].empty() || (paths[i].back() - s.positions[i]).norm() > 0.02) {
         paths[i].push_back(s.positions[i]);
@@ -53,13 +55,21 @@ class FileRecorder final : public sim::SwarmRecorder {
     }
   }
   void onPublish(const traj::TrajectoryMsg& msg) override {
-    if (trajs_.is_open()) trajs_ << traj::toJsonString(msg) << '\n';
+    if (trajs_) {
+      trajs_->stream() << traj::toJsonString(msg) << '\n';
+      trajs_->check();
+    }
+  }
+  /// Moves the finished files into place.
+  void commit() {
+    if (states_) states_->commit();
+    if (trajs_) trajs_->commit();
   }
   std::vector<Path> paths;
 
  private:
-  std::ofstream states_;
-  std::ofstream trajs_;
+  std::unique_ptr<AtomicFile> states_;
+  std::unique_ptr<AtomicFile> trajs_;
 };
 
 // --- Stage 1: buildRunSetup ---
@@ -173,6 +183,7 @@ Flight flySwarm(const config::Scenario& s, const RunOptions& options, sim::Swarm
   }
   Flight f;
   f.result = world.run(&recorder, progress);
+  recorder.commit();
   f.wall_time_s = wallSeconds() - wall_start;
   f.paths = std::move(recorder.paths);
   return f;
@@ -214,16 +225,9 @@ nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, con
 
 // --- Stage 4: writeRunDirectory ---
 
-/// map.json, summary.json and the pictures (states.csv and trajectories.jsonl are written while
-/// flying).
-void writeRunDirectory(const config::Scenario& s, const RunOptions& options, const RunSetup& rs,
-                       const Flight& f, const nlohmann::json& summary) {
-  if (options.out_dir.empty()) return;
-  std::ofstream(options.out_dir + "/map.json") << map::toJson(s.world).dump(1) << '\n';
-  std::ofstream sj(options.out_dir + "/summary.json");
-  sj << summary.dump(2) << '\n';
-  if (!sj) throw std::runtime_error(fmt::format("cannot write {}/summary.json", options.out_dir));
-  if (!options.write_picture) return;
+/// flight.png and, with perception, perception_map.png.
+void writePictures(const config::Scenario& s, const RunOptions& options, const RunSetup& rs,
+                   const Flight& f) {
   drawFlight(s, f.paths, options.out_dir + "/flight.png",
              fmt::format("{} | mode {} | delay {} ms | seed {} | perception {} | "
                          "collision-free {}",
@@ -234,6 +238,18 @@ void writeRunDirectory(const config::Scenario& s, const RunOptions& options, con
   if (!rs.sensing.empty()) {
     drawDroneMap(s, rs.sensing.front()->map(), 0, f.paths.front(),
                  options.out_dir + "/perception_map.png");
+  }
+}
+
+/// map.json, the pictures and, last, summary.json (states.csv and trajectories.jsonl were written
+/// while flying): the summary exists only when everything before it was written.
+void writeRunDirectory(const config::Scenario& s, const RunOptions& options, const RunSetup& rs,
+                       const Flight& f, const nlohmann::json& summary) {
+  if (options.out_dir.empty()) return;
+  writeFileAtomically(options.out_dir + "/map.json", map::toJson(s.world).dump(1) + "\n");
+  if (options.write_picture) writePictures(s, options, rs, f);
+  if (options.write_summary) {
+    writeFileAtomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
   }
 }
 

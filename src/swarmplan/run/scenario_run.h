@@ -20,7 +20,8 @@ struct RunOptions {
   bool write_states = true;  ///< states.csv (large for long runs)
   bool write_trajectories = true;
   bool write_picture = true;
-  bool progress = false;  ///< one line per simulated 5 s on stderr
+  bool write_summary = true;  ///< summary.json (the bench runner writes its own, with more)
+  bool progress = false;      ///< one line per simulated 5 s on stderr
   /// If set, every plan request of every drone is appended here (benchmarks replay them).
   std::vector<planner::PlanRequest>* plan_requests = nullptr;
 };
@@ -31,8 +32,8 @@ struct RunOutcome {
   double wall_time_s = 0.0;
 };
 
-/// Runs the scenario as configured (mode, delay and seeds from the scenario). Throws
-/// std::runtime_error when outputs cannot be written.
+/// Runs the scenario as configured (mode, delay and seeds from the scenario). Every file is written
+/// atomically, summary.json last. Throws IoError when an output cannot be written.
 RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options);
 
 }  // namespace swarmplan::run

@@ -11,6 +11,7 @@
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/stats.h"
+#include "swarmplan/viz/png_file.h"
 
 namespace swarmplan::viz {
 namespace {
@@ -44,12 +45,7 @@ class Canvas {
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
   [[nodiscard]] cairo_t* cr() const { return cr_; }
-  void save(const std::string& path) const {
-    cairo_surface_flush(surface_);
-    if (cairo_surface_write_to_png(surface_, path.c_str()) != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error(fmt::format("cannot write chart {}", path));
-    }
-  }
+  void save(const std::string& path) const { writePng(surface_, path); }
 
  private:
   cairo_surface_t* surface_;

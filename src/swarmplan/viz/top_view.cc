@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <variant>
 
+#include "swarmplan/viz/png_file.h"
+
 namespace swarmplan::viz {
 
 Rgb agentColor(int i) {
@@ -133,11 +135,6 @@ void TopView::drawTitle(const std::string& text) {
   cairo_show_text(cr_, text.c_str());
 }
 
-void TopView::save(const std::string& png_path) const {
-  cairo_surface_flush(surface_);
-  if (cairo_surface_write_to_png(surface_, png_path.c_str()) != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(fmt::format("cannot write picture {}", png_path));
-  }
-}
+void TopView::save(const std::string& png_path) const { writePng(surface_, png_path); }
 
 }  // namespace swarmplan::viz
