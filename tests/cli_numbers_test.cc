@@ -32,6 +32,22 @@ TEST(CliNumbers, NonFiniteAndOutOfRangeNumbersAreRejected) {
   expectRejected(launch + " --timeout-s nan", "--timeout-s");
 }
 
+TEST(CliNumbers, EveryCommandChecksItsNumbers) {
+  const std::string scen = sourcePath("configs/scenarios/launch3.yaml");
+  expectRejected("agent " + scen + " --id 1.5", "--id");
+  expectRejected("agent " + scen + " --id 0 --timeout-s nan", "--timeout-s");
+  expectRejected("agent " + scen + " --id 0 --state-rate-hz inf", "--state-rate-hz");
+  expectRejected("agent " + scen + " --id 0 --parent-pid -4", "--parent-pid");
+  expectRejected("plan " + scen + " --agent nan", "--agent");
+  expectRejected("plan " + scen + " --agent -1", "--agent");
+  expectRejected("map " + scen + " --px-per-m inf", "--px-per-m");
+  const std::string suite = sourcePath("configs/bench/quick.yaml");
+  expectRejected("bench " + suite + " --trials nan", "--trials");
+  expectRejected("bench " + suite + " --jobs -2", "--jobs");
+  expectRejected("launch " + scen + " --kill-agent 0 --kill-after-s -1", "--kill-after-s");
+  expectRejected("launch " + scen + " --timeout-s 0", "--timeout-s");
+}
+
 TEST(CliNumbers, SeedsAreNonNegativeIntegers) {
   const std::string sim = "sim " + sourcePath("configs/scenarios/launch3.yaml");
   expectRejected(sim + " --seed -1", "--seed");

@@ -1,0 +1,233 @@
+// Bad input is refused before anything runs, with FILE:LINE: KEY: what is wrong (allowed: ...) and
+// exit status 2: duplicate keys, second YAML documents, names that are not printable UTF-8,
+// absurd map bounds, maps too large for memory, oversized bench grids and repeated axis values.
+// Names only become paths through safePathComponent.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "cli_test_util.h"
+#include "swarmplan/bench/grid.h"
+#include "swarmplan/bench/suite.h"
+#include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/scenario_loader.h"
+
+namespace swarmplan::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kAgents = R"(agents:
+  - {start: [1, 1, 1], goal: [9, 9, 1]}
+)";
+const std::string kBounds = "map:\n  bounds: {min: [0, 0, 0], max: [10, 10, 2]}\n";
+
+/// The ConfigError message of parseScenario (fails the test when none is thrown).
+std::string scenarioError(const std::string& yaml) {
+  try {
+    (void)config::parseScenario(yaml, "bad.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return "";
+}
+
+std::string suiteError(const std::string& yaml) {
+  try {
+    (void)bench::parseSuite(yaml, "suite.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return "";
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+TEST(BadInput, DuplicateKeysNameFileLineAndKey) {
+  EXPECT_EQ(scenarioError("name: a\nname: b\n" + kBounds + kAgents),
+            "bad.yaml:2: name: duplicate key (first at line 1; allowed: each key once per "
+            "mapping)");
+  const std::string nested = scenarioError(
+      "map:\n  bounds: {min: [0, 0, 0], max: [10, 10, 2]}\n  resolution_m: 0.2\n"
+      "  resolution_m: 0.1\n" +
+      kAgents);
+  EXPECT_NE(nested.find("bad.yaml:4: map.resolution_m: duplicate key (first at line 3"),
+            std::string::npos)
+      << nested;
+  const std::string in_list = scenarioError(
+      kBounds + "agents:\n  - {start: [1, 1, 1], goal: [9, 9, 1], goal: [8, 8, 1]}\n");
+  EXPECT_NE(in_list.find("bad.yaml:4: agents[0].goal: duplicate key (first at line 4"),
+            std::string::npos)
+      << in_list;
+}
+
+TEST(BadInput, SecondDocumentIsAnError) {
+  EXPECT_EQ(scenarioError(kBounds + kAgents + "---\nname: other\n"),
+            "bad.yaml:5: a second YAML document starts here (allowed: one document per file)");
+  // A document marker before the first document is fine.
+  EXPECT_NO_THROW((void)config::parseScenario("---\n" + kBounds + kAgents, "ok.yaml"));
+}
+
+TEST(BadInput, SuiteDuplicatesAreErrors) {
+  const std::string dir = tempDir("bad_input_suite");
+  writeText(dir + "/s.yaml", kBounds + kAgents);
+  const std::string scen = "scenarios: [" + dir + "/s.yaml]\n";
+  EXPECT_EQ(suiteError(scen + "modes: [cdd]\ndelays_ms: [50]\nmodes: [all]\n"),
+            "suite.yaml:4: modes: duplicate key (first at line 2; allowed: each key once per "
+            "mapping)");
+  EXPECT_EQ(suiteError(scen + "modes: [cdd]\ndelays_ms: [50]\n---\ntrials: 3\n"),
+            "suite.yaml:4: a second YAML document starts here (allowed: one document per file)");
+  EXPECT_EQ(suiteError(scen + "modes: [cdd]\ndelays_ms: [20, 50, 50.0]\n"),
+            "suite.yaml:3: delays_ms[2]: 50 ms twice (allowed: each delay once)");
+  const std::string twice = suiteError("scenarios: [" + dir + "/s.yaml, " + dir +
+                                       "/s.yaml]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(twice.find("suite.yaml:1: scenarios[1]: '" + dir + "/s.yaml' is already scenarios[0]"),
+            std::string::npos)
+      << twice;
+}
+
+TEST(BadInput, BenchGridIsCapped) {
+  const std::string dir = tempDir("bad_input_grid");
+  writeText(dir + "/s.yaml", kBounds + kAgents);
+  const bench::Suite suite =
+      bench::parseSuite("scenarios: [" + dir +
+                            "/s.yaml]\nmodes: [none, all, cdd]\ndelays_ms: [0, 10, 20, 30, 40, "
+                            "50, 60, 70, 80, 90]\ntrials: 100000\n",
+                        "suite.yaml");
+  const std::vector<config::Scenario> scenarios = {config::loadScenario(dir + "/s.yaml")};
+  try {
+    (void)bench::expandGrid(suite, scenarios, dir + "/out", 0);
+    FAIL() << "a 3-million-run grid was accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "suite.yaml: the grid has 3000000 runs (1 scenarios x 10 delays x 3 modes x 1 "
+              "perception x 100000 trials) (allowed: at most 100000 runs; split the suite or "
+              "lower trials)");
+  }
+  EXPECT_EQ(bench::expandGrid(suite, scenarios, dir + "/out", 1000).size(), 30000u);
+}
+
+TEST(BadInput, NamesMustBePrintableUtf8) {
+  EXPECT_EQ(scenarioError("name: \"\xff\xfe\"\n" + kBounds + kAgents),
+            "bad.yaml:1: name: is not valid UTF-8 (allowed: UTF-8 text)");
+  EXPECT_EQ(scenarioError("name: \"a\\tb\"\n" + kBounds + kAgents),
+            "bad.yaml:1: name: contains the control character 0x09 (allowed: printable UTF-8 "
+            "text)");
+  EXPECT_NE(scenarioError("name: ''\n" + kBounds + kAgents).find("bad.yaml:1: name:"),
+            std::string::npos);
+  // UTF-8 text is fine, and so is a name that only becomes a safe path later.
+  EXPECT_EQ(config::parseScenario("name: Wald ü 森\n" + kBounds + kAgents, "x.yaml").name,
+            "Wald ü 森");
+  EXPECT_EQ(config::parseScenario("name: ../up\n" + kBounds + kAgents, "x.yaml").name, "../up");
+}
+
+TEST(BadInput, SafePathComponentMapsEverythingDangerous) {
+  EXPECT_EQ(safePathComponent("paper_table1"), "paper_table1");
+  EXPECT_EQ(safePathComponent("Wald ü 森"), "Wald ü 森");
+  EXPECT_EQ(safePathComponent(".."), "_.");
+  EXPECT_EQ(safePathComponent("."), "_");
+  EXPECT_EQ(safePathComponent("../../etc"), "_._.._etc");
+  EXPECT_EQ(safePathComponent("/abs/path"), "_abs_path");
+  EXPECT_EQ(safePathComponent("a\\b"), "a_b");
+  EXPECT_EQ(safePathComponent("a\nb\x7f"), "a_b_");
+  EXPECT_EQ(safePathComponent("\xff\xfe"), "__");
+  EXPECT_EQ(safePathComponent("\xc0\xaf"), "__") << "overlong '/'";
+  EXPECT_EQ(safePathComponent(""), "_");
+  EXPECT_EQ(safePathComponent(std::string(500, 'x')).size(), 200u);
+  EXPECT_TRUE(isValidUtf8("Wald ü 森 🚁"));
+  EXPECT_FALSE(isValidUtf8("\xed\xa0\x80")) << "surrogate";
+  EXPECT_FALSE(isValidUtf8("\xe2\x82")) << "truncated";
+  // Run directories use it.
+  EXPECT_EQ(bench::runDir("out", "../../x", swarm::DelayMode::kCdd, 50, 0),
+            "out/runs/_._.._x/cdd/delay_50ms/trial_0");
+}
+
+TEST(BadInput, MapBoundsMustBeFiniteAndSane) {
+  EXPECT_EQ(scenarioError("map:\n  bounds: {min: [-1e308, -1e308, 0], max: [1e308, 1e308, 2]}\n" +
+                          kAgents),
+            "bad.yaml:2: map.bounds.min: [-1e+308, -1e+308, 0] has an entry out of range "
+            "(allowed: every entry in [-100000, 100000])");
+  EXPECT_NE(scenarioError("map:\n  bounds: {min: [0, 0, 0], max: [.inf, 10, 2]}\n" + kAgents)
+                .find("bad.yaml:2: map.bounds.max: expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(scenarioError(kBounds +
+                          "  obstacles:\n    - {type: box, min: [0, 0, 0], max: [1e200, 1, 1]}\n" +
+                          kAgents)
+                .find("bad.yaml:4: map.obstacles[0].max: [1e+200, 1, 1] has an entry out of "
+                      "range"),
+            std::string::npos);
+}
+
+TEST(BadInput, MapMemoryIsCappedBeforeAllocating) {
+  // 120 x 120 x 4 m at 0.05 m: 460.8 million voxels, 6 GiB of grids (died of bad_alloc).
+  EXPECT_EQ(
+      scenarioError("map:\n  bounds: {min: [-60, -60, 0], max: [60, 60, 4]}\n"
+                    "  resolution_m: 0.05\n" +
+                    std::string("agents:\n  - {start: [1, 1, 1], goal: [9, 9, 1]}\n")),
+      "bad.yaml:3: map.resolution_m: 0.05 m over the bounds 120 x 120 x 4 m is 460800000 voxels: "
+      "the maps would take about 6.0 GiB (14 bytes per voxel) (allowed: at most 2 GiB; use a "
+      "coarser map.resolution_m or smaller map.bounds)");
+  // 2e5 x 2e5 m at 0.01 m (gave an internal check message): also refused at load.
+  const std::string huge = scenarioError(
+      "map:\n  bounds: {min: [-1e5, -1e5, 0], max: [1e5, 1e5, 2]}\n  resolution_m: 0.01\n" +
+      kAgents);
+  EXPECT_NE(huge.find("bad.yaml:3: map.resolution_m:"), std::string::npos) << huge;
+  EXPECT_EQ(huge.find("check '"), std::string::npos) << huge;
+  // Perception multiplies the maps by the drones: the per-drone fused maps count too.
+  const std::string per = scenarioError(
+      "map:\n  bounds: {min: [0, 0, 0], max: [100, 100, 4]}\n  resolution_m: 0.1\n"
+      "perception: on\nagents: {circle: {count: 20, radius_m: 40, center: [50, 50], z_m: 1}}\n");
+  EXPECT_NE(per.find("+ 24 per drone with perception"), std::string::npos) << per;
+}
+
+TEST(BadInput, CliExitsTwoBeforeWritingAnything) {
+  const std::string dir = tempDir("bad_input_cli");
+  const std::map<std::string, std::string> files = {
+      {"dup.yaml", "name: a\nname: b\n" + kBounds + kAgents},
+      {"two.yaml", kBounds + kAgents + "---\nname: x\n"},
+      {"utf.yaml", "name: \"\xff\"\n" + kBounds + kAgents},
+      {"bounds.yaml",
+       "map:\n  bounds: {min: [-1e308, -1e308, 0], max: [1e308, 1e308, 2]}\n" + kAgents},
+      {"alloc.yaml",
+       "map:\n  bounds: {min: [-60, -60, 0], max: [60, 60, 4]}\n  resolution_m: 0.05\n" + kAgents},
+  };
+  for (const auto& [name, text] : files) {
+    writeText(dir + "/" + name, text);
+    for (const std::string cmd : {"sim", "map", "plan"}) {
+      const CliResult r =
+          runCli(cmd + " " + dir + "/" + name + " --out " + dir + "/out_" + name + "_" + cmd);
+      EXPECT_EQ(r.exit_code, 2) << cmd << " " << name << "\n" << r.output;
+      EXPECT_NE(r.output.find(dir + "/" + name + ":"), std::string::npos) << r.output;
+      EXPECT_EQ(r.output.find("check '"), std::string::npos) << "internal check: " << r.output;
+      EXPECT_FALSE(fs::exists(dir + "/out_" + name + "_" + cmd)) << cmd << " " << name;
+    }
+  }
+}
+
+TEST(BadInput, BenchNameCannotLeaveTheOutputDirectory) {
+  const std::string dir = tempDir("bad_input_bench_name");
+  writeText(dir + "/evil.yaml",
+            "name: ../../escaped\n" + kBounds + kAgents + "simulation: {time_limit_s: 0.5}\n");
+  writeText(dir + "/suite.yaml",
+            "scenarios: [evil.yaml]\nmodes: [none]\ndelays_ms: [0]\ntrials: 1\ncompute: fixed\n");
+  fs::create_directories(dir + "/a/b");
+  const CliResult r = runCli("bench " + dir + "/suite.yaml --out " + dir + "/a/b/out --jobs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Everything under --out, nothing beside it.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/a"), fs::directory_iterator{}), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/a/b"), fs::directory_iterator{}), 1);
+  EXPECT_FALSE(fs::exists(dir + "/escaped"));
+  EXPECT_TRUE(fs::exists(dir + "/a/b/out/runs/_._.._escaped/none/delay_0ms/trial_0/summary.json"));
+  EXPECT_TRUE(fs::exists(dir + "/a/b/out/scenarios/_._.._escaped.yaml"));
+}
+
+}  // namespace
+}  // namespace swarmplan::testing
