@@ -209,6 +209,7 @@ TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
   }
   prctl(PR_SET_CHILD_SUBREAPER, 0);
   ASSERT_TRUE(all_ended) << "agents still flying " << took << " s after the launcher died";
+  std::cout << "the agents ended " << took << " s after the launcher died\n";
   for (const auto& [pid, status] : exits) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
         << "agent " << pid << " did not end cleanly: status " << status;

@@ -68,7 +68,8 @@ void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::st
                      int depth) {
   if (depth > kMaxDepth) {
     failAt(file, n, path.empty() ? "(top level)" : path,
-           fmt::format("nested deeper than {} levels", kMaxDepth));
+           fmt::format("nested deeper than {} levels (allowed: at most {}; a recursive alias?)",
+                       kMaxDepth, kMaxDepth));
   }
   if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) {
