@@ -188,6 +188,19 @@ TEST(BadInput, MapMemoryIsCappedBeforeAllocating) {
   EXPECT_NE(per.find("+ 24 per drone with perception"), std::string::npos) << per;
 }
 
+TEST(BadInput, VeryWideMapStillGetsItsPicture) {
+  // 200 km x 10 m at 5 m is a small grid, but at 25 px/m its picture (5 million px wide) is beyond
+  // Cairo's limit: the run used to fail after flying. The picture's scale is bounded instead.
+  const std::string dir = tempDir("bad_input_wide");
+  writeText(dir + "/wide.yaml",
+            "map: {bounds: {min: [-1e5, -5, 0], max: [1e5, 5, 2]}, resolution_m: 5}\n"
+            "agents:\n  - {start: [1, 1, 1], goal: [9, 1, 1]}\nsimulation: {time_limit_s: 2}\n");
+  const CliResult r = runCli("sim " + dir + "/wide.yaml --out " + dir + "/run --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir + "/run/flight.png"));
+  EXPECT_TRUE(fs::exists(dir + "/run/summary.json"));
+}
+
 TEST(BadInput, CliExitsTwoBeforeWritingAnything) {
   const std::string dir = tempDir("bad_input_cli");
   const std::map<std::string, std::string> files = {

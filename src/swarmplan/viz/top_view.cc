@@ -3,6 +3,7 @@
 #include <cairo.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -20,7 +21,22 @@ Rgb agentColor(int i) {
   return kPalette[static_cast<std::size_t>(std::abs(i)) % std::size(kPalette)];
 }
 
-TopView::TopView(const map::Bounds& bounds, double px_per_m) : bounds_(bounds), scale_(px_per_m) {
+namespace {
+
+/// px_per_m, lowered for very large maps so the picture stays within 16000 px a side and 64
+/// megapixels (Cairo's limit is 32767 px; 64 Mpx is 256 MB of raster).
+double boundedScale(const Vec3& size, double px_per_m) {
+  constexpr double kMaxSidePx = 16000.0;
+  constexpr double kMaxPixels = 64e6;
+  const double sx = std::max(size.x(), 1e-3);
+  const double sy = std::max(size.y(), 1e-3);
+  return std::min({px_per_m, kMaxSidePx / std::max(sx, sy), std::sqrt(kMaxPixels / (sx * sy))});
+}
+
+}  // namespace
+
+TopView::TopView(const map::Bounds& bounds, double px_per_m)
+    : bounds_(bounds), scale_(boundedScale(bounds.size(), px_per_m)) {
   const Vec3 size = bounds.size();
   const int w = static_cast<int>(std::ceil(size.x() * scale_ + 2 * margin_px_));
   const int h = static_cast<int>(std::ceil(size.y() * scale_ + 2 * margin_px_));

@@ -21,7 +21,8 @@ Rgb agentColor(int i);
 
 class TopView {
  public:
-  /// Canvas covering `bounds` in x-y at `px_per_m` pixels per metre, with a margin for labels.
+  /// Canvas covering `bounds` in x-y at `px_per_m` pixels per metre (less for maps so large that
+  /// the picture would exceed 16000 px a side or 64 megapixels), with a margin for labels.
   TopView(const map::Bounds& bounds, double px_per_m = 25.0);
   ~TopView();
   TopView(const TopView&) = delete;
