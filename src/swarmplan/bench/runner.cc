@@ -1,6 +1,8 @@
 #include "swarmplan/bench/runner.h"
 
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -129,9 +131,14 @@ RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& sc
       fs::create_directories(spec->run_dir);
       std::fflush(stdout);
       std::fflush(stderr);
+      const pid_t parent = getpid();
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("fork failed: cannot start a benchmark worker");
       if (pid == 0) {
+        // A worker dies with its bench (no orphan keeps writing into DIR/runs); its partial run
+        // directory holds only hidden temporaries and is flown again on resume.
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(1);
         int rc = 0;
         try {
           runOne(suite, scenarios.at(spec->scenario_index), *spec, jobs);
