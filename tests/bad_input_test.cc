@@ -85,6 +85,10 @@ TEST(BadInput, SuiteDuplicatesAreErrors) {
             "mapping)");
   EXPECT_EQ(suiteError(scen + "modes: [cdd]\ndelays_ms: [50]\n---\ntrials: 3\n"),
             "suite.yaml:4: a second YAML document starts here (allowed: one document per file)");
+  EXPECT_EQ(suiteError("name: \"\xff\"\n" + scen + "modes: [cdd]\ndelays_ms: [50]\n"),
+            "suite.yaml:1: name: is not valid UTF-8 (allowed: UTF-8 text)");
+  EXPECT_EQ(suiteError("scenarios: [\"\xfe.yaml\"]\nmodes: [cdd]\ndelays_ms: [50]\n"),
+            "suite.yaml:1: scenarios[0]: is not valid UTF-8 (allowed: UTF-8 text)");
   EXPECT_EQ(suiteError(scen + "modes: [cdd]\ndelays_ms: [20, 50, 50.0]\n"),
             "suite.yaml:3: delays_ms[2]: 50 ms twice (allowed: each delay once)");
   const std::string twice = suiteError("scenarios: [" + dir + "/s.yaml, " + dir +

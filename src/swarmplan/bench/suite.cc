@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "swarmplan/common/safe_path.h"
 #include "swarmplan/config/yaml_reader.h"
 
 namespace swarmplan::bench {
@@ -30,6 +31,7 @@ YAML::Node requireList(YamlReader& r, const std::string& key, const std::string&
 
 std::string scalarAt(const YAML::Node& n, const std::string& file, const std::string& path) {
   if (!n.IsScalar()) failAt(file, n, path, "expected a string");
+  config::requirePrintableUtf8(n.Scalar(), file, n, path);
   return n.Scalar();
 }
 
@@ -86,6 +88,10 @@ void refuseRepeatedScenarios(const Suite& s, const YAML::Node& scen) {
 std::string toString(StatesPolicy policy) { return std::string(enumName(policy)); }
 
 Suite parseSuite(const std::string& yaml_text, const std::string& source) {
+  if (!isValidUtf8(source)) {
+    throw config::ConfigError(
+        fmt::format("{}: the file name is not valid UTF-8 (allowed: UTF-8 paths)", source));
+  }
   const YAML::Node root = config::loadYamlDocument(yaml_text, source);
   if (!root.IsDefined() || root.IsNull()) {
     throw config::ConfigError(fmt::format("{}: empty suite file", source));
