@@ -205,6 +205,22 @@ TEST(BadInput, VeryWideMapStillGetsItsPicture) {
   EXPECT_TRUE(fs::exists(dir + "/run/summary.json"));
 }
 
+TEST(BadInput, PerceptionOverrideRespectsTheMemoryCap) {
+  // Fine without perception (40 M voxels, 0.5 GiB); 20 fused maps on top would be 18 GiB.
+  const std::string dir = tempDir("bad_input_perception_cap");
+  writeText(dir + "/big.yaml",
+            "map:\n  bounds: {min: [0, 0, 0], max: [100, 100, 4]}\n  resolution_m: 0.1\n"
+            "agents: {circle: {count: 20, radius_m: 40, center: [50, 50], z_m: 1}}\n");
+  const CliResult r =
+      runCli("sim " + dir + "/big.yaml --perception on --out " + dir + "/run --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir + "/big.yaml: map.resolution_m: with perception on, the maps of 20 "
+                                "drones would take about"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/run"));
+}
+
 TEST(BadInput, CliExitsTwoBeforeWritingAnything) {
   const std::string dir = tempDir("bad_input_cli");
   const std::map<std::string, std::string> files = {
