@@ -41,6 +41,12 @@ struct AgentArgs {
 
 /// Flies drone a.id of the scenario (dds::runDrone) and prints / writes its counters.
 int runAgent(const AgentArgs& a) {
+  // First of all: a stop (SIGINT/SIGTERM, or the launcher's death) that arrives while the
+  // scenario loads still ends the run through its normal path, with the counters written.
+  runtime::installStopHandlers();
+  if (a.parent_pid && !runtime::stopWhenParentDies(*a.parent_pid)) {
+    fmt::print(stderr, "agent {}: launcher (pid {}) is gone: stopping\n", a.id, *a.parent_pid);
+  }
   config::Scenario s = config::loadScenario(a.scenario);
   run::RunOverrides ov;
   if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
@@ -64,10 +70,6 @@ int runAgent(const AgentArgs& a) {
   o.peer_timeout_s = a.peer_timeout_s;
   o.wait_peers_s = a.wait_peers_s;
   o.verbose = !a.quiet;
-  runtime::installStopHandlers();
-  if (a.parent_pid && !runtime::stopWhenParentDies(*a.parent_pid)) {
-    fmt::print(stderr, "agent {}: launcher (pid {}) is gone: stopping\n", a.id, *a.parent_pid);
-  }
   nlohmann::json j = dds::runDrone(s, o);
   j["scenario"] = s.name;
   j["scenario_file"] = s.source_file;
