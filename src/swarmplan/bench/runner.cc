@@ -1,6 +1,8 @@
 #include "swarmplan/bench/runner.h"
 
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +16,7 @@
 #include <thread>
 
 #include "swarmplan/bench/progress.h"
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/run/scenario_run.h"
 
@@ -73,6 +76,7 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
   ro.write_states = spec.full_outputs;
   ro.write_trajectories = spec.full_outputs;
   ro.write_picture = spec.full_outputs;
+  ro.write_summary = false;  // written below, with the bench block
   run::RunOutcome out = run::runSimulation(s, ro);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -84,14 +88,8 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
                           {"peak_rss_scope", "worker process (one run)"},
                           {"jobs", jobs},
                           {"hardware_threads", std::thread::hardware_concurrency()}};
-  // Written to a temporary name and renamed: summary.json is the completion marker.
-  const std::string tmp = spec.run_dir + "/summary.json.tmp";
-  {
-    std::ofstream f(tmp);
-    f << out.summary.dump(2) << '\n';
-    if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp));
-  }
-  fs::rename(tmp, spec.run_dir + "/summary.json");
+  // Atomically, last: summary.json is the completion marker.
+  writeFileAtomically(spec.run_dir + "/summary.json", out.summary.dump(2) + "\n");
 }
 
 RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
@@ -133,14 +131,23 @@ RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& sc
       fs::create_directories(spec->run_dir);
       std::fflush(stdout);
       std::fflush(stderr);
+      const pid_t parent = getpid();
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("fork failed: cannot start a benchmark worker");
       if (pid == 0) {
+        // A worker dies with its bench (no orphan keeps writing into DIR/runs); its partial run
+        // directory holds only hidden temporaries and is flown again on resume.
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(1);
         int rc = 0;
         try {
           runOne(suite, scenarios.at(spec->scenario_index), *spec, jobs);
         } catch (const std::exception& e) {
-          std::ofstream(spec->run_dir + "/error.txt") << e.what() << '\n';
+          try {
+            writeFileAtomically(spec->run_dir + "/error.txt", std::string(e.what()) + "\n");
+          } catch (const IoError& w) {
+            std::fprintf(stderr, "%s\n%s\n", e.what(), w.what());
+          }
           rc = 1;
         }
         std::fflush(stdout);
