@@ -73,6 +73,11 @@ struct PlannerSpec {
   DelayCheckRule failure_rule = swarm::DelayCheckOptions{}.rule;
   std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
   std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: horizon / v_max
+  /// Latency-aware δ_DC: adaptive_delta_dc (on), delta_dc_quantile (0.99), delta_dc_margin_ms
+  /// (50), delta_dc_max_ms (1000); never below the configured δ_DC.
+  swarm::AdaptiveDelayOptions adaptive{.enabled = true};
+  /// republish_period_s: the committed trajectory again after this long without one (0: never).
+  double republish_period_s = 0.5;
   int max_topo_paths = frontend::TopoPrmOptions{}.max_paths;  ///< K candidates per replan
   /// Optimize shortest first until this many are feasible (0: all).
   int stop_after_feasible = planner::PlannerOptions{}.stop_after_feasible;

@@ -166,12 +166,20 @@ NetworkSpec readNetwork(YamlReader r) {
   return s;
 }
 
+bool readSwitch(YamlReader& r, const std::string& key, bool fallback);
+
 PlannerSpec readPlanner(YamlReader r) {
   PlannerSpec p;
   p.mode = r.getEnum("mode", p.mode);
   p.failure_rule = r.getEnum("failure_rule", p.failure_rule);
   p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
   p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
+  swarm::AdaptiveDelayOptions& a = p.adaptive;
+  a.enabled = readSwitch(r, "adaptive_delta_dc", a.enabled);
+  a.quantile = r.getDouble("delta_dc_quantile", a.quantile, 0.5, 1.0);
+  a.margin_s = r.getDouble("delta_dc_margin_ms", a.margin_s * 1e3, 0.0, 10000.0) * 1e-3;
+  a.max_window_s = r.getDouble("delta_dc_max_ms", a.max_window_s * 1e3, 0.0, 10000.0) * 1e-3;
+  p.republish_period_s = r.getDouble("republish_period_s", p.republish_period_s, 0.0, 60.0);
   p.max_topo_paths = r.getInt("max_topo_paths", p.max_topo_paths, 1, 20);
   p.stop_after_feasible = r.getInt("stop_after_feasible", p.stop_after_feasible, 0, 20);
   p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 
 #include "swarmplan/analysis/states_csv.h"
@@ -185,9 +186,33 @@ nlohmann::json agentCounters(const swarm::Agent& agent, const sim::SwarmRunResul
                              std::size_t i) {
   nlohmann::json j = setup::toJson(agent.stats());
   j["messages_rejected"] = agent.peers().rejected();
+  j["rejected_messages_by_reason"] = agent.peers().rejectedByReason();
   j["jerk_integral_m2ps5"] = r.jerk_integral_m2ps5[i];
   j["max_tracking_error_m"] = r.max_tracking_error_m[i];
   return j;
+}
+
+/// What the drones accepted from the radio, over all drones: message latency quantiles, late
+/// messages, the δ_DC used (largest final and largest ever), rejections by reason.
+nlohmann::json inboundSummary(const std::vector<sim::SwarmMember>& members) {
+  std::vector<double> latency_ms;
+  int late = 0, republished = 0;
+  double final_ms = 0.0, max_ms = 0.0;
+  std::map<std::string, int> rejected;
+  for (const auto& m : members) {
+    const auto& st = m.agent->stats();
+    latency_ms.insert(latency_ms.end(), st.latency_ms.begin(), st.latency_ms.end());
+    late += st.late_beyond_dc;
+    republished += st.republished;
+    final_ms = std::max(final_ms, st.delta_dc_final_ms);
+    max_ms = std::max(max_ms, st.delta_dc_max_ms);
+    for (const auto& [reason, n] : m.agent->peers().rejectedByReason()) rejected[reason] += n;
+  }
+  return {{"message_latency_ms", setup::latencyJson(latency_ms)},
+          {"late_beyond_dc", late},
+          {"delta_dc_ms", {{"final_max", final_ms}, {"max", max_ms}}},
+          {"republished", republished},
+          {"rejected_messages_by_reason", rejected}};
 }
 
 nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, const Flight& f) {
@@ -208,6 +233,7 @@ nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, con
                         {"copies_dropped", f.result.network.dropped},
                         {"max_delay_ms", f.result.network.max_delay_s * 1e3}};
   summary["metrics_rate_hz"] = s.simulation.control_rate_hz;
+  summary["inbound"] = inboundSummary(members);
   summary["perception"] = perceptionSummary(s, rs.sensing, rs.maps.esdf->grid());
   return summary;
 }

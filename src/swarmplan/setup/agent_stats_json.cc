@@ -4,6 +4,14 @@
 
 namespace swarmplan::setup {
 
+nlohmann::json latencyJson(const std::vector<double>& latency_ms) {
+  return {{"p50", median(latency_ms)},
+          {"p90", quantile(latency_ms, 0.9)},
+          {"p99", quantile(latency_ms, 0.99)},
+          {"max", latency_ms.empty() ? 0.0 : quantile(latency_ms, 1.0)},
+          {"count", latency_ms.size()}};
+}
+
 nlohmann::json toJson(const swarm::AgentStats& st) {
   nlohmann::json events = nlohmann::json::array();  // stamped delay-check failures, brakes, ...
   for (const auto& e : st.events) events.push_back({{"t", e.t_s}, {"kind", e.kind}});
@@ -31,6 +39,15 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
             {"p99", quantile(st.compute_ms, 0.99)},
             {"count", st.compute_ms.size()}}},
           {"last_plan_failure", st.last_failure},
+          {"message_latency_ms", latencyJson(st.latency_ms)},
+          {"late_beyond_dc", st.late_beyond_dc},
+          {"negative_latencies", st.negative_latencies},
+          {"delta_dc_ms",
+           {{"configured", st.delta_dc_configured_ms},
+            {"final", st.delta_dc_final_ms},
+            {"max", st.delta_dc_max_ms}}},
+          {"republished", st.republished},
+          {"unchanged_received", st.unchanged_received},
           {"events", events}};
 }
 

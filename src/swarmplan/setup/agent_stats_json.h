@@ -11,6 +11,11 @@ namespace swarmplan::setup {
 /// replans, plan_failures, late_plans, delay_check_failures, commits, published,
 /// replan_requests, emergency_stops, detours, mean_peer_trajectories_per_plan, compute_ms
 /// (median / p90 / p99 / count of the charged plan times) and last_plan_failure.
+/// Also message_latency_ms (latencyJson of the received messages' latencies), late_beyond_dc,
+/// negative_latencies, delta_dc_ms {configured, final, max}, republished, unchanged_received.
 nlohmann::json toJson(const swarm::AgentStats& st);
+
+/// {p50, p90, p99, max, count} of latencies in ms (zeros when empty).
+nlohmann::json latencyJson(const std::vector<double>& latency_ms);
 
 }  // namespace swarmplan::setup

@@ -1,5 +1,7 @@
 #include "swarmplan/setup/drone_options.h"
 
+#include <algorithm>
+
 #include "swarmplan/setup/delay_parameters.h"
 
 namespace swarmplan::setup {
@@ -28,6 +30,18 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   return p;
 }
 
+swarm::MessageCheckOptions messageCheckOptions(const config::Scenario& s) {
+  swarm::MessageCheckOptions c;
+  for (const auto& spec : s.agents) c.roster.push_back(spec.id);  // only the scenario's drones
+  c.bounds_min = s.world.bounds.min;
+  c.bounds_max = s.world.bounds.max;
+  // Every drone of a scenario flies the same vehicle, so every drone knows the senders' limits;
+  // an emergency stop decelerates at brake_decel_mps2, which may exceed a_max.
+  c.v_max_mps = s.vehicle.v_max_mps;
+  c.a_max_mps2 = std::max(s.vehicle.a_max_mps2, s.perception.brake_decel_mps2);
+  return c;
+}
+
 swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   swarm::AgentOptions a;
   a.id = id;
@@ -48,6 +62,9 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
   a.stall = s.planner.stall;
   a.seed = (s.planner.seed * 7919ULL + static_cast<std::uint64_t>(id)) ^ (s.simulation.seed << 20);
+  a.peers.check = messageCheckOptions(s);
+  a.adaptive = s.planner.adaptive;
+  a.republish_period_s = s.planner.republish_period_s;
   return a;
 }
 

@@ -12,6 +12,10 @@ namespace swarmplan::setup {
 /// perception.check_allowance_m on top of its margin).
 planner::PlannerOptions plannerOptions(const config::Scenario& s);
 
+/// What a drone accepts from the radio (swarm/message_check.h): the roster (the scenario's ids),
+/// the map bounds and the scenario's vehicle limits (a_max raised to the brake deceleration).
+swarm::MessageCheckOptions messageCheckOptions(const config::Scenario& s);
+
 /// Agent options of drone `id`: goal, limits, delay mode with δ_DC and t_max
 /// (delay_parameters.h), replanning, plan budget from the compute model, seed.
 swarm::AgentOptions agentOptions(const config::Scenario& s, int id);

@@ -62,7 +62,8 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       delay_check_(options_.delay_check, options_.v_max_mps, options_.separation_m),
       planner_(planner),
       compute_time_(std::move(compute_time)),
-      peers_(options_.id, options_.peers) {
+      peers_(options_.id, options_.peers),
+      latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
   // Hover at the start: four equal control points are a spline at rest.
@@ -70,6 +71,9 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
   next_replan_s_ = t0;
   best_goal_distance_m_ = (options_.goal - start).norm();
   last_progress_s_ = t0;
+  last_committed_pub_s_ = t0;
+  stats_.delta_dc_configured_ms = delay_check_.windowS() * 1e3;
+  stats_.delta_dc_final_ms = stats_.delta_dc_max_ms = stats_.delta_dc_configured_ms;
 }
 
 bool Agent::committedToGoal() const {
@@ -116,8 +120,35 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   if (phase_ == AgentPhase::kIdle && committedToGoal() && !replan_requested_) {
     phase_ = AgentPhase::kDone;
   }
+  // Loss recovery: the committed trajectory again, never while a `new` one is under check (a
+  // committed message replaces the peer's copy of the `new` one).
+  if (options_.republish_period_s > 0.0 && phase_ != AgentPhase::kDelayCheck &&
+      now - last_committed_pub_s_ >= options_.republish_period_s - 1e-9) {
+    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+    ++stats_.republished;
+  }
+  adaptWindow();
   if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) startPlan(now);
   return out;
+}
+
+void Agent::adaptWindow() {
+  if (phase_ != AgentPhase::kIdle && phase_ != AgentPhase::kDone) return;  // a plan keeps its own
+  if (!options_.adaptive.enabled || !delay_check_.active()) return;
+  delay_check_.setWindowS(latency_.windowS());
+  stats_.delta_dc_final_ms = delay_check_.windowS() * 1e3;
+  stats_.delta_dc_max_ms = std::max(stats_.delta_dc_max_ms, stats_.delta_dc_final_ms);
+}
+
+void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
+  double latency_s = now - msg.stamp_s;
+  if (latency_s < 0.0) {
+    ++stats_.negative_latencies;
+    latency_s = 0.0;
+  }
+  stats_.latency_ms.push_back(latency_s * 1e3);
+  if (delay_check_.active() && latency_s > delay_check_.windowS()) ++stats_.late_beyond_dc;
+  latency_.add(latency_s);
 }
 
 void Agent::requestReplan(TimeS now) {
@@ -180,7 +211,16 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
 }
 
 void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
-  if (peers_.insert(msg, now).has_value()) return;  // rejected and counted
+  const InsertResult inserted = peers_.accept(msg, now);
+  if (inserted.plausible) measureLatency(msg, now);
+  if (!inserted.accepted()) return;  // rejected and counted
+  // A re-publication of the committed trajectory already stored carries nothing new: it was in
+  // the store when the pending plan started (then the CHECK saw it) or arrived during the watch
+  // (then it was checked on arrival); and it already called for any replan it warrants.
+  if (inserted.unchanged) {
+    ++stats_.unchanged_received;
+    return;
+  }
   const UniformBspline peer = msg.toBspline();
   const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
   // Alg. 3: a watched peer's trajectory received during the window fails the check.
@@ -338,6 +378,19 @@ void Agent::commit(TimeS now) {
 
 TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind kind, TimeS now) {
   ++stats_.published;
+  if (kind == TrajectoryMsg::Kind::kCommitted) last_committed_pub_s_ = now;
+  // Receivers take start times within a window of their now (message_check.h): a committed
+  // trajectory not trimmed for long (kept after failed checks, or at the goal) goes out trimmed
+  // to history_s behind now. Its shape from then on is the same.
+  const double keep_from = now - options_.history_s - 1.0;
+  if (spline.startTime() < keep_from) {
+    const double dt = spline.knotSpan();
+    const int drop = std::clamp(static_cast<int>(std::floor((keep_from - spline.startTime()) / dt)),
+                                0, spline.numControlPoints() - spline.degree() - 1);
+    const UniformBspline trimmed(spline.controlPoints().rightCols(spline.numControlPoints() - drop),
+                                 spline.startTime() + drop * dt, dt, spline.degree());
+    return TrajectoryMsg::fromBspline(trimmed, options_.id, ++seq_, kind, now, options_.radius_m);
+  }
   return TrajectoryMsg::fromBspline(spline, options_.id, ++seq_, kind, now, options_.radius_m);
 }
 

@@ -38,6 +38,7 @@
 
 #include "swarmplan/planner/plan_types.h"
 #include "swarmplan/swarm/delay_check.h"
+#include "swarmplan/swarm/latency_monitor.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -69,7 +70,11 @@ struct AgentOptions {
   double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
   StallOptions stall;             ///< deadlock breaking
   std::uint64_t seed = 1;
-  PeerStoreOptions peers;
+  PeerStoreOptions peers;         ///< what is accepted from the radio (message_check.h)
+  AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
+  /// Re-publish the committed trajectory when nothing was published as committed for this long
+  /// (not during a delay check), so a lost committed message is recovered; 0: never.
+  double republish_period_s = 0.0;
 };
 
 /// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
@@ -101,6 +106,15 @@ struct AgentStats {
   std::array<int, planner::kVerdictCount> candidate_verdicts{};
   /// Delay check failures, emergency stops and detours, in time order.
   std::vector<AgentEvent> events;
+  /// Latency (receive time - stamp, ms, negative ones clamped to 0) of every plausible message.
+  std::vector<double> latency_ms;
+  int late_beyond_dc = 0;      ///< messages whose latency exceeded the δ_DC in use
+  int negative_latencies = 0;  ///< stamps ahead of the receive time (clock offset)
+  int republished = 0;         ///< periodic re-publications of the committed trajectory
+  int unchanged_received = 0;  ///< received re-publications of an unchanged committed trajectory
+  double delta_dc_configured_ms = 0.0;  ///< δ_DC configured (the floor of the adaptive one)
+  double delta_dc_final_ms = 0.0;       ///< δ_DC in use at the end
+  double delta_dc_max_ms = 0.0;         ///< largest δ_DC used
 };
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
@@ -149,6 +163,10 @@ class Agent {
 
  private:
   void onMessage(const traj::TrajectoryMsg& msg, TimeS now);
+  /// Latency of a plausible message: counted, fed to the latency monitor.
+  void measureLatency(const traj::TrajectoryMsg& msg, TimeS now);
+  /// Between plans (idle or done): the delay check takes the latency monitor's window.
+  void adaptWindow();
   void startPlan(TimeS now);
   void commit(TimeS now);
   traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,
@@ -185,6 +203,8 @@ class Agent {
   TimeS detour_until_s_ = -1.0;
   int stalls_in_a_row_ = 0;  // detours since the last progress
   std::uint64_t seq_ = 0;
+  LatencyMonitor latency_;
+  TimeS last_committed_pub_s_ = 0.0;  // last publication of a `committed` message
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
 };

@@ -1,14 +1,25 @@
 #include "swarmplan/swarm/delay_check.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "swarmplan/common/check.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
 
 DelayCheck::DelayCheck(DelayCheckOptions options, double v_max_mps, double separation_m)
-    : options_(options), v_max_mps_(v_max_mps), separation_m_(separation_m) {
+    : options_(options),
+      window_s_(options.window_s),
+      v_max_mps_(v_max_mps),
+      separation_m_(separation_m) {
   SP_CHECK(options_.window_s >= 0.0, "delta_dc {} must be >= 0", options_.window_s);
   SP_CHECK(options_.t_max_s >= 0.0, "t_max {} must be >= 0", options_.t_max_s);
+}
+
+void DelayCheck::setWindowS(double window_s) {
+  SP_CHECK(std::isfinite(window_s), "delta_dc {} must be finite", window_s);
+  window_s_ = std::max(options_.window_s, window_s);
 }
 
 bool DelayCheck::inDangerSet(const traj::UniformBspline& own,

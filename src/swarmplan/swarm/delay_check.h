@@ -26,7 +26,11 @@ class DelayCheck {
   /// False in mode none: a new trajectory is committed and published in one step.
   [[nodiscard]] bool active() const { return options_.mode != DelayMode::kNone; }
   /// Time between publishing `new` and committing it: δ_DC, or 0 when not active.
-  [[nodiscard]] double windowS() const { return active() ? options_.window_s : 0.0; }
+  [[nodiscard]] double windowS() const { return active() ? window_s_ : 0.0; }
+  /// Sets δ_DC (the latency-aware check raises it; the Agent changes it only between plans, so a
+  /// plan is checked with the window its point A was chosen with). Never below the configured
+  /// options().window_s.
+  void setWindowS(double window_s);
   /// Whether a peer trajectory received during the window is checked against `own`: every peer
   /// (all), the danger set (cdd), none (none).
   [[nodiscard]] bool watches(const traj::UniformBspline& own,
@@ -42,6 +46,7 @@ class DelayCheck {
 
  private:
   DelayCheckOptions options_;
+  double window_s_;
   double v_max_mps_;
   double separation_m_;
 };

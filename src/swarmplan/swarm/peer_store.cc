@@ -1,44 +1,96 @@
 #include "swarmplan/swarm/peer_store.h"
 
-#include <fmt/format.h>
-
 #include <cmath>
 
 namespace swarmplan::swarm {
 
-PeerStore::PeerStore(int own_id, PeerStoreOptions options) : own_id_(own_id), options_(options) {}
-
-std::optional<std::string> PeerStore::reject(const std::string& category, std::string reason) {
-  ++rejected_;
-  ++by_reason_[category];
-  return reason;
+bool sameFrom(const traj::UniformBspline& a, const traj::UniformBspline& b, TimeS t) {
+  if (a.empty() || b.empty() || a.degree() != b.degree()) return false;
+  if (std::abs(a.knotSpan() - b.knotSpan()) > 1e-12 * std::max(1.0, a.knotSpan())) return false;
+  const double offset = (b.startTime() - a.startTime()) / a.knotSpan();
+  const long k = std::lround(offset);
+  if (std::abs(offset - static_cast<double>(k)) > 1e-6) return false;
+  double u = 0.0;
+  const int first = std::max(0, b.locate(std::max(t, b.startTime()), &u));
+  if (first + k < 0) return false;
+  // Index i of b is index i + k of a. Past the end of the shorter one, the longer one may only
+  // repeat the shorter one's last point, and only if the shorter one ends at rest there (an
+  // end extended with rest points is the same trajectory: Agent::extendCommittedTo).
+  const auto pointA = [&](long i) { return a.controlPoint(static_cast<int>(i + k)); };
+  const long n_b = b.numControlPoints(), n_a_in_b = a.numControlPoints() - k;
+  const long common = std::min(n_b, n_a_in_b);
+  for (long i = first; i < common; ++i) {
+    if ((pointA(i) - b.controlPoint(static_cast<int>(i))).norm() > 1e-9) return false;
+  }
+  if (n_b == n_a_in_b) return true;
+  const auto atRestEnd = [](const traj::UniformBspline& s, long n) {
+    for (long i = n - s.degree(); i < n - 1; ++i) {
+      if (i < 0 ||
+          (s.controlPoint(static_cast<int>(i)) - s.controlPoint(static_cast<int>(n - 1))).norm() >
+              1e-9) {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (n_b < n_a_in_b) {  // a is longer
+    if (!atRestEnd(b, n_b)) return false;
+    const Vec3 last = b.controlPoint(static_cast<int>(n_b - 1));
+    for (long i = n_b; i < n_a_in_b; ++i) {
+      if ((pointA(i) - last).norm() > 1e-9) return false;
+    }
+    return true;
+  }
+  if (!atRestEnd(a, a.numControlPoints())) return false;
+  const Vec3 last = a.controlPoint(a.numControlPoints() - 1);
+  for (long i = n_a_in_b; i < n_b; ++i) {
+    if ((b.controlPoint(static_cast<int>(i)) - last).norm() > 1e-9) return false;
+  }
+  return true;
 }
 
-std::optional<std::string> PeerStore::insert(const traj::TrajectoryMsg& msg, TimeS now) {
-  if (msg.agent_id < 0 || msg.agent_id > options_.max_agent_id) {
-    return reject("bad_id", fmt::format("impossible agent id {}", msg.agent_id));
-  }
-  if (msg.agent_id == own_id_) return reject("own_id", "message carries this drone's own id");
-  if (auto reason = msg.validate(options_.limits)) return reject("invalid", *reason);
-  if (!std::isfinite(msg.stamp_s) || msg.stamp_s > now + options_.max_future_stamp_s) {
-    return reject("future_stamp", fmt::format("stamp {} s is more than {} s ahead of now ({} s)",
-                                              msg.stamp_s, options_.max_future_stamp_s, now));
-  }
+PeerStore::PeerStore(int own_id, PeerStoreOptions options) : own_id_(own_id), options_(options) {}
+
+InsertResult PeerStore::reject(MessageVerdict verdict, bool plausible) {
+  ++rejected_;
+  ++by_reason_[toString(verdict)];
+  return InsertResult{verdict, plausible, false};
+}
+
+InsertResult PeerStore::accept(const traj::TrajectoryMsg& msg, TimeS now) {
+  const MessageVerdict v = checkMessage(msg, own_id_, now, options_.check);
+  if (v != MessageVerdict::kAccepted) return reject(v, false);
   Peer& peer = peers_[msg.agent_id];
-  if (peer.has_seq && msg.seq <= peer.last_seq) {
-    return reject("stale", fmt::format("sequence {} not newer than {}", msg.seq, peer.last_seq));
+  if (!takeToken(peer.sender, now, options_.check)) {
+    return reject(MessageVerdict::kRateLimited, true);
   }
+  const MessageVerdict order = checkOrder(peer.sender, msg, options_.check);
+  if (order != MessageVerdict::kAccepted) return reject(order, true);
+  recordAccepted(peer.sender, msg);
   PeerEntry entry{msg, msg.toBspline(), now};
-  peer.last_seq = msg.seq;
-  peer.has_seq = true;
+  InsertResult r{MessageVerdict::kAccepted, true, false};
   if (msg.kind == traj::TrajectoryMsg::Kind::kCommitted) {
-    peer.committed = std::move(entry);
+    r.unchanged = peer.committed && sameFrom(peer.committed->traj, entry.traj, now);
+    // An unchanged re-publication keeps the stored copy (bit for bit what planning used so far),
+    // only refreshed; a `new` one under check was dropped by the sender either way.
+    if (r.unchanged) {
+      peer.committed->received_s = now;
+    } else {
+      peer.committed = std::move(entry);
+    }
     peer.pending_new.reset();
   } else {
     peer.pending_new = std::move(entry);
   }
   ++accepted_;
-  return std::nullopt;
+  if (r.unchanged) ++unchanged_;
+  return r;
+}
+
+std::optional<std::string> PeerStore::insert(const traj::TrajectoryMsg& msg, TimeS now) {
+  const InsertResult r = accept(msg, now);
+  if (r.accepted()) return std::nullopt;
+  return toString(r.verdict);
 }
 
 void PeerStore::expire(TimeS now) {
