@@ -27,6 +27,7 @@
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/runtime/stop_signal.h"
+#include "swarmplan/setup/drone_options.h"
 
 namespace swarmplan::apps {
 namespace {
@@ -278,6 +279,7 @@ LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
   f.states_ignored = counts.states_ignored;
   f.trajectories_recorded = counts.trajectories;
   f.rejected = counts.rejected;
+  f.recorder_rejected_by_reason = counts.rejected_by_reason;
   f.stopped_by = r.stopped_by;
   f.domain = a.domain;
   return f;
@@ -333,7 +335,8 @@ int runLaunch(const LaunchArgs& a) {
   dds::ParticipantOptions popt;
   popt.domain_id = a.domain;
   popt.config = l.dds_config;
-  dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
+  dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock,
+                              setup::messageCheckOptions(s));  // roster and plausibility
   recorder.start();
   if (!a.quiet) {
     fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",

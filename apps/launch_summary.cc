@@ -1,6 +1,7 @@
 #include "launch_summary.h"
 
 #include <algorithm>
+#include <map>
 
 #include "swarmplan/common/stats.h"
 #include "swarmplan/common/version.h"
@@ -34,8 +35,8 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   for (const char* key :
        {"messages_rejected", "messages_rejected_by_transport", "messages_rejected_by_reason",
         "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
-        "latency_ms", "state_latency_ms", "publish_lag_ms", "max_control_lag_ms", "flight_start_s",
-        "reached_s"}) {
+        "latency_ms", "state_latency_ms", "rejected_messages_by_reason", "publish_lag_ms",
+        "max_control_lag_ms", "flight_start_s", "reached_s"}) {
     j[key] = orNull(c, key);
   }
   if (c.is_object() && c.contains("compute_ms_samples")) {
@@ -76,6 +77,35 @@ double maxOrZero(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
 }
 
+/// What the drones accepted from the radio, over all drones (as the simulator's "inbound").
+nlohmann::json inboundTotals(const std::vector<AgentProcessReport>& agents) {
+  std::vector<double> latency_ms;
+  int late = 0;
+  double final_ms = 0.0, max_ms = 0.0;
+  std::map<std::string, int> rejected;
+  for (const auto& a : agents) {
+    const nlohmann::json& c = a.counters;
+    if (!c.is_object()) continue;
+    if (c.contains("message_latency_ms_samples")) {
+      for (double v : c["message_latency_ms_samples"]) latency_ms.push_back(v);
+    }
+    if (c.contains("late_beyond_dc")) late += c["late_beyond_dc"].get<int>();
+    if (c.contains("delta_dc_ms")) {
+      final_ms = std::max(final_ms, c["delta_dc_ms"]["final"].get<double>());
+      max_ms = std::max(max_ms, c["delta_dc_ms"]["max"].get<double>());
+    }
+    if (c.contains("rejected_messages_by_reason")) {
+      for (const auto& [reason, n] : c["rejected_messages_by_reason"].items()) {
+        rejected[reason] += n.get<int>();
+      }
+    }
+  }
+  return {{"message_latency_ms", setup::latencyJson(latency_ms)},
+          {"late_beyond_dc", late},
+          {"delta_dc_ms", {{"final_max", final_ms}, {"max", max_ms}}},
+          {"rejected_messages_by_reason", rejected}};
+}
+
 }  // namespace
 
 nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
@@ -109,7 +139,9 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},
                          {"trajectories", f.trajectories_recorded},
-                         {"rejected", f.rejected}};
+                         {"rejected", f.rejected},
+                         {"rejected_by_reason", f.recorder_rejected_by_reason}};
+  summary["inbound"] = inboundTotals(agents);
   summary["stopped_by"] = f.stopped_by;
   summary["dds_domain"] = f.domain;
   return summary;

@@ -3,6 +3,8 @@
 // launcher measured itself (CPU time of every child from wait4, the recorder's latency).
 #pragma once
 
+#include <map>
+
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -30,7 +32,8 @@ struct LaunchFigures {
   double state_latency_p50_ms = 0.0, state_latency_p99_ms = 0.0;
   std::uint64_t states_recorded = 0, states_ignored = 0, trajectories_recorded = 0;
   std::uint64_t rejected = 0;
-  std::string stopped_by;  ///< "", "timeout" or "signal N"
+  std::map<std::string, int> recorder_rejected_by_reason;  ///< failed the roster / plausibility
+  std::string stopped_by;                                  ///< "", "timeout" or "signal N"
   int domain = 0;
 };
 

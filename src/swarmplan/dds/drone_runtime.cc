@@ -297,6 +297,8 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   j["messages_rejected_by_agent"] = agent.peers().rejected();
   j["messages_rejected_by_transport"] = tc.rejected();
   j["messages_rejected_by_reason"] = agent.peers().rejectedByReason();
+  j["rejected_messages_by_reason"] = agent.peers().rejectedByReason();
+  j["message_latency_ms_samples"] = agent.stats().latency_ms;
   j["compute_ms_samples"] = agent.stats().compute_ms;
   j["publish_lag_ms"] = {{"median", median(f.publish_lag_ms)},
                          {"p99", quantile(f.publish_lag_ms, 0.99)}};

@@ -1,7 +1,11 @@
 // The launcher's recorder: a listener on the swarm's topics (its own participant, an id no drone
 // has, it never publishes). On its own thread it takes every DroneState into a StateResampler
 // (states.csv later) and appends every trajectory message to trajectories.jsonl as it arrives,
-// like the simulator's recorder does on publication.
+// like the simulator's recorder does on publication. Only what a drone would accept counts: a
+// trajectory must pass swarm::checkMessage and the per-sender order (message_check.h), a state
+// plausibleState (roster id, map bounds plus margin, speed, stamp window); the rest is counted by
+// reason and ignored, so a spoofed DroneState or trajectory from outside the roster, or an
+// implausible one, cannot falsify launch's summary.
 #pragma once
 
 #include <atomic>
@@ -16,6 +20,7 @@
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/participant.h"
 #include "swarmplan/runtime/state_resampler.h"
+#include "swarmplan/swarm/message_check.h"
 
 namespace swarmplan::dds {
 
@@ -26,13 +31,22 @@ struct RecorderCounts {
   std::uint64_t rejected = 0;                         ///< samples the transport rejected
   std::map<int, DroneStateMsg::Status> last_status;   ///< per drone
   std::map<int, traj::TrajectoryMsg> last_committed;  ///< per drone
+  /// Trajectories and states the recorder ignored, by swarm::MessageVerdict name.
+  std::map<std::string, int> rejected_by_reason;
 };
+
+/// A received DroneState against the roster, the bounds (plus margin), v_max times the
+/// tolerance and the stamp window of `check`. Pure.
+swarm::MessageVerdict plausibleState(const DroneStateMsg& state, double now,
+                                     const swarm::MessageCheckOptions& check);
 
 class SwarmRecorder {
  public:
-  /// clock: the runtime time of the run (the drones' stamps use the same base).
+  /// clock: the runtime time of the run (the drones' stamps use the same base). check: what is
+  /// accepted (setup::messageCheckOptions of the scenario; the default accepts any id).
   SwarmRecorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
-                const std::string& trajectories_jsonl, std::function<double()> clock);
+                const std::string& trajectories_jsonl, std::function<double()> clock,
+                swarm::MessageCheckOptions check = {});
   ~SwarmRecorder();  ///< stops the thread
 
   void start();
@@ -46,8 +60,12 @@ class SwarmRecorder {
 
  private:
   void loop();
+  /// Messages that pass the checks (and the per-sender order); the rest counted.
+  std::vector<traj::TrajectoryMsg> admit(std::vector<traj::TrajectoryMsg> msgs, double now);
 
   std::function<double()> clock_;
+  swarm::MessageCheckOptions check_;
+  std::map<int, swarm::SenderRecord> senders_;  // loop thread only
   Participant participant_;
   DdsTransport transport_;
   std::ofstream trajs_;
