@@ -7,8 +7,11 @@
 #include <cmath>
 #include <limits>
 
+#include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/run/scenario_run.h"
+#include "swarmplan/setup/drone_options.h"
 #include "swarmplan/swarm/agent.h"
 #include "swarmplan/swarm/latency_monitor.h"
 #include "swarmplan/swarm/message_check.h"
@@ -355,6 +358,56 @@ network: {delay_ms: 80, jitter_ms: 60, jitter: uniform}
 planner: {mode: cdd, delta_dc_ms: 100}
 simulation: {time_limit_s: 60, compute_model: fixed, seed: 2}
 )";
+
+TEST(InboundConfig, KeysAndRoster) {
+  const config::Scenario on = config::parseScenario(kJitteryCircle, "a.yaml");
+  EXPECT_TRUE(on.planner.adaptive.enabled);  // default on
+  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.5);
+  const swarm::AgentOptions a = setup::agentOptions(on, 3);
+  EXPECT_EQ(a.peers.check.roster.size(), 10u);
+  EXPECT_DOUBLE_EQ(a.peers.check.v_max_mps, 2.0);
+  EXPECT_DOUBLE_EQ(a.peers.check.a_max_mps2, 4.0);  // the brake's deceleration
+  const std::string text = std::string(kJitteryCircle) +
+                           "\n"
+                           "planner: {mode: cdd, delta_dc_ms: 100, adaptive_delta_dc: off, "
+                           "delta_dc_max_ms: 300, delta_dc_margin_ms: 30, republish_period_s: 0}\n";
+  // (a second `planner` key would be a duplicate: build the text without the first one)
+  std::string yaml = text;
+  yaml.erase(yaml.find("planner: {mode: cdd, delta_dc_ms: 100}\n"),
+             std::string("planner: {mode: cdd, delta_dc_ms: 100}\n").size());
+  const config::Scenario off = config::parseScenario(yaml, "b.yaml");
+  EXPECT_FALSE(off.planner.adaptive.enabled);
+  EXPECT_DOUBLE_EQ(off.planner.adaptive.max_window_s, 0.3);
+  EXPECT_DOUBLE_EQ(off.planner.adaptive.margin_s, 0.03);
+  EXPECT_DOUBLE_EQ(off.planner.republish_period_s, 0.0);
+  std::string bad = yaml;
+  bad.replace(bad.find("adaptive_delta_dc: off"), 22, "adaptive_delta_dc: maybe");
+  EXPECT_THROW(config::parseScenario(bad, "c.yaml"), config::ConfigError);
+}
+
+TEST(InboundRecorder, StatesOnlyFromTheRosterAndPlausible) {
+  const config::Scenario s = config::parseScenario(kJitteryCircle, "a.yaml");
+  const swarm::MessageCheckOptions c = setup::messageCheckOptions(s);
+  dds::DroneStateMsg st;
+  st.agent_id = 4;
+  st.stamp_s = 10.0;
+  st.position_m = Vec3(1, 2, 1);
+  st.velocity_mps = Vec3(1, 0, 0);
+  using V = swarm::MessageVerdict;
+  EXPECT_EQ(dds::plausibleState(st, 10.01, c), V::kAccepted);
+  auto spoof = st;
+  spoof.agent_id = 42;  // not a drone of the scenario
+  EXPECT_EQ(dds::plausibleState(spoof, 10.01, c), V::kNotInRoster);
+  spoof = st;
+  spoof.position_m = Vec3(500, 0, 1);
+  EXPECT_EQ(dds::plausibleState(spoof, 10.01, c), V::kOutOfBounds);
+  spoof = st;
+  spoof.velocity_mps = Vec3(30, 0, 0);
+  EXPECT_EQ(dds::plausibleState(spoof, 10.01, c), V::kTooFast);
+  spoof = st;
+  spoof.stamp_s = 10.0 - 1e12;
+  EXPECT_EQ(dds::plausibleState(spoof, 10.01, c), V::kStampTooOld);
+}
 
 TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   if (testing::smallScale()) GTEST_SKIP() << "two circle10 flights: full scale only";
