@@ -361,16 +361,17 @@ simulation: {time_limit_s: 60, compute_model: fixed, seed: 2}
 
 TEST(InboundConfig, KeysAndRoster) {
   const config::Scenario on = config::parseScenario(kJitteryCircle, "a.yaml");
-  EXPECT_TRUE(on.planner.adaptive.enabled);  // default on
-  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.5);
+  EXPECT_TRUE(on.planner.adaptive.enabled);              // default on
+  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.0);  // default off (README)
   const swarm::AgentOptions a = setup::agentOptions(on, 3);
   EXPECT_EQ(a.peers.check.roster.size(), 10u);
   EXPECT_DOUBLE_EQ(a.peers.check.v_max_mps, 2.0);
   EXPECT_DOUBLE_EQ(a.peers.check.a_max_mps2, 4.0);  // the brake's deceleration
-  const std::string text = std::string(kJitteryCircle) +
-                           "\n"
-                           "planner: {mode: cdd, delta_dc_ms: 100, adaptive_delta_dc: off, "
-                           "delta_dc_max_ms: 300, delta_dc_margin_ms: 30, republish_period_s: 0}\n";
+  const std::string text =
+      std::string(kJitteryCircle) +
+      "\n"
+      "planner: {mode: cdd, delta_dc_ms: 100, adaptive_delta_dc: off, "
+      "delta_dc_max_ms: 300, delta_dc_margin_ms: 30, republish_period_s: 0.25}\n";
   // (a second `planner` key would be a duplicate: build the text without the first one)
   std::string yaml = text;
   yaml.erase(yaml.find("planner: {mode: cdd, delta_dc_ms: 100}\n"),
@@ -379,7 +380,7 @@ TEST(InboundConfig, KeysAndRoster) {
   EXPECT_FALSE(off.planner.adaptive.enabled);
   EXPECT_DOUBLE_EQ(off.planner.adaptive.max_window_s, 0.3);
   EXPECT_DOUBLE_EQ(off.planner.adaptive.margin_s, 0.03);
-  EXPECT_DOUBLE_EQ(off.planner.republish_period_s, 0.0);
+  EXPECT_DOUBLE_EQ(off.planner.republish_period_s, 0.25);
   std::string bad = yaml;
   bad.replace(bad.find("adaptive_delta_dc: off"), 22, "adaptive_delta_dc: maybe");
   EXPECT_THROW(config::parseScenario(bad, "c.yaml"), config::ConfigError);

@@ -384,11 +384,18 @@ TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind k
   // to history_s behind now. Its shape from then on is the same.
   const double keep_from = now - options_.history_s - 1.0;
   if (spline.startTime() < keep_from) {
+    // A committed trajectory ends at rest, so rest points appended to cover now do not change
+    // it; then the knots before keep_from are dropped.
     const double dt = spline.knotSpan();
+    const int n = spline.numControlPoints();
+    const int extra = std::max(0, static_cast<int>(std::ceil((now - spline.endTime()) / dt)) + 1);
+    Eigen::Matrix3Xd q(3, n + extra);
+    q.leftCols(n) = spline.controlPoints();
+    for (int i = 0; i < extra; ++i) q.col(n + i) = spline.controlPoint(n - 1);
     const int drop = std::clamp(static_cast<int>(std::floor((keep_from - spline.startTime()) / dt)),
-                                0, spline.numControlPoints() - spline.degree() - 1);
-    const UniformBspline trimmed(spline.controlPoints().rightCols(spline.numControlPoints() - drop),
-                                 spline.startTime() + drop * dt, dt, spline.degree());
+                                0, n + extra - spline.degree() - 1);
+    const UniformBspline trimmed(q.rightCols(n + extra - drop), spline.startTime() + drop * dt, dt,
+                                 spline.degree());
     return TrajectoryMsg::fromBspline(trimmed, options_.id, ++seq_, kind, now, options_.radius_m);
   }
   return TrajectoryMsg::fromBspline(spline, options_.id, ++seq_, kind, now, options_.radius_m);
