@@ -1,5 +1,7 @@
 #include "swarmplan/setup/drone_options.h"
 
+#include <algorithm>
+
 #include "swarmplan/common/rng.h"
 #include "swarmplan/setup/delay_parameters.h"
 
@@ -30,6 +32,18 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   return p;
 }
 
+swarm::MessageCheckOptions messageCheckOptions(const config::Scenario& s) {
+  swarm::MessageCheckOptions c;
+  for (const auto& spec : s.agents) c.roster.push_back(spec.id);  // only the scenario's drones
+  c.bounds_min = s.world.bounds.min;
+  c.bounds_max = s.world.bounds.max;
+  // Every drone of a scenario flies the same vehicle, so every drone knows the senders' limits;
+  // an emergency stop decelerates at brake_decel_mps2, which may exceed a_max.
+  c.v_max_mps = s.vehicle.v_max_mps;
+  c.a_max_mps2 = std::max(s.vehicle.a_max_mps2, s.perception.brake_decel_mps2);
+  return c;
+}
+
 swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   swarm::AgentOptions a;
   a.id = id;
@@ -56,6 +70,9 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   if (s.simulation.start_stagger_s > 0.0) {
     a.start_delay_s = Rng(a.seed ^ 0x57A6ULL).uniform(0.0, s.simulation.start_stagger_s);
   }
+  a.peers.check = messageCheckOptions(s);
+  a.adaptive = s.planner.adaptive;
+  a.republish_period_s = s.planner.republish_period_s;
   return a;
 }
 
