@@ -13,6 +13,7 @@
 #include "swarmplan/common/version.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/security.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/runtime/stop_signal.h"
 
@@ -35,6 +36,7 @@ struct AgentArgs {
   std::optional<double> delay_ms;
   std::optional<double> jitter_ms;
   std::string out;
+  std::string security;  ///< credentials directory (swarmplan security init), empty: off
   bool quiet = false;
 };
 
@@ -55,6 +57,7 @@ int runAgent(const AgentArgs& a) {
   o.id = a.id;
   o.participant.domain_id = a.domain;
   o.participant.config = resolveDdsConfig(a.dds_config);
+  if (!a.security.empty()) o.participant.security = {a.security, dds::droneIdentity(a.id)};
   o.epoch_s = a.epoch_s;
   o.timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 10.0);
   o.linger_s = a.linger_s;
@@ -134,6 +137,10 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
       ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--out", a->out, "Also write the counters (JSON) to this file");
+  cmd->add_option("--security", a->security,
+                  "DDS Security: fly as identity drone_<id> with the credentials in this "
+                  "directory ('swarmplan security init'); unauthenticated participants are not "
+                  "heard and messages of another identity claiming a drone's id are rejected");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;

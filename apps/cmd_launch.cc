@@ -21,6 +21,7 @@
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/security.h"
 #include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/map/map_json.h"
 #include "swarmplan/run/flight_picture.h"
@@ -44,6 +45,7 @@ struct LaunchArgs {
   std::string mode;
   std::optional<double> delay_ms;
   std::optional<double> jitter_ms;
+  std::string security;  ///< credentials directory (swarmplan security init), empty: off
   bool quiet = false;
 };
 
@@ -74,6 +76,10 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
         fmt::format("--kill-agent {}: {} has drones 0..{}", *a.kill_agent, a.scenario, n - 1));
   }
   l.dds_config = resolveDdsConfig(a.dds_config);
+  if (!a.security.empty()) {  // every identity's files, before any process starts
+    for (int i = 0; i < n; ++i) (void)dds::securityProperties(a.security, dds::droneIdentity(i));
+    (void)dds::securityProperties(a.security, dds::kRecorderIdentity);
+  }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
   return l;
 }
@@ -105,6 +111,9 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
   if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
   if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
+  if (!a.security.empty()) {
+    args.insert(args.end(), {"--security", std::filesystem::absolute(a.security).string()});
+  }
   return args;
 }
 
@@ -333,6 +342,7 @@ int runLaunch(const LaunchArgs& a) {
   dds::ParticipantOptions popt;
   popt.domain_id = a.domain;
   popt.config = l.dds_config;
+  if (!a.security.empty()) popt.security = {a.security, dds::kRecorderIdentity};
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock);
   recorder.start();
   if (!a.quiet) {
@@ -388,6 +398,10 @@ Command addLaunchCommand(CLI::App& app) {
       ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
       ->check(FiniteRange(0.0, 10000.0));
+  cmd->add_option("--security", a->security,
+                  "DDS Security: every drone flies as identity drone_<id>, the recorder as "
+                  "'recorder', with the credentials in this directory ('swarmplan security "
+                  "init')");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;

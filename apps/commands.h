@@ -53,5 +53,6 @@ Command addAgentCommand(CLI::App& app);
 Command addLaunchCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
+Command addSecurityCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

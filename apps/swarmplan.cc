@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   commands.push_back(swarmplan::apps::addLaunchCommand(app));
   commands.push_back(swarmplan::apps::addViewCommand(app));
   commands.push_back(swarmplan::apps::addExportCommand(app));
+  commands.push_back(swarmplan::apps::addSecurityCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,8 +14,13 @@ namespace {
 
 constexpr std::size_t kRecentCommitted = 16;  // committed seqs remembered per sender
 
-Qos readerQos(Qos qos) {
-  qos.ignoreLocalParticipant();
+Qos readerQos(Qos qos, const Participant& p) {
+  qos.ignoreLocalParticipant().partition(p.subscribePartition());
+  return qos;
+}
+
+Qos writerQos(Qos qos, const Participant& p) {
+  qos.partition(p.publishPartition());
   return qos;
 }
 
@@ -33,11 +38,13 @@ DdsTransport::DdsTransport(const Participant& participant, const DdsTransportOpt
       committed_topic_(participant, swarmplan_msgs_msg_dds__Trajectory__desc, kCommittedTopic,
                        committedQos()),
       state_topic_(participant, swarmplan_msgs_msg_dds__DroneState__desc, kStateTopic, stateQos()),
-      traj_writer_(participant, traj_topic_, trajectoryQos(options.trajectory_depth)),
-      committed_writer_(participant, committed_topic_, committedQos()),
-      state_writer_(participant, state_topic_, stateQos()),
-      traj_reader_(participant, traj_topic_, readerQos(trajectoryQos(options.trajectory_depth))),
-      committed_reader_(participant, committed_topic_, readerQos(committedQos())),
+      traj_writer_(participant, traj_topic_,
+                   writerQos(trajectoryQos(options.trajectory_depth), participant)),
+      committed_writer_(participant, committed_topic_, writerQos(committedQos(), participant)),
+      state_writer_(participant, state_topic_, writerQos(stateQos(), participant)),
+      traj_reader_(participant, traj_topic_,
+                   readerQos(trajectoryQos(options.trajectory_depth), participant)),
+      committed_reader_(participant, committed_topic_, readerQos(committedQos(), participant)),
       waitset_(participant),
       traj_queue_(options.delay),
       state_queue_(stateDelay(options.delay)),
@@ -46,7 +53,8 @@ DdsTransport::DdsTransport(const Participant& participant, const DdsTransportOpt
   SP_CHECK(options.agent_id >= 0 && options.agent_id <= options.limits.max_agent_id,
            "agent id {} not in [0, {}]", options.agent_id, options.limits.max_agent_id);
   if (options.subscribe_states)
-    state_reader_.emplace(participant, state_topic_, readerQos(stateQos()));
+    state_reader_.emplace(participant, state_topic_, readerQos(stateQos(), participant));
+  if (participant.security().enabled()) senders_.emplace();
   waitset_.attach(traj_reader_.readCondition());
   waitset_.attach(committed_reader_.readCondition());
   if (state_reader_) waitset_.attach(state_reader_->readCondition());
@@ -89,6 +97,20 @@ void DdsTransport::countRejection(const Rejection& r) {
   counters_.last_error = fmt::format("rejected ({}): {}", toString(r.category), r.reason);
 }
 
+bool DdsTransport::senderIs(const Reader& reader, const dds_sample_info_t& info,
+                            std::int32_t claimed_id, bool state) {
+  if (!senders_) return true;
+  const std::optional<int> sender = senders_->droneId(reader.handle(), info.publication_handle);
+  if (sender && *sender == claimed_id) return true;
+  ++(state ? counters_.states_rejected_sender : counters_.rejected_sender);
+  counters_.last_error =
+      sender ? fmt::format("{} claiming agent {} from the identity of drone {}",
+                           state ? "state" : "trajectory", claimed_id, *sender)
+             : fmt::format("{} claiming agent {} from a writer of no drone's identity",
+                           state ? "state" : "trajectory", claimed_id);
+  return false;
+}
+
 bool DdsTransport::firstCommittedCopy(int agent, std::uint64_t seq) {
   std::deque<std::uint64_t>& recent = recent_committed_[agent];
   if (std::find(recent.begin(), recent.end(), seq) != recent.end()) return false;
@@ -125,9 +147,13 @@ std::vector<traj::TrajectoryMsg> DdsTransport::poll(TimeS now_s) {
   SP_CHECK(std::isfinite(now_s), "poll time must be finite, got {}", now_s);
   // History of late joins first: it is older than what the live topic carries.
   committed_reader_.takeEach<TrajectorySample>(
-      [&](const TrajectorySample& s, const dds_sample_info_t&) { receive(s, now_s, true); });
+      [&](const TrajectorySample& s, const dds_sample_info_t& info) {
+        if (senderIs(committed_reader_, info, s.agent_id, false)) receive(s, now_s, true);
+      });
   traj_reader_.takeEach<TrajectorySample>(
-      [&](const TrajectorySample& s, const dds_sample_info_t&) { receive(s, now_s, false); });
+      [&](const TrajectorySample& s, const dds_sample_info_t& info) {
+        if (senderIs(traj_reader_, info, s.agent_id, false)) receive(s, now_s, false);
+      });
   return traj_queue_.popDue(now_s);
 }
 
@@ -151,8 +177,12 @@ std::vector<DroneStateMsg> DdsTransport::pollStates(TimeS now_s) {
   SP_CHECK(state_reader_.has_value(), "agent {} did not subscribe to states", options_.agent_id);
   DroneStateMsg decoded;
   state_reader_->takeEach<DroneStateSample>([&](const DroneStateSample& s,
-                                                const dds_sample_info_t&) {
+                                                const dds_sample_info_t& info) {
     ++counters_.states_received;
+    if (!senderIs(*state_reader_, info, s.agent_id, true)) {
+      ++counters_.states_rejected;
+      return;
+    }
     if (const auto rejection = decode(s, options_.limits, &decoded)) {
       ++counters_.states_rejected;
       counters_.last_error =

@@ -10,6 +10,9 @@
 //   records the one-way latency now - stamp, then holds each message in the delay-injection
 //   queue (DelayOptions; none by default) and returns those released by now, oldest first.
 // - A participant never receives its own writes (ignore-local); use one participant per agent.
+// - On a secured participant (ParticipantOptions::security) the writers use its identity's
+//   partition, the readers drone_*, and a sample whose agent_id is not its writer's drone is
+//   rejected (rejected_sender): a drone can publish only as itself.
 // - Clock-free like every Transport: the caller passes now_s. Latency figures are meaningful
 //   when stamps and now_s come from one clock (wallClockS() or, on one host, steadyClockS()).
 // - Setup throws DdsError; publish/poll never throw on network input or write failures (they are
@@ -32,6 +35,7 @@
 #include "swarmplan/dds/message_codec.h"
 #include "swarmplan/dds/participant.h"
 #include "swarmplan/dds/reader.h"
+#include "swarmplan/dds/security.h"
 #include "swarmplan/dds/topic.h"
 #include "swarmplan/dds/wait_set.h"
 #include "swarmplan/dds/writer.h"
@@ -69,10 +73,16 @@ struct DdsTransportCounters {
   std::uint64_t states_received = 0;
   std::uint64_t states_accepted = 0;
   std::uint64_t states_rejected = 0;
+  /// Secured runs (security.h): samples whose agent_id is not the drone their writer's
+  /// authenticated partition names (an identity publishing as another drone), or whose writer
+  /// is unknown. Trajectories count in rejected(), states in states_rejected too.
+  std::uint64_t rejected_sender = 0;
+  std::uint64_t states_rejected_sender = 0;
   std::string last_error;  ///< last rejection or write failure, for logs
 
   [[nodiscard]] std::uint64_t rejected() const {
-    return rejected_bad_id + rejected_bad_kind + rejected_bad_shape + rejected_invalid;
+    return rejected_bad_id + rejected_bad_kind + rejected_bad_shape + rejected_invalid +
+           rejected_sender;
   }
 };
 
@@ -109,6 +119,9 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
  private:
   void receive(const TrajectorySample& sample, TimeS now_s, bool from_committed_topic);
   void countRejection(const Rejection& r);
+  /// Secured: false (counted) when the sample's writer is not drone claimed_id's identity.
+  bool senderIs(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id,
+                bool state);
   /// True (and remembered) the first time a committed (agent, seq) is seen.
   bool firstCommittedCopy(int agent, std::uint64_t seq);
 
@@ -132,6 +145,7 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   LatencyStats traj_latency_;
   LatencyStats state_latency_;
   DdsTransportCounters counters_;
+  std::optional<SenderIdentity> senders_;  // secured participants only
 };
 
 }  // namespace swarmplan::dds

@@ -73,7 +73,7 @@ ControlResult runControl(const ControlSpec& c, StateWriter& writer, ControlShare
 
 StateWriter::StateWriter(const Participant& p)
     : topic_(p, swarmplan_msgs_msg_dds__DroneState__desc, kStateTopic, stateQos()),
-      writer_(p, topic_, stateQos()) {}
+      writer_(p, topic_, Qos(stateQos()).partition(p.publishPartition())) {}
 
 bool StateWriter::write(const DroneStateMsg& m) {
   DroneStateSample sample{};

@@ -262,6 +262,8 @@ nlohmann::json transportJson(const DdsTransportCounters& tc, const ControlShared
           {"duplicates", tc.duplicates},
           {"states_received", tc.states_received},
           {"states_rejected", tc.states_rejected},
+          {"rejected_sender", tc.rejected_sender},
+          {"states_rejected_sender", tc.states_rejected_sender},
           {"states_published", shared.states_published.load()},
           {"state_write_failures", shared.state_write_failures.load()}};
 }
@@ -297,6 +299,8 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   j["messages_rejected_by_agent"] = agent.peers().rejected();
   j["messages_rejected_by_transport"] = tc.rejected();
   j["messages_rejected_by_reason"] = agent.peers().rejectedByReason();
+  // Secured runs: trajectories (and states) from an identity that is not the claimed drone.
+  j["messages_rejected_sender_identity"] = tc.rejected_sender + tc.states_rejected_sender;
   j["compute_ms_samples"] = agent.stats().compute_ms;
   j["publish_lag_ms"] = {{"median", median(f.publish_lag_ms)},
                          {"p99", quantile(f.publish_lag_ms, 0.99)}};

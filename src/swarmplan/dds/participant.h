@@ -23,11 +23,22 @@
 
 namespace swarmplan::dds {
 
+/// DDS Security (security.h): the credentials directory of `swarmplan security init` and the
+/// identity this participant authenticates as ("drone_<id>", "recorder"). Off when dir is empty.
+struct ParticipantSecurity {
+  std::string dir;
+  std::string identity;
+  [[nodiscard]] bool enabled() const { return !dir.empty(); }
+};
+
 struct ParticipantOptions {
   /// DDS domain id, 0..230 (the port numbers of higher ids overflow 16 bits).
   int domain_id = 0;
   /// Explicit Cyclone configuration (see above); empty: CYCLONEDDS_URI.
   std::string config;
+  /// Secured participant: the dds.sec.* properties on its QoS (Cyclone loads the builtin
+  /// plugins), its writers on partition `identity`, its readers on drone_* checking senders.
+  ParticipantSecurity security;
 };
 
 class Participant {
@@ -40,11 +51,18 @@ class Participant {
 
   [[nodiscard]] dds_entity_t handle() const { return participant_.handle(); }
   [[nodiscard]] int domainId() const { return domain_id_; }
+  [[nodiscard]] const ParticipantSecurity& security() const { return security_; }
+  /// The partition this participant's writers use: its identity when secured, else "" (the
+  /// default partition).
+  [[nodiscard]] std::string publishPartition() const;
+  /// The partition (pattern) its readers use: drone_* when secured, else "".
+  [[nodiscard]] std::string subscribePartition() const;
 
  private:
   Entity domain_;  // set when this participant created the domain with an explicit config
   Entity participant_;
   int domain_id_ = 0;
+  ParticipantSecurity security_;
 };
 
 }  // namespace swarmplan::dds

@@ -54,4 +54,13 @@ Qos& Qos::ignoreLocalParticipant() {
   return *this;
 }
 
+Qos& Qos::partition(const std::string& name) {
+  if (!name.empty()) dds_qset_partition1(qos_, name.c_str());
+  return *this;
+}
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(qos_, name.c_str(), value.c_str());
+  return *this;
+}
+
 }  // namespace swarmplan::dds

@@ -3,6 +3,8 @@
 
 #include <dds/dds.h>
 
+#include <string>
+
 namespace swarmplan::dds {
 
 class Qos {
@@ -25,6 +27,11 @@ class Qos {
   Qos& volatileDurability();
   /// Do not deliver a participant's own writes to its own readers.
   Qos& ignoreLocalParticipant();
+  /// The publisher's / subscriber's partition (one name or, for readers, a pattern like
+  /// "drone_*"); empty: leave the default partition.
+  Qos& partition(const std::string& name);
+  /// A property (name, value), e.g. the participant's dds.sec.* security settings.
+  Qos& property(const std::string& name, const std::string& value);
 
   [[nodiscard]] const dds_qos_t* get() const { return qos_; }
 

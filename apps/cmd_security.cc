@@ -1,0 +1,77 @@
+// swarmplan security init DIR --scenario FILE: the swarm's DDS Security credentials (a CA, a
+// certificate, key and signed permissions per drone and for the launcher's recorder, signed
+// governance) for `swarmplan agent/launch --security DIR` (dds/security.h for the layout).
+#include <fmt/format.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/dds/security.h"
+#include "swarmplan/dds/security_credentials.h"
+
+namespace swarmplan::apps {
+namespace {
+
+struct SecurityInitArgs {
+  std::string dir;
+  std::string scenario;
+  int valid_days = 3650;
+  std::string openssl = "openssl";
+  bool quiet = false;
+};
+
+int runSecurityInit(const SecurityInitArgs& a) {
+  const config::Scenario s = config::loadScenario(a.scenario);
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    names.push_back(dds::droneIdentity(static_cast<int>(i)));
+  }
+  names.emplace_back(dds::kRecorderIdentity);
+  dds::CredentialOptions o;
+  o.valid_days = a.valid_days;
+  o.openssl = a.openssl;
+  dds::writeSwarmCredentials(a.dir, names, o);
+  if (!a.quiet) {
+    fmt::print(
+        "security: wrote {0}/ca.pem (swarm CA; keep {0}/ca_key.pem off the drones), "
+        "{0}/governance.p7s and {1} identities ({2} .. {3}, {4}) in {0}/<name>/: cert.pem, "
+        "key.pem, permissions.p7s\n",
+        a.dir, names.size(), names.front(), names[names.size() - 2], names.back());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addSecurityCommand(CLI::App& app) {
+  auto a = std::make_shared<SecurityInitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "security", "DDS Security credentials for 'swarmplan agent/launch --security DIR'");
+  cmd->require_subcommand(1);
+  CLI::App* init = cmd->add_subcommand(
+      "init",
+      "Make DIR: a swarm CA (identity and permissions CA), for every drone of the scenario "
+      "(drone_<id>) and for the launcher's recorder a certificate, a key and permissions signed by "
+      "the CA (publish only on its own partition drone_<id>, subscribe on drone_*), and the "
+      "signed governance (authentication required, no unauthenticated participants, join and "
+      "read/write access control, discovery, liveliness and data encrypted). Uses the openssl "
+      "command");
+  init->add_option("dir", a->dir, "Output directory (made if missing; files are replaced)")
+      ->required();
+  init->add_option("--scenario", a->scenario, "Scenario YAML file: one identity per drone")
+      ->required();
+  init->add_option("--days", a->valid_days, "Validity of certificates and permissions (days)")
+      ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  init->add_option("--openssl", a->openssl, "The openssl command")->capture_default_str();
+  init->add_flag("--quiet", a->quiet, "Print nothing on success");
+  return [init, a]() {
+    if (!init->parsed()) return -1;
+    return runSecurityInit(*a);
+  };
+}
+
+}  // namespace swarmplan::apps
