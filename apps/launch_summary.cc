@@ -38,6 +38,7 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
         "reached_s"}) {
     j[key] = orNull(c, key);
   }
+  j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
   if (c.is_object() && c.contains("compute_ms_samples")) {
     for (double v : c["compute_ms_samples"]) t.compute_ms.push_back(v);
   }

@@ -110,7 +110,12 @@ void expectUnchangedFlight(const CliResult& r, const std::string& out) {
 int senderRejections(const std::string& out) {
   const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
   int n = 0;
-  for (const auto& a : j["agents"]) n += a["messages_rejected_sender_identity"].get<int>();
+  for (const auto& a : j["agents"]) {
+    EXPECT_TRUE(a["messages_rejected_sender_identity"].is_number()) << a.dump();
+    if (a["messages_rejected_sender_identity"].is_number()) {
+      n += a["messages_rejected_sender_identity"].get<int>();
+    }
+  }
   return n;
 }
 
@@ -118,8 +123,8 @@ TEST(DdsSecurity, PartitionNames) {
   EXPECT_EQ(dds::droneIdentity(7), "drone_7");
   EXPECT_EQ(dds::droneIdFromPartition("drone_0"), 0);
   EXPECT_EQ(dds::droneIdFromPartition("drone_42"), 42);
-  for (const char* bad : {"drone_", "drone_x", "drone_1x", "drone_01", "drone_*", "recorder",
-                          "", "drone_-1", "drone_9999999999"}) {
+  for (const char* bad : {"drone_", "drone_x", "drone_1x", "drone_01", "drone_*", "recorder", "",
+                          "drone_-1", "drone_9999999999"}) {
     EXPECT_FALSE(dds::droneIdFromPartition(bad).has_value()) << bad;
   }
 }
@@ -136,7 +141,7 @@ TEST(DdsSecurity, InitWritesSignedCredentials) {
     EXPECT_EQ(fs::status(fmt::format("{}/{}/key.pem", d, name)).permissions() & fs::perms::all,
               fs::perms::owner_read | fs::perms::owner_write);
     const std::string perms = readText(fmt::format("{}/{}/permissions.p7s", d, name));
-    EXPECT_NE(perms.find("application/pkcs7-signature"), std::string::npos) << name;
+    EXPECT_NE(perms.find("application/x-pkcs7-signature"), std::string::npos) << name;
     EXPECT_NE(perms.find(fmt::format("<partition>{}</partition>", name)), std::string::npos);
     // The signature verifies against the swarm CA.
     const CliResult v = [&] {
@@ -156,9 +161,8 @@ TEST(DdsSecurity, InitWritesSignedCredentials) {
         "<data_protection_kind>ENCRYPT</data_protection_kind>"}) {
     EXPECT_NE(gov.find(rule), std::string::npos) << rule;
   }
-  const CliResult missing = runCli(fmt::format(
-      "agent {} --id 0 --security {}/nowhere --quiet",
-      sourcePath("configs/scenarios/launch3.yaml"), d));
+  const CliResult missing = runCli(fmt::format("agent {} --id 0 --security {}/nowhere --quiet",
+                                               sourcePath("configs/scenarios/launch3.yaml"), d));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("swarmplan security init"), std::string::npos) << missing.output;
 }
@@ -183,11 +187,10 @@ TEST(DdsSecurity, InsiderCannotPublishAsAnotherDrone) {
   popt.security = {credentials(), dds::droneIdentity(2)};
   dds::Participant insider(popt);
   {  // Its permissions refuse a writer on drone 1's partition.
-    const dds::Topic topic(insider, swarmplan_msgs_msg_dds__Trajectory__desc,
-                           dds::kTrajectoryTopic, dds::trajectoryQos());
-    EXPECT_THROW(
-        dds::Writer(insider, topic, dds::Qos(dds::trajectoryQos()).partition("drone_1")),
-        dds::DdsError);
+    const dds::Topic topic(insider, swarmplan_msgs_msg_dds__Trajectory__desc, dds::kTrajectoryTopic,
+                           dds::trajectoryQos());
+    EXPECT_THROW(dds::Writer(insider, topic, dds::Qos(dds::trajectoryQos()).partition("drone_1")),
+                 dds::DdsError);
   }
   // On its own partition it is delivered, claiming agent 1: every receiver rejects it.
   dds::DdsTransport t(insider, dds::DdsTransportOptions{.agent_id = 1});

@@ -102,7 +102,12 @@ bool DdsTransport::senderIs(const Reader& reader, const dds_sample_info_t& info,
   if (!senders_) return true;
   const std::optional<int> sender = senders_->droneId(reader.handle(), info.publication_handle);
   if (sender && *sender == claimed_id) return true;
-  ++(state ? counters_.states_rejected_sender : counters_.rejected_sender);
+  if (state) {
+    ++counters_.states_rejected_sender;  // the caller counted it received and rejected
+  } else {
+    ++counters_.received;
+    ++counters_.rejected_sender;
+  }
   counters_.last_error =
       sender ? fmt::format("{} claiming agent {} from the identity of drone {}",
                            state ? "state" : "trajectory", claimed_id, *sender)

@@ -45,7 +45,10 @@ std::optional<int> droneIdFromPartition(std::string_view name) {
   const std::string_view prefix = kDronePartitionPrefix;
   if (name.size() <= prefix.size() || name.substr(0, prefix.size()) != prefix) return std::nullopt;
   const std::string_view digits = name.substr(prefix.size());
-  if (digits.size() > 9 || (digits.size() > 1 && digits.front() == '0')) return std::nullopt;
+  if (digits.size() > 9 || (digits.size() > 1 && digits.front() == '0') ||
+      digits.find_first_not_of("0123456789") != std::string_view::npos) {
+    return std::nullopt;
+  }
   int id = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
   if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;

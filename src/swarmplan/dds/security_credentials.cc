@@ -87,9 +87,9 @@ std::string domainsXml(const CredentialOptions& o, const char* indent) {
 
 /// A fresh EC P-256 key: openssl 3 `genpkey`, PEM (PKCS#8), readable by the owner only.
 void makeKey(const CredentialOptions& o, const fs::path& dir, const fs::path& key) {
-  runOpenssl(o, dir,
-             {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out",
-              key.string()});
+  runOpenssl(
+      o, dir,
+      {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()});
   fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
 }
 
@@ -142,26 +142,25 @@ std::string governanceXml(const CredentialOptions& o) {
       "  <domain_access_rules>\n"
       "    <domain_rule>\n";
   x += domainsXml(o, "      ");
-  x +=
-      "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
-      "      <enable_join_access_control>true</enable_join_access_control>\n"
-      "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
-      "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
-      "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
-      "      <topic_access_rules>\n"
-      "        <topic_rule>\n"
-      "          <topic_expression>rt/swarmplan/*</topic_expression>\n"
-      "          <enable_discovery_protection>true</enable_discovery_protection>\n"
-      "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
-      "          <enable_read_access_control>true</enable_read_access_control>\n"
-      "          <enable_write_access_control>true</enable_write_access_control>\n"
-      "          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n"
-      "          <data_protection_kind>ENCRYPT</data_protection_kind>\n"
-      "        </topic_rule>\n"
-      "      </topic_access_rules>\n"
-      "    </domain_rule>\n"
-      "  </domain_access_rules>\n"
-      "</dds>\n";
+  x += "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
+       "      <enable_join_access_control>true</enable_join_access_control>\n"
+       "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
+       "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
+       "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
+       "      <topic_access_rules>\n"
+       "        <topic_rule>\n"
+       "          <topic_expression>rt/swarmplan/*</topic_expression>\n"
+       "          <enable_discovery_protection>true</enable_discovery_protection>\n"
+       "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
+       "          <enable_read_access_control>true</enable_read_access_control>\n"
+       "          <enable_write_access_control>true</enable_write_access_control>\n"
+       "          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n"
+       "          <data_protection_kind>ENCRYPT</data_protection_kind>\n"
+       "        </topic_rule>\n"
+       "      </topic_access_rules>\n"
+       "    </domain_rule>\n"
+       "  </domain_access_rules>\n"
+       "</dds>\n";
   return x;
 }
 
@@ -190,12 +189,11 @@ std::string permissionsXml(const std::string& name, const std::string& not_befor
       "          <partitions><partition>{}</partition></partitions>\n"
       "        </subscribe>\n",
       name, kDronePartitionPattern);
-  x +=
-      "      </allow_rule>\n"
-      "      <default>DENY</default>\n"
-      "    </grant>\n"
-      "  </permissions>\n"
-      "</dds>\n";
+  x += "      </allow_rule>\n"
+       "      <default>DENY</default>\n"
+       "    </grant>\n"
+       "  </permissions>\n"
+       "</dds>\n";
   return x;
 }
 
