@@ -2,18 +2,24 @@
 // loopback (configs/dds/loopback.xml): this process publishes as agent 1, a forked child echoes
 // it back as agent 2; the time from publish to receiving the echo is one round trip (two DDS
 // deliveries, each including the receiver's wait-set wake-up). Reports p50/p99 in microseconds.
+// BM_DdsRoundTripTwoProcessesSecured: the same with DDS Security (dds/security.h; credentials
+// made in a temporary directory first): authenticated, data and metadata encrypted, senders
+// checked against their identity's partition.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "swarmplan/common/stats.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/dds_transport.h"
+#include "swarmplan/dds/security.h"
+#include "swarmplan/dds/security_credentials.h"
 
 namespace {
 
@@ -44,8 +50,15 @@ bool waitMatched(const DdsTransport& t, double timeout_s) {
   return true;
 }
 
-[[noreturn]] void echoPeer(int domain) {
-  Participant participant(ParticipantOptions{.domain_id = domain});
+/// Agent `id`'s participant, secured as drone_<id> when sec_dir is not empty.
+ParticipantOptions participantOptions(int domain, const std::string& sec_dir, int id) {
+  ParticipantOptions o{.domain_id = domain};
+  if (!sec_dir.empty()) o.security = {sec_dir, swarmplan::dds::droneIdentity(id)};
+  return o;
+}
+
+[[noreturn]] void echoPeer(int domain, const std::string& sec_dir) {
+  Participant participant(participantOptions(domain, sec_dir, 2));
   DdsTransport t(participant, DdsTransportOptions{.agent_id = 2, .subscribe_states = false});
   const double deadline = steadyClockS() + 120.0;  // the parent kills us long before
   while (steadyClockS() < deadline) {
@@ -58,14 +71,14 @@ bool waitMatched(const DdsTransport& t, double timeout_s) {
   _exit(0);
 }
 
-void BM_DdsRoundTripTwoProcesses(benchmark::State& state) {
+void roundTrip(benchmark::State& state, const std::string& sec_dir) {
   setenv("CYCLONEDDS_URI", "file://" SWARMPLAN_DDS_LOOPBACK_XML, 1);
-  const int domain = 1 + static_cast<int>(getpid() % 229);
+  const int domain = 1 + static_cast<int>((getpid() + (sec_dir.empty() ? 0 : 1)) % 229);
   // Fork before this process creates any DDS entity: the child starts Cyclone afresh.
   const pid_t child = fork();
-  if (child == 0) echoPeer(domain);
+  if (child == 0) echoPeer(domain, sec_dir);
   {
-    Participant participant(ParticipantOptions{.domain_id = domain});
+    Participant participant(participantOptions(domain, sec_dir, 1));
     DdsTransport t(participant, DdsTransportOptions{.agent_id = 1, .subscribe_states = false});
     std::vector<double> rtt_us;
     if (!waitMatched(t, 10.0)) {
@@ -101,7 +114,21 @@ void BM_DdsRoundTripTwoProcesses(benchmark::State& state) {
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
 }
+void BM_DdsRoundTripTwoProcesses(benchmark::State& state) { roundTrip(state, {}); }
 BENCHMARK(BM_DdsRoundTripTwoProcesses)
+    ->Iterations(5000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_DdsRoundTripTwoProcessesSecured(benchmark::State& state) {
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("swarmplan_bench_security_" + std::to_string(getpid())))
+                              .string();
+  swarmplan::dds::writeSwarmCredentials(dir, {"drone_1", "drone_2"});
+  roundTrip(state, dir);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_DdsRoundTripTwoProcessesSecured)
     ->Iterations(5000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
   cyclonedds-dev cyclonedds-tools
+  openssl  # swarmplan security init (DDS Security credentials); Cyclone's plugins: libddsc0debian
   chromium
 )
 # Node.js + npm for the viewer (swarmplan view/export, viewer/): Debian's, unless a node is there.
