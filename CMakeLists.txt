@@ -11,6 +11,15 @@ endif()
 
 option(SWARMPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SWARMPLAN_BENCH "Build Google Benchmark micro-benchmarks" ON)
+option(SWARMPLAN_FUZZ "Build the libFuzzer targets of fuzz/ (clang; every module with ASan + UBSan + coverage)" OFF)
+if(SWARMPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SWARMPLAN_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(SWARMPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -90,6 +99,10 @@ idlc_generate(TARGET swarmplan_dds_idl BASE_DIR ${CMAKE_SOURCE_DIR}
 swarmplan_module(dds DEPS setup runtime comm config traj LIBS CycloneDDS::ddsc)
 target_include_directories(swarmplan_lib_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl)
+
+if(SWARMPLAN_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()
 
 # swarmplan::core: what embedding a planner and an Agent needs (layers 0-4).
 add_library(swarmplan_core INTERFACE)

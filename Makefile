@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 SCENARIO ?= configs/scenarios/paper_table1.yaml
 OUT ?= out
 
-.PHONY: all deps build run test test-asan bench format tidy clean
+.PHONY: all deps build run test test-asan fuzz bench format tidy clean
 
 all: build
 
@@ -33,6 +33,18 @@ $(ASAN_BUILD)/CMakeCache.txt: | deps
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && SWARMPLAN_TEST_SCALE=small LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (fuzz/, clang + ASan + UBSan) in their own build directory, each run for
+# FUZZ_SECONDS on its seed corpus (scripts/run-fuzz.sh).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 40
+$(FUZZ_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS=-O1 -DCMAKE_C_FLAGS=-O1 -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DSWARMPLAN_FUZZ=ON -DSWARMPLAN_BENCH=OFF
+
+fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) --target fuzz_targets -j $(JOBS)
+	./scripts/run-fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 bench: build
 	./$(BUILD)/swarmplan_bench --benchmark_min_time=0.2

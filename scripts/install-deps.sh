@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
   cyclonedds-dev cyclonedds-tools
+  clang libclang-rt-14-dev  # make fuzz: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
   openssl  # swarmplan security init (DDS Security credentials); Cyclone's plugins: libddsc0debian
   chromium
 )

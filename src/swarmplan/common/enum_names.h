@@ -21,6 +21,9 @@ struct NamedValue {
   E value;
   std::string_view name;
 };
+// Clang before 17 does not deduce aggregate template arguments (C++20 P1816): spell it out.
+template <typename E>
+NamedValue(E, const char*) -> NamedValue<E>;
 
 /// Specialized next to each enum with `static constexpr std::array<NamedValue<E>, N> table`.
 template <typename E>

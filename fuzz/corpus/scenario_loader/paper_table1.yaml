@@ -1,0 +1,45 @@
+# The paper's world (Sec. V, Table I): 40 x 30 x 2 m, 0.2 m grid, 100 rectangular and 50
+# circular obstacles from the seeded generator, 3 drones of radius 0.2 m with v_max = 2 m/s and
+# a_max = 2 m/s^2. The drones start on the west side and fly ~21 m east to goals mirrored in y,
+# so their paths cross in the middle of the forest.
+name: paper_table1
+map:
+  bounds: {min: [-20, -15, 0], max: [20, 15, 2]}
+  resolution_m: 0.2
+  generator:
+    type: forest
+    seed: 1
+    num_boxes: 100
+    num_cylinders: 50
+    box_side_min_m: 0.4
+    box_side_max_m: 1.2
+    cylinder_radius_min_m: 0.2
+    cylinder_radius_max_m: 0.5
+    clear_radius_m: 1.5
+    min_gap_m: 0.6
+vehicle:
+  radius_m: 0.2
+  v_max_mps: 2.0
+  a_max_mps2: 2.0
+  mass_kg: 0.98
+  inertia_kgm2: [0.0025, 0.0021, 0.0043]
+agents:
+  - {start: [-10.0, -4.0, 1.0], goal: [10.0, 4.0, 1.0]}
+  - {start: [-10.0,  0.0, 1.0], goal: [10.0, 0.0, 1.0]}
+  - {start: [-10.0,  4.0, 1.0], goal: [10.0, -4.0, 1.0]}
+network:
+  delay_ms: 50
+  jitter_ms: 0
+  jitter: uniform
+  loss_probability: 0.0
+planner:
+  mode: cdd
+  failure_rule: conflict
+  max_topo_paths: 5
+  horizon_m: 7.0
+simulation:
+  time_limit_s: 60
+  goal_tolerance_m: 0.3
+  compute_model: fixed
+  fixed_compute_ms: 10
+  seed: 1
