@@ -39,6 +39,7 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
         "max_control_lag_ms", "flight_start_s", "reached_s"}) {
     j[key] = orNull(c, key);
   }
+  j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
   if (c.is_object() && c.contains("compute_ms_samples")) {
     for (double v : c["compute_ms_samples"]) t.compute_ms.push_back(v);
   }
