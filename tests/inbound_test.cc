@@ -329,15 +329,18 @@ TEST(AgentInbound, LostCommittedMessageRecoveredWithinOnePeriod) {
   bool dropped = false;
   for (int k = 0; k <= 150; ++k) {
     for (auto& m : a2.step(k * 0.01, {})) {
-      if (m.kind == TrajectoryMsg::Kind::kCommitted && !dropped) {
+      if (m.kind == TrajectoryMsg::Kind::kCommitted && !dropped && a2.stats().commits == 1) {
         dropped = true;
         continue;
       }
       (void)b2.insert(m, k * 0.01);
     }
   }
-  const auto entries = b2.entries(0);
-  EXPECT_TRUE(entries.empty() || entries[0]->msg.kind == TrajectoryMsg::Kind::kNew);
+  // (B holds A's hover announced at t = 0 and the pending `new`, never the commit.)
+  for (const auto* e : b2.entries(0)) {
+    EXPECT_FALSE(e->msg.kind == TrajectoryMsg::Kind::kCommitted &&
+                 sameFrom(a2.committed(), e->traj, 1.5));
+  }
 }
 
 }  // namespace
@@ -356,7 +359,7 @@ agents:
   circle: {count: 10, radius_m: 10.0, z_m: 1.0, center: [0, 0]}
 network: {delay_ms: 80, jitter_ms: 60, jitter: uniform}
 planner: {mode: cdd, delta_dc_ms: 100}
-simulation: {time_limit_s: 60, compute_model: fixed, seed: 2}
+simulation: {time_limit_s: 60, compute_model: fixed, seed: 3}
 )";
 
 TEST(InboundConfig, KeysAndRoster) {
@@ -421,7 +424,9 @@ TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   s.planner.adaptive.enabled = true;
   const run::RunOutcome adaptive = run::runSimulation(s, o);
   EXPECT_TRUE(adaptive.result.metrics.collisionFree());
-  EXPECT_EQ(adaptive.summary["inbound"]["late_beyond_dc"].get<int>(), 0);
+  // Late only while it learns (the first messages, e.g. every drone's hover at t = 0).
+  EXPECT_LT(100 * adaptive.summary["inbound"]["late_beyond_dc"].get<int>(),
+            fixed.summary["inbound"]["late_beyond_dc"].get<int>());
   EXPECT_GT(adaptive.summary["inbound"]["delta_dc_ms"]["max"].get<double>(), 140.0);
 }
 

@@ -6,7 +6,7 @@
 //   /drones        foxglove.SceneUpdate  every state: one sphere per drone and its last 2 s of path
 //   /trajectories  foxglove.SceneUpdate  at every publication: the drone's latest committed
 //                                        (solid) and new (thin, lighter) trajectory
-//   /events        foxglove.Log          delay check failures, brakes, detours, collisions,
+//   /events        foxglove.Log          delay check failures, brakes, give-ways, collisions,
 //                                        the closest approach
 import { McapWriter } from '@mcap/core';
 import { SceneUpdate, Log } from '@foxglove/schemas/jsonschema.js';

@@ -49,7 +49,7 @@ bad('truncated_states', (d) => writeFileSync(join(d, 'states.csv'), 't,agent,x,y
 const summary = JSON.parse(readFileSync(join(run, 'summary.json'), 'utf8'));
 const expectedDrones = summary.agents.length;
 // The simulator time-stamps every counted delay check failure, brake and detour.
-const counted = summary.agents.reduce((n, a) => n + a.delay_check_failures + a.emergency_stops + a.detours, 0);
+const counted = summary.agents.reduce((n, a) => n + a.delay_check_failures + a.emergency_stops + a.give_ways, 0);
 const stamped = summary.agents.reduce((n, a) => n + (a.events || []).length, 0);
 check(counted === stamped, `summary.json: ${stamped} time-stamped events for ${counted} counted ones`);
 const profile = mkdtempSync(join(tmpdir(), 'swarmplan-chromium-'));
