@@ -5,6 +5,7 @@ The liveness suite (configs/bench/liveness.yaml) flies them. Every scene stagger
 first plans by a seeded random delay (simulation.start_stagger_s), so that every trial differs
 even under fixed compute and without a forest.
 
+  live_circle10   RMADER's circle (10 drones, 10 m) with staggered starts
   live_circle20   20 drones on an 8 m circle, each to the antipodal point
   live_circle32   32 drones on a 10 m circle
   live_gap        6 drones swapping sides of a wall through one 1.2 m wide gap
@@ -158,6 +159,7 @@ def maze():
 
 
 if __name__ == "__main__":
+    circle(10, 10.0, 60)
     circle(20, 8.0, 90)
     circle(32, 10.0, 120)
     gap()

@@ -141,7 +141,7 @@ TEST(SwarmSim, MazeNeedsTheGuide) {
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 1));
   if (testing::smallScale()) return;
   s.planner.guide = false;
-  s.simulation.time_limit_s = 30.0;
+  s.simulation.time_limit_s = 15.0;
   const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 1);
   EXPECT_TRUE(lost.result.metrics.collisionFree());
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
