@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <ctime>
+#include <string>
 #include <vector>
 
 #include "swarmplan/common/stats.h"
@@ -28,8 +29,9 @@ struct RecordedReplans {
   setup::WorldMaps maps;
   std::vector<planner::PlanRequest> requests;
 
-  RecordedReplans()
-      : scenario(config::loadScenario(SWARMPLAN_SOURCE_DIR "/configs/scenarios/paper_table1.yaml")),
+  explicit RecordedReplans(const char* file)
+      : scenario(
+            config::loadScenario(std::string(SWARMPLAN_SOURCE_DIR "/configs/scenarios/") + file)),
         maps(setup::buildMaps(scenario)) {
     config::Scenario s = scenario;
     s.network.delay_ms = 100.0;
@@ -40,8 +42,8 @@ struct RecordedReplans {
   }
 };
 
-void BM_ReplanPaperTable1(benchmark::State& state) {
-  static const RecordedReplans recorded;
+/// Replays `recorded` round-robin (args: stop_after_feasible, max evaluations per plan).
+void replay(benchmark::State& state, const RecordedReplans& recorded) {
   planner::PlannerOptions popt = setup::plannerOptions(recorded.scenario);
   popt.stop_after_feasible = static_cast<int>(state.range(0));       // 0: every candidate
   popt.max_evaluations_per_plan = static_cast<int>(state.range(1));  // 0: no bound
@@ -65,6 +67,25 @@ void BM_ReplanPaperTable1(benchmark::State& state) {
   state.counters["optimized"] = static_cast<double>(optimized) / n;
   state.counters["requests"] = static_cast<double>(recorded.requests.size());
 }
+
+void BM_ReplanPaperTable1(benchmark::State& state) {
+  static const RecordedReplans recorded("paper_table1.yaml");
+  replay(state, recorded);
+}
+
+/// A crowd: RMADER's circle with staggered starts (live_circle10, cdd, 100 ms), every replan of
+/// its ten drones, most of them next to peers at the centre.
+void BM_ReplanCrowded(benchmark::State& state) {
+  static const RecordedReplans recorded("live_circle10.yaml");
+  replay(state, recorded);
+}
+BENCHMARK(BM_ReplanCrowded)
+    ->ArgNames({"stop_after_feasible", "max_evals"})
+    ->Args({0, 0})
+    ->Args({1, 900})  // the default
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1000);
+
 BENCHMARK(BM_ReplanPaperTable1)
     ->ArgNames({"stop_after_feasible", "max_evals"})
     ->Args({0, 0})  // the paper's back end: every candidate, no bound

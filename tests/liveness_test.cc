@@ -39,17 +39,20 @@ TEST(SwarmRelax, ClearanceRule) {
 
 TEST(SwarmRelax, OnlyRestingPeersRelaxAtTheGoal) {
   optim::CostOptions o;
-  const UniformBspline own(std::vector<Vec3>{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                             {2, 0, 1}, {3, 0, 1}, {3, 0, 1}, {3, 0, 1}},
-                           0.0, 0.5);
+  const UniformBspline own(
+      std::vector<Vec3>{
+          {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {3, 0, 1}, {3, 0, 1}, {3, 0, 1}},
+      0.0, 0.5);
   const Vec3 goal(3, 0, 1);
   std::vector<PeerTrajectory> peers;
   peers.push_back({restingAt(Vec3(3, 0.8, 1)), 0.2, 1});  // parked 0.8 m beside the goal
   // Moving past the goal, ending 0.8 m beside it: not resting, keeps C.
-  peers.push_back({UniformBspline(std::vector<Vec3>{{3, 5, 1}, {3, 4, 1}, {3, 3, 1}, {3, 2, 1},
-                                                    {3, 0.8, 1}, {3, 0.8, 1}, {3, 0.8, 1}},
-                                  0.0, 0.5),
-                   0.2, 2});
+  peers.push_back(
+      {UniformBspline(
+           std::vector<Vec3>{
+               {3, 5, 1}, {3, 4, 1}, {3, 3, 1}, {3, 2, 1}, {3, 0.8, 1}, {3, 0.8, 1}, {3, 0.8, 1}},
+           0.0, 0.5),
+       0.2, 2});
   const optim::SwarmAnchors anchors{own.position(0.0), goal};
   const optim::SwarmSamples relaxed = optim::prepareSwarmSamples(own, peers, o, &anchors);
   EXPECT_DOUBLE_EQ(relaxed.clearance_m[0], 0.75);
@@ -182,15 +185,15 @@ TEST(GiveWay, ParkedAgentStepsAsideAndReturns) {
   run(1.0, {});
   ASSERT_EQ(agent.phase(), swarm::AgentPhase::kDone);  // parked at its goal
   // Peer 1 waits at (-2, 0) on its way to (4, 0), straight through the parked drone.
-  const auto msg = traj::TrajectoryMsg::fromBspline(
-      restingAt(Vec3(-2, 0, 1), t), 1, 1, traj::TrajectoryMsg::Kind::kCommitted, t, 0.2);
+  const auto msg = traj::TrajectoryMsg::fromBspline(restingAt(Vec3(-2, 0, 1), t), 1, 1,
+                                                    traj::TrajectoryMsg::Kind::kCommitted, t, 0.2);
   run(1.5, {msg});
   EXPECT_EQ(agent.stats().give_ways, 1);
   ASSERT_FALSE(planner.goals.empty());
   EXPECT_GE((planner.goals.back() - o.goal).norm(), o.give_way.aside_m - 1e-6);
   // The peer has passed (it rests at its goal now): after hold_s the drone flies back and parks.
-  const auto home = traj::TrajectoryMsg::fromBspline(
-      restingAt(Vec3(4, 0, 1), t), 1, 2, traj::TrajectoryMsg::Kind::kCommitted, t, 0.2);
+  const auto home = traj::TrajectoryMsg::fromBspline(restingAt(Vec3(4, 0, 1), t), 1, 2,
+                                                     traj::TrajectoryMsg::Kind::kCommitted, t, 0.2);
   run(8.0, {home});
   EXPECT_LT((planner.goals.back() - o.goal).norm(), 1e-9);
   EXPECT_TRUE(agent.committedToGoal());

@@ -233,7 +233,6 @@ SimulationSpec readSimulation(YamlReader r) {
   return s;
 }
 
-
 perception::DepthCameraOptions readCamera(YamlReader r) {
   perception::DepthCameraOptions c;
   c.width_px = r.getInt("width_px", c.width_px, 4, 4096);

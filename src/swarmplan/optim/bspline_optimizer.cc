@@ -212,9 +212,9 @@ int polishLimits(const OptimizerOptions& options, const map::DistanceField* fiel
                  UniformBspline* spline) {
   const CostOptions& co = options.cost;
   if (options.polish_max_evaluations <= 0) return 0;
-  const LimitsReport before = checkLimits(*spline, co.v_max_mps, co.a_max_mps2,
-                                          options.polish_tolerance,
-                                          options.check_step_fraction * spline->knotSpan());
+  const LimitsReport before =
+      checkLimits(*spline, co.v_max_mps, co.a_max_mps2, options.polish_tolerance,
+                  options.check_step_fraction * spline->knotSpan());
   if (before.ok) return 0;
   OptimizerOptions stiff = options;
   stiff.cost.lambda_feasibility *= options.polish_feasibility_factor;

@@ -83,8 +83,7 @@ double relaxedSwarmClearance(const CostOptions& options, double peer_radius_m, d
 /// by relaxedSwarmClearance, else C_k = options.swarmClearance.
 SwarmSamples prepareSwarmSamples(const traj::UniformBspline& spline,
                                  std::span<const traj::PeerTrajectory> peers,
-                                 const CostOptions& options,
-                                 const SwarmAnchors* anchors = nullptr);
+                                 const CostOptions& options, const SwarmAnchors* anchors = nullptr);
 
 /// J_w from a prepared grid (samples.matches(spline) must hold; throws UsageError otherwise).
 double swarmCost(const traj::UniformBspline& spline, const SwarmSamples& samples,

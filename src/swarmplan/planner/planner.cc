@@ -101,7 +101,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
 
 Vec3 Planner::aimPoint(const PlanRequest& req) {
   if (!options_.guide.enabled || !req.goal || !req.goal->allFinite()) return req.local_goal;
-  constexpr std::size_t kRoutesKept = 8;
+  constexpr std::size_t kRoutesKept = 32;
   std::size_t k = 0;
   while (k < guide_goals_.size() && (guide_goals_[k] - *req.goal).norm() > 1e-9) ++k;
   if (k == guide_goals_.size()) {

@@ -157,7 +157,7 @@ class Planner final : public TrajectoryPlanner {
   Clock clock_;
   frontend::TopoPrm topo_;
   frontend::AStar astar_;
-  /// Routes to the last few final goals (a replayed benchmark alternates between drones).
+  /// Routes to the last 32 final goals (a replayed benchmark alternates between drones).
   std::vector<GuidePath> guides_;
   std::vector<Vec3> guide_goals_;
 };

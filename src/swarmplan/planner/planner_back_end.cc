@@ -163,8 +163,8 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
     const double touching = options_.radius_m + peer.radius_m;
     const double d_start =
         (trajectory.position(req.start_time_s) - peer.traj.position(req.start_time_s)).norm();
-    const double sep = std::min(touching + options_.safety_margin_m,
-                                std::max(touching + 1e-3, d_start - 0.01));
+    const double sep =
+        std::min(touching + options_.safety_margin_m, std::max(touching + 1e-3, d_start - 0.01));
     const double t_to = std::max(trajectory.endTime(), peer.traj.endTime());
     const double d =
         traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to, options_.check_step_s);

@@ -21,7 +21,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
     // leave at its present clearance down to its radius: stuck there it would never get home.
     p.obstacle_floor_margin_m = 0.0;
   }
-  p.astar.max_expansions = 60000;     // bounds a failing replan's latency
+  p.astar.max_expansions = 60000;  // bounds a failing replan's latency
   p.guide.enabled = s.planner.guide;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;

@@ -338,8 +338,8 @@ std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
   for (const auto& p : peers_.trajectories()) {
     const auto goal = options_.peer_goals.find(p.agent_id);
     if (goal == options_.peer_goals.end()) continue;
-    out.push_back({p.agent_id, p.traj.position(now), p.traj.position(p.traj.endTime()),
-                   goal->second});
+    out.push_back(
+        {p.agent_id, p.traj.position(now), p.traj.position(p.traj.endTime()), goal->second});
   }
   return out;
 }

@@ -56,13 +56,13 @@ struct AgentOptions {
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
   double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
   double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;      ///< required centre distance in conflict checks
-  double history_s = 1.0;         ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
-  GiveWayOptions give_way;        ///< liveness: stepping aside for waiting peers
-  std::map<int, Vec3> peer_goals; ///< the mission's goals of the other drones (by id)
-  double start_delay_s = 0.0;     ///< the first plan waits this long after t0 (start stagger)
+  double separation_m = 0.5;       ///< required centre distance in conflict checks
+  double history_s = 1.0;          ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
+  double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
+  GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
+  std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
+  double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
   std::uint64_t seed = 1;
   PeerStoreOptions peers;         ///< what is accepted from the radio (message_check.h)
   AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
@@ -192,9 +192,9 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_committed_ = false;     // an emergency stop waits to be published
-  Vec3 aside_ = Vec3::Zero();     // aim while giving way
-  TimeS aside_until_s_ = -1.0;    // giving way until then
+  bool publish_committed_ = false;   // an emergency stop waits to be published
+  Vec3 aside_ = Vec3::Zero();        // aim while giving way
+  TimeS aside_until_s_ = -1.0;       // giving way until then
   TimeS next_parked_check_s_ = 0.0;  // a parked drone asks the give-way rule then
   std::uint64_t seq_ = 0;
   LatencyMonitor latency_;

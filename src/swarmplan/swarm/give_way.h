@@ -21,12 +21,12 @@
 namespace swarmplan::swarm {
 
 struct GiveWayOptions {
-  bool enabled = true;      ///< planner.give_way: off never steps aside
-  double near_m = 3.0;      ///< only peers this close are looked at
-  double lane_m = 1.0;      ///< blocking: this close to a waiting peer's way or goal
-  double aside_m = 1.6;     ///< a drone giving way aims this far off the peer's way
-  double hold_s = 2.0;      ///< and keeps that aim this long before asking again
-  double waiting_m = 0.3;   ///< waiting: the trajectory ends this close to where the peer is
+  bool enabled = true;     ///< planner.give_way: off never steps aside
+  double near_m = 3.0;     ///< only peers this close are looked at
+  double lane_m = 1.0;     ///< blocking: this close to a waiting peer's way or goal
+  double aside_m = 1.6;    ///< a drone giving way aims this far off the peer's way
+  double hold_s = 2.0;     ///< and keeps that aim this long before asking again
+  double waiting_m = 0.3;  ///< waiting: the trajectory ends this close to where the peer is
 };
 
 /// What a drone knows about one peer at the time of a plan.
