@@ -114,6 +114,20 @@ Command addPlanCommand(CLI::App& app) {
                              {"optimize_all_ms", stats(opt)},
                              {"optimize_each_ms", stats(per_opt)},
                              {"replans", replans}};
+    // Failure reasons by class, as in sim's summary.json.
+    nlohmann::json by_reason = nlohmann::json::object(), verdicts = nlohmann::json::object();
+    for (const auto& r : replans) {
+      const std::string st = r["status"].get<std::string>();
+      if (st != planner::toString(planner::PlanStatus::kSuccess)) {
+        by_reason[st] = by_reason.value(st, 0) + 1;
+      }
+      for (const auto& c : r["candidates"]) {
+        const std::string v = c["verdict"].get<std::string>();
+        verdicts[v] = verdicts.value(v, 0) + 1;
+      }
+    }
+    timing["plan_failures_by_reason"] = by_reason;
+    timing["candidate_verdicts"] = verdicts;
     writeJson(a->out, "timing.json", timing);
     viz::TopView view(s.world.bounds, 25.0);
     view.drawObstacles(s.world);
