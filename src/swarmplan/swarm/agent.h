@@ -172,7 +172,7 @@ class Agent {
   void countPlanFailure(const std::string& reason_class, std::string text);
   /// What this drone knows of its peers at `now` for giving way (peers with a known goal).
   [[nodiscard]] std::vector<PeerIntent> peerIntents(TimeS now) const;
-  /// The give-way rule at `now` from `from`; starts a step aside (counted) when it answers.
+  /// The give-way rule at `now` from `from` (aim() starts and counts the step aside).
   [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;
   /// Sets the aim of a plan from `from` at `now`: aside while giving way, else the route to the
   /// goal (req->goal) with the straight-line point horizon_m ahead as fallback.
