@@ -4,6 +4,8 @@
 // beyond δ_DC, which collides with the fixed check and not with the adaptive one.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <cmath>
 #include <limits>
 
@@ -414,19 +416,27 @@ TEST(InboundRecorder, StatesOnlyFromTheRosterAndPlausible) {
 }
 
 TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
-  if (testing::smallScale()) GTEST_SKIP() << "two circle10 flights: full scale only";
+  if (testing::smallScale()) GTEST_SKIP() << "circle10 flights: full scale only";
   config::Scenario s = config::parseScenario(kJitteryCircle, "circle10_jitter60.yaml");
   run::RunOptions o;
-  s.planner.adaptive.enabled = false;
-  const run::RunOutcome fixed = run::runSimulation(s, o);
-  EXPECT_FALSE(fixed.result.metrics.collisionFree());
-  EXPECT_GT(fixed.summary["inbound"]["late_beyond_dc"].get<int>(), 0);
+  // The fixed δ_DC (100 ms against latencies up to 140 ms) collides in some seeds (1 in 8 at
+  // 3ab3d25, 2 in 6 at the helper's branch): find the first, then fly it with the adaptive one.
+  std::optional<run::RunOutcome> fixed;
+  for (std::uint64_t seed = 1; seed <= 12 && !fixed; ++seed) {
+    s.simulation.seed = seed;
+    s.planner.adaptive.enabled = false;
+    run::RunOutcome r = run::runSimulation(s, o);
+    if (!r.result.metrics.collisionFree()) fixed = std::move(r);
+  }
+  ASSERT_TRUE(fixed.has_value()) << "no seed in 1..12 collides with the fixed check";
+  SCOPED_TRACE(::testing::Message() << "seed " << s.simulation.seed);
+  EXPECT_GT(fixed->summary["inbound"]["late_beyond_dc"].get<int>(), 0);
   s.planner.adaptive.enabled = true;
   const run::RunOutcome adaptive = run::runSimulation(s, o);
   EXPECT_TRUE(adaptive.result.metrics.collisionFree());
   // Late only while it learns (the first messages, e.g. every drone's hover at t = 0).
   EXPECT_LT(100 * adaptive.summary["inbound"]["late_beyond_dc"].get<int>(),
-            fixed.summary["inbound"]["late_beyond_dc"].get<int>());
+            fixed->summary["inbound"]["late_beyond_dc"].get<int>());
   EXPECT_GT(adaptive.summary["inbound"]["delta_dc_ms"]["max"].get<double>(), 140.0);
 }
 

@@ -74,8 +74,10 @@ perception: {enabled: on, camera: {range_m: 4}}
 simulation: {time_limit_s: 40}
 )";
 
-// A wall across the whole corridor that a short-sighted camera sees only ~2 m ahead, with the
-// drone at full speed: no replan can go around it, so the drone must brake in front of it.
+// A wall across the whole corridor that a short-sighted camera sees only ~1.5 m ahead, with the
+// drone at full speed: no replan can go around it or stop in time, so the drone must brake in
+// front of it. (Seen 2 m ahead, a replan that stops before it passes the CHECK since the limits
+// polish, and no brake is needed.)
 const char* kLateWall = R"(
 name: late_wall
 map:
@@ -89,7 +91,7 @@ simulation: {time_limit_s: 10}
 )";
 
 TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
-  for (const char* range : {"1.5", "2.0"}) {
+  for (const char* range : {"1.2", "1.5"}) {
     std::string text = kLateWall;
     text.replace(text.find("RANGE"), 5, range);
     const config::Scenario s = config::parseScenario(text, "late_wall.yaml");

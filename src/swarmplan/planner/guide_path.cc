@@ -44,6 +44,19 @@ void GuidePath::build(const Vec3& start, const Vec3& goal, const map::OccupancyG
   const frontend::AStarResult r = astar_.search(start, goal, inflated);
   route_ = r.ok() ? r.path : Path{};
   if (route_.size() == 1) route_.push_back(route_.front());
+  clear_.assign(route_.size() > 0 ? route_.size() - 1 : 0, false);
+  for (std::size_t i = 0; i + 1 < route_.size(); ++i) {
+    clear_[i] = map::lineOfSight(inflated, route_[i], route_[i + 1]);
+  }
+}
+
+bool GuidePath::blockedAhead(int seg, double horizon_m, const map::OccupancyGrid& inflated) const {
+  double walked = 0.0;
+  for (auto i = static_cast<std::size_t>(seg); i + 1 < route_.size() && walked <= horizon_m; ++i) {
+    if (clear_[i] && !map::lineOfSight(inflated, route_[i], route_[i + 1])) return true;
+    walked += (route_[i + 1] - route_[i]).norm();
+  }
+  return false;
 }
 
 std::optional<Vec3> GuidePath::localGoal(const Vec3& start, const Vec3& goal, double horizon_m,
@@ -54,7 +67,12 @@ std::optional<Vec3> GuidePath::localGoal(const Vec3& start, const Vec3& goal, do
     build(start, goal, inflated);
     if (route_.size() < 2) return std::nullopt;
   }
-  const int seg = nearest(start, &closest).first;
+  int seg = nearest(start, &closest).first;
+  if (blockedAhead(seg, horizon_m, inflated)) {  // the map changed under the route: once more
+    build(start, goal, inflated);
+    if (route_.size() < 2) return std::nullopt;
+    seg = nearest(start, &closest).first;
+  }
   // A start inside the inflation margin sees nothing: then the route point kMinAhead ahead.
   constexpr double kMinAhead = 1.5;
   Vec3 ahead = route_.back();

@@ -6,12 +6,14 @@
 // guide, the local goal is the furthest point at most horizon_m of route ahead that the start
 // sees in the inflated grid (a carrot), so every replan's goal lies on a route that exists. The
 // route is planned once and again only when the drone has left it by more than rebuild_m (it
-// gave way, or the map changed), so it costs one A* per drone, not one per replan.
+// gave way) or when a route segment ahead that was clear is now blocked (the drone's own map
+// grew), so it costs one A* per drone and map change, not one per replan.
 #pragma once
 
 #include <limits>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "swarmplan/common/types.h"
 #include "swarmplan/frontend/astar.h"
@@ -44,6 +46,10 @@ class GuidePath {
   /// Nearest point of the route to p: segment index and distance.
   [[nodiscard]] std::pair<int, double> nearest(const Vec3& p, Vec3* closest) const;
   void build(const Vec3& start, const Vec3& goal, const map::OccupancyGrid& inflated);
+  /// True when a segment within horizon_m ahead of segment seg was clear at build time and is
+  /// blocked in `inflated` now.
+  [[nodiscard]] bool blockedAhead(int seg, double horizon_m,
+                                  const map::OccupancyGrid& inflated) const;
   /// The furthest route point (from `closest` on segment seg on) within horizon_m of route that
   /// `start` sees; nullopt when it sees none.
   [[nodiscard]] std::optional<Vec3> visibleCarrot(const Vec3& start, const Vec3& closest, int seg,
@@ -53,6 +59,7 @@ class GuidePath {
   GuideOptions options_;
   frontend::AStar astar_;
   Path route_;
+  std::vector<bool> clear_;  ///< per segment: in sight end to end when the route was planned
   Vec3 goal_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   int builds_ = 0;
 };
