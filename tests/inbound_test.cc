@@ -442,3 +442,19 @@ TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
 
 }  // namespace
 }  // namespace swarmplan
+
+namespace swarmplan::swarm {
+namespace {
+
+TEST(SameFrom, LaterTrajectoryStartingAfterTheEarlierEnds) {
+  // Regression (ASan, Eigen's bounds assert): b starts after a's last knot. It is the same
+  // trajectory from t on only if it rests at a's end point.
+  const traj::UniformBspline a(std::vector<Vec3>(4, Vec3(1, 2, 1)), 0.0, 0.15);
+  const traj::UniformBspline rest(std::vector<Vec3>(4, Vec3(1, 2, 1)), 3.0, 0.15);
+  const traj::UniformBspline moved(std::vector<Vec3>(4, Vec3(5, 2, 1)), 3.0, 0.15);
+  EXPECT_TRUE(sameFrom(a, rest, 3.2));
+  EXPECT_FALSE(sameFrom(a, moved, 3.2));
+}
+
+}  // namespace
+}  // namespace swarmplan::swarm

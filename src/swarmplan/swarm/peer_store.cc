@@ -1,5 +1,6 @@
 #include "swarmplan/swarm/peer_store.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmplan::swarm {
@@ -43,7 +44,8 @@ bool sameFrom(const traj::UniformBspline& a, const traj::UniformBspline& b, Time
   }
   if (!atRestEnd(a, a.numControlPoints())) return false;
   const Vec3 last = a.controlPoint(a.numControlPoints() - 1);
-  for (long i = n_a_in_b; i < n_b; ++i) {
+  // (b may start after a's end: n_a_in_b < 0; b's points before `first` do not matter.)
+  for (long i = std::max(n_a_in_b, static_cast<long>(first)); i < n_b; ++i) {
     if ((b.controlPoint(static_cast<int>(i)) - last).norm() > 1e-9) return false;
   }
   return true;
