@@ -30,15 +30,7 @@ void requireMapMemory(const config::Scenario& sc, const std::vector<std::optiona
   const bool on = std::any_of(axis.begin(), axis.end(), [&](const std::optional<bool>& p) {
     return p.value_or(sc.perception.enabled);
   });
-  const double bytes = config::mapMemoryBytes(sc.map, on, sc.agents.size());
-  if (bytes > config::kMapMemoryCapBytes) {
-    throw config::ConfigError(fmt::format(
-        "{}: map.resolution_m: with perception on, the maps of {} drones would take about "
-        "{:.1f} GiB (allowed: at most {:.0f} GiB; use a coarser map.resolution_m or fly it "
-        "with perception off)",
-        sc.source_file, sc.agents.size(), bytes / (1024.0 * 1024 * 1024),
-        config::kMapMemoryCapBytes / (1024.0 * 1024 * 1024)));
-  }
+  if (on) config::requirePerceptionMapMemory(sc);
 }
 
 }  // namespace

@@ -343,6 +343,17 @@ double mapMemoryBytes(const MapSpec& map, bool perception, std::size_t agents) {
   return voxelCount(map.bounds, map.resolution_m) * per_voxel;
 }
 
+void requirePerceptionMapMemory(const Scenario& s) {
+  const double bytes = mapMemoryBytes(s.map, true, s.agents.size());
+  if (bytes <= kMapMemoryCapBytes) return;
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  throw ConfigError(fmt::format(
+      "{}: map.resolution_m: with perception on, the maps of {} drones would take about "
+      "{:.1f} GiB (allowed: at most {:.0f} GiB; use a coarser map.resolution_m or fly it with "
+      "perception off)",
+      s.source_file, s.agents.size(), bytes / gib, kMapMemoryCapBytes / gib));
+}
+
 map::WorldMap buildWorld(const Scenario& s) {
   map::WorldMap world;
   world.bounds = s.map.bounds;

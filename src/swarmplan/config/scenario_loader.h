@@ -23,6 +23,10 @@ inline constexpr std::size_t kMaxNameBytes = 200;
 /// Estimated memory of a run's maps: voxels x (kMapBytesPerVoxel + kFusedBytesPerVoxel per drone
 /// with perception).
 [[nodiscard]] double mapMemoryBytes(const MapSpec& map, bool perception, std::size_t agents);
+/// Throws ConfigError when `s` flown with perception on (a fused map per drone) would exceed
+/// kMapMemoryCapBytes: for callers that turn perception on after loading (sim --perception on,
+/// bench's perception axis); the loader checked the scenario's own setting.
+void requirePerceptionMapMemory(const Scenario& s);
 
 /// Loads, validates and builds the world of a scenario file. Throws ConfigError (also for a
 /// duplicate key, a second YAML document, a name that is not printable UTF-8, bounds beyond

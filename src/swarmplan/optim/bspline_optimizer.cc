@@ -204,18 +204,19 @@ UniformBspline reallocate(const UniformBspline& s, double factor, const Kinemati
   return stretched;
 }
 
-/// The limits polish (OptimizerOptions::polish_*): re-solves *spline with a stiffer J_d when it
-/// exceeds the limits by more than polish_tolerance; keeps the old spline if that solve fails.
-/// Returns the evaluations spent.
+/// The limits polish (OptimizerOptions::polish_*): re-solves *spline with a stiffer J_d when its
+/// sampled limits `before` exceed v_max / a_max by more than polish_tolerance; keeps the old
+/// spline if that solve fails. Returns the evaluations spent (0: no polish).
 int polishLimits(const OptimizerOptions& options, const map::DistanceField* field,
                  std::span<const traj::PeerTrajectory> peers, const Vec3& goal,
-                 UniformBspline* spline) {
+                 const LimitsReport& before, UniformBspline* spline) {
   const CostOptions& co = options.cost;
   if (options.polish_max_evaluations <= 0) return 0;
-  const LimitsReport before =
-      checkLimits(*spline, co.v_max_mps, co.a_max_mps2, options.polish_tolerance,
-                  options.check_step_fraction * spline->knotSpan());
-  if (before.ok) return 0;
+  const double within = 1.0 + options.polish_tolerance;
+  if (before.max_velocity_mps <= within * co.v_max_mps &&
+      before.max_acceleration_mps2 <= within * co.a_max_mps2) {
+    return 0;
+  }
   OptimizerOptions stiff = options;
   stiff.cost.lambda_feasibility *= options.polish_feasibility_factor;
   stiff.cost.lambda_swarm *= options.polish_feasibility_factor;  // keeps the peers as they were
@@ -299,11 +300,16 @@ OptimizeResult BsplineOptimizer::optimize(const UniformBspline& initial,
       result.reason = fmt::format("solve {}: {}{}", attempt + 1, so.detail, history);
       break;  // result.spline keeps the last good spline
     }
-    result.evaluations += polishLimits(options_, field, peers, goal, &current);
+    const auto sampledLimits = [&] {
+      return checkLimits(current, co.v_max_mps, co.a_max_mps2, options_.limit_tolerance,
+                         options_.check_step_fraction * current.knotSpan());
+    };
+    LimitsReport limits = sampledLimits();
+    if (const int polish = polishLimits(options_, field, peers, goal, limits, &current)) {
+      result.evaluations += polish;
+      limits = sampledLimits();
+    }
     result.spline = current;
-    const LimitsReport limits =
-        checkLimits(current, co.v_max_mps, co.a_max_mps2, options_.limit_tolerance,
-                    options_.check_step_fraction * current.knotSpan());
     result.max_velocity_mps = limits.max_velocity_mps;
     result.max_acceleration_mps2 = limits.max_acceleration_mps2;
     if (limits.ok) {

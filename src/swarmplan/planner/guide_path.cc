@@ -62,36 +62,27 @@ bool GuidePath::blockedAhead(int seg, double horizon_m, const map::OccupancyGrid
 std::optional<Vec3> GuidePath::localGoal(const Vec3& start, const Vec3& goal, double horizon_m,
                                          const map::OccupancyGrid& inflated) {
   Vec3 closest = start;
-  if (route_.size() < 2 || (goal - goal_).norm() > 1e-9 ||
-      nearest(start, &closest).second > options_.rebuild_m) {
-    build(start, goal, inflated);
-    if (route_.size() < 2) return std::nullopt;
-  }
-  int seg = nearest(start, &closest).first;
-  if (blockedAhead(seg, horizon_m, inflated)) {  // the map changed under the route: once more
+  const bool have = route_.size() >= 2 && (goal - goal_).norm() <= 1e-9;
+  auto [seg, off] = have ? nearest(start, &closest) : std::pair{0, 0.0};
+  // A new goal, a drone off the route, or a map that changed under the route: plan it (again).
+  if (!have || off > options_.rebuild_m || blockedAhead(seg, horizon_m, inflated)) {
     build(start, goal, inflated);
     if (route_.size() < 2) return std::nullopt;
     seg = nearest(start, &closest).first;
   }
+  const std::optional<Vec3> seen = visibleCarrot(start, closest, seg, horizon_m, inflated);
+  if (seen && (*seen - start).norm() >= 0.5) return seen;
   // A start inside the inflation margin sees nothing: then the route point kMinAhead ahead.
   constexpr double kMinAhead = 1.5;
-  Vec3 ahead = route_.back();
-  {
-    double left = kMinAhead;
-    Vec3 a = closest;
-    for (std::size_t i = static_cast<std::size_t>(seg) + 1; i < route_.size(); ++i) {
-      const double len = (route_[i] - a).norm();
-      if (len >= left) {
-        ahead = a + (route_[i] - a) * (left / len);
-        break;
-      }
-      left -= len;
-      a = route_[i];
-    }
+  double left = kMinAhead;
+  Vec3 a = closest;
+  for (auto i = static_cast<std::size_t>(seg) + 1; i < route_.size(); ++i) {
+    const double len = (route_[i] - a).norm();
+    if (len >= left) return Vec3(a + (route_[i] - a) * (left / len));
+    left -= len;
+    a = route_[i];
   }
-  const std::optional<Vec3> seen = visibleCarrot(start, closest, seg, horizon_m, inflated);
-  if (!seen || (*seen - start).norm() < 0.5) return ahead;
-  return seen;
+  return route_.back();
 }
 
 std::optional<Vec3> GuidePath::visibleCarrot(const Vec3& start, const Vec3& closest, int seg,

@@ -39,6 +39,8 @@ class GuidePath {
 
   /// The current route (empty before the first call or when A* failed).
   [[nodiscard]] const Path& route() const { return route_; }
+  /// The goal of the current route (NaN before the first call).
+  [[nodiscard]] const Vec3& goal() const { return goal_; }
   /// Routes planned so far (A* calls).
   [[nodiscard]] int builds() const { return builds_; }
 

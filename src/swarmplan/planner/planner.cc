@@ -102,19 +102,15 @@ PlanResult Planner::plan(const PlanRequest& req) {
 Vec3 Planner::aimPoint(const PlanRequest& req) {
   if (!options_.guide.enabled || !req.goal || !req.goal->allFinite()) return req.local_goal;
   constexpr std::size_t kRoutesKept = 32;
-  std::size_t k = 0;
-  while (k < guide_goals_.size() && (guide_goals_[k] - *req.goal).norm() > 1e-9) ++k;
-  if (k == guide_goals_.size()) {
-    if (guides_.size() >= kRoutesKept) {
-      guides_.erase(guides_.begin());
-      guide_goals_.erase(guide_goals_.begin());
-      --k;
-    }
-    guides_.emplace_back(options_.guide);
-    guide_goals_.push_back(*req.goal);
+  auto guide = std::find_if(guides_.begin(), guides_.end(), [&](const GuidePath& g) {
+    return (g.goal() - *req.goal).norm() <= 1e-9;
+  });
+  if (guide == guides_.end()) {
+    if (guides_.size() >= kRoutesKept) guides_.erase(guides_.begin());
+    guide = guides_.emplace(guides_.end(), options_.guide);
   }
   const std::optional<Vec3> aim =
-      guides_[k].localGoal(req.start.pos_m, *req.goal, req.horizon_m, *inflated_);
+      guide->localGoal(req.start.pos_m, *req.goal, req.horizon_m, *inflated_);
   return aim.value_or(req.local_goal);
 }
 

@@ -159,7 +159,6 @@ class Planner final : public TrajectoryPlanner {
   frontend::AStar astar_;
   /// Routes to the last 32 final goals (a replayed benchmark alternates between drones).
   std::vector<GuidePath> guides_;
-  std::vector<Vec3> guide_goals_;
 };
 
 }  // namespace swarmplan::planner

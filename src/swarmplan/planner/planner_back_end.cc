@@ -155,8 +155,8 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
                         required)};
   }
   // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends; a peer
-  // already closer at the start must not come closer than it is (as relaxedClearance does for
-  // obstacles), never below touching.
+  // already closer at the start must not come closer than it is, never below touching (the
+  // obstacles' relaxedClearance rule).
   double min_peer = kInf;
   double min_sep_violation = kInf;
   for (const auto& peer : req.peers) {
@@ -164,7 +164,7 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
     const double d_start =
         (trajectory.position(req.start_time_s) - peer.traj.position(req.start_time_s)).norm();
     const double sep =
-        std::min(touching + options_.safety_margin_m, std::max(touching + 1e-3, d_start - 0.01));
+        optim::relaxedClearance(touching + options_.safety_margin_m, touching + 1e-3, d_start);
     const double t_to = std::max(trajectory.endTime(), peer.traj.endTime());
     const double d =
         traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to, options_.check_step_s);

@@ -39,17 +39,7 @@ void applyOverrides(config::Scenario& s, const RunOverrides& o) {
   if (o.compute) s.simulation.compute_model = *o.compute;
   if (o.time_limit_s) s.simulation.time_limit_s = *o.time_limit_s;
   if (o.perception) s.perception.enabled = *o.perception;
-  if (o.perception && *o.perception) {
-    const double bytes = config::mapMemoryBytes(s.map, true, s.agents.size());
-    if (bytes > config::kMapMemoryCapBytes) {
-      throw config::ConfigError(fmt::format(
-          "{}: map.resolution_m: with perception on, the maps of {} drones would take about "
-          "{:.1f} GiB (allowed: at most {:.0f} GiB; use a coarser map.resolution_m or perception "
-          "off)",
-          s.source_file, s.agents.size(), bytes / (1024.0 * 1024 * 1024),
-          config::kMapMemoryCapBytes / (1024.0 * 1024 * 1024)));
-    }
-  }
+  if (o.perception && *o.perception) config::requirePerceptionMapMemory(s);
   if (o.map_seed && s.map.generator && s.map.generator->seed != *o.map_seed) {
     s.map.generator->seed = *o.map_seed;
     s.world = config::buildWorld(s);

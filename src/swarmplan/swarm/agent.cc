@@ -149,14 +149,11 @@ void Agent::adaptWindow() {
 }
 
 void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
-  double latency_s = now - msg.stamp_s;
-  if (latency_s < 0.0) {
-    ++stats_.negative_latencies;
-    latency_s = 0.0;
-  }
-  stats_.latency_ms.push_back(latency_s * 1e3);
+  const double latency_s = now - msg.stamp_s;
+  latency_.add(latency_s);  // a negative latency (clock offset) is counted and taken as 0
+  stats_.negative_latencies = static_cast<int>(latency_.negative());
+  stats_.latency_ms.push_back(std::max(0.0, latency_s) * 1e3);
   if (delay_check_.active() && latency_s > delay_check_.windowS()) ++stats_.late_beyond_dc;
-  latency_.add(latency_s);
 }
 
 void Agent::requestReplan(TimeS now) {
@@ -335,11 +332,12 @@ void Agent::countPlanFailure(const std::string& reason_class, std::string text) 
 
 std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
   std::vector<PeerIntent> out;
-  for (const auto& p : peers_.trajectories()) {
-    const auto goal = options_.peer_goals.find(p.agent_id);
+  for (const int id : peers_.peerIds()) {  // the stored entries, not copies of every spline
+    const auto goal = options_.peer_goals.find(id);
     if (goal == options_.peer_goals.end()) continue;
-    out.push_back(
-        {p.agent_id, p.traj.position(now), p.traj.position(p.traj.endTime()), goal->second});
+    for (const PeerEntry* e : peers_.entries(id)) {
+      out.push_back({id, e->traj.position(now), e->traj.position(e->traj.endTime()), goal->second});
+    }
   }
   return out;
 }
