@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "straight_planner.h"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -11,28 +13,7 @@
 namespace swarmplan::swarm {
 namespace {
 
-/// Plans a straight line to the local goal at 1 m/s on the agent's knot grid, at rest at the end.
-class StraightPlanner final : public planner::TrajectoryPlanner {
- public:
-  explicit StraightPlanner(double dt) : dt_(dt) {}
-  planner::PlanResult plan(const planner::PlanRequest& req) override {
-    ++calls;
-    last_peers = req.peers.size();
-    planner::PlanResult r;
-    traj::PathFitOptions fit;
-    fit.nominal_speed_mps = 1.0;
-    fit.knot_span_s = dt_;
-    r.trajectory =
-        traj::pathToBspline({req.start.pos_m, req.local_goal}, req.start, req.start_time_s, fit);
-    r.status = planner::PlanStatus::kSuccess;
-    return r;
-  }
-  int calls = 0;
-  std::size_t last_peers = 0;
-
- private:
-  double dt_;
-};
+using testing::StraightPlanner;
 
 AgentOptions options(DelayMode mode) {
   AgentOptions o;

@@ -14,8 +14,8 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-inline CliResult runCli(const std::string& args) {
-  const std::string cmd = std::string(SWARMPLAN_CLI) + " " + args + " 2>&1";
+/// Runs a shell command line (redirect stderr into stdout yourself to capture both).
+inline CliResult runShell(const std::string& cmd) {
   CliResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -24,6 +24,10 @@ inline CliResult runCli(const std::string& args) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline CliResult runCli(const std::string& args) {
+  return runShell(std::string(SWARMPLAN_CLI) + " " + args + " 2>&1");
 }
 
 /// A fresh, empty temporary directory for one test.

@@ -4,6 +4,8 @@
 // beyond δ_DC, which collides with the fixed check and not with the adaptive one.
 #include <gtest/gtest.h>
 
+#include "straight_planner.h"
+
 #include <optional>
 
 #include <cmath>
@@ -196,20 +198,7 @@ TEST(LatencyMonitor, QuantilePlusMarginBoundedNeverBelowConfigured) {
   EXPECT_DOUBLE_EQ(wide.windowS(), 0.15);
 }
 
-/// Plans a straight line to the local goal at 1 m/s on the agent's knot grid.
-class StraightPlanner final : public planner::TrajectoryPlanner {
- public:
-  planner::PlanResult plan(const planner::PlanRequest& req) override {
-    planner::PlanResult r;
-    traj::PathFitOptions fit;
-    fit.nominal_speed_mps = 1.0;
-    fit.knot_span_s = 0.15;
-    r.trajectory =
-        traj::pathToBspline({req.start.pos_m, req.local_goal}, req.start, req.start_time_s, fit);
-    r.status = planner::PlanStatus::kSuccess;
-    return r;
-  }
-};
+using testing::StraightPlanner;
 
 AgentOptions agentOptions(int id, const Vec3& goal) {
   AgentOptions o;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "straight_planner.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/map/raycast.h"
@@ -147,25 +148,8 @@ TEST(GuidePath, LocalGoalsLeadThroughTheGap) {
   EXPECT_EQ(guide.builds(), 2);
 }
 
-/// Plans a straight line to the local goal at 1 m/s, recording the goals.
-class LineTo final : public planner::TrajectoryPlanner {
- public:
-  planner::PlanResult plan(const planner::PlanRequest& req) override {
-    goals.push_back(req.local_goal);
-    planner::PlanResult r;
-    traj::PathFitOptions fit;
-    fit.nominal_speed_mps = 1.0;
-    fit.knot_span_s = 0.15;
-    r.trajectory =
-        traj::pathToBspline({req.start.pos_m, req.local_goal}, req.start, req.start_time_s, fit);
-    r.status = planner::PlanStatus::kSuccess;
-    return r;
-  }
-  std::vector<Vec3> goals;
-};
-
 TEST(GiveWay, ParkedAgentStepsAsideAndReturns) {
-  LineTo planner;
+  testing::StraightPlanner planner;
   swarm::AgentOptions o;
   o.id = 0;
   o.goal = Vec3(0, 0, 1);

@@ -2,7 +2,6 @@
 // reason, and leaves no 0-byte, truncated or temporary file that looks like a result.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -17,16 +16,8 @@ namespace fs = std::filesystem;
 /// Runs the CLI under bash with a file size limit of `limit_kb` (writes beyond it fail with
 /// EFBIG, SIGXFSZ ignored: what a full disk looks like to the program).
 CliResult runCliWithFileLimit(const std::string& args, int limit_kb) {
-  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(limit_kb) +
-                          "; exec " + SWARMPLAN_CLI + " " + args + "\" 2>&1";
-  CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return runShell("bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(limit_kb) + "; exec " +
+                  SWARMPLAN_CLI + " " + args + "\" 2>&1");
 }
 
 std::vector<std::string> filesIn(const std::string& dir) {
