@@ -220,10 +220,11 @@ TEST(Agent, UnsafeSoonBrakesWithinTheDecelerationAndPublishes) {
   EXPECT_LT(travelled, v0 * v0 / (2 * decel) + 3 * dt * v0 + 1e-6);
   // At rest two knot spans (the fixed control points) plus v / a (rounded up to knots) after t_j.
   EXPECT_LE(b.endTime(), t_j + 2 * dt + std::ceil(v0 / decel / dt) * dt + 1e-9);
-  // The next step publishes the brake as committed.
+  // The next step publishes the brake (executed, with priority for its receivers).
   const auto out = agent.step(now + 0.01, {});
   ASSERT_FALSE(out.empty());
-  EXPECT_EQ(out.front().kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_EQ(out.front().kind, traj::TrajectoryMsg::Kind::kBrake);
+  EXPECT_TRUE(out.front().isCommitted());
   EXPECT_LT((out.front().toBspline().position(b.endTime()) - rest).norm(), 1e-9);
   // Braking again changes nothing: the committed trajectory already stops as fast.
   EXPECT_FALSE(agent.onTrajectoryUnsafe(now + 0.01, now + 0.6));

@@ -40,7 +40,7 @@ TEST(DdsCodec, RejectsEachMalformedField) {
   const Case cases[] = {
       {"negative id", [](TrajectorySample* s) { s->agent_id = -1; }, RejectCategory::kBadId},
       {"huge id", [](TrajectorySample* s) { s->agent_id = 100001; }, RejectCategory::kBadId},
-      {"kind", [](TrajectorySample* s) { s->kind = 2; }, RejectCategory::kBadKind},
+      {"kind", [](TrajectorySample* s) { s->kind = 3; }, RejectCategory::kBadKind},
       {"shape", [](TrajectorySample* s) { s->control_points._length = 7; },
        RejectCategory::kBadShape},
       {"degree", [](TrajectorySample* s) { s->degree = 1 << 30; }, RejectCategory::kInvalid},

@@ -106,6 +106,55 @@ TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
   }
 }
 
+// A leader that brakes at the late wall with a follower behind it: the follower's plans were
+// checked against the leader's trajectory before the brake, so without peer_brake it runs into
+// the stopped leader in some of these cases (it did in 3 of 9 at this commit). With it, every
+// one is collision-free: the brake fails the follower's pending check and the follower brakes
+// once no replan can take over in time (swarm/agent.h). If the peer_brake=off side stops
+// colliding, the scene no longer attacks the mechanism: make it harder.
+TEST(PerceptionSwarm, AFollowerDoesNotRunIntoALeaderBrakingAtALateWall) {
+  const std::string base = R"(
+name: late_wall_follow
+map:
+  bounds: {min: [-4, -2, 0], max: [12, 2, 2]}
+  obstacles:
+    - {type: box, min: [5, -2, 0], max: [5.4, 2, 2]}
+agents:
+  - {start: [0, 0, 1], goal: [10, 0, 1]}
+  - {start: [BEHIND, 0, 1], goal: [10, 0.6, 1]}
+perception: {enabled: on, camera: {range_m: 1.5}}
+simulation: {time_limit_s: 10}
+)";
+  const std::vector<double> delays =
+      testing::smallScale() ? std::vector<double>{80} : std::vector<double>{50, 80, 100};
+  const std::vector<std::string> behind = testing::smallScale()
+                                              ? std::vector<std::string>{"-1.0"}
+                                              : std::vector<std::string>{"-1.0", "-1.2", "-1.5"};
+  int unprotected_collisions = 0;
+  for (const double delay : delays) {
+    for (const auto& b : behind) {
+      std::string text = base;
+      text.replace(text.find("BEHIND"), 6, b);
+      config::Scenario s = config::parseScenario(text, "late_wall_follow.yaml");
+      for (const bool peer_brake : {true, false}) {
+        s.planner.peer_brake = peer_brake;
+        const auto r = flyPerceiving(s, 1, delay);
+        const double d = r.result.metrics.min_inter_agent_distance_m;
+        SCOPED_TRACE(::testing::Message() << "delay " << delay << " ms, follower at x = " << b
+                                          << ", peer_brake " << peer_brake << ", min " << d);
+        EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+        if (peer_brake) {
+          EXPECT_TRUE(r.result.metrics.collisionFree());
+          EXPECT_GT(d, 2 * s.vehicle.radius_m + 0.05);
+        } else if (!r.result.metrics.collisionFree()) {
+          ++unprotected_collisions;
+        }
+      }
+    }
+  }
+  if (!testing::smallScale()) EXPECT_GE(unprotected_collisions, 1);
+}
+
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {
   const config::Scenario s = config::parseScenario(kPillars, "pillars.yaml");
   const std::string dir = testing::tempDir("perception_summary");

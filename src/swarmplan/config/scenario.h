@@ -87,6 +87,9 @@ struct PlannerSpec {
   /// give_way (on|off), give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h)
   swarm::GiveWayOptions give_way;
   bool guide = true;        ///< guide (on|off): aim along a route to the goal (GuidePath)
+  /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
+  /// replan (with a delay check only; swarm/agent.h)
+  bool peer_brake = swarm::AgentOptions{}.peer_brake;
   std::uint64_t seed = 11;  ///< front-end sampling seed
   /// Back end, eq. (5): λ_s, λ_c, λ_d, λ_w, λ_t, J_c's safe distance, J_w's margin and
   /// swarm_relax (on|off, the relaxed J_w thresholds) are read

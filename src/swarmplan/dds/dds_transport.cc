@@ -67,7 +67,7 @@ void DdsTransport::publish(TimeS now_s, const traj::TrajectoryMsg& msg) {
   TrajectorySample sample{};
   encode(msg, &scratch_, &sample);
   dds_return_t ret = traj_writer_.write(&sample);
-  if (ret == DDS_RETCODE_OK && msg.kind == traj::TrajectoryMsg::Kind::kCommitted) {
+  if (ret == DDS_RETCODE_OK && msg.isCommitted()) {
     ret = committed_writer_.write(&sample);
   }
   if (ret == DDS_RETCODE_OK) {
@@ -134,11 +134,11 @@ void DdsTransport::receive(const TrajectorySample& sample, TimeS now_s, bool fro
     ++counters_.own_id;
     return;
   }
-  if (from_committed_topic && decoded_.kind != traj::TrajectoryMsg::Kind::kCommitted) {
+  if (from_committed_topic && !decoded_.isCommitted()) {
     countRejection({RejectCategory::kBadKind, "a `new` message on the committed topic"});
     return;
   }
-  if (decoded_.kind == traj::TrajectoryMsg::Kind::kCommitted &&
+  if (decoded_.isCommitted() &&
       !firstCommittedCopy(decoded_.agent_id, decoded_.seq)) {
     ++counters_.duplicates;
     return;

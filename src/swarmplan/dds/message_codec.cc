@@ -40,9 +40,17 @@ void encode(const traj::TrajectoryMsg& msg, std::vector<double>* scratch, Trajec
   }
   out->agent_id = msg.agent_id;
   out->seq = msg.seq;
-  out->kind = msg.kind == traj::TrajectoryMsg::Kind::kCommitted
-                  ? swarmplan_msgs_msg_Trajectory_Constants_KIND_COMMITTED
-                  : swarmplan_msgs_msg_Trajectory_Constants_KIND_NEW;
+  switch (msg.kind) {
+    case traj::TrajectoryMsg::Kind::kNew:
+      out->kind = swarmplan_msgs_msg_Trajectory_Constants_KIND_NEW;
+      break;
+    case traj::TrajectoryMsg::Kind::kCommitted:
+      out->kind = swarmplan_msgs_msg_Trajectory_Constants_KIND_COMMITTED;
+      break;
+    case traj::TrajectoryMsg::Kind::kBrake:
+      out->kind = swarmplan_msgs_msg_Trajectory_Constants_KIND_BRAKE;
+      break;
+  }
   out->stamp_s = msg.stamp_s;
   out->start_time_s = msg.start_time_s;
   out->dt_s = msg.dt_s;
@@ -70,10 +78,11 @@ std::optional<Rejection> decode(const TrajectorySample& in, const DecodeLimits& 
   SP_CHECK(out != nullptr, "decode needs an output");
   if (auto r = checkId(in.agent_id, limits)) return r;
   if (in.kind != swarmplan_msgs_msg_Trajectory_Constants_KIND_NEW &&
-      in.kind != swarmplan_msgs_msg_Trajectory_Constants_KIND_COMMITTED) {
-    return Rejection{
-        RejectCategory::kBadKind,
-        fmt::format("kind {} is not 0 (new) or 1 (committed)", static_cast<int>(in.kind))};
+      in.kind != swarmplan_msgs_msg_Trajectory_Constants_KIND_COMMITTED &&
+      in.kind != swarmplan_msgs_msg_Trajectory_Constants_KIND_BRAKE) {
+    return Rejection{RejectCategory::kBadKind,
+                     fmt::format("kind {} is not 0 (new), 1 (committed) or 2 (brake)",
+                                 static_cast<int>(in.kind))};
   }
   const uint32_t n = in.control_points._length;
   if (n % 3 != 0) {
@@ -92,6 +101,8 @@ std::optional<Rejection> decode(const TrajectorySample& in, const DecodeLimits& 
   out->seq = in.seq;
   out->kind = in.kind == swarmplan_msgs_msg_Trajectory_Constants_KIND_COMMITTED
                   ? traj::TrajectoryMsg::Kind::kCommitted
+              : in.kind == swarmplan_msgs_msg_Trajectory_Constants_KIND_BRAKE
+                  ? traj::TrajectoryMsg::Kind::kBrake
                   : traj::TrajectoryMsg::Kind::kNew;
   out->stamp_s = in.stamp_s;
   out->start_time_s = in.start_time_s;

@@ -131,7 +131,7 @@ void SwarmRecorder::loop() {
     }
     counts_.trajectories += msgs.size();
     for (auto& m : msgs) {
-      if (m.kind == traj::TrajectoryMsg::Kind::kCommitted) {
+      if (m.isCommitted()) {
         auto it = counts_.last_committed.find(m.agent_id);
         if (it == counts_.last_committed.end() || it->second.seq < m.seq) {
           counts_.last_committed[m.agent_id] = std::move(m);

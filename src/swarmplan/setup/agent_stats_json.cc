@@ -30,6 +30,8 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
           {"published", st.published},
           {"replan_requests", st.replan_requests},
           {"emergency_stops", st.emergency_stops},
+          {"peer_brakes", st.peer_brakes},
+          {"brakes_near_peer", st.brakes_near_peer},
           {"give_ways", st.give_ways},
           {"mean_peer_trajectories_per_plan",
            st.replans > 0 ? static_cast<double>(st.planned_peer_trajectories) / st.replans : 0.0},

@@ -63,6 +63,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
   a.give_way = s.planner.give_way;
+  a.peer_brake = s.planner.peer_brake;
   for (const auto& peer : s.agents) {
     if (peer.id != id) a.peer_goals[peer.id] = peer.goal;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/polyline.h"
@@ -16,6 +17,19 @@ double restTime(const traj::UniformBspline& b) {
   int first = b.numControlPoints() - 1;
   while (first > 0 && (b.controlPoint(first - 1) - b.controlPoint(first)).norm() < 1e-9) --first;
   return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
+}
+
+/// Length of b's path over [t0, t1], sampled every step_s.
+double pathLength(const traj::UniformBspline& b, double t0, double t1, double step_s = 0.02) {
+  double len = 0.0;
+  Vec3 prev = b.position(t0);
+  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / step_s)));
+  for (int k = 1; k <= n; ++k) {
+    const Vec3 p = b.position(std::min(t1, t0 + k * step_s));
+    len += (p - prev).norm();
+    prev = p;
+  }
+  return len;
 }
 
 /// Whether b may pass within r of c from t_from on (before its start and after its end b rests at
@@ -82,11 +96,16 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
   std::vector<TrajectoryMsg> out;
   peers_.expire(now);
   for (const auto& msg : inbox) onMessage(msg, now);
+  if (watch_peers_ && options_.peer_brake && delay_check_.active() && now >= next_peer_watch_s_) {
+    watchPeers(now);
+  }
   // The first step announces the hover at the start: a drone whose first replans fail is still
   // known to its peers (else they would plan through it).
-  if (publish_committed_ || stats_.published == 0) {
+  if (publish_brake_) {
+    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kBrake, now));
+    publish_brake_ = false;
+  } else if (stats_.published == 0) {
     out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
-    publish_committed_ = false;
   }
 
   if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
@@ -163,15 +182,16 @@ void Agent::requestReplan(TimeS now) {
   if (phase_ == AgentPhase::kDone) phase_ = AgentPhase::kIdle;
 }
 
-UniformBspline Agent::brakeTrajectory(TimeS now) const {
+UniformBspline Agent::brakeTrajectory(TimeS now, int later_knots, double decel_mps2) const {
   const UniformBspline& c = committed_;
   const double dt = c.knotSpan();
+  const double decel = decel_mps2 > 0.0 ? decel_mps2 : options_.brake_decel_mps2;
   SP_CHECK(c.degree() == 3, "the brake assumes a cubic spline, not degree {}", c.degree());
-  // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them, so the brake starts at knot
-  // j = m + 1 and replaces q_j+3 on (q_j, q_j+1, q_j+2 fix position, velocity and acceleration
-  // at t_j).
+  // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them (and later_knots more), so
+  // the brake starts at knot j = m + 1 + later_knots and replaces q_j+3 on (q_j, q_j+1, q_j+2 fix
+  // position, velocity and acceleration at t_j).
   const int m = std::max(0, static_cast<int>(std::floor((now - c.startTime()) / dt + 1e-9)));
-  const int j = m + 1;
+  const int j = m + 1 + std::max(0, later_knots);
   std::vector<Vec3> old = c.controlPointVector();
   // A trajectory at rest sooner: rest points up to q_j+2, so knot j + 1 is covered.
   if (static_cast<int>(old.size()) < j + 3) old.resize(static_cast<std::size_t>(j + 3), old.back());
@@ -188,7 +208,7 @@ UniformBspline Agent::brakeTrajectory(TimeS now) const {
   for (int k = 1;; ++k) {
     // Control-point speed falls by a_brake · dt per knot span (deceleration within a_brake on
     // the convex hull once the fixed points are passed).
-    const double s = std::max(0.0, speed - options_.brake_decel_mps2 * dt * k);
+    const double s = std::max(0.0, speed - decel * dt * k);
     arc_m += s * dt;
     q.push_back(along.at(arc_m));
     if (s <= 0.0) break;
@@ -198,21 +218,105 @@ UniformBspline Agent::brakeTrajectory(TimeS now) const {
   return UniformBspline(q, c.startTime(), dt, 3);
 }
 
-bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
-  requestReplan(now);
-  const UniformBspline brake = brakeTrajectory(now);
-  const double rest_s = restTime(brake);
-  if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
-  if (restTime(committed_) <= rest_s + 1e-9) return false;          // already stopping as fast
+double Agent::peerClearance(const UniformBspline& b, TimeS now) const {
+  // Peers whose trajectories cannot come near b's hull from now on are skipped.
+  Vec3 lo = b.controlPoint(0), hi = lo;
+  for (int i = 1; i < b.numControlPoints(); ++i) {
+    lo = lo.cwiseMin(b.controlPoint(i));
+    hi = hi.cwiseMax(b.controlPoint(i));
+  }
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double reach_m = 0.5 * (hi - lo).norm() + options_.separation_m + 0.1;
+  double best = std::numeric_limits<double>::infinity();
+  for (const int id : peers_.peerIds()) {
+    for (const PeerEntry* e : peers_.entries(id)) {
+      if (!comesWithin(e->traj, centre, now, reach_m)) continue;
+      const double t_to = std::max({b.endTime(), e->traj.endTime(), now});
+      best = std::min(best, traj::minDistance(b, e->traj, now, t_to));
+    }
+  }
+  return best;
+}
 
+UniformBspline Agent::chooseBrake(TimeS now, TimeS safe_until, double* clearance_m) const {
+  UniformBspline best = brakeTrajectory(now);
+  double best_d = peerClearance(best, now);
+  const double enough_m = options_.separation_m + 0.1;
+  if (best_d < enough_m) {
+    // Any stop whose path to rest is no longer than the committed trajectory's up to safe_until
+    // ends where the drone's map found the way clear (all of them follow the same polygon).
+    const double budget_m = pathLength(committed_, now, std::max(now, safe_until));
+    constexpr int kMaxLaterKnots = 20;
+    for (const double decel : {options_.brake_decel_mps2, 0.5 * options_.brake_decel_mps2}) {
+      for (int k = 0; k <= kMaxLaterKnots && best_d < enough_m; ++k) {
+        if (k == 0 && decel == options_.brake_decel_mps2) continue;  // the plain brake
+        UniformBspline c = brakeTrajectory(now, k, decel);
+        if (pathLength(c, now, restTime(c)) > budget_m) break;  // later starts only go further
+        const double d = peerClearance(c, now);
+        if (d > best_d + 1e-6) {
+          best = std::move(c);
+          best_d = d;
+        }
+      }
+    }
+  }
+  if (clearance_m != nullptr) *clearance_m = best_d;
+  return best;
+}
+
+void Agent::commitBrake(const UniformBspline& brake, TimeS now, double clearance_m) {
   committed_ = brake;
   trimHistory(now);
   phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
   next_replan_s_ = std::min(next_replan_s_, now);
-  publish_committed_ = true;
+  publish_brake_ = true;
   ++stats_.emergency_stops;
+  if (clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
   stats_.events.push_back({now, "emergency_stop"});
+}
+
+bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
+  requestReplan(now);
+  const double rest_s = restTime(brakeTrajectory(now));
+  if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
+  if (restTime(committed_) <= rest_s + 1e-9) return false;          // already stopping as fast
+  double clearance_m = 0.0;
+  const UniformBspline brake =
+      chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
+  commitBrake(brake, now, clearance_m);
   return true;
+}
+
+void Agent::watchPeers(TimeS now) {
+  next_peer_watch_s_ = now + kPeerWatchPeriodS;
+  // The first collision of the committed trajectory with an executed peer trajectory held.
+  std::optional<TimeS> t_hit;
+  for (const int id : peers_.peerIds()) {
+    for (const PeerEntry* e : peers_.entries(id)) {
+      if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
+      const double collide_m = options_.radius_m + e->msg.radius_m + options_.brake_margin_m;
+      const auto t = traj::firstConflictTime(committed_, e->traj, now, collide_m);
+      if (t && (!t_hit || *t < *t_hit)) t_hit = t;
+    }
+  }
+  if (!t_hit) {
+    watch_peers_ = false;
+    return;
+  }
+  // Brake once neither a replan started now (it would take over at its point A) nor the stop
+  // itself (at rest by rest_s) can wait any longer.
+  const double dt = committed_.knotSpan();
+  const double earliest = now + options_.plan_budget_s + delay_check_.windowS();
+  const double point_a =
+      committed_.startTime() + std::ceil((earliest - committed_.startTime()) / dt - 1e-9) * dt;
+  const double rest_s = restTime(brakeTrajectory(now));
+  if (*t_hit - options_.brake_reaction_s > std::max(point_a, rest_s)) return;  // not yet
+  if (restTime(committed_) <= rest_s + 1e-9) return;  // already stopping as fast
+  double clearance_m = 0.0;
+  const UniformBspline brake = chooseBrake(now, restTime(committed_), &clearance_m);
+  if (clearance_m <= peerClearance(committed_, now) + 1e-6) return;  // no better than flying on
+  commitBrake(brake, now, clearance_m);
+  ++stats_.peer_brakes;
 }
 
 void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
@@ -228,8 +332,14 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   }
   const UniformBspline peer = msg.toBspline();
   const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
-  // Alg. 3: a watched peer's trajectory received during the window fails the check.
-  if (watching && delay_check_.fails(pending_, peer, now)) dc_conflict_ = true;
+  // Alg. 3: a watched peer's trajectory received during the window fails the check; a brake
+  // that conflicts fails it whatever the danger set (the brake was not delay-checked).
+  if (watching && (msg.kind == TrajectoryMsg::Kind::kBrake
+                       ? delay_check_.brakeFails(pending_, peer, now)
+                       : delay_check_.fails(pending_, peer, now))) {
+    dc_conflict_ = true;
+  }
+  if (msg.isCommitted()) watch_peers_ = true;  // watchPeers() looks at it this step
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
   if (phase_ != AgentPhase::kDone &&
       traj::conflicts(committed_, peer, now, options_.separation_m)) {
@@ -383,11 +493,12 @@ void Agent::commit(TimeS now) {
   committed_ = UniformBspline(q, committed_.startTime(), dt, committed_.degree());
   trimHistory(now);
   ++stats_.commits;
+  watch_peers_ = true;  // the new trajectory against the executed peer ones held
 }
 
 TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind kind, TimeS now) {
   ++stats_.published;
-  if (kind == TrajectoryMsg::Kind::kCommitted) last_committed_pub_s_ = now;
+  if (kind != TrajectoryMsg::Kind::kNew) last_committed_pub_s_ = now;
   // Receivers take start times within a window of their now (message_check.h): a committed
   // trajectory not trimmed for long (kept after failed checks, or at the goal) goes out trimmed
   // to history_s behind now. Its shape from then on is the same.

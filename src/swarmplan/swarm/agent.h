@@ -10,10 +10,16 @@
 // points of the new spline are those of the committed one at A). Committed trajectories end at
 // rest: a drone whose replans keep failing comes to a safe stop.
 //
-// Emergency brake: when the drone's own sensing finds the committed trajectory unsafe so soon that
-// no replan could take over in time (onTrajectoryUnsafe), the agent drops any pending plan and
-// commits a stop along its path at brake_decel_mps2, at once and without a delay
-// check: stopping short is always preferred to flying into a seen obstacle.
+// Emergency brake (docs/design.md, "The emergency brake"): when the drone's own sensing finds the
+// committed trajectory unsafe so soon that no replan could take over in time
+// (onTrajectoryUnsafe), or a peer's executed trajectory is found to collide with it that soon
+// (peer_brake, with a delay check only), the agent drops any pending plan and commits a stop
+// along its path at once, without a delay check, published as a `brake`. The stop is chosen
+// among candidates (later starts, gentler decelerations) that still come to rest where the
+// committed trajectory is known safe, for the largest clearance from every peer trajectory it
+// holds. Receivers give a brake priority: it fails a pending trajectory it conflicts with
+// whatever the danger set, and a receiver that would collide with it too soon for a replan brakes
+// in turn.
 //
 // Liveness (docs/design.md, "Liveness"): every plan aims along the planner's route to the goal
 // (PlanRequest::goal), except while the drone gives way (give_way.h) to a waiting peer it
@@ -60,6 +66,11 @@ struct AgentOptions {
   double history_s = 1.0;          ///< committed trajectory kept behind the current time
   double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
   double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
+  /// With a delay check: brake when a peer's executed (committed or brake) trajectory comes
+  /// within the radii sum plus brake_margin_m of the committed one sooner than a replan started
+  /// now could take over (its point A) or the stop could come to rest, plus brake_reaction_s.
+  bool peer_brake = true;
+  double brake_margin_m = 0.05;
   GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
   std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
   double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
@@ -87,7 +98,10 @@ struct AgentStats {
   int commits = 0;
   int published = 0;
   int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
-  int emergency_stops = 0;  ///< brakes committed by onTrajectoryUnsafe()
+  int emergency_stops = 0;  ///< brakes committed (for an obstacle or a peer)
+  int peer_brakes = 0;      ///< of which for a peer's executed trajectory (peer_brake)
+  /// Brakes whose best candidate still came closer than separation_m to a held peer trajectory.
+  int brakes_near_peer = 0;
   int give_ways = 0;        ///< steps aside for a waiting peer (give_way.h)
   /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
   std::int64_t planned_peer_trajectories = 0;
@@ -147,16 +161,36 @@ class Agent {
   /// dropped and the next step() publishes it. Returns true when it braked.
   bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
 
-  /// The committed trajectory unchanged up to the first knot after `now`, then a stop along its
-  /// control polygon, the control-point speed falling by brake_decel_mps2 · dt per knot span,
-  /// ending at rest. On the agent's knot grid.
-  [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now) const;
+  /// The committed trajectory unchanged up to the first knot after `now` plus `later_knots`, then
+  /// a stop along its control polygon, the control-point speed falling by decel_mps2 · dt per knot
+  /// span (default brake_decel_mps2), ending at rest. On the agent's knot grid.
+  [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now, int later_knots = 0,
+                                                     double decel_mps2 = 0.0) const;
+
+  /// The emergency stop at `now` when the committed trajectory is known safe only until
+  /// `safe_until` (obstacles): among brakeTrajectory(now, k, a) for later starts k and a in
+  /// {brake_decel, brake_decel / 2} whose path to rest is no longer than the committed one's
+  /// up to safe_until, the one with the largest clearance (capped at separation_m + 0.1 m) from
+  /// every peer trajectory held; the plain brakeTrajectory(now) when it is already clear or
+  /// nothing else fits. *clearance_m (optional) receives the chosen stop's clearance.
+  [[nodiscard]] traj::UniformBspline chooseBrake(TimeS now, TimeS safe_until,
+                                                 double* clearance_m = nullptr) const;
 
   /// The delay check this agent runs on its new trajectories (mode, window, danger set, rule).
   [[nodiscard]] const DelayCheck& delayCheck() const { return delay_check_; }
 
  private:
   void onMessage(const traj::TrajectoryMsg& msg, TimeS now);
+  /// Commits `brake` as an emergency stop at `now` (published as a `brake` by the next step).
+  /// Smallest distance from `b` to any held peer trajectory from `now` on (+inf: none near).
+  [[nodiscard]] double peerClearance(const traj::UniformBspline& b, TimeS now) const;
+  void commitBrake(const traj::UniformBspline& brake, TimeS now, double clearance_m);
+  /// peer_brake: while the committed trajectory may collide with an executed peer trajectory
+  /// held (checked after each such message and each commit, then every kPeerWatchPeriodS until
+  /// it does not), brake once neither a replan started now nor the stop can wait any longer and
+  /// the stop is clearer than flying on.
+  void watchPeers(TimeS now);
+  static constexpr double kPeerWatchPeriodS = 0.02;
   /// Latency of a plausible message: counted, fed to the latency monitor.
   void measureLatency(const traj::TrajectoryMsg& msg, TimeS now);
   /// Between plans (idle or done): the delay check takes the latency monitor's window.
@@ -192,7 +226,9 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_committed_ = false;   // an emergency stop waits to be published
+  bool publish_brake_ = false;       // an emergency stop waits to be published
+  bool watch_peers_ = false;         // watchPeers() is due (a possible collision with a peer)
+  TimeS next_peer_watch_s_ = 0.0;
   Vec3 aside_ = Vec3::Zero();        // aim while giving way
   TimeS aside_until_s_ = -1.0;       // giving way until then
   TimeS next_parked_check_s_ = 0.0;  // a parked drone asks the give-way rule then

@@ -54,4 +54,9 @@ bool DelayCheck::fails(const traj::UniformBspline& own, const traj::UniformBspli
   return true;
 }
 
+bool DelayCheck::brakeFails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                            TimeS now) const {
+  return active() && traj::conflicts(own, peer, now, separation_m_);
+}
+
 }  // namespace swarmplan::swarm

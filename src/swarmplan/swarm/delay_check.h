@@ -35,6 +35,11 @@ class DelayCheck {
   /// (all), the danger set (cdd), none (none).
   [[nodiscard]] bool watches(const traj::UniformBspline& own,
                              const traj::UniformBspline& peer) const;
+  /// Whether a peer's brake (an emergency stop it committed without a delay check) received at
+  /// `now` during the window fails the check of `own`: when they conflict, whatever the danger
+  /// set and the rule, in every mode with a check.
+  [[nodiscard]] bool brakeFails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                                TimeS now) const;
   /// Whether a peer trajectory received at `now` during the window fails the check of `own`.
   [[nodiscard]] bool fails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
                            TimeS now) const;

@@ -71,7 +71,7 @@ InsertResult PeerStore::accept(const traj::TrajectoryMsg& msg, TimeS now) {
   recordAccepted(peer.sender, msg);
   PeerEntry entry{msg, msg.toBspline(), now};
   InsertResult r{MessageVerdict::kAccepted, true, false};
-  if (msg.kind == traj::TrajectoryMsg::Kind::kCommitted) {
+  if (msg.isCommitted()) {
     r.unchanged = peer.committed && sameFrom(peer.committed->traj, entry.traj, now);
     // An unchanged re-publication keeps the stored copy (bit for bit what planning used so far),
     // only refreshed; a `new` one under check was dropped by the sender either way.

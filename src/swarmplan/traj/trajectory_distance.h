@@ -3,6 +3,8 @@
 // points before they begin.
 #pragma once
 
+#include <optional>
+
 #include "swarmplan/traj/uniform_bspline.h"
 
 namespace swarmplan::traj {
@@ -11,6 +13,11 @@ namespace swarmplan::traj {
 /// both ends). +infinity for an empty interval.
 double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from, double t_to,
                    double step_s = 0.02);
+
+/// The first sampled time >= t_from (until both have ended) at which a and b are closer than
+/// separation_m; nullopt when they never are.
+std::optional<double> firstConflictTime(const UniformBspline& a, const UniformBspline& b,
+                                        double t_from, double separation_m, double step_s = 0.02);
 
 /// True when a and b come closer than separation_m anywhere from t_from until both have ended.
 bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from, double separation_m,

@@ -52,7 +52,15 @@ std::optional<std::string> readInteger(const json& j, const char* key, T* out) {
 }  // namespace
 
 const char* toString(TrajectoryMsg::Kind kind) {
-  return kind == TrajectoryMsg::Kind::kCommitted ? "committed" : "new";
+  switch (kind) {
+    case TrajectoryMsg::Kind::kNew:
+      return "new";
+    case TrajectoryMsg::Kind::kCommitted:
+      return "committed";
+    case TrajectoryMsg::Kind::kBrake:
+      return "brake";
+  }
+  return "?";
 }
 
 std::optional<std::string> TrajectoryMsg::validate(const TrajectoryMsgLimits& limits) const {
@@ -141,6 +149,8 @@ std::optional<std::string> fromJson(const json& j, TrajectoryMsg* out,
     msg.kind = TrajectoryMsg::Kind::kNew;
   } else if (kind_str == "committed") {
     msg.kind = TrajectoryMsg::Kind::kCommitted;
+  } else if (kind_str == "brake") {
+    msg.kind = TrajectoryMsg::Kind::kBrake;
   } else {
     return fmt::format("unknown kind '{}'", kind_str);
   }

@@ -27,7 +27,10 @@ struct TrajectoryMsgLimits {
 };
 
 struct TrajectoryMsg {
-  enum class Kind { kNew, kCommitted };
+  /// kNew: under the sender's delay check. kCommitted: executed. kBrake: executed too, an
+  /// emergency stop committed without a delay check, which receivers re-check at once with
+  /// priority (docs/design.md, "The emergency brake").
+  enum class Kind { kNew, kCommitted, kBrake };
 
   int agent_id = -1;
   std::uint64_t seq = 0;
@@ -52,12 +55,15 @@ struct TrajectoryMsg {
   static TrajectoryMsg fromBspline(const UniformBspline& spline, int agent_id, std::uint64_t seq,
                                    Kind kind, double stamp_s, double radius_m);
 
+  /// The sender executes this trajectory (committed or brake): it replaces the sender's entries.
+  [[nodiscard]] bool isCommitted() const { return kind != Kind::kNew; }
+
   bool operator==(const TrajectoryMsg& other) const = default;
 };
 
 [[nodiscard]] const char* toString(TrajectoryMsg::Kind kind);
 
-/// {"agent","seq","kind":"new"|"committed","stamp","start_time","dt","degree",
+/// {"agent","seq","kind":"new"|"committed"|"brake","stamp","start_time","dt","degree",
 ///  "control_points":[[x,y,z],...],"radius"}. Non-finite numbers are written as null (JSON has
 /// no NaN) and so are rejected by the parser.
 [[nodiscard]] nlohmann::json toJson(const TrajectoryMsg& msg);
