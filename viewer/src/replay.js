@@ -109,7 +109,7 @@ function makeDrones(scene, data) {
     scene.add(committed, fresh);
     drones.push({
       body, trail, committed, fresh,
-      committedMsgs: msgs.filter((m) => m.kind === 'committed'),
+      committedMsgs: msgs.filter((m) => m.kind === 'committed' || m.kind === 'brake'),
       newMsgs: msgs.filter((m) => m.kind === 'new'),
     });
   }
