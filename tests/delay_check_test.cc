@@ -5,6 +5,9 @@
 
 #include <vector>
 
+#include "swarmplan/common/rng.h"
+#include "swarmplan/traj/trajectory_distance.h"
+
 namespace swarmplan::swarm {
 namespace {
 
@@ -34,21 +37,51 @@ TEST(DelayCheck, WindowIsDeltaDcUnlessModeNone) {
   EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kConflict).active());
 }
 
+TEST(DelayCheck, SweptSetCatchesACrossingTheEndPointTestMisses) {
+  // Two long flights crossing at their middles (at the same time), ends 7 m apart: the end-point
+  // test with the literal t_max (0.1 s: x_max = 0.2 m) misses the conflict, the swept set
+  // has it; a flight parallel 1 m away is outside (1 m > 0.5 + v_max δ_DC = 0.9 m).
+  const auto own = line(Vec3(-5, 0, 1), Vec3(5, 0, 1));
+  const auto crossing = line(Vec3(0, -5, 1), Vec3(0, 5, 1));
+  const auto parallel = line(Vec3(-5, 1.0, 1), Vec3(5, 1.0, 1));
+  const auto near_parallel = line(Vec3(-5, 0.85, 1), Vec3(5, 0.85, 1));
+  DelayCheck endpoints({.mode = DelayMode::kCdd, .rule = DelayCheckRule::kPublication,
+                        .window_s = 0.2, .t_max_s = 0.1},
+                       2.0, 0.5);
+  DelayCheck swept({.mode = DelayMode::kCdd, .rule = DelayCheckRule::kPublication,
+                    .window_s = 0.2, .t_max_s = 0.1, .danger_set = DangerSet::kSwept},
+                   2.0, 0.5);
+  EXPECT_FALSE(endpoints.watches(own, crossing, 0.0));
+  EXPECT_TRUE(swept.watches(own, crossing, 0.0));
+  EXPECT_TRUE(swept.fails(own, crossing, 0.0));
+  EXPECT_FALSE(swept.watches(own, parallel, 0.0));
+  EXPECT_TRUE(swept.watches(own, near_parallel, 0.0));  // 0.85 m < 0.9 m
+  // Already past the crossing: from t = 2 s on the two are apart.
+  EXPECT_FALSE(swept.watches(own, crossing, 2.0));
+  // Every conflict is in the swept set (random pairs of flights).
+  Rng rng(5);
+  for (int i = 0; i < 200; ++i) {
+    auto pt = [&] { return Vec3(rng.uniform(-5, 5), rng.uniform(-5, 5), 1.0); };
+    const auto a = line(pt(), pt()), b = line(pt(), pt());
+    if (traj::conflicts(a, b, 0.0, 0.5)) EXPECT_TRUE(swept.inSweptSet(a, b, 0.0)) << i;
+  }
+}
+
 TEST(DelayCheck, DangerSetIsEndPointsCloserThanTwiceXmax) {
   // x_max = v_max t_max = 2 m: end points closer than 4 m are in the set.
   const DelayCheck dc = check(DelayMode::kCdd, DelayCheckRule::kPublication);
   const auto own = line(Vec3(0, 0, 1), Vec3(5, 0, 1));
   EXPECT_TRUE(dc.inDangerSet(own, rest(Vec3(5, 3.9, 1))));
   EXPECT_FALSE(dc.inDangerSet(own, rest(Vec3(5, 4.1, 1))));
-  EXPECT_TRUE(dc.watches(own, rest(Vec3(5, 3.9, 1))));
-  EXPECT_FALSE(dc.watches(own, rest(Vec3(5, 4.1, 1))));
+  EXPECT_TRUE(dc.watches(own, rest(Vec3(5, 3.9, 1)), 0.0));
+  EXPECT_FALSE(dc.watches(own, rest(Vec3(5, 4.1, 1)), 0.0));
 }
 
 TEST(DelayCheck, ModeAllWatchesEveryPeerModeNoneNone) {
   const auto own = line(Vec3(0, 0, 1), Vec3(5, 0, 1));
   const auto far = rest(Vec3(50, 50, 1));
-  EXPECT_TRUE(check(DelayMode::kAll, DelayCheckRule::kConflict).watches(own, far));
-  EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kPublication).watches(own, own));
+  EXPECT_TRUE(check(DelayMode::kAll, DelayCheckRule::kConflict).watches(own, far, 0.0));
+  EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kPublication).watches(own, own, 0.0));
   EXPECT_FALSE(check(DelayMode::kNone, DelayCheckRule::kPublication).fails(own, own, 0.0));
 }
 

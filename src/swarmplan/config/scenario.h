@@ -71,6 +71,8 @@ using swarm::DelayMode;
 struct PlannerSpec {
   DelayMode mode = swarm::DelayCheckOptions{}.mode;
   DelayCheckRule failure_rule = swarm::DelayCheckOptions{}.rule;
+  /// danger_set: endpoints (Alg. 2) | swept (swarm/delay_check.h), which peers cdd watches
+  swarm::DangerSet danger_set = swarm::DelayCheckOptions{}.danger_set;
   std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
   std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: horizon / v_max
   /// Latency-aware δ_DC: adaptive_delta_dc (on), delta_dc_quantile (0.99), delta_dc_margin_ms

@@ -184,6 +184,7 @@ PlannerSpec readPlanner(YamlReader r) {
   PlannerSpec p;
   p.mode = r.getEnum("mode", p.mode);
   p.failure_rule = r.getEnum("failure_rule", p.failure_rule);
+  p.danger_set = r.getEnum("danger_set", p.danger_set);
   p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
   p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
   swarm::AdaptiveDelayOptions& a = p.adaptive;

@@ -49,6 +49,7 @@ void addRunHeader(nlohmann::json& summary, const config::Scenario& s,
   summary["scenario_file"] = s.source_file;
   summary["mode"] = swarm::toString(s.planner.mode);
   summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
+  summary["danger_set"] = swarm::toString(s.planner.danger_set);
   summary["seed"] = s.simulation.seed;
   summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
   summary["network_seed"] = s.network.seed;

@@ -53,7 +53,8 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.delay_check = {.mode = s.planner.mode,
                    .rule = s.planner.failure_rule,
                    .window_s = deltaDcS(s),  // δ_DC
-                   .t_max_s = tMaxS(s)};     // t_max (x_max = v_max·t_max)
+                   .t_max_s = tMaxS(s),      // t_max (x_max = v_max·t_max)
+                   .danger_set = s.planner.danger_set};
   a.replan_period_s = s.planner.replan_period_s;
   a.horizon_m = s.planner.horizon_m;
   a.knot_span_s = plannerOptions(s).knot_span_s;

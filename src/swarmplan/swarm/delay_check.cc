@@ -30,21 +30,28 @@ bool DelayCheck::inDangerSet(const traj::UniformBspline& own,
   return d < 2.0 * x_max;
 }
 
-bool DelayCheck::watches(const traj::UniformBspline& own, const traj::UniformBspline& peer) const {
+bool DelayCheck::inSweptSet(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                            TimeS now) const {
+  return traj::conflicts(own, peer, now, separation_m_ + v_max_mps_ * window_s_);
+}
+
+bool DelayCheck::watches(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                         TimeS now) const {
   switch (options_.mode) {
     case DelayMode::kNone:
       return false;
     case DelayMode::kAll:
       return true;
     case DelayMode::kCdd:
-      return inDangerSet(own, peer);
+      return options_.danger_set == DangerSet::kSwept ? inSweptSet(own, peer, now)
+                                                      : inDangerSet(own, peer);
   }
   return true;
 }
 
 bool DelayCheck::fails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
                        TimeS now) const {
-  if (!watches(own, peer)) return false;
+  if (!watches(own, peer, now)) return false;
   switch (options_.rule) {
     case DelayCheckRule::kPublication:  // the paper's wording: any publication in the window
       return true;

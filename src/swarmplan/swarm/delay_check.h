@@ -16,6 +16,7 @@ struct DelayCheckOptions {
   DelayCheckRule rule = DelayCheckRule::kConflict;
   double window_s = 0.15;  ///< δ_DC: watch window after publishing `new` (ignored in mode none)
   double t_max_s = 3.5;    ///< t_max of Alg. 2: x_max = v_max · t_max
+  DangerSet danger_set = DangerSet::kEndpoints;  ///< which peers cdd watches
 };
 
 class DelayCheck {
@@ -31,10 +32,10 @@ class DelayCheck {
   /// plan is checked with the window its point A was chosen with). Never below the configured
   /// options().window_s.
   void setWindowS(double window_s);
-  /// Whether a peer trajectory received during the window is checked against `own`: every peer
-  /// (all), the danger set (cdd), none (none).
-  [[nodiscard]] bool watches(const traj::UniformBspline& own,
-                             const traj::UniformBspline& peer) const;
+  /// Whether a peer trajectory received at `now` during the window is checked against `own`:
+  /// every peer (all), the danger set (cdd: inDangerSet or inSweptSet), none (none).
+  [[nodiscard]] bool watches(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                             TimeS now) const;
   /// Whether a peer's brake (an emergency stop it committed without a delay check) received at
   /// `now` during the window fails the check of `own`: when they conflict, whatever the danger
   /// set and the rule, in every mode with a check.
@@ -46,6 +47,11 @@ class DelayCheck {
   /// Alg. 2: the end points are closer than 2 x_max (x_max = v_max · t_max).
   [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
                                  const traj::UniformBspline& peer) const;
+  /// The swept danger set: from `now` on, own and peer come within separation + v_max · δ_DC of
+  /// each other at some common time. Contains every peer whose trajectory conflicts with `own`,
+  /// also when the two time bases disagree by up to δ_DC (docs/design.md, "Delay Check").
+  [[nodiscard]] bool inSweptSet(const traj::UniformBspline& own, const traj::UniformBspline& peer,
+                                TimeS now) const;
 
   [[nodiscard]] const DelayCheckOptions& options() const { return options_; }
 

@@ -21,8 +21,15 @@ enum class DelayCheckRule {
   kConflict,     ///< a real conflict with a trajectory received in the window (RMADER)
 };
 
+/// Which peers the cdd mode watches (issue 15; docs/design.md, "Delay Check").
+enum class DangerSet {
+  kEndpoints,  ///< Alg. 2: the trajectories' end points closer than 2 x_max (x_max = v_max t_max)
+  kSwept,      ///< the received trajectory comes within separation + v_max δ_DC of the own one
+};
+
 std::string toString(DelayMode mode);
 std::string toString(DelayCheckRule rule);
+std::string toString(DangerSet set);
 
 }  // namespace swarmplan::swarm
 
@@ -37,5 +44,10 @@ template <>
 struct EnumNames<swarm::DelayCheckRule> {
   static constexpr std::array table{NamedValue{swarm::DelayCheckRule::kPublication, "publication"},
                                     NamedValue{swarm::DelayCheckRule::kConflict, "conflict"}};
+};
+template <>
+struct EnumNames<swarm::DangerSet> {
+  static constexpr std::array table{NamedValue{swarm::DangerSet::kEndpoints, "endpoints"},
+                                    NamedValue{swarm::DangerSet::kSwept, "swept"}};
 };
 }  // namespace swarmplan
