@@ -155,6 +155,29 @@ simulation: {time_limit_s: 10}
   if (!testing::smallScale()) EXPECT_GE(unprotected_collisions, 1);
 }
 
+// One of the safety_perception flights that collided before the peer-safe brake (drone 1 braked
+// for a tree, drone 0 flew into it: 0.114 m apart): paper_table1, cdd, 100 ms, simulation seed
+// 36, forest seed 37, fixed compute. Now drone 0 brakes for drone 1's brake.
+TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
+  config::Scenario s =
+      config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
+  s.map.generator->seed = 37;
+  s.world = config::buildWorld(s);
+  s.perception.enabled = true;
+  s.planner.mode = swarm::DelayMode::kCdd;
+  s.network.delay_ms = 100.0;
+  s.simulation.seed = 36;
+  s.simulation.compute_model = config::ComputeModel::kFixed;
+  const auto r = run::runSimulation(s, run::RunOptions{});
+  EXPECT_TRUE(r.result.metrics.collisionFree())
+      << "min distance " << r.result.metrics.min_inter_agent_distance_m;
+  EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+  EXPECT_TRUE(r.result.metrics.allReachedGoal());
+  int peer_brakes = 0;
+  for (const auto& a : r.summary["agents"]) peer_brakes += a["peer_brakes"].get<int>();
+  EXPECT_GE(peer_brakes, 1);
+}
+
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {
   const config::Scenario s = config::parseScenario(kPillars, "pillars.yaml");
   const std::string dir = testing::tempDir("perception_summary");
