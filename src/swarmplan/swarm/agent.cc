@@ -48,6 +48,26 @@ bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, do
   return false;
 }
 
+/// Centre of the bounding box of the control points that shape b from t_from on (its convex hull
+/// from then on lies in that box).
+Vec3 hullCentre(const traj::UniformBspline& b, double t_from) {
+  double u = 0.0;
+  const int first = b.locate(t_from, &u);
+  const Eigen::Matrix3Xd q = b.controlPoints().rightCols(b.numControlPoints() - first);
+  return 0.5 * (q.rowwise().minCoeff() + q.rowwise().maxCoeff());
+}
+
+/// Largest distance from `centre` of the control points that shape b from t_from on.
+double hullRadius(const traj::UniformBspline& b, double t_from, const Vec3& centre) {
+  double u = 0.0;
+  const int first = b.locate(t_from, &u);
+  double r = 0.0;
+  for (int i = first; i < b.numControlPoints(); ++i) {
+    r = std::max(r, (b.controlPoint(i) - centre).norm());
+  }
+  return r;
+}
+
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
 /// meet the far peers; one that leaves it is checked against them.
 bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, double reach_m,
@@ -220,13 +240,8 @@ UniformBspline Agent::brakeTrajectory(TimeS now, int later_knots, double decel_m
 
 double Agent::peerClearance(const UniformBspline& b, TimeS now) const {
   // Peers whose trajectories cannot come near b's hull from now on are skipped.
-  Vec3 lo = b.controlPoint(0), hi = lo;
-  for (int i = 1; i < b.numControlPoints(); ++i) {
-    lo = lo.cwiseMin(b.controlPoint(i));
-    hi = hi.cwiseMax(b.controlPoint(i));
-  }
-  const Vec3 centre = 0.5 * (lo + hi);
-  const double reach_m = 0.5 * (hi - lo).norm() + options_.separation_m + 0.1;
+  const Vec3 centre = hullCentre(b, now);
+  const double reach_m = hullRadius(b, now, centre) + options_.separation_m + 0.1;
   double best = std::numeric_limits<double>::infinity();
   for (const int id : peers_.peerIds()) {
     for (const PeerEntry* e : peers_.entries(id)) {
@@ -289,12 +304,16 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
 
 void Agent::watchPeers(TimeS now) {
   next_peer_watch_s_ = now + kPeerWatchPeriodS;
-  // The first collision of the committed trajectory with an executed peer trajectory held.
+  // The first collision of the committed trajectory with an executed peer trajectory held;
+  // peers whose control-point boxes never come near the committed one's hull are skipped.
+  const Vec3 centre = hullCentre(committed_, now);
+  const double reach_m = hullRadius(committed_, now, centre);
   std::optional<TimeS> t_hit;
   for (const int id : peers_.peerIds()) {
     for (const PeerEntry* e : peers_.entries(id)) {
       if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
       const double collide_m = options_.radius_m + e->msg.radius_m + options_.brake_margin_m;
+      if (!comesWithin(e->traj, centre, now, reach_m + collide_m)) continue;
       const auto t = traj::firstConflictTime(committed_, e->traj, now, collide_m);
       if (t && (!t_hit || *t < *t_hit)) t_hit = t;
     }
