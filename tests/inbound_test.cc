@@ -356,7 +356,7 @@ simulation: {time_limit_s: 60, compute_model: fixed, seed: 3}
 TEST(InboundConfig, KeysAndRoster) {
   const config::Scenario on = config::parseScenario(kJitteryCircle, "a.yaml");
   EXPECT_TRUE(on.planner.adaptive.enabled);              // default on
-  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.0);  // default off (README)
+  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.5);  // default 0.5 s (README)
   const swarm::AgentOptions a = setup::agentOptions(on, 3);
   EXPECT_EQ(a.peers.check.roster.size(), 10u);
   EXPECT_DOUBLE_EQ(a.peers.check.v_max_mps, 2.0);

@@ -79,7 +79,8 @@ struct PlannerSpec {
   /// (50), delta_dc_max_ms (1000); never below the configured δ_DC.
   swarm::AdaptiveDelayOptions adaptive{.enabled = true};
   /// republish_period_s: the committed trajectory again after this long without one (0: never).
-  double republish_period_s = 0.0;
+  /// Default 0.5 s: a lost committed message is recovered within 0.5 s plus the latency.
+  double republish_period_s = 0.5;
   int max_topo_paths = frontend::TopoPrmOptions{}.max_paths;  ///< K candidates per replan
   /// Optimize shortest first until this many are feasible (0: all).
   int stop_after_feasible = planner::PlannerOptions{}.stop_after_feasible;
