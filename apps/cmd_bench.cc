@@ -1,4 +1,5 @@
-// swarmplan bench SUITE.yaml --out DIR [--trials N] [--jobs J]; swarmplan bench --aggregate-only
+// swarmplan bench SUITE.yaml --out DIR [--trials N] [--jobs J] [--threads T]; swarmplan bench
+// --aggregate-only
 // DIR
 #include <fmt/format.h>
 #include <unistd.h>
@@ -34,6 +35,7 @@ struct BenchArgs {
   std::string aggregate_only;
   int trials = 0;
   int jobs = 0;
+  int threads = 0;
   bool no_bar = false;
   bool quiet = false;
 };
@@ -90,26 +92,30 @@ int runBench(const BenchArgs& a) {
         readFile(suite.scenario_files[i]));
   }
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = a.threads > 0 ? a.threads : bench::defaultRunThreads(jobs);
   nlohmann::json info = runInfo("bench", a.suite);
   info["suite"] = suite.name;
   info["scenario_files"] = suite.scenario_files;
   info["trials"] = a.trials > 0 ? a.trials : suite.trials;
   info["jobs"] = jobs;
+  info["threads_per_run"] = threads;
   info["runs"] = runs.size();
   writeJson(out, "bench.json", info);
 
   if (!a.quiet) {
     fmt::print(
-        "bench {}: {} scenarios x {} modes x {} delays{} x {} trials = {} runs, {} jobs, "
-        "compute model {} -> {}\n",
+        "bench {}: {} scenarios x {} modes x {} delays{} x {} trials = {} runs, {} jobs x {} "
+        "threads, compute model {} -> {}\n",
         suite.name, scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
         suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size()),
-        info["trials"].get<int>(), runs.size(), jobs, config::toString(suite.compute), out);
+        info["trials"].get<int>(), runs.size(), jobs, threads, config::toString(suite.compute),
+        out);
     std::fflush(stdout);
   }
   bench::RunnerOptions ro;
   ro.out_dir = out;
   ro.jobs = jobs;
+  ro.threads = threads;
   ro.progress_bar = !a.no_bar && isatty(STDERR_FILENO) == 1;
   ro.quiet = a.quiet;
   const bench::RunnerReport rep = bench::runGrid(suite, scenarios, runs, ro);
@@ -151,9 +157,16 @@ Command addBenchCommand(CLI::App& app) {
       ->check(FiniteRange(1, 100000));
   cmd->add_option("--jobs,-j", a->jobs,
                   "Runs flown at once, each in its own worker process (default: the number of "
-                  "cores). With compute: measured, concurrent runs share the cores and slow each "
-                  "other's planning, which the simulation charges as planning time; use --jobs 1 "
-                  "for undisturbed timing")
+                  "cores). With compute: measured the CPU time of each plan call is charged, so "
+                  "runs sharing the cores do not lengthen each other's charged planning time, "
+                  "but they still share caches and memory bandwidth; use --jobs 1 for "
+                  "undisturbed timing")
+      ->check(FiniteRange(1, 1024));
+  cmd->add_option("--threads", a->threads,
+                  "Threads per run (swarmplan sim --threads): default max(1, cores / jobs), so "
+                  "jobs x threads fills the cores once (--jobs 1: every core for one run at a "
+                  "time; the default --jobs = cores: 1 thread per run). Results do not depend on "
+                  "it, only the wall time does")
       ->check(FiniteRange(1, 1024));
   cmd->add_option("--aggregate-only", a->aggregate_only,
                   "Fly nothing: rebuild DIR/results.csv, table.md and plots from the run "

@@ -1,5 +1,5 @@
 // swarmplan sim SCENARIO.yaml [--mode none|all|cdd] [--delay-ms X] [--seed S]
-//                [--perception on|off] --out DIR
+//                [--perception on|off] [--threads N] --out DIR
 #include <fmt/format.h>
 
 #include <memory>
@@ -26,6 +26,7 @@ struct SimArgs {
   std::string compute;
   std::optional<double> time_limit_s;
   std::string perception;
+  int threads = 0;
   bool no_states = false;
   bool quiet = false;
 };
@@ -42,15 +43,15 @@ void printSimResult(const std::string& out, const nlohmann::json& j) {
              j["mean_travel_time_s"].get<double>(), j["mean_stops"].get<double>());
   fmt::print(
       "  replan compute median {:.2f} ms p99 {:.2f} ms  simulated {:.1f} s in {:.1f} s wall "
-      "({:.1f}x real time)\n",
+      "({:.1f}x real time, {} threads)\n",
       j["compute_ms"]["median"].get<double>(), j["compute_ms"]["p99"].get<double>(),
       j["sim_time_s"].get<double>(), j["wall_time_s"].get<double>(),
-      j["real_time_factor"].get<double>());
+      j["real_time_factor"].get<double>(), j["threads"].get<int>());
   const auto& p = j["perception"];
   if (p["enabled"].get<bool>()) {
     fmt::print(
         "  perception: {} frames, frame (render + fuse + ESDF) median {:.2f} ms p99 {:.2f} "
-        "ms wall\n",
+        "ms CPU\n",
         p["frames"].get<long>(), p["frame_ms"]["median"].get<double>(),
         p["frame_ms"]["p99"].get<double>());
     fmt::print("  wrote {}/perception_map.png\n", out);
@@ -79,6 +80,7 @@ int runSim(const SimArgs& a) {
   ro.out_dir = a.out;
   ro.write_states = !a.no_states;
   ro.progress = !a.quiet;
+  ro.threads = a.threads;
   if (!a.quiet) {
     fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
                s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
@@ -116,7 +118,7 @@ Command addSimCommand(CLI::App& app) {
       ->check(SeedDigits());
   cmd->add_option("--compute", a->compute,
                   "Planning time charged to simulated time: fixed (deterministic) or measured "
-                  "(wall time of each plan call)")
+                  "(CPU time of each plan call, on the thread that planned it)")
       ->check(CLI::IsMember(enumNames<config::ComputeModel>()));
   cmd->add_option("--time-limit-s", a->time_limit_s, "Simulated time limit (s)")
       ->check(FiniteRange(0.1, 36000.0));
@@ -125,6 +127,13 @@ Command addSimCommand(CLI::App& app) {
                   "map it fused; off: all planners share the ground-truth map; default: the "
                   "scenario's perception section")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--threads", a->threads,
+                  "Threads that fly the drones: drones that plan at the same simulated instant "
+                  "plan in parallel, results applied in drone order (default: the number of "
+                  "cores). Outputs do not depend on it except the timing fields (with compute: "
+                  "fixed, states.csv, trajectories.jsonl and summary.json are identical for any "
+                  "N, but for wall_time_s, real_time_factor and threads)")
+      ->check(FiniteRange(1, 1024));
   cmd->add_flag("--no-states", a->no_states, "Do not write states.csv");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {

@@ -63,6 +63,8 @@ RunRecord recordFrom(const nlohmann::json& j, const fs::path& dir, const fs::pat
   r.sim_time_s = numberOr(j, "sim_time_s", 0.0);
   r.wall_time_s = numberOr(j, "wall_time_s", 0.0);
   r.real_time_factor = numberOr(j, "real_time_factor", 0.0);
+  r.threads =
+      j.contains("threads") && j["threads"].is_number_integer() ? j["threads"].get<int>() : 0;
   if (j.contains("bench") && j["bench"].contains("peak_rss_kb")) {
     r.peak_rss_mb = j["bench"]["peak_rss_kb"].get<double>() / 1024.0;
   }
@@ -116,20 +118,21 @@ void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& reco
          "free,"
          "obstacle_collision_free,all_reached_goal,mean_travel_time_s,mean_stops,"
          "compute_ms_median,compute_ms_p99,min_inter_agent_distance_m,delay_check_failures,"
-         "replans,sim_time_s,wall_time_s,real_time_factor,peak_rss_mb,compute_model,git_commit,"
-         "run_dir\n";
+         "replans,sim_time_s,wall_time_s,real_time_factor,threads,peak_rss_mb,compute_model,"
+         "git_commit,run_dir\n";
   for (const auto& r : records) {
     out << fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.3f},{:.3f},{:."
         "3f}"
         ","
-        "{},{},{},{}\n",
+        "{},{},{},{},{}\n",
         csvField(r.scenario), r.mode, r.perception, r.delay_ms, r.delta_dc_ms, r.trial, r.seed,
         r.map_seed, r.num_agents, r.collision_free ? 1 : 0, r.obstacle_collision_free ? 1 : 0,
         r.all_reached_goal ? 1 : 0, r.mean_travel_time_s, r.mean_stops, r.compute_ms_median,
         r.compute_ms_p99,
         r.min_inter_agent_distance_m ? fmt::format("{:.4f}", *r.min_inter_agent_distance_m) : "",
         r.delay_check_failures, r.replans, r.sim_time_s, r.wall_time_s, r.real_time_factor,
+        r.threads > 0 ? std::to_string(r.threads) : std::string(),
         r.peak_rss_mb ? fmt::format("{:.1f}", *r.peak_rss_mb) : "", r.compute_model, r.git_commit,
         csvField(r.run_dir));
   }

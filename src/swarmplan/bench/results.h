@@ -31,6 +31,7 @@ struct RunRecord {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;      ///< simulated seconds per wall second
+  int threads = 0;                    ///< threads that flew the drones (0: not recorded)
   std::optional<double> peak_rss_mb;  ///< worker process peak (ru_maxrss)
   std::string compute_model;
   std::string git_commit;

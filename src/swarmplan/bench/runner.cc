@@ -67,7 +67,13 @@ bool runCompleted(const std::string& run_dir) {
   return !j.is_discarded() && j.is_object();
 }
 
-void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spec, int jobs) {
+int defaultRunThreads(int jobs) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return std::max(1, static_cast<int>(cores) / std::max(1, jobs));
+}
+
+void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spec, int jobs,
+            int threads) {
   config::Scenario s = base;
   run::applyOverrides(s, spec.overrides);
   fs::create_directories(spec.run_dir);
@@ -77,6 +83,7 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
   ro.write_trajectories = spec.full_outputs;
   ro.write_picture = spec.full_outputs;
   ro.write_summary = false;  // written below, with the bench block
+  ro.threads = threads;
   run::RunOutcome out = run::runSimulation(s, ro);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -87,6 +94,7 @@ void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spe
                           {"peak_rss_kb", ru.ru_maxrss},
                           {"peak_rss_scope", "worker process (one run)"},
                           {"jobs", jobs},
+                          {"threads", threads},
                           {"hardware_threads", std::thread::hardware_concurrency()}};
   // Atomically, last: summary.json is the completion marker.
   writeFileAtomically(spec.run_dir + "/summary.json", out.summary.dump(2) + "\n");
@@ -141,7 +149,8 @@ RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& sc
         if (getppid() != parent) _exit(1);
         int rc = 0;
         try {
-          runOne(suite, scenarios.at(spec->scenario_index), *spec, jobs);
+          runOne(suite, scenarios.at(spec->scenario_index), *spec, jobs,
+                 std::max(1, options.threads));
         } catch (const std::exception& e) {
           try {
             writeFileAtomically(spec->run_dir + "/error.txt", std::string(e.what()) + "\n");

@@ -4,7 +4,10 @@
 //
 // Processes rather than threads: per-run peak memory (getrusage ru_maxrss of the worker is that
 // run's peak) and no shared allocator. Under the `measured` compute model concurrent runs share
-// the CPU cores and perturb each other's planning times; use --jobs 1 for clean timing.
+// the CPU cores: the charged planning time is each plan call's thread CPU time, which sharing
+// does not lengthen, but caches and memory bandwidth are shared; use --jobs 1 for clean timing.
+// Each run flies its drones on RunnerOptions::threads threads (created inside the worker, after
+// the fork).
 #pragma once
 
 #include <string>
@@ -19,6 +22,7 @@ namespace swarmplan::bench {
 struct RunnerOptions {
   std::string out_dir;        ///< DIR
   int jobs = 1;               ///< concurrent worker processes, >= 1
+  int threads = 1;            ///< threads per run (run::RunOptions::threads), >= 1
   bool progress_bar = false;  ///< redrawn bar (terminal) instead of one line per run
   bool quiet = false;         ///< no progress output at all
 };
@@ -39,7 +43,13 @@ bool runCompleted(const std::string& run_dir);
 RunnerReport runGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                      const std::vector<RunSpec>& runs, const RunnerOptions& options);
 
-/// Flies one run in this process and writes its directory (used by the workers).
-void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spec, int jobs);
+/// Threads per run when none is asked for: max(1, hardware threads / jobs), so that J jobs of T
+/// threads fill the cores once.
+[[nodiscard]] int defaultRunThreads(int jobs);
+
+/// Flies one run in this process with `threads` threads and writes its directory (used by the
+/// workers).
+void runOne(const Suite& suite, const config::Scenario& base, const RunSpec& spec, int jobs,
+            int threads);
 
 }  // namespace swarmplan::bench

@@ -105,6 +105,14 @@ class SimNetwork {
     return d;
   }
 
+  /// Lower bound of every delivery delay over all links (the fixed delays: jitter only adds and
+  /// FIFO only postpones). When it is > 0, no copy sent at t is due at t.
+  [[nodiscard]] double minPossibleDelayS() const {
+    double d = options_.default_link.fixed_delay_s;
+    for (const auto& [link, model] : overrides_) d = std::min(d, model.fixed_delay_s);
+    return d;
+  }
+
   /// Broadcast to every other registered agent; returns the number of copies queued (not lost).
   std::size_t send(AgentId from, TimeS t_send_s, const Payload& payload) {
     checkSend(from, t_send_s);

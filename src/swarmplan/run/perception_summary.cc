@@ -96,7 +96,8 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
           {"render_ms", timing(render)},
           {"fuse_ms", timing(fuse)},
           {"esdf_ms", timing(esdf)},
-          {"timing_note", "wall time per frame, not charged to simulated time"},
+          {"timing_note",
+           "CPU time of the thread that sensed, per frame; not charged to simulated time"},
           {"agents", agents}};
 }
 

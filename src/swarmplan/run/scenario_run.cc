@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <memory>
 
@@ -21,6 +22,7 @@
 #include "swarmplan/setup/drone_options.h"
 #include "swarmplan/setup/perception_options.h"
 #include "swarmplan/setup/world_maps.h"
+#include "swarmplan/sim/thread_pool.h"
 #include "swarmplan/traj/trajectory_msg.h"
 
 namespace swarmplan::run {
@@ -31,11 +33,13 @@ double wallSeconds() {
 }
 
 /// Writes states.csv and trajectories.jsonl as the run goes (each through an AtomicFile: a
-/// failed write stops the run at once; commit() moves both into place), and keeps the flown
-/// paths.
+/// failed write stops the run at once; commit() moves both into place), keeps the flown paths,
+/// and moves each drone's recorded plan requests into RunOptions::plan_requests in drone order.
 class FileRecorder final : public sim::SwarmRecorder {
  public:
-  FileRecorder(const std::string& dir, const RunOptions& o, std::size_t agents) : paths(agents) {
+  FileRecorder(const std::string& dir, const RunOptions& o, std::size_t agents,
+               std::vector<std::vector<planner::PlanRequest>>* drone_requests)
+      : paths(agents), requests_(o.plan_requests), drone_requests_(drone_requests) {
     if (dir.empty()) return;
     if (o.write_states) {
       states_ = std::make_unique<AtomicFile>(dir + "/states.csv");
@@ -61,6 +65,12 @@ class FileRecorder final : public sim::SwarmRecorder {
       trajs_->check();
     }
   }
+  void onStepped(std::size_t drone, TimeS /*t*/) override {
+    if (requests_ == nullptr) return;
+    auto& mine = drone_requests_->at(drone);
+    std::move(mine.begin(), mine.end(), std::back_inserter(*requests_));
+    mine.clear();
+  }
   /// Moves the finished files into place.
   void commit() {
     if (states_) states_->commit();
@@ -71,6 +81,8 @@ class FileRecorder final : public sim::SwarmRecorder {
  private:
   std::unique_ptr<AtomicFile> states_;
   std::unique_ptr<AtomicFile> trajs_;
+  std::vector<planner::PlanRequest>* requests_;
+  std::vector<std::vector<planner::PlanRequest>>* drone_requests_;
 };
 
 // --- Stage 1: buildRunSetup ---
@@ -81,11 +93,16 @@ struct RunSetup {
   setup::WorldMaps maps;
   std::vector<std::unique_ptr<planner::Planner>> planners;
   std::vector<std::unique_ptr<planner::RecordingPlanner>> recorders;
+  /// Each drone's recorder writes here (drones plan on several threads); FileRecorder::onStepped
+  /// collects them in drone order. Reserved before the recorders point into it.
+  std::unique_ptr<std::vector<std::vector<planner::PlanRequest>>> drone_requests;
   std::vector<const perception::DronePerception*> sensing;  ///< owned by the world's members
   std::unique_ptr<sim::SwarmWorld> world;
 };
 
-/// Charged planning time: the scenario's fixed time, or the plan call's measured wall time.
+/// Charged planning time: the scenario's fixed time, or the plan call's measured time (the CPU
+/// time of the thread that planned, sim::threadCpuSeconds, so that threads sharing the cores do
+/// not inflate it; docs/design.md, "Parallel simulation").
 swarm::ComputeTimeModel computeTimeModel(const config::Scenario& s) {
   const bool fixed = s.simulation.compute_model == config::ComputeModel::kFixed;
   const double fixed_s = s.simulation.fixed_compute_ms * 1e-3;
@@ -105,7 +122,7 @@ sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec&
   if (s.perception.enabled) {
     auto sensor = std::make_unique<perception::DronePerception>(
         setup::dronePerceptionOptions(s, spec.id), &s.world.obstacles, s.world.bounds,
-        s.world.resolution_m, wallSeconds);
+        s.world.resolution_m, sim::threadCpuSeconds);
     inflated = &sensor->map().inflated();
     field = &sensor->map().esdf();
     rs.sensing.push_back(sensor.get());
@@ -119,12 +136,14 @@ sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec&
   // (optim::relaxedClearance), and one whose map shows its trajectory unsafe too soon for a
   // replan brakes (Agent::onTrajectoryUnsafe).
   const bool fixed = s.simulation.compute_model == config::ComputeModel::kFixed;
-  rs.planners.push_back(
-      std::make_unique<planner::Planner>(setup::plannerOptions(s), inflated, field,
-                                         fixed ? planner::Clock{} : planner::Clock(wallSeconds)));
+  rs.planners.push_back(std::make_unique<planner::Planner>(
+      setup::plannerOptions(s), inflated, field,
+      fixed ? planner::Clock{} : planner::Clock(sim::threadCpuSeconds)));
   if (!s.perception.enabled) rs.planners.back()->setCheckField(rs.maps.exact.get());
-  rs.recorders.push_back(std::make_unique<planner::RecordingPlanner>(
-      rs.planners.back().get(), options.plan_requests, nullptr));
+  std::vector<planner::PlanRequest>* requests =
+      options.plan_requests != nullptr ? &rs.drone_requests->at(rs.recorders.size()) : nullptr;
+  rs.recorders.push_back(
+      std::make_unique<planner::RecordingPlanner>(rs.planners.back().get(), requests, nullptr));
   m.agent = std::make_unique<swarm::Agent>(setup::agentOptions(s, spec.id), spec.start, 0.0,
                                            rs.recorders.back().get(), compute);
   m.vehicle.mass_kg = s.vehicle.mass_kg;
@@ -141,8 +160,9 @@ comm::SimNetworkOptions networkOptions(const config::Scenario& s) {
   return net;
 }
 
-sim::SwarmWorldOptions worldOptions(const config::Scenario& s) {
+sim::SwarmWorldOptions worldOptions(const config::Scenario& s, const RunOptions& options) {
   sim::SwarmWorldOptions wopt;
+  wopt.threads = options.threads;
   wopt.control_rate_hz = s.simulation.control_rate_hz;
   wopt.log_rate_hz = s.simulation.log_rate_hz;
   wopt.time_limit_s = s.simulation.time_limit_s;
@@ -153,10 +173,12 @@ sim::SwarmWorldOptions worldOptions(const config::Scenario& s) {
 RunSetup buildRunSetup(const config::Scenario& s, const RunOptions& options) {
   RunSetup rs;
   rs.maps = setup::buildMaps(s);
+  rs.drone_requests =
+      std::make_unique<std::vector<std::vector<planner::PlanRequest>>>(s.agents.size());
   const swarm::ComputeTimeModel compute = computeTimeModel(s);
   std::vector<sim::SwarmMember> members;
   for (const auto& spec : s.agents) members.push_back(buildMember(s, spec, options, compute, rs));
-  rs.world = std::make_unique<sim::SwarmWorld>(worldOptions(s), networkOptions(s),
+  rs.world = std::make_unique<sim::SwarmWorld>(worldOptions(s, options), networkOptions(s),
                                                std::move(members), &s.world.obstacles);
   return rs;
 }
@@ -170,10 +192,11 @@ struct Flight {
   double wall_time_s = 0.0;  ///< since the run started (setup included)
 };
 
-Flight flySwarm(const config::Scenario& s, const RunOptions& options, sim::SwarmWorld& world,
+Flight flySwarm(const config::Scenario& s, const RunOptions& options, RunSetup& rs,
                 double wall_start) {
+  sim::SwarmWorld& world = *rs.world;
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
-  FileRecorder recorder(options.out_dir, options, s.agents.size());
+  FileRecorder recorder(options.out_dir, options, s.agents.size(), rs.drone_requests.get());
   std::function<void(double)> progress;
   if (options.progress) {
     progress = [](double t) {
@@ -239,6 +262,7 @@ nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, con
   summary["sim_time_s"] = f.result.sim_time_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.result.sim_time_s / std::max(f.wall_time_s, 1e-9);
+  summary["threads"] = f.result.threads;
   summary["network"] = {{"messages", f.result.network.messages},
                         {"copies_delivered", f.result.network.delivered},
                         {"copies_dropped", f.result.network.dropped},
@@ -283,8 +307,8 @@ void writeRunDirectory(const config::Scenario& s, const RunOptions& options, con
 
 RunOutcome runSimulation(const config::Scenario& s, const RunOptions& options) {
   const double wall_start = wallSeconds();
-  const RunSetup rs = buildRunSetup(s, options);
-  Flight flight = flySwarm(s, options, *rs.world, wall_start);
+  RunSetup rs = buildRunSetup(s, options);
+  Flight flight = flySwarm(s, options, rs, wall_start);
   RunOutcome out;
   out.summary = collectSummary(s, rs, flight);
   writeRunDirectory(s, options, rs, flight, out.summary);

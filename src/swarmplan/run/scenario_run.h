@@ -22,8 +22,13 @@ struct RunOptions {
   bool write_picture = true;
   bool write_summary = true;  ///< summary.json (the bench runner writes its own, with more)
   bool progress = false;      ///< one line per simulated 5 s on stderr
-  /// If set, every plan request of every drone is appended here (benchmarks replay them).
+  /// If set, every plan request of every drone is appended here (benchmarks replay them), in the
+  /// order of a sequential run: by plan time, then by drone id.
   std::vector<planner::PlanRequest>* plan_requests = nullptr;
+  /// Threads that fly the drones (sim::SwarmWorldOptions::threads); 0: one per core. The run's
+  /// outputs do not depend on it, except the timing fields (wall_time_s, real_time_factor, and
+  /// with compute: measured every charged planning time).
+  int threads = 0;
 };
 
 struct RunOutcome {

@@ -1,10 +1,13 @@
 #include "swarmplan/sim/swarm_world.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/sim/flat_reference.h"
+#include "swarmplan/sim/thread_pool.h"
 #include "swarmplan/sim/vehicle_simulator.h"
 
 namespace swarmplan::sim {
@@ -29,6 +32,10 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
       std::max<std::int64_t>(1, std::llround(options_.control_rate_hz / options_.log_rate_hz));
   VehicleSimulatorOptions vopt;
   vopt.control_rate_hz = options_.control_rate_hz;
+  SP_CHECK(options_.threads >= 0, "threads must be >= 0 (0: one per core), got {}",
+           options_.threads);
+  const int threads = options_.threads > 0 ? options_.threads : hardwareThreads();
+  ThreadPool pool(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), n)));
 
   std::vector<VehicleSimulator> vehicles;
   std::vector<HeadingReference> headings;
@@ -44,20 +51,86 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
     headings.emplace_back(m.heading.value_or(HeadingOptions{}), m.start_yaw_rad);
     goals.push_back(m.agent->options().goal);
     radii.push_back(m.agent->options().radius_m);
-    if (m.sensor) {
-      SP_CHECK(m.sensor->periodS() > 0.0, "sensor period {} s must be > 0", m.sensor->periodS());
-      m.sensor->initialize(0.0, s);
-    }
   }
+  pool.parallelFor(n, [&](std::size_t i) {
+    OnboardSensor* sensor = members_[i].sensor.get();
+    if (sensor == nullptr) return;
+    SP_CHECK(sensor->periodS() > 0.0, "sensor period {} s must be > 0", sensor->periodS());
+    sensor->initialize(0.0, vehicles[i].state());
+  });
   analysis::MetricsAccumulator metrics(goals, radii, obstacles_, options_.metrics);
   SwarmRunResult result;
   result.jerk_integral_m2ps5.assign(n, 0.0);
   result.max_tracking_error_m.assign(n, 0.0);
+  result.threads = pool.threads();
+
+  // Drone i's vehicle tracks its committed trajectory for one period from t.
+  const auto fly = [&](std::size_t i, double t) {
+    const traj::UniformBspline& committed = members_[i].agent->committed();
+    FlatReference ref = flatReference(committed, t, headings[i].yaw());
+    if (members_[i].heading) {
+      ref.yaw_rate =
+          headings[i].rateTowards(committed.velocity(t + members_[i].heading->lookahead_s));
+      headings[i].advance(ref.yaw_rate, h);
+    }
+    result.jerk_integral_m2ps5[i] += ref.jerk.squaredNorm() * h;
+    result.max_tracking_error_m[i] = std::max(result.max_tracking_error_m[i],
+                                              (vehicles[i].state().position - ref.position).norm());
+    vehicles[i].step(ref);
+  };
+  // Drone i's messages of its step at t into the network (calling thread, drone order).
+  const auto publish = [&](std::size_t i, double t, std::vector<traj::TrajectoryMsg>& msgs) {
+    for (auto& msg : msgs) {
+      if (recorder != nullptr) recorder->onPublish(msg);
+      network_.send(static_cast<int>(i), t,
+                    std::make_shared<const traj::TrajectoryMsg>(std::move(msg)));
+    }
+    msgs.clear();
+  };
+  const auto receive = [&](std::size_t i, double t, std::vector<traj::TrajectoryMsg>& inbox) {
+    inbox.clear();
+    for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
+  };
+  const double min_delay_s = network_.minPossibleDelayS();
+  // Which thread runs a drone's work never changes what it computes, so the schedule is free:
+  // the drones that may plan first (the longest tasks are taken first), then those with
+  // messages, then the rest; a period with fewer than two of the first two kinds runs on this
+  // thread alone (waking the workers costs more than a few cheap steps, and on loaded cores a
+  // worker that is not scheduled at once would hold the period up).
+  std::vector<std::size_t> order;
+  order.reserve(n);
+  std::vector<int> weights(n);
+  // Orders the drones by weight (2: may plan, 1: has messages, 0: neither) into `order`; returns
+  // how many have a weight > 0.
+  const auto schedule = [&](const auto& weight) {
+    std::size_t heavy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      weights[i] = weight(i);
+      if (weights[i] > 0) ++heavy;
+    }
+    order.clear();
+    for (int w = 2; w >= 0; --w) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (weights[i] == w) order.push_back(i);
+      }
+    }
+    return heavy;
+  };
+  const auto forDrones = [&](std::size_t heavy, const auto& body) {
+    if (heavy >= 2) {
+      pool.parallelFor(n, [&](std::size_t j) { body(order[j]); });
+    } else {
+      for (std::size_t i = 0; i < n; ++i) body(i);
+    }
+  };
 
   analysis::StateSample sample;
   sample.positions.resize(n);
   sample.velocities.resize(n);
-  std::vector<traj::TrajectoryMsg> inbox;
+  std::vector<std::vector<traj::TrajectoryMsg>> inboxes(n), outboxes(n);
+  std::vector<std::vector<comm::Delivery<MsgPtr>>> due(n);
+  std::vector<std::optional<planner::PlanRequest>> plans(n);
+  std::vector<std::size_t> sensing;
   const auto max_steps = static_cast<std::int64_t>(std::ceil(options_.time_limit_s / h));
   std::int64_t k = 0;
   for (;; ++k) {
@@ -76,39 +149,63 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
     }
     if (progress && k % static_cast<std::int64_t>(options_.control_rate_hz) == 0) progress(t);
 
+    // Frame f is due at f * period (frame 0 is the initial scan); within half a control period.
+    sensing.clear();
     for (std::size_t i = 0; i < n; ++i) {
-      OnboardSensor* sensor = members_[i].sensor.get();
-      // Frame f is due at f * period (frame 0 is the initial scan); within half a control period.
+      const OnboardSensor* sensor = members_[i].sensor.get();
       if (sensor != nullptr &&
           t + 0.5 * h >= static_cast<double>(frames[i] + 1) * sensor->periodS()) {
-        sensor->sense(t, vehicles[i].state());
-        ++frames[i];
-        if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
-          members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+        sensing.push_back(i);
+      }
+    }
+    pool.parallelFor(sensing.size(), [&](std::size_t j) {
+      const std::size_t i = sensing[j];
+      OnboardSensor* sensor = members_[i].sensor.get();
+      sensor->sense(t, vehicles[i].state());
+      ++frames[i];
+      if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
+        members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+      }
+    });
+
+    if (t + min_delay_s > t) {
+      // Nothing sent at t is due at t: the drones step independently (each copies its messages
+      // out of the shared payloads itself).
+      for (std::size_t i = 0; i < n; ++i) due[i] = network_.popDueFor(static_cast<int>(i), t);
+      const std::size_t heavy = schedule([&](std::size_t i) {
+        return members_[i].agent->mayPlanAt(t) ? 2 : (due[i].empty() ? 0 : 1);
+      });
+      forDrones(heavy, [&](std::size_t i) {
+        inboxes[i].clear();
+        for (const auto& d : due[i]) inboxes[i].push_back(*d.payload);
+        due[i].clear();
+        outboxes[i] = members_[i].agent->step(t, inboxes[i]);
+        fly(i, t);
+      });
+      for (std::size_t i = 0; i < n; ++i) {
+        publish(i, t, outboxes[i]);
+        if (recorder != nullptr) recorder->onStepped(i, t);
+      }
+    } else {
+      // A zero-delay link: drone j receives at t what drones i < j sent at t.
+      for (std::size_t i = 0; i < n; ++i) {
+        receive(i, t, inboxes[i]);
+        swarm::Agent::StepStart start = members_[i].agent->beginStep(t, inboxes[i]);
+        publish(i, t, start.publish);
+        plans[i] = std::move(start.plan);
+      }
+      const std::size_t heavy = schedule([&](std::size_t i) { return plans[i] ? 2 : 0; });
+      forDrones(heavy, [&](std::size_t i) {
+        if (plans[i]) {
+          swarm::Agent& agent = *members_[i].agent;
+          agent.finishPlan(agent.runPlan(*plans[i]));
+          plans[i].reset();
         }
+        fly(i, t);
+      });
+      if (recorder != nullptr) {
+        for (std::size_t i = 0; i < n; ++i) recorder->onStepped(i, t);
       }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      inbox.clear();
-      for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
-      for (auto& msg : members_[i].agent->step(t, inbox)) {
-        if (recorder != nullptr) recorder->onPublish(msg);
-        network_.send(static_cast<int>(i), t,
-                      std::make_shared<const traj::TrajectoryMsg>(std::move(msg)));
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const traj::UniformBspline& committed = members_[i].agent->committed();
-      FlatReference ref = flatReference(committed, t, headings[i].yaw());
-      if (members_[i].heading) {
-        ref.yaw_rate =
-            headings[i].rateTowards(committed.velocity(t + members_[i].heading->lookahead_s));
-        headings[i].advance(ref.yaw_rate, h);
-      }
-      result.jerk_integral_m2ps5[i] += ref.jerk.squaredNorm() * h;
-      result.max_tracking_error_m[i] = std::max(
-          result.max_tracking_error_m[i], (vehicles[i].state().position - ref.position).norm());
-      vehicles[i].step(ref);
     }
   }
   result.metrics = metrics.result();

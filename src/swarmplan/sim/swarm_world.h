@@ -6,6 +6,25 @@
 // agent and broadcasts what it publishes; (2) every vehicle tracks its committed trajectory for
 // one period; (3) metrics see the states at t + h. States are logged at the log rate.
 //
+// Order within a period, as if the drones were stepped one after another, drone 0 first: drone
+// j's inbox at t holds what was due by t, including a copy that drone i < j sent at t itself when
+// its link has no delay (a zero-delay copy from drone i > j is received at t + h).
+//
+// Parallel simulation (SwarmWorldOptions::threads, docs/design.md "Parallel simulation"): the
+// per-drone work of a period runs on a ThreadPool, and whatever leaves a drone (messages into the
+// network, the recorder's calls) is applied on the calling thread in drone order, so a run's
+// outputs do not depend on the thread count. A drone touches only its own agent, planner, sensor
+// and vehicle; the maps they share are read-only. Per period:
+// - the drones whose sensor frame is due sense, in parallel;
+// - when every link has a delay > 0 (nothing sent at t is due at t): every inbox is taken first,
+//   then every drone steps its agent (planning included) and its vehicle in parallel, then the
+//   messages are sent in drone order;
+// - else (a zero-delay link): receiving, the agent's step up to the plan call
+//   (Agent::beginStep) and sending stay sequential in drone order, which keeps the zero-delay
+//   semantics above; then the plans of the drones that replan at t (Agent::runPlan, the expensive
+//   part) and the vehicles run in parallel. A step's messages never depend on the plan it starts.
+// The order and results are those of the sequential loop for any thread count, 1 included.
+//
 // Optional per drone: an on-board sensor (SwarmMember::sensor) is initialized before the first
 // step and then senses at its own period from the vehicle's actual state, before the agent steps
 // (so a plan at t sees the frame of t), and when the sensor finds the committed trajectory unsafe
@@ -36,6 +55,9 @@ struct SwarmWorldOptions {
   double time_limit_s = 60.0;
   analysis::MetricsOptions metrics;
   Se3ControllerOptions controller;
+  /// Threads that fly the drones (the caller's included); 0: hardwareThreads(). Any value gives
+  /// the same run.
+  int threads = 0;
 };
 
 struct SwarmMember {
@@ -55,6 +77,14 @@ class SwarmRecorder {
   virtual ~SwarmRecorder() = default;
   virtual void onState(const analysis::StateSample& sample) = 0;
   virtual void onPublish(const traj::TrajectoryMsg& msg) = 0;
+  /// Drone `drone`'s step at t is complete (its messages were published). Called on the thread
+  /// that called run(), in drone order: the place to collect what a drone's parts gathered during
+  /// the step (e.g. the plan requests its planner recorded) in an order that does not depend on
+  /// the thread count.
+  virtual void onStepped(std::size_t drone, TimeS t) {
+    (void)drone;
+    (void)t;
+  }
 };
 
 struct SwarmRunResult {
@@ -65,6 +95,7 @@ struct SwarmRunResult {
   std::vector<double> max_tracking_error_m;  ///< max ||x - x_ref|| per drone
   comm::NetworkStats network;
   double max_network_delay_s = 0.0;
+  int threads = 1;  ///< threads that flew the drones
 };
 
 class SwarmWorld {

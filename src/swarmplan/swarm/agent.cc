@@ -79,7 +79,27 @@ bool Agent::committedToGoal() const {
 }
 
 std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg> inbox) {
-  std::vector<TrajectoryMsg> out;
+  StepStart s = beginStep(now, inbox);
+  if (s.plan) finishPlan(runPlan(*s.plan));
+  return std::move(s.publish);
+}
+
+bool Agent::mayPlanAt(TimeS now) const {
+  // step() plans only from kIdle at next_replan_s_; it brings next_replan_s_ forward to now
+  // without a message only when a delay check fails or a parked drone wakes to give way.
+  return now >= next_replan_s_ || (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) ||
+         (phase_ == AgentPhase::kDone && now >= next_parked_check_s_);
+}
+
+void Agent::checkNoPlanInFlight(const char* what) const {
+  SP_CHECK(!plan_in_flight_, "agent {}: {} while the plan started at t = {} s is not finished",
+           options_.id, what, plan_in_flight_ ? plan_in_flight_->now : 0.0);
+}
+
+Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbox) {
+  checkNoPlanInFlight("beginStep()");
+  StepStart start;
+  std::vector<TrajectoryMsg>& out = start.publish;
   peers_.expire(now);
   for (const auto& msg : inbox) onMessage(msg, now);
   // The first step announces the hover at the start: a drone whose first replans fail is still
@@ -136,8 +156,8 @@ std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg>
     ++stats_.republished;
   }
   adaptWindow();
-  if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) startPlan(now);
-  return out;
+  if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) start.plan = startPlan(now);
+  return start;
 }
 
 void Agent::adaptWindow() {
@@ -157,6 +177,7 @@ void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
 }
 
 void Agent::requestReplan(TimeS now) {
+  checkNoPlanInFlight("requestReplan()");
   ++stats_.replan_requests;
   replan_requested_ = true;
   next_replan_s_ = std::min(next_replan_s_, now);
@@ -199,6 +220,7 @@ UniformBspline Agent::brakeTrajectory(TimeS now) const {
 }
 
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
+  checkNoPlanInFlight("onTrajectoryUnsafe()");
   requestReplan(now);
   const UniformBspline brake = brakeTrajectory(now);
   const double rest_s = restTime(brake);
@@ -266,7 +288,7 @@ void Agent::trimHistory(TimeS now) {
   committed_ = UniformBspline(q, t0, dt, committed_.degree());
 }
 
-void Agent::startPlan(TimeS now) {
+planner::PlanRequest Agent::startPlan(TimeS now) {
   replan_requested_ = false;
   const double dt = committed_.knotSpan();
   // Point A: the first knot of the committed trajectory after planning and the delay check end.
@@ -295,8 +317,20 @@ void Agent::startPlan(TimeS now) {
   }
   stats_.planned_peer_trajectories += static_cast<std::int64_t>(req.peers.size());
   req.seed = options_.seed * 1000003ULL + static_cast<std::uint64_t>(stats_.replans);
+  plan_in_flight_ = PlanInFlight{now, req.start.pos_m, reach_m, std::move(far)};
+  return req;
+}
 
-  planner::PlanResult result = planner_->plan(req);
+planner::PlanResult Agent::runPlan(const planner::PlanRequest& request) {
+  return planner_->plan(request);
+}
+
+void Agent::finishPlan(planner::PlanResult result) {
+  SP_CHECK(plan_in_flight_, "agent {}: finishPlan() without a started plan", options_.id);
+  const PlanInFlight started = std::move(*plan_in_flight_);
+  plan_in_flight_.reset();
+  const TimeS now = started.now;
+  const double dt = committed_.knotSpan();
   const double compute_s = std::max(0.0, compute_time_(result));
   ++stats_.replans;
   stats_.compute_ms.push_back(compute_s * 1e3);
@@ -311,7 +345,7 @@ void Agent::startPlan(TimeS now) {
   } else if (std::abs(result.trajectory.knotSpan() - dt) > 1e-9 ||
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
     countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
-  } else if (conflictsBeyondReach(result.trajectory, req.start.pos_m, reach_m, far,
+  } else if (conflictsBeyondReach(result.trajectory, started.start, started.reach_m, started.far,
                                   options_.separation_m)) {
     countPlanFailure("leaves reach into a far peer",
                      "the trajectory left the planning neighbourhood into a far peer's path");

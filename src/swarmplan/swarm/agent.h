@@ -20,6 +20,14 @@
 // blocks: then it aims aside for give_way.hold_s. A drone parked at its goal wakes up to give
 // way, and returns when nobody needs the space.
 //
+// step() in halves (for a simulator that plans many agents at once, sim/swarm_world.h):
+// beginStep() does all of step() up to the plan call and returns the messages to publish now and,
+// when a replan is due, its request; runPlan() calls the planner (touching nothing of the agent
+// but its planner, so agents may run it on different threads); finishPlan() takes the result.
+// What a step publishes never depends on the plan started in it (a plan's trajectory goes out at
+// a later step, when its computation time has elapsed), so step() == beginStep + runPlan +
+// finishPlan exactly.
+//
 //   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
 //   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
 //   delay check --conflict--> keep the committed trajectory, publish it again
@@ -125,6 +133,24 @@ class Agent {
   /// Returns the messages to publish now. Plans (synchronously) when a replan is due.
   std::vector<traj::TrajectoryMsg> step(TimeS now, std::span<const traj::TrajectoryMsg> inbox);
 
+  /// What beginStep() leaves to do: the messages to publish now and, if a replan is due, the
+  /// request to hand to runPlan() and then finishPlan().
+  struct StepStart {
+    std::vector<traj::TrajectoryMsg> publish;
+    std::optional<planner::PlanRequest> plan;
+  };
+  /// step() up to the plan call. A started plan must be finished (finishPlan) before the next
+  /// beginStep(), onTrajectoryUnsafe() or requestReplan(); throws UsageError otherwise.
+  StepStart beginStep(TimeS now, std::span<const traj::TrajectoryMsg> inbox);
+  /// The plan call of the step: the agent's planner on `request` (nothing else of the agent is
+  /// read or written).
+  planner::PlanResult runPlan(const planner::PlanRequest& request);
+  /// Takes the result of the plan beginStep() started (counted, checked, pending or failed).
+  void finishPlan(planner::PlanResult result);
+  /// A scheduling hint: false when a step at `now` with an empty inbox cannot plan (true may
+  /// still not plan). The simulator keeps such steps off its thread pool.
+  [[nodiscard]] bool mayPlanAt(TimeS now) const;
+
   /// The trajectory to track (valid at every time; at rest after its end).
   [[nodiscard]] const traj::UniformBspline& committed() const { return committed_; }
   [[nodiscard]] AgentPhase phase() const { return phase_; }
@@ -161,7 +187,10 @@ class Agent {
   void measureLatency(const traj::TrajectoryMsg& msg, TimeS now);
   /// Between plans (idle or done): the delay check takes the latency monitor's window.
   void adaptWindow();
-  void startPlan(TimeS now);
+  /// The first half of a replan: point A, the aim, the peers in reach; keeps what finishPlan
+  /// needs in plan_in_flight_.
+  planner::PlanRequest startPlan(TimeS now);
+  void checkNoPlanInFlight(const char* what) const;
   void commit(TimeS now);
   traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,
                               TimeS now);
@@ -201,6 +230,14 @@ class Agent {
   TimeS last_committed_pub_s_ = 0.0;  // last publication of a `committed` message
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
+  /// A plan started by beginStep() and not finished yet.
+  struct PlanInFlight {
+    TimeS now = 0.0;
+    Vec3 start = Vec3::Zero();  // the request's start position (at point A)
+    double reach_m = 0.0;
+    std::vector<traj::PeerTrajectory> far;  // peers left out of the request
+  };
+  std::optional<PlanInFlight> plan_in_flight_;
 };
 
 }  // namespace swarmplan::swarm
