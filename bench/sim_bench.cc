@@ -1,9 +1,12 @@
-// Hot paths of the simulator: one RK4 step, one controller update, and the simulated network.
+// Hot paths of the simulator: one RK4 step, one controller update, the simulated network, and
+// the parallel swarm loop (a whole scale_10 flight on 1 and 2 threads).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
 #include "swarmplan/comm/sim_network.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/scenario_run.h"
 #include "swarmplan/sim/quadrotor_dynamics.h"
 #include "swarmplan/sim/se3_controller.h"
 
@@ -87,6 +90,31 @@ void BM_SimNetworkBroadcastAndPop(benchmark::State& state) {
   state.counters["copies_per_send"] = static_cast<double>(agents - 1);
 }
 BENCHMARK(BM_SimNetworkBroadcastAndPop)->Arg(3)->Arg(10)->Arg(32);
+
+/// The swarm loop (sim::SwarmWorld) on N threads: 4 simulated seconds of scale_10 (cdd, 100 ms,
+/// fixed compute; the same flight for every N), nothing written. Wall time (real_time_factor
+/// counter: simulated / wall seconds); compare the two Args for the speed-up.
+void BM_SwarmWorldScale10(benchmark::State& state) {
+  config::Scenario s =
+      config::loadScenario(SWARMPLAN_SOURCE_DIR "/configs/scenarios/scale_10.yaml");
+  s.network.delay_ms = 100.0;
+  s.simulation.compute_model = config::ComputeModel::kFixed;
+  s.simulation.time_limit_s = 4.0;
+  run::RunOptions ro;
+  ro.threads = static_cast<int>(state.range(0));
+  double sim_s = 0.0;
+  for (auto _ : state) {
+    const run::RunOutcome out = run::runSimulation(s, ro);
+    sim_s += out.result.sim_time_s;
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SwarmWorldScale10)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace swarmplan
