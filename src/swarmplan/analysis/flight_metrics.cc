@@ -41,9 +41,22 @@ MetricsAccumulator::MetricsAccumulator(std::vector<Vec3> goals, std::vector<doub
 
 void MetricsAccumulator::add(double t_s, const std::vector<Vec3>& positions,
                              const std::vector<Vec3>& velocities) {
+  std::vector<double> distance;
+  if (measuresObstacles()) {
+    distance.reserve(positions.size());
+    for (const Vec3& p : positions) distance.push_back(map::signedDistance(*obstacles_, p));
+  }
+  add(t_s, positions, velocities, distance);
+}
+
+void MetricsAccumulator::add(double t_s, const std::vector<Vec3>& positions,
+                             const std::vector<Vec3>& velocities,
+                             const std::vector<double>& obstacle_distance_m) {
   const std::size_t n = goals_.size();
   SP_CHECK(positions.size() == n && velocities.size() == n, "sample of {} / {} agents, expected {}",
            positions.size(), velocities.size(), n);
+  SP_CHECK(!measuresObstacles() || obstacle_distance_m.size() == n,
+           "{} obstacle distances for {} agents", obstacle_distance_m.size(), n);
   m_.duration_s = t_s;
   for (std::size_t i = 0; i < n; ++i) {
     AgentMetrics& a = m_.agents[i];
@@ -70,8 +83,8 @@ void MetricsAccumulator::add(double t_s, const std::vector<Vec3>& positions,
       tr.armed = false;
       tr.pending_stop = 1;
     }
-    if (obstacles_ != nullptr && !obstacles_->empty()) {
-      const double d = map::signedDistance(*obstacles_, p);
+    if (measuresObstacles()) {
+      const double d = obstacle_distance_m[i];
       a.min_obstacle_clearance_m = std::min(a.min_obstacle_clearance_m, d);
       if (d < radii_[i]) a.obstacle_collision = true;
     }

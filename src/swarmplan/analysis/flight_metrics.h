@@ -50,7 +50,18 @@ class MetricsAccumulator {
 
   /// One synchronous sample of every agent (same order as the goals). Times must increase.
   void add(double t_s, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities);
+  /// add() with each agent's signed obstacle distance already computed by the caller
+  /// (obstacle_distance_m[i] = map::signedDistance(obstacles, positions[i]); read only when there
+  /// are obstacles): the same result. The simulator computes them on its threads.
+  void add(double t_s, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
+           const std::vector<double>& obstacle_distance_m);
+  /// True when add() measures obstacle distances (obstacles were given and there are some).
+  [[nodiscard]] bool measuresObstacles() const {
+    return obstacles_ != nullptr && !obstacles_->empty();
+  }
   [[nodiscard]] SwarmMetrics result() const;
+  /// The metrics so far, without a copy.
+  [[nodiscard]] const SwarmMetrics& current() const { return m_; }
 
  private:
   struct Track {

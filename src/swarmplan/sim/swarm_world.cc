@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "swarmplan/common/check.h"
+#include "swarmplan/map/obstacles.h"
 #include "swarmplan/sim/flat_reference.h"
 #include "swarmplan/sim/thread_pool.h"
 #include "swarmplan/sim/vehicle_simulator.h"
@@ -19,10 +20,12 @@ using MsgPtr = SwarmWorld::MsgPtr;
 class RunLoop {
  public:
   RunLoop(const SwarmWorldOptions& options, std::vector<SwarmMember>& members,
-          comm::SimNetwork<MsgPtr>& network, SwarmRecorder* recorder)
+          comm::SimNetwork<MsgPtr>& network, SwarmRecorder* recorder,
+          const std::vector<map::Obstacle>* obstacles)
       : members_(members),
         network_(network),
         recorder_(recorder),
+        obstacles_(obstacles != nullptr && !obstacles->empty() ? obstacles : nullptr),
         n_(members.size()),
         h_(1.0 / options.control_rate_hz),
         pool_(poolThreads(options.threads, members.size())),
@@ -45,7 +48,12 @@ class RunLoop {
     jerk_integral_.assign(n_, 0.0);
     max_tracking_error_.assign(n_, 0.0);
     order_.reserve(n_);
+    if (obstacles_ != nullptr) {
+      clearance_.assign(n_, 0.0);
+      heavy_metrics_ = n_ * obstacles_->size() >= kHeavyMetricsWork;
+    }
     pool_.parallelFor(n_, [&](std::size_t i) {
+      measureClearance(i);
       OnboardSensor* sensor = members_[i].sensor.get();
       if (sensor == nullptr) return;
       SP_CHECK(sensor->periodS() > 0.0, "sensor period {} s must be > 0", sensor->periodS());
@@ -57,6 +65,9 @@ class RunLoop {
   [[nodiscard]] const QuadState& state(std::size_t i) const { return vehicles_[i].state(); }
   std::vector<double>& jerkIntegral() { return jerk_integral_; }
   std::vector<double>& maxTrackingError() { return max_tracking_error_; }
+  /// Each vehicle's signed obstacle distance now (for MetricsAccumulator::add; empty without
+  /// obstacles).
+  [[nodiscard]] const std::vector<double>& clearance() const { return clearance_; }
 
   /// One control period from t: sensing, the agents' steps and the network, the vehicles.
   void period(double t) {
@@ -69,6 +80,9 @@ class RunLoop {
   }
 
  private:
+  /// Drones x obstacles from which the metrics' obstacle distances alone are worth a batch.
+  static constexpr std::size_t kHeavyMetricsWork = 16384;
+
   static int poolThreads(int threads, std::size_t drones) {
     SP_CHECK(threads >= 0, "threads must be >= 0 (0: one per core), got {}", threads);
     const int t = threads > 0 ? threads : hardwareThreads();
@@ -159,12 +173,13 @@ class RunLoop {
     }
     return busy;
   }
-  /// body(i) for every drone: on the pool in order_ when at least two drones have work, else on
-  /// this thread (waking the workers costs more than a few cheap steps, and on loaded cores a
-  /// worker that is not scheduled at once would hold the period up).
+  /// body(i) for every drone: on the pool in order_ when at least two drones have work (or the
+  /// metrics' obstacle distances are much work), else on this thread (waking the workers costs
+  /// more than a few cheap steps, and on loaded cores a worker that is not scheduled at once
+  /// would hold the period up).
   template <class Body>
   void forDrones(std::size_t busy, const Body& body) {
-    if (busy >= 2) {
+    if (busy >= 2 || heavy_metrics_) {
       pool_.parallelFor(n_, [&](std::size_t j) { body(order_[j]); });
     } else {
       for (std::size_t i = 0; i < n_; ++i) body(i);
@@ -184,6 +199,13 @@ class RunLoop {
     max_tracking_error_[i] =
         std::max(max_tracking_error_[i], (vehicles_[i].state().position - ref.position).norm());
     vehicles_[i].step(ref);
+    measureClearance(i);
+  }
+
+  void measureClearance(std::size_t i) {
+    if (obstacles_ != nullptr) {
+      clearance_[i] = map::signedDistance(*obstacles_, vehicles_[i].state().position);
+    }
   }
 
   /// Drone i's messages of its step at t into the network (calling thread, drone order).
@@ -199,6 +221,7 @@ class RunLoop {
   std::vector<SwarmMember>& members_;
   comm::SimNetwork<MsgPtr>& network_;
   SwarmRecorder* recorder_;
+  const std::vector<map::Obstacle>* obstacles_;  // null when there are none
   std::size_t n_;
   double h_;
   ThreadPool pool_;
@@ -207,6 +230,8 @@ class RunLoop {
   std::vector<std::int64_t> frames_;  // frames sensed after initialize()
   std::vector<double> jerk_integral_;
   std::vector<double> max_tracking_error_;
+  std::vector<double> clearance_;
+  bool heavy_metrics_ = false;
   std::vector<std::size_t> sensing_;
   std::vector<std::size_t> order_;
   std::vector<int> weights_;
@@ -235,7 +260,7 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
   const double h = 1.0 / options_.control_rate_hz;
   const auto log_every =
       std::max<std::int64_t>(1, std::llround(options_.control_rate_hz / options_.log_rate_hz));
-  RunLoop loop(options_, members_, network_, recorder);
+  RunLoop loop(options_, members_, network_, recorder, obstacles_);
   std::vector<Vec3> goals;
   std::vector<double> radii;
   for (const auto& m : members_) {
@@ -256,9 +281,9 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
       sample.velocities[i] = loop.state(i).velocity;
     }
     sample.t_s = t;
-    metrics.add(t, sample.positions, sample.velocities);
+    metrics.add(t, sample.positions, sample.velocities, loop.clearance());
     if (recorder != nullptr && k % log_every == 0) recorder->onState(sample);
-    const analysis::SwarmMetrics& now_metrics = metrics.result();
+    const analysis::SwarmMetrics& now_metrics = metrics.current();
     if (now_metrics.allReachedGoal() || k >= max_steps) {
       if (recorder != nullptr && k % log_every != 0) recorder->onState(sample);  // the last state
       break;
