@@ -132,7 +132,8 @@ Command addSimCommand(CLI::App& app) {
                   "plan in parallel, results applied in drone order (default: the number of "
                   "cores). Outputs do not depend on it except the timing fields (with compute: "
                   "fixed, states.csv, trajectories.jsonl and summary.json are identical for any "
-                  "N, but for wall_time_s, real_time_factor and threads)")
+                  "N, but for wall_time_s, real_time_factor, threads and the perception frame "
+                  "times)")
       ->check(FiniteRange(1, 1024));
   cmd->add_flag("--no-states", a->no_states, "Do not write states.csv");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
 
@@ -104,6 +108,13 @@ TEST(BenchCli, PerceptionAxisRunsBothWaysAndGroupsByIt) {
                                         "/trial_0/summary.json"))
         << p;
   }
+  // --jobs 2 and no --threads: each run flies on max(1, cores / 2) threads, recorded.
+  std::ifstream run_summary(out +
+                            "/runs/tiny_circle/cdd/delay_50ms/perception_on/trial_0/summary.json");
+  const auto run_json = nlohmann::json::parse(run_summary);
+  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / 2);
+  EXPECT_EQ(run_json["bench"]["threads"], threads);
+  EXPECT_EQ(run_json["threads"], std::min(threads, 2));  // 2 drones: at most 2 threads
   std::ifstream csv(out + "/results.csv");
   std::string header, row_off, row_on;
   std::getline(csv, header);
