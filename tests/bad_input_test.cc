@@ -4,6 +4,9 @@
 // Names only become paths through safePathComponent.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -74,6 +77,60 @@ TEST(BadInput, SecondDocumentIsAnError) {
             "bad.yaml:5: a second YAML document starts here (allowed: one document per file)");
   // A document marker before the first document is fine.
   EXPECT_NO_THROW((void)config::parseScenario("---\n" + kBounds + kAgents, "ok.yaml"));
+}
+
+/// ConfigError message of parseScenario in a child process that SIGALRM ends after 3 s, so a
+/// regression (yaml-cpp's LoadAll looping for ever) fails the test instead of hanging it.
+void expectScenarioErrorWithin3s(const std::string& yaml, const std::string& expected) {
+  EXPECT_EXIT(
+      {
+        alarm(3);
+        try {
+          (void)config::parseScenario(yaml, "bad.yaml");
+        } catch (const config::ConfigError& e) {
+          std::fprintf(stderr, "got: %s\n", e.what());
+          _exit(std::string(e.what()) == expected ? 0 : 1);
+        }
+        _exit(2);
+      },
+      ::testing::ExitedWithCode(0), "")
+      << "expected: " << expected;
+}
+
+// A ',', ']' or '}' where no value can start made YAML::LoadAll (yaml-cpp 0.7) return a null
+// document for ever without consuming it: the loader hung with memory growing (found by
+// fuzz_scenario_loader and fuzz_bench_suite, the input below is the loader's timeout artifact).
+TEST(BadInput, StrayFlowIndicatorIsASyntaxErrorNotAHang) {
+  expectScenarioErrorWithin3s(
+      "# RMADER's benchmark (Kondo et al.): 10 drones evenly sp, radius_m: 10.0\n"
+      ", z_m: 1.0, center: [0, 0]}\nnetwork:\n  delay_ms: 50\nplanner:\n"
+      "  mode: {count: 10, radius_m: 10.0\n, z_m: 1.0, center: [0, 0]}\ned\n",
+      "bad.yaml:2: YAML syntax error: unexpected ',' at column 1 (no value starts with it here)");
+  expectScenarioErrorWithin3s(
+      ",\n",
+      "bad.yaml:1: YAML syntax error: unexpected ',' at column 1 (no value starts with it "
+      "here)");
+  // After a complete first document (a list), the stuck token still gets its own message.
+  expectScenarioErrorWithin3s(
+      "- [1, 2]\n- 3\n,\n",
+      "bad.yaml:3: YAML syntax error: unexpected ',' at column 1 (no value starts with it here)");
+  // The bench suite reads its YAML the same way.
+  EXPECT_EXIT(
+      {
+        alarm(3);
+        try {
+          (void)bench::parseSuite("# a suite\n  , modes: [cdd]\n", "suite.yaml");
+        } catch (const config::ConfigError& e) {
+          std::fprintf(stderr, "got: %s\n", e.what());
+          _exit(std::string(e.what()) ==
+                        "suite.yaml:2: YAML syntax error: unexpected ',' at column 3 (no value "
+                        "starts with it here)"
+                    ? 0
+                    : 1);
+        }
+        _exit(2);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST(BadInput, SuiteDuplicatesAreErrors) {

@@ -1,11 +1,13 @@
 #include "swarmplan/config/yaml_reader.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -94,25 +96,75 @@ void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::st
   }
 }
 
+/// Records where each document starts and ignores everything else (loadYamlDocument counts the
+/// documents with it).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  explicit DocumentStarts(std::vector<YAML::Mark>* starts) : starts_(starts) {}
+  void OnDocumentStart(const YAML::Mark& mark) override { starts_->push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  std::vector<YAML::Mark>* starts_;
+};
+
 }  // namespace
 
 YAML::Node loadYamlDocument(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> docs;
+  // Not YAML::LoadAll: yaml-cpp 0.7 (Debian 12) loops there for ever, a null document per turn
+  // and memory without bound, when a document stops at a token that no node can start with (a
+  // ',', ']' or '}' outside a flow collection, e.g. "a: [1]\n, b"): HandleNextDocument then
+  // returns true without consuming anything (fixed upstream in yaml-cpp PR #1319). So the
+  // documents are counted by a parser of our own, at most three calls, and the first one is
+  // loaded by YAML::Load (one call).
+  std::vector<YAML::Mark> starts;  // where each document the parser reported starts
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts handler(&starts);
+    while (starts.size() < 3 && parser.HandleNextDocument(handler)) {
+      // A document that starts where the one before it started consumed nothing: the parser is
+      // stuck on that token and would report it as a null document for ever.
+      const std::size_t n = starts.size();
+      if (n >= 2 && starts[n - 1].pos == starts[n - 2].pos) {
+        const YAML::Mark& m = starts[n - 1];
+        const std::size_t pos = static_cast<std::size_t>(std::max(0, m.pos));
+        const std::string what =
+            pos < text.size() ? fmt::format("'{}'", text.substr(pos, 1)) : "end of input";
+        throw ConfigError(fmt::format(
+            "{}:{}: YAML syntax error: unexpected {} at column {} (no value starts with it here)",
+            source, m.line + 1, what, m.column + 1));
+      }
+    }
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
   }
-  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (docs.size() > 1) {
+  if (starts.empty()) return YAML::Node(YAML::NodeType::Null);
+  if (starts.size() > 1) {
     int line = secondDocumentLine(text);
-    if (line == 0 && docs[1].Mark().line >= 0) line = docs[1].Mark().line + 1;
+    if (line == 0) line = starts[1].line + 1;
     throw ConfigError(
         fmt::format("{}:{}: a second YAML document starts here (allowed: one document per file)",
                     source, line));
   }
-  checkUniqueKeys(docs[0], source, "", 0);
-  return docs[0];
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {  // not expected: the same text parsed above
+    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
+  }
+  checkUniqueKeys(doc, source, "", 0);
+  return doc;
 }
 
 void requirePrintableUtf8(const std::string& value, const std::string& file, const YAML::Node& node,

@@ -68,7 +68,8 @@ class YamlReader {
 };
 
 /// Parses YAML text that must hold one document (an empty text is a null node). Throws ConfigError
-/// "FILE:LINE: ..." for a syntax error, a second document ("---"), a mapping that has a key twice
+/// "FILE:LINE: ..." for a syntax error (also a ',' where no value can start, on which yaml-cpp
+/// 0.7's LoadAll would loop for ever), a second document ("---"), a mapping that has a key twice
 /// (yaml-cpp would silently keep the first) or nesting deeper than 64 levels.
 [[nodiscard]] YAML::Node loadYamlDocument(const std::string& text, const std::string& source);
 
