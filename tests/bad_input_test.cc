@@ -133,6 +133,22 @@ TEST(BadInput, StrayFlowIndicatorIsASyntaxErrorNotAHang) {
       ::testing::ExitedWithCode(0), "");
 }
 
+// A complex key ("? ...") is a ConfigError with file and line, not yaml-cpp's bad conversion
+// (found by fuzz_scenario_loader: the CLI printed "yaml-cpp: error ...: bad conversion", exit 1).
+TEST(BadInput, ComplexKeyIsAConfigError) {
+  EXPECT_EQ(scenarioError(kBounds + kAgents + "? [a, b]\n: 1\n"),
+            "bad.yaml:5: (top level): a key is a list (allowed: names)");
+  EXPECT_EQ(scenarioError("map:\n  bounds: {min: [0, 0, 0], max: [10, 10, 2]}\n  ? {r: 1}\n"
+                          "  : 2\n" +
+                          kAgents),
+            "bad.yaml:3: map: a key is a mapping (allowed: names)");
+  const std::string dir = tempDir("bad_input_complex_key");
+  writeText(dir + "/s.yaml", kBounds + kAgents);
+  EXPECT_EQ(
+      suiteError("scenarios: [" + dir + "/s.yaml]\nmodes: [cdd]\ndelays_ms: [50]\n? [x]\n: 1\n"),
+      "suite.yaml:4: (top level): a key is a list (allowed: names)");
+}
+
 TEST(BadInput, SuiteDuplicatesAreErrors) {
   const std::string dir = tempDir("bad_input_suite");
   writeText(dir + "/s.yaml", kBounds + kAgents);

@@ -343,7 +343,14 @@ Vec2 YamlReader::requireVec2(const std::string& key) {
 void YamlReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    // A complex key ("? [a]" or "? {a: 1}") cannot be converted to a name (yaml-cpp would throw
+    // its bad-conversion exception, which is no ConfigError).
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(fmt::format("{}:{}: {}: a key is {} (allowed: names)", file_,
+                                    kv.first.Mark().line + 1, path_.empty() ? "(top level)" : path_,
+                                    typeName(kv.first)));
+    }
+    const std::string key = kv.first.Scalar();
     if (read_.count(key) == 0) {
       std::string known;
       for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;
