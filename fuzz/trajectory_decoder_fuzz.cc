@@ -1,16 +1,19 @@
 // libFuzzer target: bytes -> a received DDS trajectory sample (every field, the control point
-// sequence of any length up to the IDL bound) -> dds::decode; an accepted message then goes
-// where a received one goes: swarm::PeerStore::insert (its own validation) and, when stored,
-// TrajectoryMsg::toBspline evaluated across its time span. Nothing may crash or throw.
-//
-// Hook for the received-trajectory validator of the swarm layer (swarm/message_check.*, not on
-// this branch yet): call it on `msg` next to PeerStore::insert below.
+// sequence of any length up to the IDL bound) -> dds::decode; every decoded message then goes
+// through the received-message validator swarm::checkMessage with a scenario's options (the
+// roster {0..4} of paper_table1-like drones, receiver 0, its map bounds and dynamic limits, as
+// setup::messageCheckOptions builds them), and where a received one goes: swarm::PeerStore
+// (the same validator, then the token bucket and the (stamp, seq) order) and, when stored,
+// TrajectoryMsg::toBspline evaluated across its time span. Nothing may crash or throw, and the
+// store must agree with checkMessage: its verdict on a fresh store is checkMessage's, and the
+// same message a second time is stale.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
 #include "swarmplan/dds/message_codec.h"
+#include "swarmplan/swarm/message_check.h"
 #include "swarmplan/swarm/peer_store.h"
 
 namespace {
@@ -56,6 +59,24 @@ TrajectorySample sampleFrom(Bytes& in, std::vector<double>* points) {
   return s;
 }
 
+/// A receiver's validator options as setup::messageCheckOptions makes them for a scenario like
+/// configs/scenarios/paper_table1.yaml with 5 drones: roster 0..4, bounds
+/// [-20, 20] x [-15, 15] x [0, 2] m, v_max 2 m/s, max(a_max 2, brake 4) m/s^2.
+swarmplan::swarm::MessageCheckOptions checkOptions() {
+  swarmplan::swarm::MessageCheckOptions o;
+  o.roster = {0, 1, 2, 3, 4};
+  o.bounds_min = swarmplan::Vec3(-20.0, -15.0, 0.0);
+  o.bounds_max = swarmplan::Vec3(20.0, 15.0, 2.0);
+  o.v_max_mps = 2.0;
+  o.a_max_mps2 = 4.0;
+  return o;
+}
+
+/// A broken invariant: abort, so that libFuzzer keeps the input as a crash.
+void require(bool ok) {
+  if (!ok) __builtin_trap();
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -65,8 +86,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const TrajectorySample sample = sampleFrom(in, &points);
   swarmplan::traj::TrajectoryMsg msg;
   if (swarmplan::dds::decode(sample, swarmplan::dds::DecodeLimits{}, &msg)) return 0;
-  swarmplan::swarm::PeerStore store(/*own_id=*/0, swarmplan::swarm::PeerStoreOptions{});
-  if (store.insert(msg, now)) return 0;
+  using swarmplan::swarm::MessageVerdict;
+  static const swarmplan::swarm::MessageCheckOptions options = checkOptions();
+  constexpr int kOwnId = 0;
+  const MessageVerdict verdict = swarmplan::swarm::checkMessage(msg, kOwnId, now, options);
+  require(swarmplan::swarm::checkMessage(msg, kOwnId, now, options) == verdict);  // pure
+  swarmplan::swarm::PeerStore store(kOwnId, swarmplan::swarm::PeerStoreOptions{options, 2.0});
+  const swarmplan::swarm::InsertResult first = store.accept(msg, now);
+  require(first.verdict == verdict);  // a fresh sender: a full bucket, no order yet
+  if (!first.accepted()) {
+    require(store.rejected() == 1 && store.trajectories().empty());
+    return 0;
+  }
+  require(store.accept(msg, now).verdict == MessageVerdict::kStale);
   const swarmplan::traj::UniformBspline spline = msg.toBspline();
   const double t0 = spline.startTime();
   const double t1 = spline.endTime();
@@ -74,6 +106,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double t = t0 + (t1 - t0) * i / 8.0;
     for (int order = 0; order <= 3; ++order) (void)spline.evaluate(t, order);
   }
-  (void)store.trajectories();
+  require(store.trajectories().size() == 1);
   return 0;
 }
