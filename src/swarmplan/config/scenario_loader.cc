@@ -423,7 +423,7 @@ void validateScenario(const Scenario& s) {
   }
 }
 
-Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
+Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& source) {
   if (!isValidUtf8(source)) {
     throw ConfigError(
         fmt::format("{}: the file name is not valid UTF-8 (allowed: UTF-8 paths)", source));
@@ -452,6 +452,11 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source) 
   }
   r.finish();
   checkMapMemory(s, root);
+  return s;
+}
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
+  Scenario s = parseScenarioSettings(yaml_text, source);
   s.world = buildWorld(s);
   validateScenario(s);
   return s;

@@ -34,6 +34,10 @@ void requirePerceptionMapMemory(const Scenario& s);
 Scenario loadScenario(const std::string& path);
 /// Same from YAML text; `source` names it in messages.
 Scenario parseScenario(const std::string& yaml_text, const std::string& source);
+/// parseScenario up to building the world: every value read and checked (also the map memory
+/// cap), `world` still empty. parseScenario = this, then buildWorld and validateScenario (the
+/// scenario-loader fuzz target bounds the world's work in between).
+Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& source);
 /// Builds the world of `scenario.map` (seeded generator + explicit obstacles). Throws ConfigError
 /// when the generator cannot satisfy the request.
 map::WorldMap buildWorld(const Scenario& scenario);
