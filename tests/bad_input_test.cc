@@ -149,6 +149,19 @@ TEST(BadInput, ComplexKeyIsAConfigError) {
       "suite.yaml:4: (top level): a key is a list (allowed: names)");
 }
 
+// A scenario path the system cannot look up (a component over NAME_MAX) is a ConfigError of that
+// entry, not std::filesystem's exception (found by fuzz_bench_suite).
+TEST(BadInput, SuiteScenarioNameTooLongIsAConfigError) {
+  const std::string name(300, 'a');
+  EXPECT_EQ(suiteError("scenarios: [" + name + ".yaml]\nmodes: [cdd]\ndelays_ms: [50]\n"),
+            "suite.yaml:1: scenarios[0]: '" + name +
+                ".yaml' cannot be looked up: File name too long (allowed: a readable scenario "
+                "file)");
+  EXPECT_EQ(suiteError("scenarios:\n  - {file: /" + name + "}\nmodes: [cdd]\ndelays_ms: [50]\n"),
+            "suite.yaml:2: scenarios[0].file: '/" + name +
+                "' cannot be looked up: File name too long (allowed: a readable scenario file)");
+}
+
 TEST(BadInput, SuiteDuplicatesAreErrors) {
   const std::string dir = tempDir("bad_input_suite");
   writeText(dir + "/s.yaml", kBounds + kAgents);

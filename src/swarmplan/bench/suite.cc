@@ -52,14 +52,26 @@ double numberAt(const YAML::Node& n, const std::string& file, const std::string&
 
 std::string resolveScenario(const std::string& rel, const std::string& suite_file,
                             const YAML::Node& n, const std::string& path) {
+  // fs::exists without the exception: a path the system cannot look up (a component longer than
+  // NAME_MAX, no permission on a directory) is an error of this entry, not a filesystem_error.
+  const auto exists = [&](const fs::path& q) {
+    std::error_code ec;
+    const bool found = fs::exists(q, ec);
+    if (ec) {
+      failAt(suite_file, n, path,
+             fmt::format("'{}' cannot be looked up: {} (allowed: a readable scenario file)", rel,
+                         ec.message()));
+    }
+    return found;
+  };
   const fs::path p(rel);
   if (p.is_absolute()) {
-    if (!fs::exists(p)) failAt(suite_file, n, path, fmt::format("'{}' does not exist", rel));
+    if (!exists(p)) failAt(suite_file, n, path, fmt::format("'{}' does not exist", rel));
     return rel;
   }
   const fs::path beside = fs::path(suite_file).parent_path() / p;
-  if (fs::exists(beside)) return beside.lexically_normal().string();
-  if (fs::exists(p)) return p.lexically_normal().string();
+  if (exists(beside)) return beside.lexically_normal().string();
+  if (exists(p)) return p.lexically_normal().string();
   failAt(suite_file, n, path,
          fmt::format("'{}' found neither beside the suite file ({}) nor from the current "
                      "directory (run from the repository root)",
