@@ -23,6 +23,8 @@
 //   (Agent::beginStep) and sending stay sequential in drone order, which keeps the zero-delay
 //   semantics above; then the plans of the drones that replan at t (Agent::runPlan, the expensive
 //   part) and the vehicles run in parallel. A step's messages never depend on the plan it starts.
+// - after its vehicle step each drone takes its obstacle distance for the metrics, which are
+//   then added on the calling thread.
 // The order and results are those of the sequential loop for any thread count, 1 included.
 //
 // Optional per drone: an on-board sensor (SwarmMember::sensor) is initialized before the first
