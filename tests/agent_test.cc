@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "straight_planner.h"
+#include "agent_test_util.h"
 
 #include <cmath>
 #include <limits>
@@ -15,23 +15,14 @@ namespace {
 
 using testing::StraightPlanner;
 
-AgentOptions options(DelayMode mode) {
-  AgentOptions o;
-  o.id = 0;
-  o.goal = Vec3(10, 0, 1);
-  o.delay_check.mode = mode;
-  o.delay_check.window_s = 0.15;
-  o.knot_span_s = 0.15;
-  return o;
-}
+const auto options = testing::agentOptions;
+const auto kFixed = testing::fixedCompute;
 
 traj::TrajectoryMsg peerMsg(int id, std::uint64_t seq, double stamp, const Vec3& at) {
   const traj::UniformBspline s(std::vector<Vec3>(4, at), stamp, 0.15);
   return traj::TrajectoryMsg::fromBspline(s, id, seq, traj::TrajectoryMsg::Kind::kCommitted, stamp,
                                           0.2);
 }
-
-const auto kFixed = [](const planner::PlanResult&) { return 0.01; };
 
 TEST(Agent, NoneModeCommitsInOneStep) {
   StraightPlanner planner(0.15);
@@ -169,9 +160,7 @@ TEST(Agent, FailingPlannerKeepsASafeStop) {
 
 /// An agent in cdd mode cruising east at 1 m/s by t = 3 s (StraightPlanner).
 Agent cruisingAgent(StraightPlanner* planner) {
-  Agent agent(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, planner, kFixed);
-  for (int k = 0; k <= 300; ++k) (void)agent.step(k * 0.01, {});
-  return agent;
+  return testing::cruisingAgent(planner, options(DelayMode::kCdd));
 }
 
 TEST(Agent, UnsafeFarAheadOnlyAsksForAReplan) {

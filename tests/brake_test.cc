@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "straight_planner.h"
+#include "agent_test_util.h"
 #include "swarmplan/swarm/agent.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
@@ -17,24 +17,9 @@ using testing::StraightPlanner;
 using traj::TrajectoryMsg;
 using traj::UniformBspline;
 
-const auto kFixed = [](const planner::PlanResult&) { return 0.01; };
-
-AgentOptions options(DelayMode mode) {
-  AgentOptions o;
-  o.id = 0;
-  o.goal = Vec3(10, 0, 1);
-  o.delay_check.mode = mode;
-  o.delay_check.window_s = 0.15;
-  o.knot_span_s = 0.15;
-  return o;
-}
-
-/// An agent cruising east at 1 m/s on y = 0, z = 1 by t = 3 s.
-Agent cruising(StraightPlanner* planner, AgentOptions o) {
-  Agent agent(o, Vec3(0, 0, 1), 0.0, planner, kFixed);
-  for (int k = 0; k <= 300; ++k) (void)agent.step(k * 0.01, {});
-  return agent;
-}
+const auto kFixed = testing::fixedCompute;
+const auto options = testing::agentOptions;
+const auto cruising = testing::cruisingAgent;
 
 /// A peer flying north along x = x_line from y = -4 at t0 at 2 m/s (crosses y = 0 at t0 + 2).
 UniformBspline crossing(double x_line, double t0) {
@@ -46,12 +31,6 @@ UniformBspline crossing(double x_line, double t0) {
 TrajectoryMsg msgOf(const UniformBspline& s, int id, std::uint64_t seq, TrajectoryMsg::Kind kind,
                     double stamp) {
   return TrajectoryMsg::fromBspline(s, id, seq, kind, stamp, 0.2);
-}
-
-double restTimeOf(const UniformBspline& b) {
-  int first = b.numControlPoints() - 1;
-  while (first > 0 && (b.controlPoint(first - 1) - b.controlPoint(first)).norm() < 1e-9) --first;
-  return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
 }
 
 double clearance(const UniformBspline& a, const UniformBspline& b, double from) {
@@ -69,7 +48,7 @@ TEST(Brake, ChoosesTheStopClearOfAPeerCrossingWherePlainBrakeRests) {
   (void)agent.step(now, std::vector{msgOf(peer, 1, 1, TrajectoryMsg::Kind::kCommitted, now)});
   ASSERT_LT(clearance(plain, peer, now), 0.2);
   // Unsafe just late enough that the plain brake would not rest before it: a brake is due.
-  const double t_unsafe = restTimeOf(plain) + agent.options().brake_reaction_s - 0.01;
+  const double t_unsafe = plain.restTime() + agent.options().brake_reaction_s - 0.01;
   const UniformBspline before = agent.committed();
   ASSERT_TRUE(agent.onTrajectoryUnsafe(now, t_unsafe));
   const UniformBspline& b = agent.committed();

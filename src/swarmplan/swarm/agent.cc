@@ -11,14 +11,6 @@
 namespace swarmplan::swarm {
 namespace {
 
-/// Time from which a spline stays at rest: the start of the first segment whose control points,
-/// and all after them, are equal.
-double restTime(const traj::UniformBspline& b) {
-  int first = b.numControlPoints() - 1;
-  while (first > 0 && (b.controlPoint(first - 1) - b.controlPoint(first)).norm() < 1e-9) --first;
-  return std::min(b.endTime(), b.startTime() + first * b.knotSpan());
-}
-
 /// Length of b's path over [t0, t1], sampled every step_s.
 double pathLength(const traj::UniformBspline& b, double t0, double t1, double step_s = 0.02) {
   double len = 0.0;
@@ -48,24 +40,21 @@ bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, do
   return false;
 }
 
-/// Centre of the bounding box of the control points that shape b from t_from on (its convex hull
-/// from then on lies in that box).
-Vec3 hullCentre(const traj::UniformBspline& b, double t_from) {
+/// A ball holding the control points that shape b from t_from on (so b from then on): the centre
+/// of their bounding box and the largest distance from it.
+struct HullBall {
+  Vec3 centre;
+  double radius_m = 0.0;
+};
+HullBall hullBall(const traj::UniformBspline& b, double t_from) {
   double u = 0.0;
   const int first = b.locate(t_from, &u);
-  const Eigen::Matrix3Xd q = b.controlPoints().rightCols(b.numControlPoints() - first);
-  return 0.5 * (q.rowwise().minCoeff() + q.rowwise().maxCoeff());
-}
-
-/// Largest distance from `centre` of the control points that shape b from t_from on.
-double hullRadius(const traj::UniformBspline& b, double t_from, const Vec3& centre) {
-  double u = 0.0;
-  const int first = b.locate(t_from, &u);
-  double r = 0.0;
-  for (int i = first; i < b.numControlPoints(); ++i) {
-    r = std::max(r, (b.controlPoint(i) - centre).norm());
+  const auto q = b.controlPoints().rightCols(b.numControlPoints() - first);
+  HullBall ball{0.5 * (q.rowwise().minCoeff() + q.rowwise().maxCoeff()), 0.0};
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    ball.radius_m = std::max(ball.radius_m, (q.col(i) - ball.centre).norm());
   }
-  return r;
+  return ball;
 }
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
@@ -261,12 +250,12 @@ UniformBspline Agent::brakeTrajectory(TimeS now, int later_knots, double decel_m
 
 double Agent::peerClearance(const UniformBspline& b, TimeS now) const {
   // Peers whose trajectories cannot come near b's hull from now on are skipped.
-  const Vec3 centre = hullCentre(b, now);
-  const double reach_m = hullRadius(b, now, centre) + options_.separation_m + 0.1;
+  const HullBall hull = hullBall(b, now);
+  const double reach_m = hull.radius_m + options_.separation_m + 0.1;
   double best = std::numeric_limits<double>::infinity();
   for (const int id : peers_.peerIds()) {
     for (const PeerEntry* e : peers_.entries(id)) {
-      if (!comesWithin(e->traj, centre, now, reach_m)) continue;
+      if (!comesWithin(e->traj, hull.centre, now, reach_m)) continue;
       const double t_to = std::max({b.endTime(), e->traj.endTime(), now});
       best = std::min(best, traj::minDistance(b, e->traj, now, t_to));
     }
@@ -287,7 +276,7 @@ UniformBspline Agent::chooseBrake(TimeS now, TimeS safe_until, double* clearance
       for (int k = 0; k <= kMaxLaterKnots && best_d < enough_m; ++k) {
         if (k == 0 && decel == options_.brake_decel_mps2) continue;  // the plain brake
         UniformBspline c = brakeTrajectory(now, k, decel);
-        if (pathLength(c, now, restTime(c)) > budget_m) break;  // later starts only go further
+        if (pathLength(c, now, c.restTime()) > budget_m) break;  // later starts only go further
         const double d = peerClearance(c, now);
         if (d > best_d + 1e-6) {
           best = std::move(c);
@@ -314,9 +303,9 @@ void Agent::commitBrake(const UniformBspline& brake, TimeS now, double clearance
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   checkNoPlanInFlight("onTrajectoryUnsafe()");
   requestReplan(now);
-  const double rest_s = restTime(brakeTrajectory(now));
+  const double rest_s = brakeTrajectory(now).restTime();
   if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
-  if (restTime(committed_) <= rest_s + 1e-9) return false;          // already stopping as fast
+  if (committed_.restTime() <= rest_s + 1e-9) return false;         // already stopping as fast
   double clearance_m = 0.0;
   const UniformBspline brake =
       chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
@@ -328,14 +317,13 @@ void Agent::watchPeers(TimeS now) {
   next_peer_watch_s_ = now + kPeerWatchPeriodS;
   // The first collision of the committed trajectory with an executed peer trajectory held;
   // peers whose control-point boxes never come near the committed one's hull are skipped.
-  const Vec3 centre = hullCentre(committed_, now);
-  const double reach_m = hullRadius(committed_, now, centre);
+  const HullBall hull = hullBall(committed_, now);
   std::optional<TimeS> t_hit;
   for (const int id : peers_.peerIds()) {
     for (const PeerEntry* e : peers_.entries(id)) {
       if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
       const double collide_m = options_.radius_m + e->msg.radius_m + options_.brake_margin_m;
-      if (!comesWithin(e->traj, centre, now, reach_m + collide_m)) continue;
+      if (!comesWithin(e->traj, hull.centre, now, hull.radius_m + collide_m)) continue;
       const auto t = traj::firstConflictTime(committed_, e->traj, now, collide_m);
       if (t && (!t_hit || *t < *t_hit)) t_hit = t;
     }
@@ -346,15 +334,11 @@ void Agent::watchPeers(TimeS now) {
   }
   // Brake once neither a replan started now (it would take over at its point A) nor the stop
   // itself (at rest by rest_s) can wait any longer.
-  const double dt = committed_.knotSpan();
-  const double earliest = now + options_.plan_budget_s + delay_check_.windowS();
-  const double point_a =
-      committed_.startTime() + std::ceil((earliest - committed_.startTime()) / dt - 1e-9) * dt;
-  const double rest_s = restTime(brakeTrajectory(now));
-  if (*t_hit - options_.brake_reaction_s > std::max(point_a, rest_s)) return;  // not yet
-  if (restTime(committed_) <= rest_s + 1e-9) return;  // already stopping as fast
+  const double rest_s = brakeTrajectory(now).restTime();
+  if (*t_hit - options_.brake_reaction_s > std::max(pointA(now), rest_s)) return;  // not yet
+  if (committed_.restTime() <= rest_s + 1e-9) return;  // already stopping as fast
   double clearance_m = 0.0;
-  const UniformBspline brake = chooseBrake(now, restTime(committed_), &clearance_m);
+  const UniformBspline brake = chooseBrake(now, committed_.restTime(), &clearance_m);
   if (clearance_m <= peerClearance(committed_, now) + 1e-6) return;  // no better than flying on
   commitBrake(brake, now, clearance_m);
   ++stats_.peer_brakes;
@@ -417,13 +401,17 @@ void Agent::trimHistory(TimeS now) {
   committed_ = UniformBspline(q, t0, dt, committed_.degree());
 }
 
+TimeS Agent::pointA(TimeS now) const {
+  // The first knot of the committed trajectory after planning and the delay check end.
+  const double dt = committed_.knotSpan();
+  const double earliest = now + options_.plan_budget_s + delay_check_.windowS();
+  return committed_.startTime() + std::ceil((earliest - committed_.startTime()) / dt - 1e-9) * dt;
+}
+
 planner::PlanRequest Agent::startPlan(TimeS now) {
   replan_requested_ = false;
   const double dt = committed_.knotSpan();
-  // Point A: the first knot of the committed trajectory after planning and the delay check end.
-  const double earliest = now + options_.plan_budget_s + delay_check_.windowS();
-  const double k = std::ceil((earliest - committed_.startTime()) / dt - 1e-9);
-  point_a_s_ = committed_.startTime() + k * dt;
+  point_a_s_ = pointA(now);
   extendCommittedTo(point_a_s_ + dt);
 
   planner::PlanRequest req;

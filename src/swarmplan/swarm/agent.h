@@ -224,6 +224,9 @@ class Agent {
   /// The first half of a replan: point A, the aim, the peers in reach; keeps what finishPlan
   /// needs in plan_in_flight_.
   planner::PlanRequest startPlan(TimeS now);
+  /// Point A of a replan started at `now`: the first knot of the committed trajectory at or after
+  /// now + plan_budget_s + δ_DC (where a replan started now could take over at the earliest).
+  [[nodiscard]] TimeS pointA(TimeS now) const;
   void checkNoPlanInFlight(const char* what) const;
   void commit(TimeS now);
   traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,

@@ -32,8 +32,7 @@ std::optional<double> firstConflictTime(const UniformBspline& a, const UniformBs
 
 bool conflicts(const UniformBspline& a, const UniformBspline& b, double t_from, double separation_m,
                double step_s) {
-  const double t_to = std::max({a.endTime(), b.endTime(), t_from});
-  return minDistance(a, b, t_from, t_to, step_s) < separation_m;
+  return firstConflictTime(a, b, t_from, separation_m, step_s).has_value();
 }
 
 }  // namespace swarmplan::traj

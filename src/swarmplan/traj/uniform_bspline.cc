@@ -75,6 +75,12 @@ std::vector<Vec3> UniformBspline::controlPointVector() const {
   return out;
 }
 
+double UniformBspline::restTime() const {
+  int first = numControlPoints() - 1;
+  while (first > 0 && (q_.col(first - 1) - q_.col(first)).norm() < 1e-9) --first;
+  return std::min(endTime(), t0_ + first * dt_);
+}
+
 void UniformBspline::setControlPoints(const Eigen::Matrix3Xd& control_points) {
   SP_CHECK(control_points.cols() >= degree_ + 1,
            "{} control points given, degree {} needs at least {}", control_points.cols(), degree_,

@@ -54,6 +54,9 @@ class UniformBspline {
   [[nodiscard]] const Eigen::Matrix3Xd& controlPoints() const { return q_; }
   [[nodiscard]] Vec3 controlPoint(int i) const { return q_.col(i); }
   [[nodiscard]] std::vector<Vec3> controlPointVector() const;
+  /// Time from which the spline stays at rest: the start of the first segment whose control
+  /// points, and all after them, are equal (endTime() when none is).
+  [[nodiscard]] double restTime() const;
   /// Replaces the control points (any count >= degree+1); reuses storage when the count is equal.
   void setControlPoints(const Eigen::Matrix3Xd& control_points);
   /// Shifts the start time t0 (the knot span is unchanged).
