@@ -5,7 +5,12 @@
 
 #include <cmath>
 
+#include "cli_test_util.h"
 #include "straight_planner.h"
+#include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/planner/planner.h"
+#include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/world_maps.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/map/raycast.h"
@@ -61,6 +66,60 @@ TEST(SwarmRelax, OnlyRestingPeersRelaxAtTheGoal) {
   o.swarm_relax = false;  // the paper's constant C
   const optim::SwarmSamples plain = optim::prepareSwarmSamples(own, peers, o, &anchors);
   EXPECT_DOUBLE_EQ(plain.clearance_m[0], 1.0);
+}
+
+/// J_w's metric (eq. 7) with c = 4: the vertical axis counts half.
+double ellipsoidal(const Vec3& a, const Vec3& b) {
+  Vec3 d = a - b;
+  d.z() *= 0.5;
+  return d.norm();
+}
+
+/// One replan in RMADER's circle world (no obstacles) from (-6, 0, 1) towards a goal, with one
+/// peer resting at `rest` from t = 0 on.
+planner::PlanResult planBesideRestingPeer(const Vec3& goal, const Vec3& rest, bool yield) {
+  const config::Scenario s =
+      config::loadScenario(testing::sourcePath("configs/scenarios/circle10.yaml"));
+  static const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::PlannerOptions o = setup::plannerOptions(s);
+  o.yield_rest_points = yield;
+  planner::Planner planner(o, maps.inflated.get(), maps.esdf.get());
+  planner.setCheckField(maps.exact.get());
+  planner::PlanRequest req;
+  req.start.pos_m = Vec3(-6, 0, 1);
+  req.start_time_s = 1.0;
+  req.goal = goal;
+  req.local_goal = goal;
+  req.horizon_m = 7.0;
+  req.peers.push_back({restingAt(rest), 0.2, 1});
+  return planner.plan(req);
+}
+
+TEST(YieldRestPoints, AReplanDoesNotPlanToStopWhereAPeerStops) {
+  // The goal is 12 m away, so the guide aims 7 m ahead, at (1, 0, 1): where the peer rests.
+  const Vec3 rest(1, 0, 1);
+  const planner::PlanResult r = planBesideRestingPeer(Vec3(6, 0, 1), rest, true);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  const Vec3 end = r.trajectory.position(r.trajectory.endTime());
+  // The aim moved to the nearest point at least C = 1 m (ellipsoidal) from the rest point; the
+  // trajectory ends near it (the terminal cost is soft) and makes progress.
+  EXPECT_GE(ellipsoidal(end, rest), 0.9);
+  EXPECT_GE(end.x(), -1.0);
+  // Without it the replan aims at the peer; whatever J_w makes of that, it ends nearer to it.
+  const planner::PlanResult off = planBesideRestingPeer(Vec3(6, 0, 1), rest, false);
+  if (off.ok()) {
+    EXPECT_LT(ellipsoidal(off.trajectory.position(off.trajectory.endTime()), rest),
+              ellipsoidal(end, rest));
+  }
+}
+
+TEST(YieldRestPoints, TheFinalGoalIsNeverMoved) {
+  // The goal is 5 m away, so the aim is the goal itself; the peer rests 0.8 m beside it (goals
+  // close together): the replan still ends at the goal (G1; J_w's goal relaxation lets it).
+  const Vec3 goal(-1, 0, 1);
+  const planner::PlanResult r = planBesideRestingPeer(goal, goal + Vec3(0, 0.8, 0), true);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_LT((r.trajectory.position(r.trajectory.endTime()) - goal).norm(), 0.3);
 }
 
 swarm::PeerIntent waitingPeer(int id, const Vec3& at, const Vec3& goal) {

@@ -2,12 +2,15 @@
 // counts, and the verdicts Planner::plan gives in small scenes (CHECK against a peer, Algorithm 1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "frontend_test_util.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::planner {
 namespace {
@@ -131,6 +134,7 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
   const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_swarm = 0.0;
+  o.peer_detours = false;  // L6 would find the way round (PeerDetour test below)
   Planner planner(o, &w.inflated, &w.field);
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
   req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
@@ -155,6 +159,30 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
   ASSERT_TRUE(ok.ok()) << ok.reason;
   EXPECT_EQ(ok.candidates[static_cast<std::size_t>(ok.chosen)].verdict, V::kFeasible);
   EXPECT_EQ(planStatus(verdicts(ok)), PlanStatus::kSuccess);
+}
+
+TEST(PeerDetour, AHeadOnPeerIsPassedBeside) {
+  // The scene above: the only topological path is the line the peer flies head-on along, and
+  // with J_w off its optimization keeps the line. L6 adds paths beside the peer's position at the
+  // first conflict; one of them passes the CHECK.
+  const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
+  PlannerOptions o = sceneOptions();
+  o.optimizer.cost.lambda_swarm = 0.0;
+  Planner planner(o, &w.inflated, &w.field);
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
+  req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
+  const PlanResult r = planner.plan(req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_GE(r.candidates.size(), 2u);
+  EXPECT_EQ(r.candidates.front().verdict, V::kPeer);  // the line
+  const CandidateOutcome& chosen = r.candidates[static_cast<std::size_t>(r.chosen)];
+  EXPECT_GT(r.chosen, 0);
+  ASSERT_EQ(chosen.path.size(), 3u);  // start, beside the peer, local goal
+  EXPECT_GT(std::abs(chosen.path[1].y()), 1.0);
+  const double sep = 2 * o.radius_m + o.safety_margin_m;
+  EXPECT_GE(traj::minDistance(r.trajectory, req.peers[0].traj, req.start_time_s,
+                              std::max(r.trajectory.endTime(), req.peers[0].traj.endTime())),
+            sep);
 }
 
 TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {

@@ -90,6 +90,10 @@ struct PlannerSpec {
   /// give_way (on|off), give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h)
   swarm::GiveWayOptions give_way;
   bool guide = true;        ///< guide (on|off): aim along a route to the goal (GuidePath)
+  /// yield_rest_points (on|off): aim short of the peers' planned stops (planner.h, L5)
+  bool yield_rest_points = true;
+  /// peer_detours (on|off): when nothing is feasible, pass the peer conflict on either side (L6)
+  bool peer_detours = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
   /// replan (with a delay check only; swarm/agent.h)
   bool peer_brake = swarm::AgentOptions{}.peer_brake;

@@ -204,6 +204,8 @@ PlannerSpec readPlanner(YamlReader r) {
   g.aside_m = r.getDouble("give_way_aside_m", g.aside_m, 0.1, 20.0);
   g.hold_s = r.getDouble("give_way_hold_s", g.hold_s, 0.1, 60.0);
   p.guide = readSwitch(r, "guide", p.guide);
+  p.yield_rest_points = readSwitch(r, "yield_rest_points", p.yield_rest_points);
+  p.peer_detours = readSwitch(r, "peer_detours", p.peer_detours);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
   p.seed = r.getSeed("seed", p.seed);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -68,7 +69,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
   if (!finiteRequest(req)) {
     return finish(PlanStatus::kInvalidRequest, "non-finite start state, goal or time");
   }
-  const std::optional<LocalGoal> goal = clampLocalGoal(req, aimPoint(req));
+  const std::optional<LocalGoal> goal = clampLocalGoal(req, yieldRestPoints(req, aimPoint(req)));
   if (!goal) {
     return finish(PlanStatus::kGoalUnreachable,
                   "no free local goal between the start and the goal");
@@ -112,6 +113,44 @@ Vec3 Planner::aimPoint(const PlanRequest& req) {
   const std::optional<Vec3> aim =
       guide->localGoal(req.start.pos_m, *req.goal, req.horizon_m, *inflated_);
   return aim.value_or(req.local_goal);
+}
+
+Vec3 Planner::yieldRestPoints(const PlanRequest& req, const Vec3& aim) const {
+  if (!options_.yield_rest_points || req.peers.empty()) return aim;
+  if (req.goal && (aim - *req.goal).norm() <= 1e-6) return aim;  // G1: never away from the goal
+  const auto& cost = options_.optimizer.cost;
+  // Clear of every peer's rest point by C in J_w's metric (eq. 7: E = diag(1, 1, 1/c)).
+  const auto clear = [&](const Vec3& p) {
+    for (const auto& peer : req.peers) {
+      Vec3 d = peer.traj.position(peer.traj.endTime()) - p;
+      d.z() /= std::sqrt(cost.ellipsoid_c);
+      const double c = cost.swarmClearance(peer.radius_m);
+      if (d.squaredNorm() < c * c) return false;
+    }
+    return true;
+  };
+  if (clear(aim)) return aim;
+  // The nearest clear point to the aim: on horizontal rings around it, free in the inflated
+  // grid, no closer to the start than rest_min_ahead_m.
+  const double c_max = cost.swarmClearance(options_.radius_m);
+  constexpr int kDirections = 16;
+  for (double r = options_.rest_step_m; r <= 2.0 * c_max + 1e-9; r += options_.rest_step_m) {
+    std::optional<Vec3> best;
+    double best_goal = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kDirections; ++k) {
+      const double th = 2.0 * M_PI * k / kDirections;
+      const Vec3 p = aim + r * Vec3(std::cos(th), std::sin(th), 0.0);
+      if ((p - req.start.pos_m).norm() < options_.rest_min_ahead_m) continue;
+      if (!inflated_->bounds().contains(p) || inflated_->occupiedAt(p) || !clear(p)) continue;
+      const double to_goal = req.goal ? (p - *req.goal).norm() : 0.0;  // ties: nearer the goal
+      if (to_goal < best_goal) {
+        best_goal = to_goal;
+        best = p;
+      }
+    }
+    if (best) return *best;
+  }
+  return aim;
 }
 
 std::optional<Planner::LocalGoal> Planner::clampLocalGoal(const PlanRequest& req,

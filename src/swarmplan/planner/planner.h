@@ -61,6 +61,18 @@ struct PlannerOptions {
   double pure_step_s = 0.05;      ///< Algorithm 1 sampling step
   double check_step_s = 0.02;     ///< CHECK sampling step
   GuideOptions guide;             ///< the route to PlanRequest::goal (GuidePath)
+  /// Rest-point yielding (docs/design.md, L5): an aim point that is not the final goal steps back
+  /// towards the start until it is at least J_w's C (in J_w's ellipsoidal metric) from every
+  /// peer's rest point (the end of each stored trajectory): a trajectory never plans to stop
+  /// where a peer's plan already stops. Off: aim where the guide says.
+  bool yield_rest_points = true;
+  double rest_step_m = 0.2;      ///< step of the walk back towards the start
+  double rest_min_ahead_m = 1.0;  ///< no aim closer to the start than this (then keep the aim)
+  /// Peer detours (L6): when no candidate is feasible, two more candidate paths pass the first
+  /// optimized one's earliest peer conflict (within J_w's C) on either side, C + detour_extra_m
+  /// off the peer's position then; optimized with what is left of the evaluation budget.
+  bool peer_detours = true;
+  double detour_extra_m = 0.3;
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -114,6 +126,9 @@ class Planner final : public TrajectoryPlanner {
   /// inflated obstacles; nullopt when no free goal is left.
   /// The point aimed at: along the guide's route when the request has a goal, else local_goal.
   [[nodiscard]] Vec3 aimPoint(const PlanRequest& request);
+  /// L5: the aim stepped back towards the start, clear of the peers' rest points (the aim itself
+  /// when it is the final goal, when it is clear, or when no clear point is left).
+  [[nodiscard]] Vec3 yieldRestPoints(const PlanRequest& request, const Vec3& aim) const;
   [[nodiscard]] std::optional<LocalGoal> clampLocalGoal(const PlanRequest& request,
                                                         const Vec3& aim) const;
   /// Topo-PRM, falling back to A* (towards goals stepped back to the start) and to the straight
@@ -129,6 +144,10 @@ class Planner final : public TrajectoryPlanner {
   [[nodiscard]] std::vector<CandidateOutcome> optimizeCandidates(std::vector<Path> paths,
                                                                  const std::vector<bool>& pruned,
                                                                  const PlanRequest& request) const;
+  /// L6: paths start -> beside the peer conflict -> local goal, on either side (see
+  /// PlannerOptions::peer_detours); empty without a conflict or room.
+  [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,
+                                              const PlanRequest& request) const;
   /// Lowest feasible cost (the first of equal ones); -1 when none is feasible.
   [[nodiscard]] static int chooseResult(const std::vector<CandidateOutcome>& candidates);
 

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarmplan/map/raycast.h"
 #include "swarmplan/optim/trajectory_checks.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/traj/trajectory_distance.h"
@@ -66,6 +67,70 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     evaluations += c.evaluations;
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
+  }
+  // L6: nothing feasible, budget left: pass the first optimized candidate's peer conflict on
+  // either side.
+  const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
+    return c.optimized() && !c.trajectory.empty();
+  });
+  if (feasible == 0 && options_.peer_detours && first != out.end()) {
+    for (Path& detour : peerDetours(first->trajectory, req)) {
+      if (options_.max_evaluations_per_plan > 0 &&
+          evaluations >= options_.max_evaluations_per_plan) {
+        out.push_back(
+            notOptimized(std::move(detour), CandidateVerdict::kSkippedBudget, 0, evaluations));
+        continue;
+      }
+      const int budget = options_.max_evaluations_per_plan > 0
+                             ? options_.max_evaluations_per_plan - evaluations
+                             : std::numeric_limits<int>::max();
+      CandidateOutcome c = optimizeCandidate(std::move(detour), req, budget);
+      evaluations += c.evaluations;
+      const bool ok = c.feasible();
+      out.push_back(std::move(c));
+      if (ok) break;
+    }
+  }
+  return out;
+}
+
+std::vector<Path> Planner::peerDetours(const traj::UniformBspline& failed,
+                                       const PlanRequest& req) const {
+  // The earliest time the failed trajectory comes within J_w's C of a peer.
+  const auto& cost = options_.optimizer.cost;
+  double t_hit = kInf;
+  const traj::PeerTrajectory* hit = nullptr;
+  for (const auto& peer : req.peers) {
+    const auto t = traj::firstConflictTime(failed, peer.traj, req.start_time_s,
+                                           cost.swarmClearance(peer.radius_m),
+                                           options_.check_step_s);
+    if (t && *t < t_hit) {
+      t_hit = *t;
+      hit = &peer;
+    }
+  }
+  if (hit == nullptr) return {};
+  const Vec3& start = req.start.pos_m;
+  const Vec3 q = failed.position(t_hit);
+  const Vec3 p = hit->traj.position(t_hit);
+  Vec3 along = req.local_goal - start;
+  along.z() = 0.0;
+  if (along.norm() < 1e-6) return {};
+  along.normalize();
+  // Sideways, horizontal: the side the drone is on first (the right-hand side when head on).
+  Vec3 side = q - p;
+  side.z() = 0.0;
+  side -= side.dot(along) * along;
+  if (side.norm() < 1e-3) side = Vec3(along.y(), -along.x(), 0.0);
+  side.normalize();
+  const double d = cost.swarmClearance(hit->radius_m) + options_.detour_extra_m;
+  std::vector<Path> out;
+  for (const double sign : {1.0, -1.0}) {
+    const Vec3 w = p + sign * d * side;
+    if (!inflated_->bounds().contains(w) || inflated_->occupiedAt(w)) continue;
+    if (!map::lineOfSight(*inflated_, start, w) || !map::lineOfSight(*inflated_, w, req.local_goal))
+      continue;
+    out.push_back(Path{start, w, req.local_goal});
   }
   return out;
 }
