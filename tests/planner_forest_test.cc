@@ -3,6 +3,8 @@
 // the goal).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cli_test_util.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/planner/planner.h"
@@ -63,6 +65,46 @@ TEST(PlannerForest, PlanResultCarriesCandidatesAndEndsAtRest) {
     if (c.feasible())
       EXPECT_LE(r.candidates[static_cast<std::size_t>(r.chosen)].cost, c.cost + 1e-9);
   }
+}
+
+TEST(PlannerForest, LazyFrontEndPlansWhatTheFullOneDoes) {
+  // Local goals in sight and out of sight around each drone of a paper forest: the lazy front
+  // end (straight way first, Topo-PRM only when it is not enough) returns the same trajectory as
+  // the full one, and skips the roadmap where the straight way is in sight and feasible.
+  const config::Scenario s = paperWithSeed(5);
+  const setup::WorldMaps maps = setup::buildMaps(s);
+  planner::PlannerOptions lazy_o = setup::plannerOptions(s);
+  planner::PlannerOptions full_o = lazy_o;
+  lazy_o.lazy_front_end = true;
+  full_o.lazy_front_end = false;
+  planner::Planner lazy(lazy_o, maps.inflated.get(), maps.esdf.get());
+  planner::Planner full(full_o, maps.inflated.get(), maps.esdf.get());
+  lazy.setCheckField(maps.exact.get());
+  full.setCheckField(maps.exact.get());
+  int skipped = 0, searched = 0;
+  for (const auto& agent : s.agents) {
+    for (int k = 0; k < 8; ++k) {
+      planner::PlanRequest req;
+      req.start.pos_m = agent.start;
+      req.start_time_s = 1.0;
+      const double th = 2.0 * M_PI * k / 8.0;
+      req.local_goal = agent.start + 7.0 * Vec3(std::cos(th), std::sin(th), 0.0);
+      req.seed = static_cast<std::uint64_t>(k + 1);
+      const planner::PlanResult a = lazy.plan(req);
+      const planner::PlanResult b = full.plan(req);
+      SCOPED_TRACE(::testing::Message() << "agent start " << agent.start.transpose() << " k " << k);
+      ASSERT_EQ(a.status, b.status) << a.reason << " / " << b.reason;
+      if (!a.ok()) continue;
+      EXPECT_EQ(a.trajectory.controlPoints(), b.trajectory.controlPoints());
+      if (a.topo_paths == 0 && a.candidates.size() == 1) {
+        ++skipped;
+      } else {
+        ++searched;
+      }
+    }
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(searched, 0);
 }
 
 TEST(PlannerForest, FailuresAreStatusesNotExceptions) {

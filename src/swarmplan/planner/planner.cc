@@ -14,6 +14,7 @@
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/frontend/path_utils.h"
+#include "swarmplan/map/raycast.h"
 
 namespace swarmplan::planner {
 namespace {
@@ -75,6 +76,27 @@ PlanResult Planner::plan(const PlanRequest& req) {
                   "no free local goal between the start and the goal");
   }
 
+  // Lazy front end: a straight way to the local goal is the shortest candidate, so it is the
+  // first one the back end would optimize; when it survives Algorithm 1 and is feasible, the
+  // roadmap's other candidates would all be skipped.
+  std::optional<CandidateOutcome> straight;
+  if (lazyStraightApplies(req, goal->goal)) {
+    PlanRequest request = req;
+    request.local_goal = goal->goal;
+    const double t_opt = now();
+    straight = optimizeCandidate(Path{req.start.pos_m, goal->goal}, request,
+                                 options_.max_evaluations_per_plan > 0
+                                     ? options_.max_evaluations_per_plan
+                                     : std::numeric_limits<int>::max());
+    result.timing.optimize_ms = (now() - t_opt) * 1e3;
+    if (straight->feasible()) {
+      result.candidates.push_back(std::move(*straight));
+      result.chosen = 0;
+      result.trajectory = result.candidates.front().trajectory;
+      return finish(PlanStatus::kSuccess, result.candidates.front().note);
+    }
+  }
+
   const double t_front = now();
   FrontEnd front = runFrontEnd(req, *goal);
   result.topo_paths = front.topo_paths;
@@ -89,15 +111,25 @@ PlanResult Planner::plan(const PlanRequest& req) {
   result.timing.prune_ms = (now() - t_prune) * 1e3;
 
   const double t_opt = now();
-  result.candidates = optimizeCandidates(std::move(front.paths), pruned, request);
+  result.candidates = optimizeCandidates(std::move(front.paths), pruned, request,
+                                         straight ? &*straight : nullptr);
   result.chosen = chooseResult(result.candidates);
-  result.timing.optimize_ms = (now() - t_opt) * 1e3;
+  result.timing.optimize_ms += (now() - t_opt) * 1e3;
   if (result.chosen < 0) {
     return finish(failureStatus(verdicts(result)), joinedNotes(result.candidates));
   }
   const CandidateOutcome& chosen = result.candidates[static_cast<std::size_t>(result.chosen)];
   result.trajectory = chosen.trajectory;
   return finish(PlanStatus::kSuccess, chosen.note);
+}
+
+bool Planner::lazyStraightApplies(const PlanRequest& req, const Vec3& goal) const {
+  if (!options_.lazy_front_end || options_.stop_after_feasible != 1) return false;
+  const Vec3& start = req.start.pos_m;
+  // runFrontEnd's own single-path case, and a start the front end would not accept as is.
+  if ((goal - start).norm() < 2.0 * inflated_->resolution()) return false;
+  if (inflated_->occupiedAt(start) || !map::lineOfSight(*inflated_, start, goal)) return false;
+  return req.peers.empty() || !collidesWithPeers(Path{start, goal}, req);
 }
 
 Vec3 Planner::aimPoint(const PlanRequest& req) {

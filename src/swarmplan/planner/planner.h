@@ -72,6 +72,11 @@ struct PlannerOptions {
   /// optimized one's earliest peer conflict (within J_w's C) on either side, C + detour_extra_m
   /// off the peer's position then; optimized with what is left of the evaluation budget.
   bool peer_detours = true;
+  /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
+  /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
+  /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
+  /// straight way as its shortest path (it does whenever it is in sight); off: always Topo-PRM.
+  bool lazy_front_end = true;
   double detour_extra_m = 0.3;
 };
 
@@ -141,9 +146,13 @@ class Planner final : public TrajectoryPlanner {
                                              const PlanRequest& request) const;
   /// The back end, shortest path first: skipped (enough feasible / budget spent), pruned, or
   /// optimized and CHECKed; one outcome per path, in order.
-  [[nodiscard]] std::vector<CandidateOutcome> optimizeCandidates(std::vector<Path> paths,
-                                                                 const std::vector<bool>& pruned,
-                                                                 const PlanRequest& request) const;
+  /// `known`: an outcome already computed for one of the paths (the lazy straight candidate).
+  [[nodiscard]] std::vector<CandidateOutcome> optimizeCandidates(
+      std::vector<Path> paths, const std::vector<bool>& pruned, const PlanRequest& request,
+      const CandidateOutcome* known = nullptr) const;
+  /// The lazy front end applies: the straight way start -> goal is in sight in the inflated grid,
+  /// survives Algorithm 1 and the back end stops at the first feasible candidate.
+  [[nodiscard]] bool lazyStraightApplies(const PlanRequest& request, const Vec3& goal) const;
   /// L6: paths start -> beside the peer conflict -> local goal, on either side (see
   /// PlannerOptions::peer_detours); empty without a conflict or room.
   [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,

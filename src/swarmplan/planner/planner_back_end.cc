@@ -42,7 +42,8 @@ CandidateOutcome notOptimized(Path path, CandidateVerdict verdict, int feasible,
 
 std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> paths,
                                                           const std::vector<bool>& pruned,
-                                                          const PlanRequest& req) const {
+                                                          const PlanRequest& req,
+                                                          const CandidateOutcome* known) const {
   // Back end: one optimization per surviving candidate, shortest first, until
   // stop_after_feasible are feasible or the evaluation budget is spent.
   std::vector<CandidateOutcome> out;
@@ -63,7 +64,9 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     const int budget = options_.max_evaluations_per_plan > 0
                            ? options_.max_evaluations_per_plan - evaluations
                            : std::numeric_limits<int>::max();
-    CandidateOutcome c = optimizeCandidate(std::move(paths[i]), req, budget);
+    // The lazy front end's straight candidate is not optimized twice (same path, same request).
+    const bool reuse = known != nullptr && paths[i] == known->path;
+    CandidateOutcome c = reuse ? *known : optimizeCandidate(std::move(paths[i]), req, budget);
     evaluations += c.evaluations;
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
