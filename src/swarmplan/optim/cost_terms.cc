@@ -194,7 +194,9 @@ double swarmCost(const UniformBspline& spline, const SwarmSamples& samples,
       const double clearance = samples.clearance_m[k];  // C
       const Vec3 diff = samples.peer_positions[j * num_peers + k] - p;
       const Vec3 r(diff.x(), diff.y(), ez * diff.z());  // E^{1/2}(p_k - p)
-      const double norm = r.norm();
+      const double norm2 = r.squaredNorm();
+      if (norm2 >= clearance * clearance) continue;  // d >= 0: no cost, no sqrt
+      const double norm = std::sqrt(norm2);
       const double d = norm - clearance;
       if (d >= 0.0) continue;
       cost += h * d * d;
