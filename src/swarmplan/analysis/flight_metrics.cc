@@ -1,6 +1,7 @@
 #include "swarmplan/analysis/flight_metrics.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "swarmplan/common/check.h"
 
@@ -37,6 +38,11 @@ MetricsAccumulator::MetricsAccumulator(std::vector<Vec3> goals, std::vector<doub
   for (std::size_t i = 0; i < goals_.size(); ++i) m_.agents[i].id = static_cast<int>(i);
   tracks_.resize(goals_.size());
   collided_pair_.assign(goals_.size() * goals_.size(), 0);
+  for (std::size_t i = 0; i < radii_.size(); ++i) {
+    for (std::size_t j = i + 1; j < radii_.size(); ++j) {
+      max_radii_sum_ = std::max(max_radii_sum_, radii_[i] + radii_[j]);
+    }
+  }
 }
 
 void MetricsAccumulator::add(double t_s, const std::vector<Vec3>& positions,
@@ -89,16 +95,40 @@ void MetricsAccumulator::add(double t_s, const std::vector<Vec3>& positions,
       if (d < radii_[i]) a.obstacle_collision = true;
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double d = (positions[i] - positions[j]).norm();
-      m_.min_inter_agent_distance_m = std::min(m_.min_inter_agent_distance_m, d);
-      if (d < radii_[i] + radii_[j] && collided_pair_[i * n + j] == 0) {
-        collided_pair_[i * n + j] = 1;
-        ++m_.collision_pairs;
-        if (m_.first_collision_time_s < 0) m_.first_collision_time_s = t_s;
-      }
+  pairs(t_s, positions);
+}
+
+void MetricsAccumulator::pair(double t_s, const std::vector<Vec3>& positions, std::size_t i,
+                              std::size_t j) {
+  const std::size_t n = goals_.size();
+  const double d = (positions[i] - positions[j]).norm();
+  m_.min_inter_agent_distance_m = std::min(m_.min_inter_agent_distance_m, d);
+  if (d < radii_[i] + radii_[j] && collided_pair_[i * n + j] == 0) {
+    collided_pair_[i * n + j] = 1;
+    ++m_.collision_pairs;
+    if (m_.first_collision_time_s < 0) m_.first_collision_time_s = t_s;
+  }
+}
+
+void MetricsAccumulator::pairs(double t_s, const std::vector<Vec3>& positions) {
+  const std::size_t n = goals_.size();
+  // Only pairs closer than the smallest distance so far (which can lower it) or than their radii
+  // sum (a collision) change the metrics: with many drones, a grid of cells that wide finds them
+  // all without visiting every pair. The minimum of the same distances, in another order, is
+  // the same number.
+  const double reach = std::max(max_radii_sum_, m_.min_inter_agent_distance_m);
+  if (n < kGridDrones || !std::isfinite(reach)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) pair(t_s, positions, i, j);
     }
+    return;
+  }
+  grid_.setCellM(reach);
+  grid_.build(positions);
+  for (std::size_t i = 0; i < n; ++i) {
+    grid_.queryRadius(positions[i], reach, [&](int j) {
+      if (static_cast<std::size_t>(j) > i) pair(t_s, positions, i, static_cast<std::size_t>(j));
+    });
   }
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "swarmplan/common/spatial_grid.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/obstacles.h"
 
@@ -75,8 +76,14 @@ class MetricsAccumulator {
   const std::vector<map::Obstacle>* obstacles_;
   MetricsOptions options_;
   SwarmMetrics m_;
+  /// The pairs of one sample: all of them with few drones, through grid_ with many.
+  void pairs(double t_s, const std::vector<Vec3>& positions);
+  void pair(double t_s, const std::vector<Vec3>& positions, std::size_t i, std::size_t j);
+  static constexpr std::size_t kGridDrones = 48;
   std::vector<Track> tracks_;
   std::vector<char> collided_pair_;
+  double max_radii_sum_ = 0.0;
+  PointGrid grid_;
 };
 
 }  // namespace swarmplan::analysis

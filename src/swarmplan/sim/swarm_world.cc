@@ -8,6 +8,7 @@
 #include "swarmplan/common/check.h"
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/sim/flat_reference.h"
+#include "swarmplan/sim/obstacle_index.h"
 #include "swarmplan/sim/thread_pool.h"
 #include "swarmplan/sim/vehicle_simulator.h"
 
@@ -50,7 +51,8 @@ class RunLoop {
     order_.reserve(n_);
     if (obstacles_ != nullptr) {
       clearance_.assign(n_, 0.0);
-      heavy_metrics_ = n_ * obstacles_->size() >= kHeavyMetricsWork;
+      obstacle_index_.emplace(*obstacles_);
+      heavy_metrics_ = n_ >= kHeavyMetricsDrones;
     }
     pool_.parallelFor(n_, [&](std::size_t i) {
       measureClearance(i);
@@ -80,8 +82,9 @@ class RunLoop {
   }
 
  private:
-  /// Drones x obstacles from which the metrics' obstacle distances alone are worth a batch.
-  static constexpr std::size_t kHeavyMetricsWork = 16384;
+  /// Drones from which the metrics' obstacle distances (a few obstacles each, through the index)
+  /// alone are worth a batch.
+  static constexpr std::size_t kHeavyMetricsDrones = 256;
 
   static int poolThreads(int threads, std::size_t drones) {
     SP_CHECK(threads >= 0, "threads must be >= 0 (0: one per core), got {}", threads);
@@ -204,7 +207,7 @@ class RunLoop {
 
   void measureClearance(std::size_t i) {
     if (obstacles_ != nullptr) {
-      clearance_[i] = map::signedDistance(*obstacles_, vehicles_[i].state().position);
+      clearance_[i] = obstacle_index_->signedDistance(vehicles_[i].state().position);
     }
   }
 
@@ -222,6 +225,7 @@ class RunLoop {
   comm::SimNetwork<MsgPtr>& network_;
   SwarmRecorder* recorder_;
   const std::vector<map::Obstacle>* obstacles_;  // null when there are none
+  std::optional<ObstacleIndex> obstacle_index_;  // over *obstacles_: map::signedDistance, faster
   std::size_t n_;
   double h_;
   ThreadPool pool_;

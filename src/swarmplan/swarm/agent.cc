@@ -59,18 +59,48 @@ HullBall hullBall(const traj::UniformBspline& b, double t_from) {
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
 /// meet the far peers; one that leaves it is checked against them.
+/// With peers left out of the store for being out of range (left_out), leaving the reach fails:
+/// the range rule assumed every new trajectory stays within it (peer_store.h).
 bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, double reach_m,
-                          const std::vector<traj::PeerTrajectory>& far, double separation_m) {
-  if (far.empty()) return false;
+                          const std::vector<traj::PeerTrajectory>& far, double separation_m,
+                          bool left_out) {
+  if (far.empty() && !left_out) return false;
   double max_r = 0.0;
   for (int i = 0; i < own.numControlPoints(); ++i) {
     max_r = std::max(max_r, (own.controlPoint(i) - start).norm());
   }
   if (max_r <= reach_m) return false;
+  if (left_out) return true;
   for (const auto& p : far) {
     if (traj::conflicts(own, p.traj, own.startTime(), separation_m)) return true;
   }
   return false;
+}
+
+/// The store's range rule from the agent's own limits (peer_store.h): on when peers re-publish
+/// their committed trajectories and a delay check fails only on a real conflict (the paper's
+/// "any publication fails" rule watches peers by their end points, not by what they reach).
+swarm::PeerStoreOptions withPeerRange(const AgentOptions& o) {
+  PeerStoreOptions p = o.peers;
+  PeerRangeOptions& r = p.range;
+  if (!r.enabled) return p;
+  if (o.republish_period_s <= 0.0 || o.delay_check.rule != DelayCheckRule::kConflict) {
+    r.enabled = false;
+    return p;
+  }
+  PeerReachInputs in;
+  in.v_max_mps = o.v_max_mps;
+  in.plan_reach_m = 2.0 * o.horizon_m;  // startPlan's reach_m, enforced in finishPlan
+  in.republish_period_s = o.republish_period_s;
+  in.max_window_s = std::max(o.delay_check.window_s,
+                             o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
+  in.plan_budget_s = o.plan_budget_s;
+  in.knot_span_s = o.knot_span_s;
+  r.reach_m = peerReachM(in);
+  // Conflicts are judged at separation_m, collisions at the radii sum plus brake_margin_m, the
+  // brake's clearance is enough at separation_m + 0.1: beyond all of them, with a margin.
+  r.margin_m = std::max(o.separation_m, 2.0 * o.radius_m + o.brake_margin_m) + 0.2;
+  return p;
 }
 
 }  // namespace
@@ -84,7 +114,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       delay_check_(options_.delay_check, options_.v_max_mps, options_.separation_m),
       planner_(planner),
       compute_time_(std::move(compute_time)),
-      peers_(options_.id, options_.peers),
+      peers_(options_.id, withPeerRange(options_)),
       latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
@@ -124,6 +154,7 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   StepStart start;
   std::vector<TrajectoryMsg>& out = start.publish;
   peers_.expire(now);
+  peers_.observeOwn(committed_, now);  // peers in range: this drone's reach now
   for (const auto& msg : inbox) onMessage(msg, now);
   if (watch_peers_ && options_.peer_brake && delay_check_.active() && now >= next_peer_watch_s_) {
     watchPeers(now);
@@ -348,6 +379,13 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   const InsertResult inserted = peers_.accept(msg, now);
   if (inserted.plausible) measureLatency(msg, now);
   if (!inserted.accepted()) return;  // rejected and counted
+  // Out of range (peer_store.h): it cannot come near what this drone flies before it hears from
+  // the peer again, so it fails no check and calls for no replan; the watch runs as for any
+  // executed trajectory received (and finds nothing of it).
+  if (inserted.out_of_range) {
+    if (msg.isCommitted()) watch_peers_ = true;
+    return;
+  }
   // A re-publication of the committed trajectory already stored carries nothing new: it was in
   // the store when the pending plan started (then the CHECK saw it) or arrived during the watch
   // (then it was checked on arrival); and it already called for any replan it warrants.
@@ -358,20 +396,27 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   const UniformBspline peer = msg.toBspline();
   const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
   // Alg. 3: a watched peer's trajectory received during the window fails the check; a brake
-  // that conflicts fails it whatever the danger set (the brake was not delay-checked).
-  if (watching && (msg.kind == TrajectoryMsg::Kind::kBrake
-                       ? delay_check_.brakeFails(pending_, peer, now)
-                       : delay_check_.fails(pending_, peer, now))) {
+  // that conflicts fails it whatever the danger set (the brake was not delay-checked). Under
+  // the conflict rule a peer whose control-point box stays clear of the pending one's by the
+  // swept distance can fail neither (boxesApart: the same verdict, without sampling).
+  const bool clear_of_pending =
+      watching && delay_check_.options().rule == DelayCheckRule::kConflict &&
+      boxesApart(pending_, peer, now,
+                 options_.separation_m + options_.v_max_mps * delay_check_.windowS());
+  if (watching && !clear_of_pending &&
+      (msg.kind == TrajectoryMsg::Kind::kBrake ? delay_check_.brakeFails(pending_, peer, now)
+                                               : delay_check_.fails(pending_, peer, now))) {
     dc_conflict_ = true;
   }
   if (msg.isCommitted()) watch_peers_ = true;  // watchPeers() looks at it this step
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
-  if (phase_ != AgentPhase::kDone &&
-      traj::conflicts(committed_, peer, now, options_.separation_m)) {
+  const bool may_conflict =
+      !boxesApart(committed_, peer, now, options_.separation_m) &&
+      traj::conflicts(committed_, peer, now, options_.separation_m);
+  if (phase_ != AgentPhase::kDone && may_conflict) {
     next_replan_s_ = std::min(next_replan_s_, now);
   }
-  if (phase_ == AgentPhase::kDone &&
-      traj::conflicts(committed_, peer, now, options_.separation_m)) {
+  if (phase_ == AgentPhase::kDone && may_conflict) {
     phase_ = AgentPhase::kIdle;
     replan_requested_ = true;  // else step() would return to kDone before the replan starts
     next_replan_s_ = now;
@@ -463,7 +508,7 @@ void Agent::finishPlan(planner::PlanResult result) {
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
     countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
   } else if (conflictsBeyondReach(result.trajectory, started.start, started.reach_m, started.far,
-                                  options_.separation_m)) {
+                                  options_.separation_m, peers_.leftOutAny())) {
     countPlanFailure("leaves reach into a far peer",
                      "the trajectory left the planning neighbourhood into a far peer's path");
   } else {
