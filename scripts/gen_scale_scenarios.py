@@ -7,7 +7,12 @@ proportional to N and N = 10 gives the paper's 40 x 30 m. Obstacles: the paper's
 west side, goals at x = +12 on the east side, mirrored in y within groups of 5 neighbours (as the
 paper mirrors its 3 drones), so each group's paths cross in the middle of the forest.
 
-Usage: scripts/gen_scale_scenarios.py [N ...]   (default: 10 32 64 100)
+Network: 50 ms delay and a radio range of RANGE_M (network.range_m): above the smallest range
+the peers-in-range rule needs at these limits (docs/design.md, "10 to 1000 drones"; every run's
+summary gives it as peers_in_range.min_radio_range_m, 72.3 m with the defaults), so the range
+loses no message a drone would keep, and each drone's links are those to its neighbours.
+
+Usage: scripts/gen_scale_scenarios.py [N ...]   (default: 10 32 64 100 1000)
 """
 import sys
 
@@ -15,6 +20,7 @@ SPACING_M = 3.0
 GROUP = 5
 HALF_X = 20.0
 START_X, GOAL_X = -12.0, 12.0
+RANGE_M = 75.0
 
 
 def scenario(n):
@@ -61,6 +67,7 @@ def scenario(n):
     lines += [
         "network:",
         "  delay_ms: 50",
+        f"  range_m: {RANGE_M:g}",
         "planner:",
         "  mode: cdd",
         "simulation:",
@@ -71,7 +78,7 @@ def scenario(n):
 
 
 def main():
-    counts = [int(a) for a in sys.argv[1:]] or [10, 32, 64, 100]
+    counts = [int(a) for a in sys.argv[1:]] or [10, 32, 64, 100, 1000]
     for n in counts:
         path = f"configs/scenarios/scale_{n}.yaml"
         with open(path, "w") as f:

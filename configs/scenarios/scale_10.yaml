@@ -34,6 +34,7 @@ agents:
   - {start: [-12, 13.5, 1.0], goal: [12, 1.5, 1.0]}
 network:
   delay_ms: 50
+  range_m: 75
 planner:
   mode: cdd
 simulation:

@@ -124,6 +124,7 @@ agents:
   - {start: [-12, 148.5, 1.0], goal: [12, 136.5, 1.0]}
 network:
   delay_ms: 50
+  range_m: 75
 planner:
   mode: cdd
 simulation:

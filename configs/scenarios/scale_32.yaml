@@ -56,6 +56,7 @@ agents:
   - {start: [-12, 46.5, 1.0], goal: [12, 43.5, 1.0]}
 network:
   delay_ms: 50
+  range_m: 75
 planner:
   mode: cdd
 simulation:

@@ -88,6 +88,7 @@ agents:
   - {start: [-12, 94.5, 1.0], goal: [12, 85.5, 1.0]}
 network:
   delay_ms: 50
+  range_m: 75
 planner:
   mode: cdd
 simulation:

@@ -11,6 +11,11 @@
 //   before `now` in that order, nextDeliveryTime() drives an event loop.
 // - A sender's send times must not decrease; together with FIFO this keeps every delay within
 //   maxPossibleDelayS().
+// - Radio range (SimNetworkOptions::range_m, default unlimited): a copy is sent only to agents
+//   within range_m of the sender at the send time (positions from setPositions(), found through
+//   a grid, common/spatial_grid.h); the others get nothing and their links are never created,
+//   so with many agents each one's links are those to its neighbours. A copy out of range draws
+//   nothing from any link stream: the links in range see what they would see without a range.
 // Payloads are copied once per recipient: use a shared_ptr<const T> payload for large messages.
 #pragma once
 
@@ -20,12 +25,14 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "swarmplan/comm/link_model.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/common/rng.h"
+#include "swarmplan/common/spatial_grid.h"
 #include "swarmplan/common/types.h"
 
 namespace swarmplan::comm {
@@ -34,6 +41,9 @@ struct SimNetworkOptions {
   LinkModel default_link;     // used by every link without an override
   std::uint64_t seed = 1;     // root of all link streams
   bool fifo_per_link = true;  // never reorder copies on one link
+  /// Radio range: copies reach only agents this close to the sender when sent (metres, centre
+  /// to centre); infinity: every agent. A finite range needs setPositions() before each send.
+  double range_m = std::numeric_limits<double>::infinity();
 };
 
 /// One message copy on its way from `from` to `to`.
@@ -62,6 +72,7 @@ struct NetworkStats {
   std::uint64_t delivered = 0;
   std::uint64_t dropped = 0;
   double max_delay_s = 0.0;
+  std::uint64_t out_of_range = 0;  // copies not sent: the receiver was beyond the radio range
 };
 
 template <class Payload>
@@ -69,8 +80,21 @@ class SimNetwork {
  public:
   using DeliveryT = Delivery<Payload>;
 
-  explicit SimNetwork(const SimNetworkOptions& options = {}) : options_(options) {
+  explicit SimNetwork(const SimNetworkOptions& options = {})
+      : options_(options), grid_(limitedRange() ? options.range_m : 1.0) {
     options_.default_link.validate();
+    SP_CHECK(options_.range_m > 0.0, "radio range {} m must be > 0", options_.range_m);
+  }
+
+  /// True when the radio range is finite.
+  [[nodiscard]] bool limitedRange() const { return std::isfinite(options_.range_m); }
+  /// Every registered agent's position now (positions[k] is that of agents()[k]), for the radio
+  /// range. Sends until the next call use them.
+  void setPositions(std::span<const Vec3> positions) {
+    SP_CHECK(positions.size() == agents_.size(), "{} positions for {} agents", positions.size(),
+             agents_.size());
+    positions_.assign(positions.begin(), positions.end());
+    grid_dirty_ = true;
   }
 
   [[nodiscard]] const SimNetworkOptions& options() const { return options_; }
@@ -81,6 +105,7 @@ class SimNetwork {
     SP_CHECK(!hasAgent(id), "agent {} is already registered", id);
     agents_.insert(std::upper_bound(agents_.begin(), agents_.end(), id), id);
     inboxes_.emplace(id, Inbox{});
+    positions_.clear();  // setPositions() again: one position per agent
   }
   [[nodiscard]] bool hasAgent(AgentId id) const {
     return std::binary_search(agents_.begin(), agents_.end(), id);
@@ -118,6 +143,21 @@ class SimNetwork {
     checkSend(from, t_send_s);
     ++stats_.messages;
     std::size_t queued = 0;
+    if (limitedRange()) {
+      // The agents in range, in ascending id order as without a range.
+      const std::size_t k_from = indexOf(from);
+      buildGrid();
+      in_range_.clear();
+      grid_.queryRadius(positions_[k_from], options_.range_m, [&](int k) {
+        if (inRange(k_from, static_cast<std::size_t>(k))) in_range_.push_back(k);
+      });
+      std::sort(in_range_.begin(), in_range_.end());
+      stats_.out_of_range += agents_.size() - 1 - in_range_.size();
+      for (const int k : in_range_) {
+        if (transmit(from, agents_[static_cast<std::size_t>(k)], t_send_s, payload)) ++queued;
+      }
+      return queued;
+    }
     for (const AgentId to : agents_) {
       if (to != from && transmit(from, to, t_send_s, payload)) ++queued;
     }
@@ -129,6 +169,10 @@ class SimNetwork {
     SP_CHECK(hasAgent(to), "receiver {} is not registered", to);
     SP_CHECK(from != to, "agent {} cannot send to itself", from);
     ++stats_.messages;
+    if (limitedRange() && !inRange(indexOf(from), indexOf(to))) {
+      ++stats_.out_of_range;
+      return false;
+    }
     return transmit(from, to, t_send_s, payload);
   }
 
@@ -191,6 +235,23 @@ class SimNetwork {
     TimeS last_delivery_s = -std::numeric_limits<double>::infinity();
     LinkStats stats;
   };
+
+  [[nodiscard]] std::size_t indexOf(AgentId id) const {
+    return static_cast<std::size_t>(std::lower_bound(agents_.begin(), agents_.end(), id) -
+                                    agents_.begin());
+  }
+  /// Receiver k within range of sender k_from (and not the sender itself).
+  [[nodiscard]] bool inRange(std::size_t k_from, std::size_t k) const {
+    SP_CHECK(positions_.size() == agents_.size(), "a radio range needs setPositions() first");
+    return k != k_from &&
+           (positions_[k] - positions_[k_from]).squaredNorm() <= options_.range_m * options_.range_m;
+  }
+  void buildGrid() {
+    SP_CHECK(positions_.size() == agents_.size(), "a radio range needs setPositions() first");
+    if (!grid_dirty_) return;
+    grid_.build(positions_);
+    grid_dirty_ = false;
+  }
 
   void checkSend(AgentId from, TimeS t_send_s) {
     SP_CHECK(hasAgent(from), "sender {} is not registered", from);
@@ -268,6 +329,10 @@ class SimNetwork {
   std::map<AgentId, TimeS> last_send_s_;
   std::uint64_t next_sequence_ = 0;
   NetworkStats stats_;
+  std::vector<Vec3> positions_;  // by index in agents_ (radio range)
+  PointGrid grid_;               // over positions_, cells of range_m
+  bool grid_dirty_ = true;
+  std::vector<int> in_range_;  // scratch of send()
 };
 
 }  // namespace swarmplan::comm

@@ -60,6 +60,10 @@ struct NetworkSpec {
   JitterKind jitter = JitterKind::kUniform;
   double loss_probability = 0.0;  ///< each delivery dropped with this probability, [0, 1)
   std::uint64_t seed = 7;
+  /// Radio range (network.range_m): a message reaches only drones this close to the sender when
+  /// sent; unset: every drone. docs/design.md, "10 to 1000 drones", gives the smallest range
+  /// that keeps the planning safe.
+  std::optional<double> range_m;
 };
 
 using swarm::DelayCheckRule;

@@ -170,6 +170,7 @@ NetworkSpec readNetwork(YamlReader r) {
   s.jitter = r.getEnum("jitter", s.jitter);
   s.loss_probability = r.getDouble("loss_probability", s.loss_probability, 0.0, 0.99);
   s.seed = r.getSeed("seed", s.seed);
+  s.range_m = r.getOptionalDouble("range_m", 0.1, 1e7);
   r.finish();
   return s;
 }

@@ -157,6 +157,7 @@ comm::SimNetworkOptions networkOptions(const config::Scenario& s) {
   comm::SimNetworkOptions net;
   net.seed = s.network.seed ^ (s.simulation.seed * 0x9E3779B97F4A7C15ULL);
   net.default_link = setup::linkModel(s.network);
+  if (s.network.range_m) net.range_m = *s.network.range_m;
   return net;
 }
 
@@ -221,6 +222,15 @@ nlohmann::json agentCounters(const swarm::Agent& agent, const sim::SwarmRunResul
   nlohmann::json j = setup::toJson(agent.stats());
   j["messages_rejected"] = agent.peers().rejected();
   j["rejected_messages_by_reason"] = agent.peers().rejectedByReason();
+  j["peers_in_range"] = {{"messages_out_of_range", agent.peers().outOfRangeMessages()},
+                         {"entries_pruned", agent.peers().prunedEntries()},
+                         {"max_peers_stored", agent.peers().maxPeersStored()},
+                         {"max_own_extent_m", agent.peers().maxOwnExtentM()}};
+  if (const auto& range = agent.peers().options().range; range.enabled) {
+    j["peers_in_range"]["reach_m"] = range.reach_m;
+    j["peers_in_range"]["own_extent_bound_m"] = swarm::ownExtentBoundM(range.inputs);
+    j["peers_in_range"]["min_radio_range_m"] = swarm::minRadioRangeM(range.inputs, range.margin_m + agent.options().radius_m);
+  }
   j["jerk_integral_m2ps5"] = r.jerk_integral_m2ps5[i];
   j["max_tracking_error_m"] = r.max_tracking_error_m[i];
   return j;
@@ -266,7 +276,9 @@ nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, con
   summary["network"] = {{"messages", f.result.network.messages},
                         {"copies_delivered", f.result.network.delivered},
                         {"copies_dropped", f.result.network.dropped},
+                        {"copies_out_of_range", f.result.network.out_of_range},
                         {"max_delay_ms", f.result.network.max_delay_s * 1e3}};
+  if (s.network.range_m) summary["network"]["range_m"] = *s.network.range_m;
   summary["metrics_rate_hz"] = s.simulation.control_rate_hz;
   summary["inbound"] = inboundSummary(members);
   summary["perception"] = perceptionSummary(s, rs.sensing, rs.maps.esdf->grid());

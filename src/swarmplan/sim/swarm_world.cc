@@ -73,6 +73,11 @@ class RunLoop {
 
   /// One control period from t: sensing, the agents' steps and the network, the vehicles.
   void period(double t) {
+    if (network_.limitedRange()) {  // the radio range: who hears whom at t
+      positions_.resize(n_);
+      for (std::size_t i = 0; i < n_; ++i) positions_[i] = vehicles_[i].state().position;
+      network_.setPositions(positions_);
+    }
     sense(t);
     if (t + network_.minPossibleDelayS() > t) {
       stepDelayed(t);
@@ -237,6 +242,7 @@ class RunLoop {
   std::vector<double> clearance_;
   bool heavy_metrics_ = false;
   std::vector<std::size_t> sensing_;
+  std::vector<Vec3> positions_;  // the vehicles' at the start of the period (radio range)
   std::vector<std::size_t> order_;
   std::vector<int> weights_;
   std::vector<std::vector<traj::TrajectoryMsg>> inboxes_, outboxes_;

@@ -59,8 +59,8 @@ HullBall hullBall(const traj::UniformBspline& b, double t_from) {
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
 /// meet the far peers; one that leaves it is checked against them.
-/// With peers left out of the store for being out of range (left_out), leaving the reach fails:
-/// the range rule assumed every new trajectory stays within it (peer_store.h).
+/// Under the range rule (left_out: peers out of range may be unknown), leaving the reach fails:
+/// the rule assumes every new trajectory stays within it (peer_store.h).
 bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, double reach_m,
                           const std::vector<traj::PeerTrajectory>& far, double separation_m,
                           bool left_out) {
@@ -96,10 +96,13 @@ swarm::PeerStoreOptions withPeerRange(const AgentOptions& o) {
                              o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
   in.plan_budget_s = o.plan_budget_s;
   in.knot_span_s = o.knot_span_s;
-  r.reach_m = peerReachM(in);
+  r.inputs = in;
+  if (r.reach_m <= 0.0) r.reach_m = peerReachM(in);  // > 0: set by the caller (tests)
   // Conflicts are judged at separation_m, collisions at the radii sum plus brake_margin_m, the
   // brake's clearance is enough at separation_m + 0.1: beyond all of them, with a margin.
-  r.margin_m = std::max(o.separation_m, 2.0 * o.radius_m + o.brake_margin_m) + 0.2;
+  if (r.margin_m <= 0.0) {
+    r.margin_m = std::max(o.separation_m, o.radius_m + o.brake_margin_m) + 0.2;
+  }
   return p;
 }
 
@@ -508,7 +511,7 @@ void Agent::finishPlan(planner::PlanResult result) {
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
     countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
   } else if (conflictsBeyondReach(result.trajectory, started.start, started.reach_m, started.far,
-                                  options_.separation_m, peers_.leftOutAny())) {
+                                  options_.separation_m, peers_.rangeRule())) {
     countPlanFailure("leaves reach into a far peer",
                      "the trajectory left the planning neighbourhood into a far peer's path");
   } else {

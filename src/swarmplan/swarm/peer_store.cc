@@ -124,11 +124,24 @@ double peerReachM(const PeerReachInputs& in) {
   return in.plan_reach_m + in.speed_factor * in.v_max_mps * (peerHearingGapS(in) + lead_s);
 }
 
+double ownExtentBoundM(const PeerReachInputs& in) {
+  const double lead_s = in.plan_budget_s + in.max_window_s + in.knot_span_s;
+  return 2.0 * in.plan_reach_m + in.speed_factor * in.v_max_mps * lead_s + 1.0;
+}
+
+double minRadioRangeM(const PeerReachInputs& in, double margin_m, double tracking_error_m) {
+  const double extent = ownExtentBoundM(in);
+  return std::max(peerReachM(in), extent) + extent + margin_m +
+         2.0 * in.speed_factor * in.v_max_mps * in.max_window_s + 2.0 * tracking_error_m;
+}
+
 PeerStore::PeerStore(int own_id, PeerStoreOptions options)
     : own_id_(own_id), options_(std::move(options)), cheap_check_(options_.check) {
   cheap_check_.v_max_mps = 0.0;  // checkMessage without the dynamics check
   cheap_check_.a_max_mps2 = 0.0;
-  if (!std::isfinite(options_.range.reach_m)) options_.range.enabled = false;
+  if (!(options_.range.reach_m > 0.0) || !std::isfinite(options_.range.reach_m)) {
+    options_.range.enabled = false;  // no reach derived (a bare store) or none bounded
+  }
 }
 
 InsertResult PeerStore::reject(MessageVerdict verdict, bool plausible) {
@@ -180,6 +193,7 @@ InsertResult PeerStore::accept(const traj::TrajectoryMsg& msg, TimeS now) {
   }
   ++accepted_;
   if (r.unchanged) ++unchanged_;
+  max_peers_stored_ = std::max(max_peers_stored_, peers_.size());
   return r;
 }
 
@@ -247,6 +261,11 @@ void PeerStore::observeOwn(const traj::UniformBspline& committed, TimeS now) {
   if (!options_.range.enabled || committed.empty()) return;
   reach_centre_ = committed.position(now);
   boxFrom(committed, now, &own_lo_, &own_hi_);
+  double u = 0.0;
+  for (int i = committed.locate(now, &u); i < committed.numControlPoints(); ++i) {
+    max_own_extent_m_ =
+        std::max(max_own_extent_m_, (committed.controlPoint(i) - reach_centre_).norm());
+  }
   has_reach_ = true;
   if (now >= next_prune_s_) {
     next_prune_s_ = now + options_.range.prune_period_s;

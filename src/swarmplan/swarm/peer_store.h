@@ -30,21 +30,6 @@
 
 namespace swarmplan::swarm {
 
-/// The range rule of the store.
-struct PeerRangeOptions {
-  /// On by default: the Agent derives reach_m and margin_m from its own limits (and turns the
-  /// rule off where its assumptions do not hold). A bare PeerStore applies it only once
-  /// observeOwn() was called.
-  bool enabled = true;
-  /// Radius around the drone's reference position now that holds every trajectory it may commit
-  /// before it next hears from a peer (peerReachM()).
-  double reach_m = 0.0;
-  /// A peer trajectory whose control points all stay farther than this plus the peer's radius
-  /// from the reach is out of range: the separation (or collision distance) plus a margin.
-  double margin_m = 0.0;
-  double prune_period_s = 0.25;  ///< stored entries are re-judged this often
-};
-
 /// What the reach of a drone follows from (docs/design.md, "peers in range").
 struct PeerReachInputs {
   double v_max_mps = 2.0;
@@ -63,12 +48,39 @@ struct PeerReachInputs {
   double knot_span_s = 0.15;
   double step_s = 0.1;  ///< the longest time between two steps of the agent (a plan runs in one)
 };
+/// The range rule of the store.
+struct PeerRangeOptions {
+  /// On by default: the Agent derives reach_m and margin_m from its own limits (and turns the
+  /// rule off where its assumptions do not hold). A bare PeerStore applies it only once
+  /// observeOwn() was called.
+  bool enabled = true;
+  /// Radius around the drone's reference position now that holds every trajectory it may commit
+  /// before it next hears from a peer (peerReachM(); 0: the Agent derives it).
+  double reach_m = 0.0;
+  /// A peer trajectory whose control points all stay farther than this plus the peer's radius
+  /// from the reach is out of range: the separation (or collision distance) plus a margin (0: the
+  /// Agent derives it).
+  double margin_m = 0.0;
+  double prune_period_s = 0.25;  ///< stored entries are re-judged this often
+  PeerReachInputs inputs;        ///< what reach_m was derived from (for minRadioRangeM)
+};
+
 /// The longest time between two messages of one peer's committed trajectory arriving:
 /// republish period + δ_DC (a delay check that was running) + δ_DC (delivery spread) + a step.
 double peerHearingGapS(const PeerReachInputs& in);
 /// reach_m of the range rule: plan_reach + speed_factor · v_max · (hearing gap + the lead of
 /// point A). Infinite when peers do not re-publish (republish_period_s <= 0).
 double peerReachM(const PeerReachInputs& in);
+/// How far the control points shaping a drone's committed trajectory from now on may lie from
+/// its reference position now: two plan reaches (the position and the points after the last
+/// point A are each within one of A) plus the lead of A at speed_factor · v_max, plus 1 m for
+/// the control points around now (the polygon runs within about a knot's travel of the curve).
+double ownExtentBoundM(const PeerReachInputs& in);
+/// The smallest radio range (network.range_m) under which no message the range rule would keep
+/// is lost to the range: any kept message's sender is within max(reach, extent) + extent +
+/// margin of the receiver's reference when received; the delivery (at most δ_DC) moves both by
+/// speed_factor · v_max · δ_DC, and each vehicle is within tracking_error_m of its reference.
+double minRadioRangeM(const PeerReachInputs& in, double margin_m, double tracking_error_m = 0.1);
 
 struct PeerStoreOptions {
   MessageCheckOptions check;  ///< the validator (message_check.h)
@@ -115,12 +127,19 @@ class PeerStore {
   /// observeOwn() or with the rule off).
   [[nodiscard]] bool outOfRange(const std::vector<Vec3>& control_points, TimeS start_s, double dt_s,
                                 double radius_m, TimeS now) const;
-  /// True once a trajectory was left out for being out of range (from then on a new trajectory of
-  /// this drone must stay within plan_reach of its point A: the rule assumed it does).
-  [[nodiscard]] bool leftOutAny() const { return out_of_range_msgs_ > 0 || pruned_ > 0; }
+  /// True when the range rule is on: then every new trajectory of this drone must stay within
+  /// plan_reach of its point A (the rule, and a radio range chosen by it, assume it does).
+  [[nodiscard]] bool rangeRule() const { return options_.range.enabled; }
   /// Messages accepted but not stored for being out of range; entries pruned.
   [[nodiscard]] std::int64_t outOfRangeMessages() const { return out_of_range_msgs_; }
   [[nodiscard]] std::int64_t prunedEntries() const { return pruned_; }
+  /// Most peers with a stored trajectory at once (seen at observeOwn() and insertion).
+  [[nodiscard]] std::size_t maxPeersStored() const { return max_peers_stored_; }
+  [[nodiscard]] std::size_t peersStored() const { return peers_.size(); }
+  /// Largest distance seen (observeOwn) from the drone's reference position to a control point
+  /// shaping its committed trajectory from then on: the extent the radio range rule assumes
+  /// bounded by ownExtentBoundM().
+  [[nodiscard]] double maxOwnExtentM() const { return max_own_extent_m_; }
 
   /// Every stored trajectory (committed and new) of every peer, for planning and checks.
   [[nodiscard]] std::vector<traj::PeerTrajectory> trajectories() const;
@@ -162,6 +181,8 @@ class PeerStore {
   TimeS next_prune_s_ = -1e300;
   std::int64_t out_of_range_msgs_ = 0;
   std::int64_t pruned_ = 0;
+  std::size_t max_peers_stored_ = 0;
+  double max_own_extent_m_ = 0.0;
 };
 
 /// True when a and b stay at least `distance` apart from t_from on, for sure: the boxes of the
