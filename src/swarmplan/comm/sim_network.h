@@ -105,6 +105,7 @@ class SimNetwork {
     SP_CHECK(!hasAgent(id), "agent {} is already registered", id);
     agents_.insert(std::upper_bound(agents_.begin(), agents_.end(), id), id);
     inboxes_.emplace(id, Inbox{});
+    received_.emplace(id, Received{});
     positions_.clear();  // setPositions() again: one position per agent
   }
   [[nodiscard]] bool hasAgent(AgentId id) const {
@@ -184,7 +185,9 @@ class SimNetwork {
               [](const DeliveryT& a, const DeliveryT& b) { return Later{}(b, a); });
     return out;
   }
-  /// The copies due at or before now_s addressed to `to`, in the same order.
+  /// The copies due at or before now_s addressed to `to`, in the same order. Calls for different
+  /// receivers may run at the same time while nothing is sent (each touches only that
+  /// receiver's queue, links and counters).
   std::vector<DeliveryT> popDueFor(AgentId to, TimeS now_s) {
     std::vector<DeliveryT> out;
     drain(inbox(to), now_s, out);
@@ -213,7 +216,15 @@ class SimNetwork {
     return n;
   }
 
-  [[nodiscard]] const NetworkStats& stats() const { return stats_; }
+  /// Network-wide counters (the delivered ones summed over the receivers).
+  [[nodiscard]] NetworkStats stats() const {
+    NetworkStats s = stats_;
+    for (const auto& [id, r] : received_) {
+      s.delivered += r.delivered;
+      s.max_delay_s = std::max(s.max_delay_s, r.max_delay_s);
+    }
+    return s;
+  }
   /// Counters of link from -> to (all zero if it was never used).
   [[nodiscard]] LinkStats linkStats(AgentId from, AgentId to) const {
     const auto it = links_.find({from, to});
@@ -305,8 +316,9 @@ class SimNetwork {
       LinkStats& ls = links_.at({d.from, d.to}).stats;
       ++ls.delivered;
       ls.max_delay_s = std::max(ls.max_delay_s, delay);
-      ++stats_.delivered;
-      stats_.max_delay_s = std::max(stats_.max_delay_s, delay);
+      Received& r = received_.at(d.to);
+      ++r.delivered;
+      r.max_delay_s = std::max(r.max_delay_s, delay);
     }
   }
 
@@ -324,6 +336,11 @@ class SimNetwork {
   SimNetworkOptions options_;
   std::vector<AgentId> agents_;
   std::map<AgentId, Inbox> inboxes_;
+  struct Received {  // delivery counters per receiver (popDueFor of several receivers at once)
+    std::uint64_t delivered = 0;
+    double max_delay_s = 0.0;
+  };
+  std::map<AgentId, Received> received_;
   std::map<std::pair<AgentId, AgentId>, LinkModel> overrides_;
   std::map<std::pair<AgentId, AgentId>, LinkState> links_;
   std::map<AgentId, TimeS> last_send_s_;

@@ -164,6 +164,8 @@ comm::SimNetworkOptions networkOptions(const config::Scenario& s) {
 sim::SwarmWorldOptions worldOptions(const config::Scenario& s, const RunOptions& options) {
   sim::SwarmWorldOptions wopt;
   wopt.threads = options.threads;
+  // Recorded plan requests are collected in (time, drone) order per period: one period at a time.
+  wopt.window_periods = options.plan_requests == nullptr;
   wopt.control_rate_hz = s.simulation.control_rate_hz;
   wopt.log_rate_hz = s.simulation.log_rate_hz;
   wopt.time_limit_s = s.simulation.time_limit_s;

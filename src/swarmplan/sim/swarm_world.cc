@@ -64,6 +64,68 @@ class RunLoop {
   }
 
   [[nodiscard]] int threads() const { return pool_.threads(); }
+  [[nodiscard]] ThreadPool& pool() { return pool_; }
+  [[nodiscard]] std::size_t size() const { return n_; }
+
+  // --- Windows of periods (docs/design.md, "Parallel simulation") ---
+  /// Starts a window at period k0 of at most `periods` periods: the drones' states now are its
+  /// slot 0.
+  void beginWindow(std::int64_t k0, std::int64_t periods) {
+    k0_ = k0;
+    const auto slots = static_cast<std::size_t>(periods) + 1;
+    if (wpos_.size() < slots) {
+      wpos_.resize(slots, std::vector<Vec3>(n_));
+      wvel_.resize(slots, std::vector<Vec3>(n_));
+      wclear_.resize(slots, std::vector<double>(clearance_.size()));
+      wout_.resize(slots, std::vector<std::vector<traj::TrajectoryMsg>>(n_));
+    }
+    at_.assign(n_, k0);
+    for (std::size_t i = 0; i < n_; ++i) record(i, 0);
+  }
+  /// Drone i's periods [its current one, to): sensing, receiving, its agent's step, its vehicle,
+  /// each period's messages kept for publish(). Touches only drone i (and its network queue).
+  void advance(std::size_t i, std::int64_t to) {
+    for (std::int64_t p = at_[i]; p < to; ++p) {
+      const double t = static_cast<double>(p) * h_;
+      senseOne(i, t);
+      std::vector<traj::TrajectoryMsg>& inbox = inboxes_[i];
+      inbox.clear();
+      for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
+      wout_[slot(p)][i] = members_[i].agent->step(t, inbox);
+      fly(i, t);
+      record(i, slot(p) + 1);
+      at_[i] = p + 1;
+    }
+  }
+  /// Advances drone i until its state is within `tolerance_m` of `goal` or period `to`; returns
+  /// the period at whose start it first was (nullopt: not by `to`).
+  std::optional<std::int64_t> advanceUntilAt(std::size_t i, const Vec3& goal, double tolerance_m,
+                                             std::int64_t to) {
+    for (;;) {
+      if ((wpos_[slot(at_[i])][i] - goal).norm() <= tolerance_m) return at_[i];
+      if (at_[i] >= to) return std::nullopt;
+      advance(i, at_[i] + 1);
+    }
+  }
+  [[nodiscard]] const std::vector<Vec3>& windowPositions(std::int64_t k) const {
+    return wpos_[slot(k)];
+  }
+  [[nodiscard]] const std::vector<Vec3>& windowVelocities(std::int64_t k) const {
+    return wvel_[slot(k)];
+  }
+  [[nodiscard]] const std::vector<double>& windowClearance(std::int64_t k) const {
+    return wclear_[slot(k)];
+  }
+  /// Period k's messages into the network and the recorder, in drone order, as the sequential
+  /// loop sends them (the radio range from the states at k).
+  void publishWindow(std::int64_t k) {
+    const double t = static_cast<double>(k) * h_;
+    if (network_.limitedRange()) network_.setPositions(wpos_[slot(k)]);
+    for (std::size_t i = 0; i < n_; ++i) {
+      publish(i, t, wout_[slot(k)][i]);
+      if (recorder_ != nullptr) recorder_->onStepped(i, t);
+    }
+  }
   [[nodiscard]] const QuadState& state(std::size_t i) const { return vehicles_[i].state(); }
   std::vector<double>& jerkIntegral() { return jerk_integral_; }
   std::vector<double>& maxTrackingError() { return max_tracking_error_; }
@@ -117,6 +179,26 @@ class RunLoop {
         members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
       }
     });
+  }
+
+  [[nodiscard]] std::size_t slot(std::int64_t k) const { return static_cast<std::size_t>(k - k0_); }
+  void record(std::size_t i, std::size_t slot) {
+    wpos_[slot][i] = vehicles_[i].state().position;
+    wvel_[slot][i] = vehicles_[i].state().velocity;
+    if (!clearance_.empty()) wclear_[slot][i] = clearance_[i];
+  }
+  /// sense() for one drone.
+  void senseOne(std::size_t i, double t) {
+    OnboardSensor* sensor = members_[i].sensor.get();
+    if (sensor == nullptr ||
+        t + 0.5 * h_ < static_cast<double>(frames_[i] + 1) * sensor->periodS()) {
+      return;
+    }
+    sensor->sense(t, vehicles_[i].state());
+    ++frames_[i];
+    if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
+      members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+    }
   }
 
   /// Nothing sent at t is due at t: the drones step independently (each copies its messages
@@ -248,7 +330,71 @@ class RunLoop {
   std::vector<std::vector<traj::TrajectoryMsg>> inboxes_, outboxes_;
   std::vector<std::vector<comm::Delivery<MsgPtr>>> due_;
   std::vector<std::optional<planner::PlanRequest>> plans_;
+  // Windows: states at each period of the window ([slot][drone]), messages of each period, and
+  // the period each drone is at.
+  std::int64_t k0_ = 0;
+  std::vector<std::vector<Vec3>> wpos_, wvel_;
+  std::vector<std::vector<double>> wclear_;
+  std::vector<std::vector<std::vector<traj::TrajectoryMsg>>> wout_;
+  std::vector<std::int64_t> at_;
 };
+
+/// The run in windows of `window` periods; returns the period it stopped at (as the sequential
+/// loop: all drones home, or max_steps).
+std::int64_t runWindows(RunLoop& loop, analysis::MetricsAccumulator& metrics,
+                        SwarmRecorder* recorder, const std::function<void(double)>& progress,
+                        std::int64_t window, std::int64_t max_steps, std::int64_t log_every,
+                        const std::vector<Vec3>& goals, double goal_tolerance_m,
+                        double control_rate_hz) {
+  const std::size_t n = loop.size();
+  const double h = 1.0 / control_rate_hz;
+  analysis::StateSample sample;
+  std::vector<std::size_t> away;  // drones not home before the window
+  std::vector<std::optional<std::int64_t>> home(n);
+  for (std::int64_t k = 0;;) {
+    const std::int64_t k0 = k;
+    const std::int64_t k_end = std::min(k0 + window, max_steps);
+    loop.beginWindow(k0, k_end - k0);
+    // Which period ends the run, if one in the window does: the one at which the last drone not
+    // yet home is home (the metrics' test on the same states). Those drones run first, each
+    // until it is home; then every drone runs to the end found.
+    away.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!metrics.current().agents[i].reached_goal) away.push_back(i);
+    }
+    loop.pool().parallelFor(away.size(), [&](std::size_t j) {
+      const std::size_t i = away[j];
+      home[i] = loop.advanceUntilAt(i, goals[i], goal_tolerance_m, k_end);
+    });
+    std::int64_t k_last = k0;
+    bool all_home = true;
+    for (const std::size_t i : away) {
+      if (!home[i]) all_home = false;
+      if (home[i]) k_last = std::max(k_last, *home[i]);
+    }
+    if (!all_home) k_last = k_end;
+    loop.pool().parallelFor(n, [&](std::size_t i) { loop.advance(i, k_last); });
+    // The periods in order, as the sequential loop sees them.
+    for (k = k0;; ++k) {
+      const double t = static_cast<double>(k) * h;
+      sample.t_s = t;
+      sample.positions = loop.windowPositions(k);
+      sample.velocities = loop.windowVelocities(k);
+      if (k == k_last && !all_home && k_last < max_steps) break;  // the next window starts here
+      metrics.add(t, sample.positions, sample.velocities, loop.windowClearance(k));
+      if (recorder != nullptr && k % log_every == 0) recorder->onState(sample);
+      const bool stop = metrics.current().allReachedGoal() || k >= max_steps;
+      SP_CHECK(stop == (k == k_last), "window replay: stop at {} but the window ends at {}", k,
+               k_last);
+      if (stop) {
+        if (recorder != nullptr && k % log_every != 0) recorder->onState(sample);
+        return k;
+      }
+      if (progress && k % static_cast<std::int64_t>(control_rate_hz) == 0) progress(t);
+      loop.publishWindow(k);
+    }
+  }
+}
 
 }  // namespace
 
@@ -284,6 +430,18 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
   sample.velocities.resize(n);
   const auto max_steps = static_cast<std::int64_t>(std::ceil(options_.time_limit_s / h));
   std::int64_t k = 0;
+  // Windows of periods: with every link delayed by at least d_min, nothing sent in a period is
+  // due within the next `window` ones, so each drone runs them alone (docs/design.md, "Parallel
+  // simulation"): whole drones in parallel, then the periods replayed in order.
+  const double d_min = network_.minPossibleDelayS();
+  const auto window =
+      options_.window_periods && d_min > 0.0
+          ? static_cast<std::int64_t>(std::floor(d_min / h - 1e-6))
+          : std::int64_t{0};
+  if (window >= 2) {
+    k = runWindows(loop, metrics, recorder, progress, window, max_steps, log_every, goals,
+                   options_.metrics.goal_tolerance_m, options_.control_rate_hz);
+  } else {
   for (;; ++k) {
     const double t = static_cast<double>(k) * h;
     for (std::size_t i = 0; i < n; ++i) {
@@ -300,6 +458,7 @@ SwarmRunResult SwarmWorld::run(SwarmRecorder* recorder,
     }
     if (progress && k % static_cast<std::int64_t>(options_.control_rate_hz) == 0) progress(t);
     loop.period(t);
+  }
   }
   SwarmRunResult result;
   result.metrics = metrics.result();

@@ -60,6 +60,11 @@ struct SwarmWorldOptions {
   /// Threads that fly the drones (the caller's included); 0: hardwareThreads(). Any value gives
   /// the same run.
   int threads = 0;
+  /// With every link delayed: each drone runs a window of periods (as many as fit in the
+  /// smallest delay) alone, the windows' periods replayed in order (the same run, with whole
+  /// drones on the threads). Off: one period at a time. A recorder's onStepped(i, t) then comes
+  /// after the whole window of drone i was run.
+  bool window_periods = true;
 };
 
 struct SwarmMember {

@@ -383,12 +383,8 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   if (inserted.plausible) measureLatency(msg, now);
   if (!inserted.accepted()) return;  // rejected and counted
   // Out of range (peer_store.h): it cannot come near what this drone flies before it hears from
-  // the peer again, so it fails no check and calls for no replan; the watch runs as for any
-  // executed trajectory received (and finds nothing of it).
-  if (inserted.out_of_range) {
-    if (msg.isCommitted()) watch_peers_ = true;
-    return;
-  }
+  // the peer again, so it fails no check, calls for no replan and gives the watch nothing to see.
+  if (inserted.out_of_range) return;
   // A re-publication of the committed trajectory already stored carries nothing new: it was in
   // the store when the pending plan started (then the CHECK saw it) or arrived during the watch
   // (then it was checked on arrival); and it already called for any replan it warrants.
