@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots what one drone costs the simulator against N (from the CSV scripts/scale_cost.py
-writes): CPU per drone per simulated second and peak memory per drone, log-log, one line per
-label. Writes an SVG and, with headless Chromium (a dependency of the viewer), the PNG beside it.
+writes): CPU per drone per simulated second, peak memory per drone and the most peers one drone
+stored, log-log, one line per label. Writes an SVG and, with headless Chromium (a dependency of the viewer), the PNG beside it.
 
 Usage: scripts/plot_scale_cost.py results/scale/cost.csv results/scale/per_drone_cost.png
 """
@@ -12,8 +12,8 @@ import subprocess
 import sys
 import tempfile
 
-W, H = 1100, 460
-PANEL_W, PANEL_H = 440, 320
+W, H = 1560, 460
+PANEL_W, PANEL_H = 400, 320
 COLORS = {"after": "#1f77b4", "before": "#d62728"}
 
 
@@ -31,6 +31,10 @@ def log_ticks(lo, hi):
 
 def fmt(v):
     return f"{v:g}" if v >= 0.01 else f"{v:.0e}"
+
+
+def label_text(y):
+    return f"{y:.0f}" if y >= 100 else f"{y:.3g}"
 
 
 def panel(x0, y0, title, ylabel, rows, key, xs_all):
@@ -64,7 +68,7 @@ def panel(x0, y0, title, ylabel, rows, key, xs_all):
                    'stroke="#eee"/>')
         out.append(f'<text x="{x0 - 6}" y="{py(y) + 4}" text-anchor="end" '
                    f'font-size="11">{fmt(y)}</text>')
-    for label in sorted({r["label"] for r in rows}):
+    for rank, label in enumerate(sorted({r["label"] for r in rows})):
         pts = sorted((int(r["drones"]), float(r[key])) for r in rows if r["label"] == label)
         color = COLORS.get(label, "#2ca02c")
         path = " ".join(f"{'M' if i == 0 else 'L'}{px(x):.1f},{py(y):.1f}"
@@ -72,8 +76,9 @@ def panel(x0, y0, title, ylabel, rows, key, xs_all):
         out.append(f'<path d="{path}" fill="none" stroke="{color}" stroke-width="2.5"/>')
         for x, y in pts:
             out.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="4" fill="{color}"/>')
-            out.append(f'<text x="{px(x) + 6:.1f}" y="{py(y) - 7:.1f}" font-size="11" '
-                       f'fill="{color}">{y:.3g}</text>')
+            dy = -8 if rank == 1 else 16  # "before" above its points, "after" below
+            out.append(f'<text x="{px(x) + 6:.1f}" y="{py(y) + dy:.1f}" font-size="11" '
+                       f'fill="{color}">{label_text(y)}</text>')
     return out
 
 
@@ -85,10 +90,12 @@ def main():
     svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" '
            'font-family="DejaVu Sans, sans-serif">',
            f'<rect width="{W}" height="{H}" fill="white"/>']
-    svg += panel(90, 50, "CPU per drone per simulated second", "ms", rows,
+    svg += panel(80, 50, "CPU per drone per simulated second", "ms", rows,
                  "cpu_per_drone_ms_per_sim_s", xs_all)
-    svg += panel(630, 50, "Peak memory per drone (whole process / N)", "KB", rows,
+    svg += panel(590, 50, "Peak memory per drone (process / N)", "KB", rows,
                  "mem_per_drone_kb", xs_all)
+    svg += panel(1100, 50, "Most peers one drone stores", "peers", rows, "max_peers_stored",
+                 xs_all)
     ly = H - 22
     lx = 90
     for label in sorted({r["label"] for r in rows}):
