@@ -27,6 +27,16 @@
 //   then added on the calling thread.
 // The order and results are those of the sequential loop for any thread count, 1 included.
 //
+// Windows of periods (SwarmWorldOptions::window_periods, on by default; docs/design.md 5b): when
+// every link delays by at least d_min > 0, nothing sent in a period is due within the next
+// K = floor(d_min / h) periods, so within such a window a drone depends only on its own state
+// and on messages already queued. Each drone then runs the window's periods alone (sensing,
+// receiving, its step, its vehicle; the drones on the pool, each a whole window), the drones not
+// yet home first and each only until it is home, which tells whether and where the run stops in
+// the window; then the periods are replayed in order on the calling thread: metrics, states,
+// every period's publications into the recorder and the network in drone order. The same run
+// as one period at a time, with tasks large enough to keep two threads busy.
+//
 // Optional per drone: an on-board sensor (SwarmMember::sensor) is initialized before the first
 // step and then senses at its own period from the vehicle's actual state, before the agent steps
 // (so a plan at t sees the frame of t), and when the sensor finds the committed trajectory unsafe
