@@ -167,13 +167,7 @@ InsertResult PeerStore::accept(const traj::TrajectoryMsg& msg, TimeS now) {
     v = checkMessage(msg, own_id_, now, options_.check);
     if (v != MessageVerdict::kAccepted) return reject(v, false);
   }
-  SenderRecord& sender = senders_[msg.agent_id];
-  if (!takeToken(sender, now, options_.check)) {
-    return reject(MessageVerdict::kRateLimited, true);
-  }
-  const MessageVerdict order = checkOrder(sender, msg, options_.check);
-  if (order != MessageVerdict::kAccepted) return reject(order, true);
-  recordAccepted(sender, msg);
+  if (auto rejected = admitSender(msg, now)) return *rejected;
   Peer& peer = peers_[msg.agent_id];
   PeerEntry entry{msg, msg.toBspline(), now};
   InsertResult r{MessageVerdict::kAccepted, true, false, false};
@@ -197,16 +191,19 @@ InsertResult PeerStore::accept(const traj::TrajectoryMsg& msg, TimeS now) {
   return r;
 }
 
-InsertResult PeerStore::acceptOutOfRange(const traj::TrajectoryMsg& msg, TimeS now) {
-  // The sender's rate limit and order as for a stored message (a replayed or flooding sender is
-  // rejected the same way), then what it replaces is dropped and nothing is stored.
+std::optional<InsertResult> PeerStore::admitSender(const traj::TrajectoryMsg& msg, TimeS now) {
   SenderRecord& sender = senders_[msg.agent_id];
-  if (!takeToken(sender, now, options_.check)) {
-    return reject(MessageVerdict::kRateLimited, true);
-  }
+  if (!takeToken(sender, now, options_.check)) return reject(MessageVerdict::kRateLimited, true);
   const MessageVerdict order = checkOrder(sender, msg, options_.check);
   if (order != MessageVerdict::kAccepted) return reject(order, true);
   recordAccepted(sender, msg);
+  return std::nullopt;
+}
+
+InsertResult PeerStore::acceptOutOfRange(const traj::TrajectoryMsg& msg, TimeS now) {
+  // The sender's rate limit and order as for a stored message (a replayed or flooding sender is
+  // rejected the same way), then what it replaces is dropped and nothing is stored.
+  if (auto rejected = admitSender(msg, now)) return *rejected;
   const auto it = peers_.find(msg.agent_id);
   if (it != peers_.end()) {
     if (msg.isCommitted()) it->second.committed.reset();

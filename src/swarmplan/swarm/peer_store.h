@@ -161,6 +161,9 @@ class PeerStore {
     std::optional<PeerEntry> pending_new;
   };
   InsertResult reject(MessageVerdict verdict, bool plausible);
+  /// The sender's rate limit and order check (passing: recorded as its last accepted message);
+  /// the rejection, or nullopt.
+  std::optional<InsertResult> admitSender(const traj::TrajectoryMsg& msg, TimeS now);
   InsertResult acceptOutOfRange(const traj::TrajectoryMsg& msg, TimeS now);
   [[nodiscard]] bool boxOutOfRange(const Vec3& lo, const Vec3& hi, double peer_radius_m) const;
   void prune(TimeS now);
