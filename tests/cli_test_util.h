@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace swarmplan::testing {
@@ -28,6 +30,14 @@ inline CliResult runShell(const std::string& cmd) {
 
 inline CliResult runCli(const std::string& args) {
   return runShell(std::string(SWARMPLAN_CLI) + " " + args + " 2>&1");
+}
+
+/// The whole file at `path` (empty when it cannot be read).
+inline std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 /// A fresh, empty temporary directory for one test.

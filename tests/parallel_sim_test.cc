@@ -20,12 +20,7 @@
 namespace swarmplan {
 namespace {
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readAll;
 
 TEST(ThreadPool, RunsEveryIndexOnceOverManyBatches) {
   for (const int threads : {1, 2, 3, 5}) {

@@ -16,12 +16,7 @@
 namespace swarmplan {
 namespace {
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readAll;
 
 struct Flown {
   std::string states, trajectories;
