@@ -45,9 +45,6 @@ struct OptimizerOptions {
   int polish_max_evaluations = 60;
   double polish_feasibility_factor = 20.0;
   double polish_tolerance = 0.03;
-  /// λw times this in the polish (20 = polish_feasibility_factor keeps the peers as they were;
-  /// lower trades peer clearance for the limits: measured, not better, README "Liveness").
-  double polish_swarm_factor = 20.0;
 };
 
 enum class OptimizeStatus {

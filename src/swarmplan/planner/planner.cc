@@ -84,10 +84,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
     PlanRequest request = req;
     request.local_goal = goal->goal;
     const double t_opt = now();
-    straight = optimizeCandidate(Path{req.start.pos_m, goal->goal}, request,
-                                 options_.max_evaluations_per_plan > 0
-                                     ? options_.max_evaluations_per_plan
-                                     : std::numeric_limits<int>::max());
+    straight = optimizeCandidate(Path{req.start.pos_m, goal->goal}, request, remainingBudget(0));
     result.timing.optimize_ms = (now() - t_opt) * 1e3;
     if (straight->feasible()) {
       result.candidates.push_back(std::move(*straight));
@@ -151,13 +148,20 @@ Vec3 Planner::yieldRestPoints(const PlanRequest& req, const Vec3& aim) const {
   if (!options_.yield_rest_points || req.peers.empty()) return aim;
   if (req.goal && (aim - *req.goal).norm() <= 1e-6) return aim;  // G1: never away from the goal
   const auto& cost = options_.optimizer.cost;
-  // Clear of every peer's rest point by C in J_w's metric (eq. 7: E = diag(1, 1, 1/c)).
+  // Clear of every peer's rest point by C in J_w's metric (eq. 7: E = diag(1, 1, 1/c)); the rest
+  // points are evaluated once, not for every probed point.
+  const double sqrt_c = std::sqrt(cost.ellipsoid_c);
+  std::vector<std::pair<Vec3, double>> rests;  // (rest point, C^2)
+  rests.reserve(req.peers.size());
+  for (const auto& peer : req.peers) {
+    const double c = cost.swarmClearance(peer.radius_m);
+    rests.emplace_back(peer.traj.position(peer.traj.endTime()), c * c);
+  }
   const auto clear = [&](const Vec3& p) {
-    for (const auto& peer : req.peers) {
-      Vec3 d = peer.traj.position(peer.traj.endTime()) - p;
-      d.z() /= std::sqrt(cost.ellipsoid_c);
-      const double c = cost.swarmClearance(peer.radius_m);
-      if (d.squaredNorm() < c * c) return false;
+    for (const auto& [rest, c2] : rests) {
+      Vec3 d = rest - p;
+      d.z() /= sqrt_c;
+      if (d.squaredNorm() < c2) return false;
     }
     return true;
   };

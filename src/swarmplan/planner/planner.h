@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,23 +62,23 @@ struct PlannerOptions {
   double pure_step_s = 0.05;      ///< Algorithm 1 sampling step
   double check_step_s = 0.02;     ///< CHECK sampling step
   GuideOptions guide;             ///< the route to PlanRequest::goal (GuidePath)
-  /// Rest-point yielding (docs/design.md, L5): an aim point that is not the final goal steps back
-  /// towards the start until it is at least J_w's C (in J_w's ellipsoidal metric) from every
-  /// peer's rest point (the end of each stored trajectory): a trajectory never plans to stop
-  /// where a peer's plan already stops. Off: aim where the guide says.
+  /// Rest-point yielding (docs/design.md, L5): an aim point that is not the final goal moves to
+  /// the nearest point at least J_w's C (in J_w's ellipsoidal metric) from every peer's rest
+  /// point (the end of each stored trajectory): a trajectory never plans to stop where a peer's
+  /// plan already stops. Off: aim where the guide says.
   bool yield_rest_points = true;
-  double rest_step_m = 0.2;      ///< step of the walk back towards the start
+  double rest_step_m = 0.2;      ///< radial step of the rings searched around the aim
   double rest_min_ahead_m = 1.0;  ///< no aim closer to the start than this (then keep the aim)
   /// Peer detours (L6): when no candidate is feasible, two more candidate paths pass the first
   /// optimized one's earliest peer conflict (within J_w's C) on either side, C + detour_extra_m
   /// off the peer's position then; optimized with what is left of the evaluation budget.
   bool peer_detours = true;
+  double detour_extra_m = 0.3;
   /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
   /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
   /// straight way as its shortest path (it does whenever it is in sight); off: always Topo-PRM.
   bool lazy_front_end = true;
-  double detour_extra_m = 0.3;
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -131,8 +132,8 @@ class Planner final : public TrajectoryPlanner {
   /// inflated obstacles; nullopt when no free goal is left.
   /// The point aimed at: along the guide's route when the request has a goal, else local_goal.
   [[nodiscard]] Vec3 aimPoint(const PlanRequest& request);
-  /// L5: the aim stepped back towards the start, clear of the peers' rest points (the aim itself
-  /// when it is the final goal, when it is clear, or when no clear point is left).
+  /// L5: the nearest point to the aim clear of the peers' rest points (the aim itself when it is
+  /// the final goal, when it is clear, or when no clear point is found).
   [[nodiscard]] Vec3 yieldRestPoints(const PlanRequest& request, const Vec3& aim) const;
   [[nodiscard]] std::optional<LocalGoal> clampLocalGoal(const PlanRequest& request,
                                                         const Vec3& aim) const;
@@ -157,6 +158,11 @@ class Planner final : public TrajectoryPlanner {
   /// PlannerOptions::peer_detours); empty without a conflict or room.
   [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,
                                               const PlanRequest& request) const;
+  /// Evaluations a replan may still spend after `spent` (no bound: INT_MAX).
+  [[nodiscard]] int remainingBudget(int spent) const {
+    return options_.max_evaluations_per_plan > 0 ? options_.max_evaluations_per_plan - spent
+                                                 : std::numeric_limits<int>::max();
+  }
   /// Lowest feasible cost (the first of equal ones); -1 when none is feasible.
   [[nodiscard]] static int chooseResult(const std::vector<CandidateOutcome>& candidates);
 

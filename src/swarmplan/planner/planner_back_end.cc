@@ -52,8 +52,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const bool enough =
         options_.stop_after_feasible > 0 && feasible >= options_.stop_after_feasible;
-    const bool spent =
-        options_.max_evaluations_per_plan > 0 && evaluations >= options_.max_evaluations_per_plan;
+    const bool spent = remainingBudget(evaluations) <= 0;
     if (enough || spent || pruned[i]) {
       const CandidateVerdict v = enough  ? CandidateVerdict::kSkippedEnoughFeasible
                                  : spent ? CandidateVerdict::kSkippedBudget
@@ -61,9 +60,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       out.push_back(notOptimized(std::move(paths[i]), v, feasible, evaluations));
       continue;
     }
-    const int budget = options_.max_evaluations_per_plan > 0
-                           ? options_.max_evaluations_per_plan - evaluations
-                           : std::numeric_limits<int>::max();
+    const int budget = remainingBudget(evaluations);
     // The lazy front end's straight candidate is not optimized twice (same path, same request).
     const bool reuse = known != nullptr && paths[i] == known->path;
     CandidateOutcome c = reuse ? *known : optimizeCandidate(std::move(paths[i]), req, budget);
@@ -78,15 +75,12 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   });
   if (feasible == 0 && options_.peer_detours && first != out.end()) {
     for (Path& detour : peerDetours(first->trajectory, req)) {
-      if (options_.max_evaluations_per_plan > 0 &&
-          evaluations >= options_.max_evaluations_per_plan) {
+      const int budget = remainingBudget(evaluations);
+      if (budget <= 0) {
         out.push_back(
             notOptimized(std::move(detour), CandidateVerdict::kSkippedBudget, 0, evaluations));
         continue;
       }
-      const int budget = options_.max_evaluations_per_plan > 0
-                             ? options_.max_evaluations_per_plan - evaluations
-                             : std::numeric_limits<int>::max();
       CandidateOutcome c = optimizeCandidate(std::move(detour), req, budget);
       evaluations += c.evaluations;
       const bool ok = c.feasible();
