@@ -1,6 +1,7 @@
 // swarmplan bench SUITE.yaml --out DIR [--trials N] [--jobs J] [--threads T]; swarmplan bench
 // --aggregate-only
 // DIR
+#include <algorithm>
 #include <fmt/format.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -103,13 +104,25 @@ int runBench(const BenchArgs& a) {
   writeJson(out, "bench.json", info);
 
   if (!a.quiet) {
-    fmt::print(
-        "bench {}: {} scenarios x {} modes x {} delays{} x {} trials = {} runs, {} jobs x {} "
-        "threads, compute model {} -> {}\n",
-        suite.name, scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
-        suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size()),
-        info["trials"].get<int>(), runs.size(), jobs, threads, config::toString(suite.compute),
-        out);
+    const bool own_axes =
+        std::any_of(suite.scenario_modes.begin(), suite.scenario_modes.end(),
+                    [](const auto& m) { return !m.empty(); }) ||
+        std::any_of(suite.scenario_trials.begin(), suite.scenario_trials.end(),
+                    [](const auto& t) { return t.has_value(); });
+    const std::string grid =
+        own_axes ? fmt::format("{} scenarios (some with their own modes or trials) x {} delays{}",
+                               scenarios.size(), suite.delays_ms.size(),
+                               suite.perception.empty()
+                                   ? ""
+                                   : fmt::format(" x {} perception", suite.perception.size()))
+                 : fmt::format("{} scenarios x {} modes x {} delays{} x {} trials",
+                               scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
+                               suite.perception.empty()
+                                   ? ""
+                                   : fmt::format(" x {} perception", suite.perception.size()),
+                               info["trials"].get<int>());
+    fmt::print("bench {}: {} = {} runs, {} jobs x {} threads, compute model {} -> {}\n",
+               suite.name, grid, runs.size(), jobs, threads, config::toString(suite.compute), out);
     std::fflush(stdout);
   }
   bench::RunnerOptions ro;

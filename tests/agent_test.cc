@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "agent_test_util.h"
+#include "swarmplan/traj/trajectory_distance.h"
 
 #include <cmath>
 #include <limits>
@@ -18,10 +19,10 @@ using testing::StraightPlanner;
 const auto options = testing::agentOptions;
 const auto kFixed = testing::fixedCompute;
 
-traj::TrajectoryMsg peerMsg(int id, std::uint64_t seq, double stamp, const Vec3& at) {
+traj::TrajectoryMsg peerMsg(int id, std::uint64_t seq, double stamp, const Vec3& at,
+                            traj::TrajectoryMsg::Kind kind = traj::TrajectoryMsg::Kind::kCommitted) {
   const traj::UniformBspline s(std::vector<Vec3>(4, at), stamp, 0.15);
-  return traj::TrajectoryMsg::fromBspline(s, id, seq, traj::TrajectoryMsg::Kind::kCommitted, stamp,
-                                          0.2);
+  return traj::TrajectoryMsg::fromBspline(s, id, seq, kind, stamp, 0.2);
 }
 
 TEST(Agent, NoneModeCommitsInOneStep) {
@@ -76,16 +77,31 @@ TEST(Agent, RequestedReplanRunsEvenAfterCommittingToTheGoal) {
   EXPECT_EQ(planner.calls, calls + 1);
 }
 
-TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishes) {
-  StraightPlanner planner(0.15);
+TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishesANewTrajectory) {
+  // The paper's rule: a new trajectory published inside the window fails it, however far.
   AgentOptions o = options(DelayMode::kAll);
   o.delay_check.rule = DelayCheckRule::kPublication;
+  StraightPlanner planner(0.15);
   Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
   agent.step(0.0, {});  // plans
-  const traj::TrajectoryMsg far = peerMsg(1, 1, 0.05, Vec3(0, 8, 1));
-  agent.step(0.05, std::vector<traj::TrajectoryMsg>{far});
+  const auto far_new = peerMsg(1, 1, 0.05, Vec3(0, 8, 1), traj::TrajectoryMsg::Kind::kNew);
+  agent.step(0.05, std::vector<traj::TrajectoryMsg>{far_new});
   for (int k = 6; k <= 40; ++k) agent.step(k * 0.01, {});
   EXPECT_EQ(agent.stats().delay_check_failures, 1);
+  // A committed trajectory (the confirmation of a `new` one, Alg. 3 line 11, or a hover) fails
+  // it only when it conflicts.
+  StraightPlanner planner2(0.15);
+  Agent agent2(o, Vec3(0, 0, 1), 0.0, &planner2, kFixed);
+  agent2.step(0.0, {});
+  agent2.step(0.05, std::vector<traj::TrajectoryMsg>{peerMsg(1, 1, 0.05, Vec3(0, 8, 1))});
+  for (int k = 6; k <= 40; ++k) agent2.step(k * 0.01, {});
+  EXPECT_EQ(agent2.stats().delay_check_failures, 0);
+  StraightPlanner planner3(0.15);
+  Agent agent3(o, Vec3(0, 0, 1), 0.0, &planner3, kFixed);
+  agent3.step(0.0, {});
+  agent3.step(0.05, std::vector<traj::TrajectoryMsg>{peerMsg(1, 1, 0.05, Vec3(2, 0, 1))});
+  for (int k = 6; k <= 40; ++k) agent3.step(k * 0.01, {});
+  EXPECT_EQ(agent3.stats().delay_check_failures, 1);
 }
 
 TEST(Agent, ConflictRuleFailsOnlyOnARealConflict) {
@@ -97,6 +113,68 @@ TEST(Agent, ConflictRuleFailsOnlyOnARealConflict) {
   agent.step(0.03, std::vector<traj::TrajectoryMsg>{peerMsg(2, 1, 0.03, Vec3(2, 0, 1))});
   for (int k = 4; k <= 40; ++k) agent.step(k * 0.01, {});
   EXPECT_EQ(agent.stats().delay_check_failures, 1);
+}
+
+/// Two drones crossing at the origin (A east along y = 0, B north along x = 0) plan at t = 0 and
+/// publish their `new` trajectories together; every message arrives 100 ms after it was sent.
+/// Returns the two agents at t = 0.2 s, when both delay checks (δ_DC 150 ms) have ended.
+std::pair<Agent, Agent> crossTogether(const DelayCheckOptions& dc, StraightPlanner* pa,
+                                      StraightPlanner* pb) {
+  AgentOptions oa = options(dc.mode), ob = options(dc.mode);
+  oa.delay_check = ob.delay_check = dc;
+  oa.goal = Vec3(5, 0, 1);
+  ob.id = 1;
+  ob.goal = Vec3(0, 5, 1);
+  Agent a(oa, Vec3(-5, 0, 1), 0.0, pa, kFixed), b(ob, Vec3(0, -5, 1), 0.0, pb, kFixed);
+  std::vector<std::pair<double, traj::TrajectoryMsg>> to_a, to_b;  // (arrival time, message)
+  const auto due = [](std::vector<std::pair<double, traj::TrajectoryMsg>>& q, double now) {
+    std::vector<traj::TrajectoryMsg> out;
+    for (auto it = q.begin(); it != q.end();) {
+      if (it->first <= now + 1e-9) {
+        out.push_back(it->second);
+        it = q.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return out;
+  };
+  for (int k = 0; k <= 20; ++k) {
+    const double now = k * 0.01;
+    for (auto& m : a.step(now, due(to_a, now))) to_b.emplace_back(now + 0.1, m);
+    for (auto& m : b.step(now, due(to_b, now))) to_a.emplace_back(now + 0.1, m);
+  }
+  return {std::move(a), std::move(b)};
+}
+
+TEST(Agent, LiteralCddCommitsTwoCrossingPlansPublishedTogether) {
+  // The hole in Alg. 2 with the literal t_max (design section 4, S1): the two new trajectories
+  // cross, but their end points (2, 0) and (0, 2) are 2.8 m apart, beyond 2 x_max = 0.4 m, so
+  // neither drone watches the other and both commit. The swept danger set and mode all watch the
+  // crossing peer and fail both checks.
+  const DelayCheckOptions literal{.mode = DelayMode::kCdd,
+                                  .rule = DelayCheckRule::kPublication,
+                                  .window_s = 0.15,
+                                  .t_max_s = 0.1};
+  DelayCheckOptions swept = literal;
+  swept.danger_set = DangerSet::kSwept;
+  const DelayCheckOptions all{.mode = DelayMode::kAll,
+                              .rule = DelayCheckRule::kConflict,
+                              .window_s = 0.15,
+                              .t_max_s = 0.1};
+  StraightPlanner p1(0.15), p2(0.15);
+  const auto [a, b] = crossTogether(literal, &p1, &p2);
+  EXPECT_EQ(a.stats().delay_check_failures, 0);
+  EXPECT_EQ(b.stats().delay_check_failures, 0);
+  EXPECT_GE(a.stats().delay_check_tests, 1);  // B's `new` arrived inside A's window
+  EXPECT_TRUE(traj::conflicts(a.committed(), b.committed(), 0.2, 0.5));
+  for (const DelayCheckOptions& safe : {swept, all}) {
+    StraightPlanner q1(0.15), q2(0.15);
+    const auto [c, d] = crossTogether(safe, &q1, &q2);
+    EXPECT_EQ(c.stats().delay_check_failures, 1) << toString(safe.mode);
+    EXPECT_EQ(d.stats().delay_check_failures, 1) << toString(safe.mode);
+    EXPECT_FALSE(traj::conflicts(c.committed(), d.committed(), 0.2, 0.5));
+  }
 }
 
 TEST(Agent, HostileMessagesAreRejectedCountedAndHarmless) {

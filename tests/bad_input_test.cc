@@ -198,8 +198,8 @@ TEST(BadInput, BenchGridIsCapped) {
     FAIL() << "a 3-million-run grid was accepted";
   } catch (const config::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "suite.yaml: the grid has 3000000 runs (1 scenarios x 10 delays x 3 modes x 1 "
-              "perception x 100000 trials) (allowed: at most 100000 runs; split the suite or "
+              "suite.yaml: the grid has 3000000 runs (1 scenarios x 10 delays x their modes x 1 "
+              "perception x their trials) (allowed: at most 100000 runs; split the suite or "
               "lower trials)");
   }
   EXPECT_EQ(bench::expandGrid(suite, scenarios, dir + "/out", 1000).size(), 30000u);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "cli_test_util.h"
@@ -171,6 +172,52 @@ TEST(BenchSuite, ScenarioEntryWithPerception) {
               ", perception: yes}]\nmodes: [cdd]\ndelays_ms: [50]\n");
   EXPECT_NE(e.find("scenarios[0].perception"), std::string::npos) << e;
   EXPECT_NE(e.find("allowed: off, on"), std::string::npos) << e;
+}
+
+TEST(BenchSuite, ScenarioEntryWithModesAndTrials) {
+  const std::string table1 = sourcePath("configs/scenarios/paper_table1.yaml");
+  const std::string circle = sourcePath("configs/scenarios/circle10.yaml");
+  const Suite s = parseSuite("scenarios: [" + table1 + ", {file: " + circle +
+                                 ", modes: [all], trials: 2}]\nmodes: [none, cdd]\n"
+                                 "delays_ms: [50, 100]\ntrials: 3\n",
+                             "suite_x.yaml");
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0]),
+                                            config::loadScenario(s.scenario_files[1])};
+  const auto runs = expandGrid(s, sc, "/tmp/b", 0);
+  // table1: 2 delays x 2 modes x 3 trials; circle10: 2 delays x 1 mode x 2 trials.
+  ASSERT_EQ(runs.size(), 12u + 4u);
+  int circle_runs = 0;
+  for (const auto& r : runs) {
+    if (r.scenario != "circle10") continue;
+    ++circle_runs;
+    EXPECT_EQ(r.mode, swarm::DelayMode::kAll);
+    EXPECT_LT(r.trial, 2);
+  }
+  EXPECT_EQ(circle_runs, 4);
+  // --trials replaces the suite's count and caps the entry's.
+  EXPECT_EQ(expandGrid(s, sc, "/tmp/b", 1).size(), 4u + 2u);
+  EXPECT_EQ(expandGrid(s, sc, "/tmp/b", 5).size(), 20u + 4u);
+
+  std::string e = errorOf("scenarios: [{file: " + circle +
+                          ", modes: [fast]}]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios[0].modes[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: none, all, cdd"), std::string::npos) << e;
+  e = errorOf("scenarios: [{file: " + circle + ", trials: 0}]\nmodes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("trials"), std::string::npos) << e;
+}
+
+TEST(BenchSuite, EveryShippedSuiteLoadsAndExpands) {
+  int suites = 0;
+  for (const auto& f : std::filesystem::directory_iterator(sourcePath("configs/bench"))) {
+    if (f.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(f.path().string());
+    const Suite s = loadSuite(f.path().string());
+    std::vector<config::Scenario> sc;
+    for (const auto& file : s.scenario_files) sc.push_back(config::loadScenario(file));
+    EXPECT_FALSE(expandGrid(s, sc, "/tmp/b", 0).empty());
+    ++suites;
+  }
+  EXPECT_GE(suites, 10);
 }
 
 }  // namespace

@@ -256,7 +256,7 @@ TEST(AgentInbound, WindowChangesOnlyBetweenPlans) {
 TEST(AgentInbound, UnchangedRepublicationDoesNotFailTheCheck) {
   StraightPlanner planner;
   AgentOptions o = agentOptions(0, Vec3(10, 0, 1));
-  o.delay_check.rule = DelayCheckRule::kPublication;  // any new publication fails it
+  o.delay_check.rule = DelayCheckRule::kPublication;  // any new trajectory fails it
   Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
   const TrajectoryMsg peer = moving(1, 1, 0.0, Vec3(0, 8, 1));
   agent.step(0.0, std::vector<TrajectoryMsg>{peer});  // known before the plan starts
@@ -267,10 +267,11 @@ TEST(AgentInbound, UnchangedRepublicationDoesNotFailTheCheck) {
   for (int k = 6; k <= 40; ++k) agent.step(k * 0.01, {});
   EXPECT_EQ(agent.stats().delay_check_failures, 0);
   EXPECT_EQ(agent.stats().unchanged_received, 1);
-  // A changed one does fail it.
+  // A changed one, published as a new trajectory, does fail it.
   Agent second(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
   second.step(0.0, std::vector<TrajectoryMsg>{peer});
   auto changed = moving(1, 2, 0.05, Vec3(0, 7, 1));
+  changed.kind = TrajectoryMsg::Kind::kNew;
   second.step(0.05, std::vector<TrajectoryMsg>{changed});
   for (int k = 6; k <= 40; ++k) second.step(k * 0.01, {});
   EXPECT_EQ(second.stats().delay_check_failures, 1);

@@ -215,6 +215,13 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   EXPECT_DOUBLE_EQ(j["compute_ms"]["median"].get<double>(), 2.0);
   EXPECT_EQ(j["compute_ms"]["count"], 3);
   EXPECT_EQ(j["last_plan_failure"], "no path");
+  st.plan_cpu_ms = 12.5;
+  st.delay_check_cpu_ms = 0.25;
+  st.delay_check_tests = 11;
+  const nlohmann::json cpu = setup::toJson(st)["cpu_ms"];
+  EXPECT_DOUBLE_EQ(cpu["planning"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(cpu["delay_check"].get<double>(), 0.25);
+  EXPECT_EQ(cpu["delay_check_tests"], 11);
   EXPECT_DOUBLE_EQ(
       setup::toJson(swarm::AgentStats{})["mean_peer_trajectories_per_plan"].get<double>(),
       0.0);  // no plan yet
@@ -223,10 +230,20 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   const auto r =
       fly(config::parseScenario(kHeadOn, "head_on.yaml"), swarm::DelayMode::kCdd, 50.0, 2);
   ASSERT_EQ(r.summary["agents"].size(), 2u);
+  double planning_ms = 0.0;
+  long tests = 0;
   for (const auto& a : r.summary["agents"]) {
     for (const auto& item : j.items()) EXPECT_TRUE(a.contains(item.key())) << item.key();
     EXPECT_GT(a["replans"].get<int>(), 0);
+    // Measured under fixed compute too: every plan call costs some CPU.
+    EXPECT_GT(a["cpu_ms"]["planning"].get<double>(), 0.0);
+    planning_ms += a["cpu_ms"]["planning"].get<double>();
+    tests += a["cpu_ms"]["delay_check_tests"].get<long>();
   }
+  // The run's totals are the drones' sums; head-on, each drone's `new` meets the other's.
+  EXPECT_DOUBLE_EQ(r.summary["cpu_ms"]["planning"].get<double>(), planning_ms);
+  EXPECT_EQ(r.summary["cpu_ms"]["delay_check_tests"].get<long>(), tests);
+  EXPECT_GT(tests, 0);
 }
 
 TEST(SwarmSim, CliSimWritesEveryOutputAndRejectsBadFlags) {

@@ -23,8 +23,8 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
   c.num_agents = first.num_agents;
   c.n = static_cast<int>(runs.size());
   int obstacle_free = 0, reached = 0;
-  std::vector<double> stops, travel, p99, rtf;
-  double dc = 0.0;
+  std::vector<double> stops, travel, p99, rtf, dcs, cpus;
+  double dc = 0.0, plan_cpu = 0.0, dc_cpu = 0.0;
   for (const RunRecord* r : runs) {
     c.collision_free += r->collision_free ? 1 : 0;
     obstacle_free += r->obstacle_collision_free ? 1 : 0;
@@ -35,6 +35,10 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
     p99.push_back(r->compute_ms_p99);
     rtf.push_back(r->real_time_factor);
     dc += static_cast<double>(r->delay_check_failures);
+    plan_cpu += r->planning_cpu_s;
+    dcs.push_back(static_cast<double>(r->delay_check_failures));
+    cpus.push_back(r->planning_cpu_s);
+    dc_cpu += r->delay_check_cpu_ms;
     if (r->min_inter_agent_distance_m) {
       c.min_distance_m = std::min(c.min_distance_m.value_or(1e300), *r->min_inter_agent_distance_m);
     }
@@ -50,6 +54,10 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
   c.compute_ms_p99 = median(p99);
   c.delay_check_failures_mean = dc / c.n;
   c.real_time_factor_mean = meanInterval(rtf).estimate;
+  c.planning_cpu_s_mean = plan_cpu / c.n;
+  c.delay_check_cpu_ms_mean = dc_cpu / c.n;
+  c.delay_check_failures = meanInterval(dcs);
+  c.planning_cpu_s = meanInterval(cpus);
   return c;
 }
 
@@ -99,7 +107,9 @@ void writeTableMd(const std::string& path, const std::string& title,
   out << "Collision-free: runs with no two drones closer than the sum of their radii at any "
          "sampled instant, % with a 95% Wilson interval. Stops and travel time: mean over runs of "
          "the per-run mean over drones, ± half-width of the 95% Student-t interval. Compute: "
-         "median over runs of the per-run median (and p99) replan time. Obstacle-free and at-goal: "
+         "median over runs of the per-run median (and p99) replan time as charged by the compute model; "
+         "planning and DC CPU: measured thread CPU per run, summed over drones, of every plan call "
+         "and of the delay check's tests. Obstacle-free and at-goal: "
          "% of runs without an obstacle collision / with every drone at its goal. A drone that "
          "never reaches its goal counts with travel time = the simulated time limit.\n";
   std::string scenario;
@@ -111,19 +121,18 @@ void writeTableMd(const std::string& path, const std::string& title,
              "travel time s "
              "| "
              "compute median ms | compute p99 ms | obstacle-free % | at goal % | min dist m | "
-             "DC failures/run | RTF | peak RSS MB |\n";
-      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "DC failures/run | planning CPU s/run | DC CPU ms/run | RTF | peak RSS MB |\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     out << fmt::format(
         "| {:g} | {} | {} | {:g} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | "
-        "{:.1f} "
-        "| "
-        "{:.2f} | {} |\n",
+        "{:.1f} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
         c.delay_ms, c.mode, c.perception, c.delta_dc_ms, c.n, pct(c.collision_free_rate),
         meanCi(c.stops, 3), meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
         100 * c.obstacle_free_rate.estimate, 100 * c.reached_rate.estimate,
         c.min_distance_m ? fmt::format("{:.3f}", *c.min_distance_m) : "-",
-        c.delay_check_failures_mean, c.real_time_factor_mean,
+        c.delay_check_failures_mean, c.planning_cpu_s_mean, c.delay_check_cpu_ms_mean,
+        c.real_time_factor_mean,
         c.peak_rss_mb_max ? fmt::format("{:.0f}", *c.peak_rss_mb_max) : "-");
   }
   file.commit();

@@ -31,6 +31,10 @@ struct CellAggregate {
   std::optional<double> min_distance_m;        ///< smallest inter-drone distance of any run
   double delay_check_failures_mean = 0.0;      ///< per run, summed over drones
   double real_time_factor_mean = 0.0;
+  double planning_cpu_s_mean = 0.0;      ///< measured planning CPU per run, summed over drones
+  double delay_check_cpu_ms_mean = 0.0;  ///< measured delay-check CPU per run, summed over drones
+  Interval delay_check_failures;         ///< per run, summed over drones, t 95%
+  Interval planning_cpu_s;               ///< per run, summed over drones, t 95%
   std::optional<double> peak_rss_mb_max;
 };
 

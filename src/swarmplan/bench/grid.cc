@@ -49,22 +49,38 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
                       suite.source_file, safePathComponent(s.name)));
     }
   }
-  const int n = trials > 0 ? trials : suite.trials;
+  // Trials and modes of entry si: its own, else the suite's; --trials replaces the suite's count
+  // and caps an entry's.
+  const auto trialsOf = [&](std::size_t si) {
+    const std::optional<int> entry =
+        si < suite.scenario_trials.size() ? suite.scenario_trials[si] : std::nullopt;
+    if (entry) return trials > 0 ? std::min(*entry, trials) : *entry;
+    return trials > 0 ? trials : suite.trials;
+  };
+  const auto modesOf = [&](std::size_t si) -> const std::vector<swarm::DelayMode>& {
+    return si < suite.scenario_modes.size() && !suite.scenario_modes[si].empty()
+               ? suite.scenario_modes[si]
+               : suite.modes;
+  };
   // No perception axis: one pass that keeps the scenario's own setting (or its entry's).
   std::vector<std::optional<bool>> axis;
   for (const bool p : suite.perception) axis.emplace_back(p);
-  const double total = static_cast<double>(scenarios.size()) * suite.delays_ms.size() *
-                       suite.modes.size() * std::max<std::size_t>(1, axis.size()) * n;
+  double total = 0.0;
+  for (std::size_t si = 0; si < scenarios.size(); ++si) {
+    total += static_cast<double>(suite.delays_ms.size()) * modesOf(si).size() *
+             std::max<std::size_t>(1, axis.size()) * trialsOf(si);
+  }
   if (total > kMaxGridRuns) {
     throw config::ConfigError(fmt::format(
-        "{}: the grid has {:.0f} runs ({} scenarios x {} delays x {} modes x {} perception x {} "
-        "trials) (allowed: at most {} runs; split the suite or lower trials)",
-        suite.source_file, total, scenarios.size(), suite.delays_ms.size(), suite.modes.size(),
-        std::max<std::size_t>(1, axis.size()), n, kMaxGridRuns));
+        "{}: the grid has {:.0f} runs ({} scenarios x {} delays x their modes x {} perception x "
+        "their trials) (allowed: at most {} runs; split the suite or lower trials)",
+        suite.source_file, total, scenarios.size(), suite.delays_ms.size(),
+        std::max<std::size_t>(1, axis.size()), kMaxGridRuns));
   }
   std::vector<RunSpec> runs;
   for (std::size_t si = 0; si < scenarios.size(); ++si) {
     const config::Scenario& sc = scenarios[si];
+    const int n = trialsOf(si);
     std::vector<std::optional<bool>> perception = axis;
     if (perception.empty()) {
       perception.push_back(si < suite.scenario_perception.size() ? suite.scenario_perception[si]
@@ -72,7 +88,7 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
     }
     requireMapMemory(sc, perception);
     for (std::size_t di = 0; di < suite.delays_ms.size(); ++di) {
-      for (const swarm::DelayMode mode : suite.modes) {
+      for (const swarm::DelayMode mode : modesOf(si)) {
         for (const std::optional<bool> per : perception) {
           for (int t = 0; t < n; ++t) {
             RunSpec r;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "swarmplan/bench/results.h"
@@ -25,28 +26,64 @@ viz::Rgb modeColor(const std::string& mode) {
   return i < kColors.size() ? kColors[i] : viz::Rgb{0.5, 0.5, 0.5};
 }
 
-/// The mode's colour, darker for the runs with perception on.
-viz::Rgb cellColor(const CellAggregate& c) {
-  viz::Rgb col = modeColor(c.mode);
+/// A scenario named "SCENE@VARIANT" (e.g. generated delay-check variants of one scene) is drawn
+/// in SCENE's plots, one series per variant and mode.
+std::pair<std::string, std::string> sceneAndVariant(const std::string& scenario) {
+  const auto at = scenario.find('@');
+  if (at == std::string::npos) return {scenario, ""};
+  return {scenario.substr(0, at), scenario.substr(at + 1)};
+}
+
+/// The mode's colour (a variant's: its place among the scene's variants), darker for the runs
+/// with perception on.
+viz::Rgb cellColor(const CellAggregate& c, int variant_index) {
+  static constexpr std::array<viz::Rgb, 8> kVariantColors{
+      viz::Rgb{0.84, 0.15, 0.16}, viz::Rgb{0.12, 0.47, 0.71}, viz::Rgb{0.17, 0.63, 0.17},
+      viz::Rgb{1.00, 0.50, 0.05}, viz::Rgb{0.58, 0.40, 0.74}, viz::Rgb{0.55, 0.34, 0.29},
+      viz::Rgb{0.89, 0.47, 0.76}, viz::Rgb{0.09, 0.75, 0.81}};
+  viz::Rgb col = variant_index < 0 ? modeColor(c.mode)
+                                   : kVariantColors[static_cast<std::size_t>(variant_index) %
+                                                    kVariantColors.size()];
   if (c.perception == "on") col = {0.55 * col.r, 0.55 * col.g, 0.55 * col.b};
   return col;
 }
 
-/// "cdd", or "cdd perception" for the runs with perception on.
+/// "cdd", "VARIANT cdd", and " perception" after it for the runs with perception on.
 std::string cellLabel(const CellAggregate& c) {
-  return c.perception == "on" ? c.mode + " perception" : c.mode;
+  const std::string variant = sceneAndVariant(c.scenario).second;
+  const std::string mode = variant.empty() ? c.mode : variant + " " + c.mode;
+  return c.perception == "on" ? mode + " perception" : mode;
+}
+
+/// Index of each variant of one scene's cells (in name order); -1 for a plain scenario.
+std::map<std::string, int> variantIndex(const std::vector<const CellAggregate*>& cells) {
+  std::map<std::string, int> index;
+  for (const CellAggregate* c : cells) {
+    const std::string v = sceneAndVariant(c->scenario).second;
+    if (!v.empty()) index.emplace(v, 0);
+  }
+  int i = 0;
+  for (auto& [name, k] : index) k = i++;
+  return index;
+}
+
+int variantOf(const std::map<std::string, int>& index, const CellAggregate& c) {
+  const auto it = index.find(sceneAndVariant(c.scenario).second);
+  return it == index.end() ? -1 : it->second;
 }
 
 using Metric = std::function<Interval(const CellAggregate&)>;
 
-/// One series per (mode, perception) of the scenario's cells: metric against delay.
+/// One series per (variant, mode, perception) of the scene's cells: metric against delay.
 std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& cells,
                                       const Metric& metric) {
-  std::map<std::tuple<int, std::string, std::string>, viz::Series> by_mode;
+  const auto variants = variantIndex(cells);
+  std::map<std::tuple<int, int, std::string, std::string>, viz::Series> by_mode;
   for (const CellAggregate* c : cells) {
-    auto& s = by_mode[{modeRank(c->mode), c->mode, c->perception}];
+    const int v = variantOf(variants, *c);
+    auto& s = by_mode[{v, modeRank(c->mode), c->mode, c->perception}];
     s.label = cellLabel(*c);
-    s.color = cellColor(*c);
+    s.color = cellColor(*c, v);
     const Interval i = metric(*c);
     s.x.push_back(c->delay_ms);
     s.y.push_back(i.estimate);
@@ -58,13 +95,89 @@ std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& c
   return out;
 }
 
+/// One series per (variant, mode, perception) at one delay: metric against the drone count.
+std::vector<viz::Series> seriesByDrones(const std::vector<const CellAggregate*>& cells,
+                                        const Metric& metric) {
+  const auto variants = variantIndex(cells);
+  std::map<std::tuple<int, int, std::string, std::string>, viz::Series> by_mode;
+  for (const CellAggregate* c : cells) {
+    const int v = variantOf(variants, *c);
+    auto& s = by_mode[{v, modeRank(c->mode), c->mode, c->perception}];
+    s.label = cellLabel(*c);
+    s.color = cellColor(*c, v);
+    const Interval i = metric(*c);
+    s.x.push_back(c->num_agents);
+    s.y.push_back(i.estimate);
+    s.lo.push_back(i.lo);
+    s.hi.push_back(i.hi);
+  }
+  std::vector<viz::Series> out;
+  for (auto& [key, s] : by_mode) {
+    std::vector<std::size_t> order(s.x.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
+    viz::Series sorted{s.label, s.color, {}, {}, {}, {}};
+    for (std::size_t k : order) {
+      sorted.x.push_back(s.x[k]);
+      sorted.y.push_back(s.y[k]);
+      sorted.lo.push_back(s.lo[k]);
+      sorted.hi.push_back(s.hi[k]);
+    }
+    out.push_back(std::move(sorted));
+  }
+  return out;
+}
+
+/// With cells of two or more drone counts: failed delay checks, stops, travel time and planning
+/// CPU per drone against the drone count, one file per delay and metric (by_drones_*.png).
+/// A scene's variants ("SCENE@VARIANT") are series; different scenes of one size share a point
+/// only through their series, so a suite should hold one scene per size.
+std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
+                                                const std::vector<CellAggregate>& cells) {
+  std::map<double, std::vector<const CellAggregate*>> by_delay;
+  std::set<int> sizes;
+  for (const auto& c : cells) {
+    by_delay[c.delay_ms].push_back(&c);
+    sizes.insert(c.num_agents);
+  }
+  std::vector<std::string> files;
+  if (sizes.size() < 2) return files;
+  for (auto& [delay, sc] : by_delay) {
+    viz::ChartOptions o;
+    o.x_label = "drones";
+    const auto save = [&](const std::string& what, const std::string& title,
+                          const std::string& y_label, const Metric& metric) {
+      const std::string file =
+          (std::filesystem::path(plot_dir) / fmt::format("by_drones_{}_{:g}ms.png", what, delay))
+              .string();
+      o.title = fmt::format("{} at {:g} ms (mean, 95% t interval)", title, delay);
+      o.y_label = y_label;
+      viz::saveLineChart(file, o, seriesByDrones(sc, metric));
+      files.push_back(file);
+    };
+    save("delay_check_failures", "failed delay checks per run", "failed delay checks per run",
+         [](const auto& c) { return c.delay_check_failures; });
+    save("stops", "stops per drone", "stops per drone", [](const auto& c) { return c.stops; });
+    save("travel_time", "travel time", "mean travel time (s)",
+         [](const auto& c) { return c.travel_time_s; });
+    save("planning_cpu", "measured planning CPU per drone and run", "planning CPU per drone (s)",
+         [](const auto& c) {
+           const double n = std::max(1, c.num_agents);
+           const Interval i = c.planning_cpu_s;
+           return Interval{i.estimate / n, i.lo / n, i.hi / n};
+         });
+  }
+  return files;
+}
+
 }  // namespace
 
 std::vector<std::string> writePlots(const std::string& plot_dir,
                                     const std::vector<CellAggregate>& cells) {
   std::filesystem::create_directories(plot_dir);
-  std::map<std::string, std::vector<const CellAggregate*>> by_scenario;
-  for (const auto& c : cells) by_scenario[c.scenario].push_back(&c);
+  std::map<std::string, std::vector<const CellAggregate*>> by_scenario;  // by scene
+  for (const auto& c : cells) by_scenario[sceneAndVariant(c.scenario).first].push_back(&c);
   std::vector<std::string> files;
   for (const auto& [scenario, sc] : by_scenario) {
     const std::string base =
@@ -98,15 +211,33 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
                        seriesByMode(sc, [](const auto& c) { return c.travel_time_s; }));
     files.push_back(base + "_travel_time.png");
 
+    o.title = fmt::format("{}: failed delay checks per run, all drones (mean, 95% t interval)",
+                          scenario);
+    o.y_label = "failed delay checks per run";
+    viz::saveLineChart(base + "_delay_check_failures.png", o,
+                       seriesByMode(sc, [](const auto& c) { return c.delay_check_failures; }));
+    files.push_back(base + "_delay_check_failures.png");
+
+    o.title = fmt::format("{}: measured planning CPU per run, all drones (mean, 95% t interval)",
+                          scenario);
+    o.y_label = "planning CPU per run (s)";
+    viz::saveLineChart(base + "_planning_cpu.png", o,
+                       seriesByMode(sc, [](const auto& c) { return c.planning_cpu_s; }));
+    files.push_back(base + "_planning_cpu.png");
+
+    const auto variants = variantIndex(sc);
     std::vector<const CellAggregate*> ordered = sc;
-    std::stable_sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) {
-      return std::make_tuple(modeRank(a->mode), a->perception, a->delay_ms) <
-             std::make_tuple(modeRank(b->mode), b->perception, b->delay_ms);
+    std::stable_sort(ordered.begin(), ordered.end(), [&](const auto* a, const auto* b) {
+      return std::make_tuple(variantOf(variants, *a), modeRank(a->mode), a->perception,
+                             a->delay_ms) < std::make_tuple(variantOf(variants, *b),
+                                                            modeRank(b->mode), b->perception,
+                                                            b->delay_ms);
     });
     std::vector<viz::Box> boxes;
     for (const CellAggregate* c : ordered) {
       boxes.push_back(viz::boxOf(fmt::format("{} {}ms", cellLabel(*c), c->delay_ms), cellLabel(*c),
-                                 cellColor(*c), c->compute_ms_run_medians));
+                                 cellColor(*c, variantOf(variants, *c)),
+                                 c->compute_ms_run_medians));
     }
     o.title = fmt::format("{}: replan compute time, per-run median (min/quartiles/max)", scenario);
     o.x_label = "mode and delay";
@@ -115,6 +246,8 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
     viz::saveBoxPlot(base + "_compute.png", o, boxes);
     files.push_back(base + "_compute.png");
   }
+  const auto by_drones = plotsAgainstDroneCount(plot_dir, cells);
+  files.insert(files.end(), by_drones.begin(), by_drones.end());
   return files;
 }
 

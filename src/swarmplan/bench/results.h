@@ -28,6 +28,11 @@ struct RunRecord {
   std::optional<double> min_inter_agent_distance_m;  ///< absent with one drone
   long delay_check_failures = 0;                     ///< sum over drones
   long replans = 0;                                  ///< sum over drones
+  /// Measured thread CPU (whatever the compute model), summed over drones: every plan call, and
+  /// the delay check's tests of received trajectories (Alg. 3).
+  double planning_cpu_s = 0.0;
+  double delay_check_cpu_ms = 0.0;
+  long delay_check_tests = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;      ///< simulated seconds per wall second

@@ -80,6 +80,28 @@ std::string resolveScenario(const std::string& rel, const std::string& suite_fil
 
 /// The same scenario file twice with the same perception setting is refused (its runs would
 /// collide); with `{file, perception}` entries of different settings it is one scenario, two ways.
+/// A list of delay modes under `key` (each once); `prefix` leads the key's path in messages.
+std::vector<swarm::DelayMode> readModes(YamlReader& r, const std::string& key,
+                                        const std::string& source, const std::string& prefix) {
+  const YAML::Node modes =
+      requireList(r, key, "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
+  std::vector<swarm::DelayMode> out;
+  std::set<std::string> seen_modes;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string path = fmt::format("{}{}[{}]", prefix, key, i);
+    const std::string m = scalarAt(modes[i], source, path);
+    const std::optional<swarm::DelayMode> mode = parseEnum<swarm::DelayMode>(m);
+    if (!mode) {
+      failAt(
+          source, modes[i], path,
+          fmt::format("'{}' is not allowed (allowed: {})", m, enumNamesJoined<swarm::DelayMode>()));
+    }
+    if (!seen_modes.insert(m).second) failAt(source, modes[i], path, fmt::format("'{}' twice", m));
+    out.push_back(*mode);
+  }
+  return out;
+}
+
 void refuseRepeatedScenarios(const Suite& s, const YAML::Node& scen) {
   for (std::size_t j = 1; j < s.scenario_files.size(); ++j) {
     for (std::size_t i = 0; i < j; ++i) {
@@ -125,29 +147,22 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
       std::optional<bool> per;
       if (e.has("perception")) per = e.getChoice("perception", "off", {"on", "off"}) == "on";
       s.scenario_perception.push_back(per);
+      std::vector<swarm::DelayMode> entry_modes;
+      if (e.has("modes")) entry_modes = readModes(e, "modes", source, path + ".");
+      s.scenario_modes.push_back(std::move(entry_modes));
+      s.scenario_trials.push_back(e.has("trials") ? std::optional<int>(e.getInt("trials", 1, 1, 100000))
+                                                  : std::nullopt);
       e.finish();
       continue;
     }
     s.scenario_files.push_back(
         resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
     s.scenario_perception.emplace_back();
+    s.scenario_modes.emplace_back();
+    s.scenario_trials.emplace_back();
   }
   refuseRepeatedScenarios(s, scen);
-  const YAML::Node modes =
-      requireList(r, "modes", "delay modes (" + enumNamesJoined<swarm::DelayMode>() + ")");
-  std::set<std::string> seen_modes;
-  for (std::size_t i = 0; i < modes.size(); ++i) {
-    const std::string path = fmt::format("modes[{}]", i);
-    const std::string m = scalarAt(modes[i], source, path);
-    const std::optional<swarm::DelayMode> mode = parseEnum<swarm::DelayMode>(m);
-    if (!mode) {
-      failAt(
-          source, modes[i], path,
-          fmt::format("'{}' is not allowed (allowed: {})", m, enumNamesJoined<swarm::DelayMode>()));
-    }
-    if (!seen_modes.insert(m).second) failAt(source, modes[i], path, fmt::format("'{}' twice", m));
-    s.modes.push_back(*mode);
-  }
+  s.modes = readModes(r, "modes", source, "");
   const YAML::Node delays = requireList(r, "delays_ms", "one-way delays in ms");
   for (std::size_t i = 0; i < delays.size(); ++i) {
     const std::string path = fmt::format("delays_ms[{}]", i);

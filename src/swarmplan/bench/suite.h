@@ -25,6 +25,11 @@ struct Suite {
   /// Per scenario entry (parallel to scenario_files): a `{file, perception: on|off}` entry flies
   /// only that setting; unset: the suite's perception axis, or the scenario's own setting.
   std::vector<std::optional<bool>> scenario_perception;
+  /// Per scenario entry: `{file, modes: [...]}` flies only these modes (empty: the suite's).
+  std::vector<std::vector<swarm::DelayMode>> scenario_modes;
+  /// Per scenario entry: `{file, trials: N}` flies N trials per cell (unset: the suite's). The
+  /// command line's --trials caps it: min(N, --trials).
+  std::vector<std::optional<int>> scenario_trials;
   std::vector<swarm::DelayMode> modes;  ///< delay handling per cell
   std::vector<double> delays_ms;        ///< one-way network delay per cell, ms
   /// δ_DC per delay (parallel to delays_ms), ms; empty: the scenario's rule (max delay + 50 ms).

@@ -15,5 +15,6 @@ TimeS readClock(clockid_t id) {
 
 TimeS wallClockS() { return readClock(CLOCK_REALTIME); }
 TimeS steadyClockS() { return readClock(CLOCK_MONOTONIC); }
+double threadCpuS() { return readClock(CLOCK_THREAD_CPUTIME_ID); }
 
 }  // namespace swarmplan::dds

@@ -1,4 +1,4 @@
-// The two clocks a DDS runtime reads (the rest of the layer takes time as a parameter).
+// The clocks a DDS runtime reads (the rest of the layer takes time as a parameter).
 #pragma once
 
 #include "swarmplan/common/types.h"
@@ -11,5 +11,7 @@ namespace swarmplan::dds {
 /// CLOCK_MONOTONIC in seconds: shared by every process of one host, never jumps; use it for
 /// timeouts and for stamps when all drones run on one host.
 [[nodiscard]] TimeS steadyClockS();
+/// CLOCK_THREAD_CPUTIME_ID in seconds: the CPU time of the calling thread (statistics).
+[[nodiscard]] double threadCpuS();
 
 }  // namespace swarmplan::dds

@@ -72,6 +72,7 @@ struct DroneSetup {
         state_writer(participant) {
     planner.setCheckField(maps.exact.get());
     agent_options.plan_budget_s = o.plan_budget_s;
+    agent_options.cpu_clock = threadCpuS;
   }
   setup::WorldMaps maps;
   planner::Planner planner;

@@ -81,6 +81,9 @@ struct PlanTiming {
   double optimize_ms = 0.0;  ///< all candidate optimizations
   double check_ms = 0.0;     ///< CHECK of the chosen trajectory
   double total_ms = 0.0;
+  /// Thread CPU time of the whole plan call, measured by the caller (Agent::runPlan) with its
+  /// CPU clock whatever the compute model; 0 without one. Statistics only: nothing decides on it.
+  double cpu_ms = 0.0;
 };
 
 struct PlanResult {

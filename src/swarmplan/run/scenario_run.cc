@@ -144,7 +144,9 @@ sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec&
       options.plan_requests != nullptr ? &rs.drone_requests->at(rs.recorders.size()) : nullptr;
   rs.recorders.push_back(
       std::make_unique<planner::RecordingPlanner>(rs.planners.back().get(), requests, nullptr));
-  m.agent = std::make_unique<swarm::Agent>(setup::agentOptions(s, spec.id), spec.start, 0.0,
+  swarm::AgentOptions agent_options = setup::agentOptions(s, spec.id);
+  agent_options.cpu_clock = sim::threadCpuSeconds;  // statistics only: the same flight
+  m.agent = std::make_unique<swarm::Agent>(std::move(agent_options), spec.start, 0.0,
                                            rs.recorders.back().get(), compute);
   m.vehicle.mass_kg = s.vehicle.mass_kg;
   m.vehicle.inertia_kgm2 = s.vehicle.inertia_kgm2;
@@ -263,14 +265,23 @@ nlohmann::json inboundSummary(const std::vector<sim::SwarmMember>& members) {
 
 nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, const Flight& f) {
   std::vector<double> compute_ms;
+  double plan_cpu_ms = 0.0, dc_cpu_ms = 0.0;
+  long dc_tests = 0;
   nlohmann::json summary = metricsJson(f.result.metrics);
   const auto& members = rs.world->members();
   for (std::size_t i = 0; i < members.size(); ++i) {
     const auto& st = members[i].agent->stats();
     compute_ms.insert(compute_ms.end(), st.compute_ms.begin(), st.compute_ms.end());
+    plan_cpu_ms += st.plan_cpu_ms;
+    dc_cpu_ms += st.delay_check_cpu_ms;
+    dc_tests += st.delay_check_tests;
     summary["agents"][i].update(agentCounters(*members[i].agent, f.result, i));
   }
   addRunHeader(summary, s, config::toString(s.simulation.compute_model), compute_ms);
+  // Measured thread CPU whatever the compute model (compute_ms is what the model charged).
+  summary["cpu_ms"] = {{"planning", plan_cpu_ms},
+                       {"delay_check", dc_cpu_ms},
+                       {"delay_check_tests", dc_tests}};
   summary["sim_time_s"] = f.result.sim_time_s;
   summary["wall_time_s"] = f.wall_time_s;
   summary["real_time_factor"] = f.result.sim_time_s / std::max(f.wall_time_s, 1e-9);

@@ -378,6 +378,28 @@ void Agent::watchPeers(TimeS now) {
   ++stats_.peer_brakes;
 }
 
+void Agent::delayCheck(TrajectoryMsg::Kind kind, const UniformBspline& peer, TimeS now) {
+  const double t0 = options_.cpu_clock ? options_.cpu_clock() : 0.0;
+  const bool clear_of_pending =
+      delay_check_.options().rule == DelayCheckRule::kConflict &&
+      boxesApart(pending_, peer, now,
+                 options_.separation_m + options_.v_max_mps * delay_check_.windowS());
+  const auto failsCheck = [&] {
+    switch (kind) {
+      case TrajectoryMsg::Kind::kBrake:
+        return delay_check_.brakeFails(pending_, peer, now);
+      case TrajectoryMsg::Kind::kCommitted:
+        return delay_check_.committedFails(pending_, peer, now);
+      case TrajectoryMsg::Kind::kNew:
+        break;
+    }
+    return delay_check_.fails(pending_, peer, now);
+  };
+  if (!clear_of_pending && failsCheck()) dc_conflict_ = true;
+  ++stats_.delay_check_tests;
+  if (options_.cpu_clock) stats_.delay_check_cpu_ms += (options_.cpu_clock() - t0) * 1e3;
+}
+
 void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   const InsertResult inserted = peers_.accept(msg, now);
   if (inserted.plausible) measureLatency(msg, now);
@@ -394,19 +416,7 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   }
   const UniformBspline peer = msg.toBspline();
   const bool watching = phase_ == AgentPhase::kComputing || phase_ == AgentPhase::kDelayCheck;
-  // Alg. 3: a watched peer's trajectory received during the window fails the check; a brake
-  // that conflicts fails it whatever the danger set (the brake was not delay-checked). Under
-  // the conflict rule a peer whose control-point box stays clear of the pending one's by the
-  // swept distance can fail neither (boxesApart: the same verdict, without sampling).
-  const bool clear_of_pending =
-      watching && delay_check_.options().rule == DelayCheckRule::kConflict &&
-      boxesApart(pending_, peer, now,
-                 options_.separation_m + options_.v_max_mps * delay_check_.windowS());
-  if (watching && !clear_of_pending &&
-      (msg.kind == TrajectoryMsg::Kind::kBrake ? delay_check_.brakeFails(pending_, peer, now)
-                                               : delay_check_.fails(pending_, peer, now))) {
-    dc_conflict_ = true;
-  }
+  if (watching) delayCheck(msg.kind, peer, now);
   if (msg.isCommitted()) watch_peers_ = true;  // watchPeers() looks at it this step
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
   const bool may_conflict =
@@ -483,7 +493,11 @@ planner::PlanRequest Agent::startPlan(TimeS now) {
 }
 
 planner::PlanResult Agent::runPlan(const planner::PlanRequest& request) {
-  return planner_->plan(request);
+  if (!options_.cpu_clock) return planner_->plan(request);
+  const double t0 = options_.cpu_clock();
+  planner::PlanResult result = planner_->plan(request);
+  result.timing.cpu_ms = (options_.cpu_clock() - t0) * 1e3;
+  return result;
 }
 
 void Agent::finishPlan(planner::PlanResult result) {
@@ -495,6 +509,7 @@ void Agent::finishPlan(planner::PlanResult result) {
   const double compute_s = std::max(0.0, compute_time_(result));
   ++stats_.replans;
   stats_.compute_ms.push_back(compute_s * 1e3);
+  stats_.plan_cpu_ms += result.timing.cpu_ms;
   next_replan_s_ = now + std::max(compute_s, options_.replan_period_s);
   const auto verdicts = planner::verdictCounts(result);
   for (std::size_t v = 0; v < verdicts.size(); ++v) stats_.candidate_verdicts[v] += verdicts[v];

@@ -88,6 +88,10 @@ struct AgentOptions {
   /// Re-publish the committed trajectory when nothing was published as committed for this long
   /// (not during a delay check), so a lost committed message is recovered; 0: never.
   double republish_period_s = 0.0;
+  /// CPU time of the calling thread, seconds (sim::threadCpuSeconds); empty: not measured.
+  /// Statistics only (AgentStats::plan_cpu_ms, delay_check_cpu_ms): nothing decides on it, so a
+  /// fixed-compute run flies the same with and without it.
+  std::function<double()> cpu_clock;
 };
 
 /// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
@@ -131,6 +135,10 @@ struct AgentStats {
   double delta_dc_configured_ms = 0.0;  ///< δ_DC configured (the floor of the adaptive one)
   double delta_dc_final_ms = 0.0;       ///< δ_DC in use at the end
   double delta_dc_max_ms = 0.0;         ///< largest δ_DC used
+  /// Measured with AgentOptions::cpu_clock (0 without one), whatever the compute model:
+  double plan_cpu_ms = 0.0;         ///< thread CPU of every plan call, summed
+  double delay_check_cpu_ms = 0.0;  ///< thread CPU of the delay check's tests (Alg. 3), summed
+  int delay_check_tests = 0;        ///< received trajectories tested against a pending one
 };
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
@@ -207,6 +215,13 @@ class Agent {
 
  private:
   void onMessage(const traj::TrajectoryMsg& msg, TimeS now);
+  /// Alg. 3: a watched peer's `new` trajectory received during the window fails the check of the
+  /// pending one (sets dc_conflict_; DelayCheck::fails), a changed committed one when it
+  /// conflicts (DelayCheck::committedFails), a brake that conflicts whatever the danger set (the
+  /// brake was not delay-checked). Under the conflict rule a peer whose control-point box stays
+  /// clear of the pending one's by the swept distance can fail neither (boxesApart: the same
+  /// verdict, without sampling). Counted and timed in stats_.
+  void delayCheck(traj::TrajectoryMsg::Kind kind, const traj::UniformBspline& peer, TimeS now);
   /// Commits `brake` as an emergency stop at `now` (published as a `brake` by the next step).
   /// Smallest distance from `b` to any held peer trajectory from `now` on (+inf: none near).
   [[nodiscard]] double peerClearance(const traj::UniformBspline& b, TimeS now) const;

@@ -61,6 +61,11 @@ bool DelayCheck::fails(const traj::UniformBspline& own, const traj::UniformBspli
   return true;
 }
 
+bool DelayCheck::committedFails(const traj::UniformBspline& own,
+                                const traj::UniformBspline& peer, TimeS now) const {
+  return watches(own, peer, now) && traj::conflicts(own, peer, now, separation_m_);
+}
+
 bool DelayCheck::brakeFails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
                             TimeS now) const {
   return active() && traj::conflicts(own, peer, now, separation_m_);

@@ -41,9 +41,18 @@ class DelayCheck {
   /// set and the rule, in every mode with a check.
   [[nodiscard]] bool brakeFails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
                                 TimeS now) const;
-  /// Whether a peer trajectory received at `now` during the window fails the check of `own`.
+  /// Whether a peer's `new` trajectory received at `now` during the window fails the check of
+  /// `own`: a watched peer's publication (publication rule), or a watched peer's conflict.
   [[nodiscard]] bool fails(const traj::UniformBspline& own, const traj::UniformBspline& peer,
                            TimeS now) const;
+  /// Whether a peer's changed committed trajectory received at `now` during the window fails the
+  /// check of `own`: when the peer is watched and they conflict, under either rule. A committed
+  /// message confirms a trajectory already published as `new` (Alg. 3 line 11) or announces a
+  /// hover; it is not a new trajectory in the sense of the paper's rule ("no new trajectories
+  /// are published during this time"), but it is tested for a conflict in case its `new` was
+  /// lost.
+  [[nodiscard]] bool committedFails(const traj::UniformBspline& own,
+                                    const traj::UniformBspline& peer, TimeS now) const;
   /// Alg. 2: the end points are closer than 2 x_max (x_max = v_max · t_max).
   [[nodiscard]] bool inDangerSet(const traj::UniformBspline& own,
                                  const traj::UniformBspline& peer) const;
