@@ -9,7 +9,9 @@ SCENE@VARIANT (the bench draws a scene's variants in one plot, one series per va
                a watched peer publishes inside the window); flown as mode `all` it is the
                paper's RMADER, as `cdd` Alg. 2 with the horizon t_max (horizon / v_max).
   conflict     failure_rule: conflict (RMADER's own rule: a real conflict); `all` is the
-               project's RMADER-like mode, `cdd` the shipped default (end points, horizon t_max).
+               project's RMADER-like mode, `cdd` Alg. 2's end points with the horizon t_max
+               (the default before the swept set; the default `cdd`, swept with the conflict
+               rule, checks exactly what `all` checks).
   literal      failure_rule: publication, t_max_ms: 100: the paper's CDD with its literal t_max.
   swept        failure_rule: publication, danger_set: swept (design section 4): every peer
                whose trajectory comes within separation + v_max delta_DC of the new one.
@@ -27,9 +29,9 @@ SCENES = {"live_circle10": "configs/scenarios/live_circle10.yaml",
           "scale_32": "configs/scenarios/scale_32.yaml",
           "circle10": "configs/scenarios/circle10.yaml",
           "paper_table1": "configs/scenarios/paper_table1.yaml"}
-VARIANTS = {"publication": "failure_rule: publication",
-            "conflict": "failure_rule: conflict",
-            "literal": "failure_rule: publication, t_max_ms: 100",
+VARIANTS = {"publication": "failure_rule: publication, danger_set: endpoints",
+            "conflict": "failure_rule: conflict, danger_set: endpoints",
+            "literal": "failure_rule: publication, danger_set: endpoints, t_max_ms: 100",
             "swept": "failure_rule: publication, danger_set: swept"}
 
 

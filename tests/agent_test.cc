@@ -155,7 +155,8 @@ TEST(Agent, LiteralCddCommitsTwoCrossingPlansPublishedTogether) {
   const DelayCheckOptions literal{.mode = DelayMode::kCdd,
                                   .rule = DelayCheckRule::kPublication,
                                   .window_s = 0.15,
-                                  .t_max_s = 0.1};
+                                  .t_max_s = 0.1,
+                                  .danger_set = DangerSet::kEndpoints};
   DelayCheckOptions swept = literal;
   swept.danger_set = DangerSet::kSwept;
   const DelayCheckOptions all{.mode = DelayMode::kAll,

@@ -97,7 +97,8 @@ TEST(Brake, AReceivedBrakeFailsAPendingTrajectoryOutsideTheDangerSet) {
   for (const auto kind : {TrajectoryMsg::Kind::kCommitted, TrajectoryMsg::Kind::kBrake}) {
     StraightPlanner planner;
     AgentOptions o = options(DelayMode::kCdd);
-    o.delay_check.t_max_s = 0.0;  // x_max = 0: the danger set is empty
+    o.delay_check.t_max_s = 0.0;  // x_max = 0: Alg. 2's end-point danger set is empty
+    o.delay_check.danger_set = DangerSet::kEndpoints;
     Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
     double t = 0.0;
     untilDelayCheck(&agent, &t);

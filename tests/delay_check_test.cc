@@ -25,9 +25,15 @@ traj::UniformBspline line(const Vec3& a, const Vec3& b) {
   return traj::UniformBspline(q, 0.0, 0.15);
 }
 
-DelayCheck check(DelayMode mode, DelayCheckRule rule, double t_max_s = 1.0) {
-  return DelayCheck({.mode = mode, .rule = rule, .window_s = 0.2, .t_max_s = t_max_s},
-                    /*v_max_mps=*/2.0, /*separation_m=*/0.5);
+DelayCheck check(DelayMode mode, DelayCheckRule rule, double t_max_s = 1.0,
+                 DangerSet set = DangerSet::kEndpoints) {
+  return DelayCheck(
+      {.mode = mode, .rule = rule, .window_s = 0.2, .t_max_s = t_max_s, .danger_set = set},
+      /*v_max_mps=*/2.0, /*separation_m=*/0.5);
+}
+
+TEST(DelayCheck, DefaultDangerSetIsSwept) {
+  EXPECT_EQ(DelayCheckOptions{}.danger_set, DangerSet::kSwept);
 }
 
 TEST(DelayCheck, WindowIsDeltaDcUnlessModeNone) {
@@ -46,7 +52,7 @@ TEST(DelayCheck, SweptSetCatchesACrossingTheEndPointTestMisses) {
   const auto parallel = line(Vec3(-5, 1.0, 1), Vec3(5, 1.0, 1));
   const auto near_parallel = line(Vec3(-5, 0.85, 1), Vec3(5, 0.85, 1));
   DelayCheck endpoints({.mode = DelayMode::kCdd, .rule = DelayCheckRule::kPublication,
-                        .window_s = 0.2, .t_max_s = 0.1},
+                        .window_s = 0.2, .t_max_s = 0.1, .danger_set = DangerSet::kEndpoints},
                        2.0, 0.5);
   DelayCheck swept({.mode = DelayMode::kCdd, .rule = DelayCheckRule::kPublication,
                     .window_s = 0.2, .t_max_s = 0.1, .danger_set = DangerSet::kSwept},

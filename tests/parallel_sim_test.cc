@@ -4,6 +4,8 @@
 // links. Speed is measured in the README's figures, never asserted here.
 #include <gtest/gtest.h>
 
+#include "summary_test_util.h"
+
 #include <atomic>
 #include <fstream>
 #include <sstream>
@@ -103,14 +105,7 @@ struct Flown {
   std::vector<planner::PlanRequest> requests;
 };
 
-/// Removes what may differ between thread counts: the timing fields.
-nlohmann::json withoutTiming(nlohmann::json j) {
-  for (const char* k : {"wall_time_s", "real_time_factor", "threads"}) j.erase(k);
-  if (j.contains("perception")) {
-    for (const char* k : {"frame_ms", "render_ms", "fuse_ms", "esdf_ms"}) j["perception"].erase(k);
-  }
-  return j;
-}
+using testing::withoutTiming;  // what may differ between thread counts: the timing fields
 
 Flown fly(const config::Scenario& s, int threads, const std::string& name) {
   const std::string dir = testing::tempDir(name + "_t" + std::to_string(threads));

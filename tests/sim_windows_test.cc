@@ -5,6 +5,8 @@
 // and for 1 and 2 threads. Recording plan requests turns windows off, which gives the reference.
 #include <gtest/gtest.h>
 
+#include "summary_test_util.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -36,13 +38,7 @@ Flown fly(const config::Scenario& s, bool windows, int threads, const std::strin
   Flown f;
   f.states = readAll(dir + "/states.csv");
   f.trajectories = readAll(dir + "/trajectories.jsonl");
-  f.summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
-  for (const char* k : {"wall_time_s", "real_time_factor", "threads"}) f.summary.erase(k);
-  if (f.summary.contains("perception")) {
-    for (const char* k : {"frame_ms", "render_ms", "fuse_ms", "esdf_ms"}) {
-      f.summary["perception"].erase(k);
-    }
-  }
+  f.summary = testing::withoutTiming(nlohmann::json::parse(readAll(dir + "/summary.json")));
   return f;
 }
 

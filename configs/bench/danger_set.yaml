@@ -17,7 +17,7 @@ scenarios:
   - {file: ../scenarios/danger_set/live_circle20@swept.yaml, trials: 20}
   - {file: ../scenarios/danger_set/live_circle20@conflict.yaml, modes: [all, cdd], trials: 4}
   - {file: ../scenarios/danger_set/live_circle20@publication.yaml, modes: [all], trials: 1}
-  - {file: ../scenarios/danger_set/scale_32@literal.yaml, trials: 100}
+  - {file: ../scenarios/danger_set/scale_32@literal.yaml, trials: 40}
   - {file: ../scenarios/danger_set/scale_32@swept.yaml, trials: 145}
   - {file: ../scenarios/danger_set/scale_32@conflict.yaml, modes: [all, cdd], trials: 8}
   - {file: ../scenarios/danger_set/scale_32@publication.yaml, modes: [all], trials: 1}

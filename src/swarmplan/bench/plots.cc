@@ -55,20 +55,22 @@ std::string cellLabel(const CellAggregate& c) {
   return c.perception == "on" ? mode + " perception" : mode;
 }
 
-/// Index of each variant of one scene's cells (in name order); -1 for a plain scenario.
-std::map<std::string, int> variantIndex(const std::vector<const CellAggregate*>& cells) {
-  std::map<std::string, int> index;
+/// Index of each (variant, mode) of one scene's cells, in variant-name then mode order, for the
+/// colours; -1 for the cells of a plain scenario (coloured by mode).
+std::map<std::pair<std::string, int>, int> variantIndex(
+    const std::vector<const CellAggregate*>& cells) {
+  std::map<std::pair<std::string, int>, int> index;
   for (const CellAggregate* c : cells) {
     const std::string v = sceneAndVariant(c->scenario).second;
-    if (!v.empty()) index.emplace(v, 0);
+    if (!v.empty()) index.emplace(std::make_pair(v, modeRank(c->mode)), 0);
   }
   int i = 0;
-  for (auto& [name, k] : index) k = i++;
+  for (auto& [key, k] : index) k = i++;
   return index;
 }
 
-int variantOf(const std::map<std::string, int>& index, const CellAggregate& c) {
-  const auto it = index.find(sceneAndVariant(c.scenario).second);
+int variantOf(const std::map<std::pair<std::string, int>, int>& index, const CellAggregate& c) {
+  const auto it = index.find({sceneAndVariant(c.scenario).second, modeRank(c.mode)});
   return it == index.end() ? -1 : it->second;
 }
 
@@ -143,6 +145,10 @@ std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
   }
   std::vector<std::string> files;
   if (sizes.size() < 2) return files;
+  std::set<std::string> scenes;
+  for (const auto& c : cells) scenes.insert(sceneAndVariant(c.scenario).first);
+  std::string scene_list;
+  for (const auto& n : scenes) scene_list += (scene_list.empty() ? "" : ", ") + n;
   for (auto& [delay, sc] : by_delay) {
     viz::ChartOptions o;
     o.x_label = "drones";
@@ -151,7 +157,7 @@ std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
       const std::string file =
           (std::filesystem::path(plot_dir) / fmt::format("by_drones_{}_{:g}ms.png", what, delay))
               .string();
-      o.title = fmt::format("{} at {:g} ms (mean, 95% t interval)", title, delay);
+      o.title = fmt::format("{} at {:g} ms (mean, 95% t interval; {})", title, delay, scene_list);
       o.y_label = y_label;
       viz::saveLineChart(file, o, seriesByDrones(sc, metric));
       files.push_back(file);

@@ -16,7 +16,9 @@ struct DelayCheckOptions {
   DelayCheckRule rule = DelayCheckRule::kConflict;
   double window_s = 0.15;  ///< δ_DC: watch window after publishing `new` (ignored in mode none)
   double t_max_s = 3.5;    ///< t_max of Alg. 2: x_max = v_max · t_max
-  DangerSet danger_set = DangerSet::kEndpoints;  ///< which peers cdd watches
+  /// Which peers cdd watches: swept (default; keeps S1, docs/design.md section 4) or Alg. 2's
+  /// end points.
+  DangerSet danger_set = DangerSet::kSwept;
 };
 
 class DelayCheck {
