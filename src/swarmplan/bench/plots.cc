@@ -188,7 +188,13 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
   for (const auto& [scenario, sc] : by_scenario) {
     const std::string base =
         (std::filesystem::path(plot_dir) / safePathComponent(scenario)).string();
-    const int runs = sc.front()->n;
+    int runs_lo = sc.front()->n, runs_hi = sc.front()->n;
+    for (const CellAggregate* c : sc) {
+      runs_lo = std::min(runs_lo, c->n);
+      runs_hi = std::max(runs_hi, c->n);
+    }
+    const std::string runs = runs_lo == runs_hi ? std::to_string(runs_lo)
+                                                : fmt::format("{}-{}", runs_lo, runs_hi);
     viz::ChartOptions o;
     o.x_label = "one-way network delay (ms)";
 
