@@ -109,18 +109,14 @@ int runBench(const BenchArgs& a) {
                     [](const auto& m) { return !m.empty(); }) ||
         std::any_of(suite.scenario_trials.begin(), suite.scenario_trials.end(),
                     [](const auto& t) { return t.has_value(); });
+    const std::string perception =
+        suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size());
     const std::string grid =
         own_axes ? fmt::format("{} scenarios (some with their own modes or trials) x {} delays{}",
-                               scenarios.size(), suite.delays_ms.size(),
-                               suite.perception.empty()
-                                   ? ""
-                                   : fmt::format(" x {} perception", suite.perception.size()))
+                               scenarios.size(), suite.delays_ms.size(), perception)
                  : fmt::format("{} scenarios x {} modes x {} delays{} x {} trials",
                                scenarios.size(), suite.modes.size(), suite.delays_ms.size(),
-                               suite.perception.empty()
-                                   ? ""
-                                   : fmt::format(" x {} perception", suite.perception.size()),
-                               info["trials"].get<int>());
+                               perception, info["trials"].get<int>());
     fmt::print("bench {}: {} = {} runs, {} jobs x {} threads, compute model {} -> {}\n",
                suite.name, grid, runs.size(), jobs, threads, config::toString(suite.compute), out);
     std::fflush(stdout);

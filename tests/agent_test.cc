@@ -78,30 +78,23 @@ TEST(Agent, RequestedReplanRunsEvenAfterCommittingToTheGoal) {
 }
 
 TEST(Agent, PublicationRuleFailsTheCheckWhenAPeerPublishesANewTrajectory) {
-  // The paper's rule: a new trajectory published inside the window fails it, however far.
   AgentOptions o = options(DelayMode::kAll);
   o.delay_check.rule = DelayCheckRule::kPublication;
-  StraightPlanner planner(0.15);
-  Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
-  agent.step(0.0, {});  // plans
-  const auto far_new = peerMsg(1, 1, 0.05, Vec3(0, 8, 1), traj::TrajectoryMsg::Kind::kNew);
-  agent.step(0.05, std::vector<traj::TrajectoryMsg>{far_new});
-  for (int k = 6; k <= 40; ++k) agent.step(k * 0.01, {});
-  EXPECT_EQ(agent.stats().delay_check_failures, 1);
+  // Delay-check failures of a drone that plans at t = 0 and receives `msg` at 0.05 s.
+  const auto failuresWith = [&](const traj::TrajectoryMsg& msg) {
+    StraightPlanner planner(0.15);
+    Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
+    agent.step(0.0, {});  // plans
+    agent.step(0.05, std::vector<traj::TrajectoryMsg>{msg});
+    for (int k = 6; k <= 40; ++k) agent.step(k * 0.01, {});
+    return agent.stats().delay_check_failures;
+  };
+  // The paper's rule: a new trajectory published inside the window fails it, however far.
+  EXPECT_EQ(failuresWith(peerMsg(1, 1, 0.05, Vec3(0, 8, 1), traj::TrajectoryMsg::Kind::kNew)), 1);
   // A committed trajectory (the confirmation of a `new` one, Alg. 3 line 11, or a hover) fails
   // it only when it conflicts.
-  StraightPlanner planner2(0.15);
-  Agent agent2(o, Vec3(0, 0, 1), 0.0, &planner2, kFixed);
-  agent2.step(0.0, {});
-  agent2.step(0.05, std::vector<traj::TrajectoryMsg>{peerMsg(1, 1, 0.05, Vec3(0, 8, 1))});
-  for (int k = 6; k <= 40; ++k) agent2.step(k * 0.01, {});
-  EXPECT_EQ(agent2.stats().delay_check_failures, 0);
-  StraightPlanner planner3(0.15);
-  Agent agent3(o, Vec3(0, 0, 1), 0.0, &planner3, kFixed);
-  agent3.step(0.0, {});
-  agent3.step(0.05, std::vector<traj::TrajectoryMsg>{peerMsg(1, 1, 0.05, Vec3(2, 0, 1))});
-  for (int k = 6; k <= 40; ++k) agent3.step(k * 0.01, {});
-  EXPECT_EQ(agent3.stats().delay_check_failures, 1);
+  EXPECT_EQ(failuresWith(peerMsg(1, 1, 0.05, Vec3(0, 8, 1))), 0);
+  EXPECT_EQ(failuresWith(peerMsg(1, 1, 0.05, Vec3(2, 0, 1))), 1);
 }
 
 TEST(Agent, ConflictRuleFailsOnlyOnARealConflict) {

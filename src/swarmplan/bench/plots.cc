@@ -76,59 +76,44 @@ int variantOf(const std::map<std::pair<std::string, int>, int>& index, const Cel
 
 using Metric = std::function<Interval(const CellAggregate&)>;
 
-/// One series per (variant, mode, perception) of the scene's cells: metric against delay.
-std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& cells,
-                                      const Metric& metric) {
+/// One series per (variant, mode, perception) of the cells: metric against x (delay, or drone
+/// count), points in x order.
+std::vector<viz::Series> seriesAgainst(const std::vector<const CellAggregate*>& cells,
+                                       const Metric& metric,
+                                       const std::function<double(const CellAggregate&)>& x) {
   const auto variants = variantIndex(cells);
-  std::map<std::tuple<int, int, std::string, std::string>, viz::Series> by_mode;
+  std::map<std::tuple<int, int, std::string, std::string>, std::vector<const CellAggregate*>>
+      by_mode;
   for (const CellAggregate* c : cells) {
-    const int v = variantOf(variants, *c);
-    auto& s = by_mode[{v, modeRank(c->mode), c->mode, c->perception}];
-    s.label = cellLabel(*c);
-    s.color = cellColor(*c, v);
-    const Interval i = metric(*c);
-    s.x.push_back(c->delay_ms);
-    s.y.push_back(i.estimate);
-    s.lo.push_back(i.lo);
-    s.hi.push_back(i.hi);
+    by_mode[{variantOf(variants, *c), modeRank(c->mode), c->mode, c->perception}].push_back(c);
   }
   std::vector<viz::Series> out;
-  for (auto& [key, s] : by_mode) out.push_back(std::move(s));
+  for (auto& [key, points] : by_mode) {
+    std::stable_sort(points.begin(), points.end(),
+                     [&](const auto* a, const auto* b) { return x(*a) < x(*b); });
+    viz::Series s;
+    s.label = cellLabel(*points.front());
+    s.color = cellColor(*points.front(), std::get<0>(key));
+    for (const CellAggregate* c : points) {
+      const Interval i = metric(*c);
+      s.x.push_back(x(*c));
+      s.y.push_back(i.estimate);
+      s.lo.push_back(i.lo);
+      s.hi.push_back(i.hi);
+    }
+    out.push_back(std::move(s));
+  }
   return out;
 }
 
-/// One series per (variant, mode, perception) at one delay: metric against the drone count.
+std::vector<viz::Series> seriesByMode(const std::vector<const CellAggregate*>& cells,
+                                      const Metric& metric) {
+  return seriesAgainst(cells, metric, [](const CellAggregate& c) { return c.delay_ms; });
+}
+
 std::vector<viz::Series> seriesByDrones(const std::vector<const CellAggregate*>& cells,
                                         const Metric& metric) {
-  const auto variants = variantIndex(cells);
-  std::map<std::tuple<int, int, std::string, std::string>, viz::Series> by_mode;
-  for (const CellAggregate* c : cells) {
-    const int v = variantOf(variants, *c);
-    auto& s = by_mode[{v, modeRank(c->mode), c->mode, c->perception}];
-    s.label = cellLabel(*c);
-    s.color = cellColor(*c, v);
-    const Interval i = metric(*c);
-    s.x.push_back(c->num_agents);
-    s.y.push_back(i.estimate);
-    s.lo.push_back(i.lo);
-    s.hi.push_back(i.hi);
-  }
-  std::vector<viz::Series> out;
-  for (auto& [key, s] : by_mode) {
-    std::vector<std::size_t> order(s.x.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
-    viz::Series sorted{s.label, s.color, {}, {}, {}, {}};
-    for (std::size_t k : order) {
-      sorted.x.push_back(s.x[k]);
-      sorted.y.push_back(s.y[k]);
-      sorted.lo.push_back(s.lo[k]);
-      sorted.hi.push_back(s.hi[k]);
-    }
-    out.push_back(std::move(sorted));
-  }
-  return out;
+  return seriesAgainst(cells, metric, [](const CellAggregate& c) { return c.num_agents; });
 }
 
 /// With cells of two or more drone counts: failed delay checks, stops, travel time and planning
