@@ -134,7 +134,9 @@ std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
   for (const auto& c : cells) scenes.insert(sceneAndVariant(c.scenario).first);
   std::string scene_list;
   for (const auto& n : scenes) scene_list += (scene_list.empty() ? "" : ", ") + n;
-  for (auto& [delay, sc] : by_delay) {
+  for (const auto& entry : by_delay) {
+    const double delay = entry.first;  // not a structured binding: clang cannot capture those
+    const auto& sc = entry.second;
     viz::ChartOptions o;
     o.x_label = "drones";
     const auto save = [&](const std::string& what, const std::string& title,
