@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -80,6 +81,43 @@ TEST(BenchCli, TinySuiteRunsResumesAndAggregates) {
   const auto agg = runCli("bench --aggregate-only " + out);
   ASSERT_EQ(agg.exit_code, 0) << agg.output;
   EXPECT_EQ(lineCount(out + "/results.csv"), 1 + 12);
+
+  // Its plan-call counts are the sums over the drones of each run's summary.json.
+  std::ifstream csv(out + "/results.csv");
+  std::string line;
+  std::getline(csv, line);
+  const auto fields = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> header = fields(line);
+  const auto col = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t replans = col("replans"), failures = col("plan_failures"),
+                    waiting = col("waiting_plans"), run_dir = col("run_dir");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = fields(line);
+    ASSERT_GT(f.size(), run_dir);
+    std::ifstream sj(out + "/" + f[run_dir] + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(sj);
+    long r = 0, pf = 0, w = 0;
+    for (const auto& a : j["agents"]) {
+      r += a["replans"].get<long>();
+      pf += a["plan_failures"].get<long>();
+      w += a["waiting_plans"].get<long>();
+    }
+    EXPECT_EQ(std::stol(f[replans]), r) << f[run_dir];
+    EXPECT_EQ(std::stol(f[failures]), pf) << f[run_dir];
+    EXPECT_EQ(std::stol(f[waiting]), w) << f[run_dir];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 12);
 }
 
 TEST(BenchCli, PerceptionAxisRunsBothWaysAndGroupsByIt) {

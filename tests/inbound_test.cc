@@ -408,10 +408,11 @@ TEST(InboundRecorder, StatesOnlyFromTheRosterAndPlausible) {
 TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   if (testing::smallScale()) GTEST_SKIP() << "circle10 flights: full scale only";
   config::Scenario s = config::parseScenario(kJitteryCircle, "circle10_jitter60.yaml");
-  // The liveness mechanisms L5 and L6 make these collisions rarer (none in seeds 1..12); off,
+  // The liveness mechanisms L5-L7 make these collisions rarer (none in seeds 1..12); off,
   // the swarm flies as when the case was found.
   s.planner.yield_rest_points = false;
   s.planner.peer_detours = false;
+  s.planner.waiting_plans = false;
   run::RunOptions o;
   // The fixed δ_DC (100 ms against latencies up to 140 ms) collides in some seeds (1 in 8 at
   // 3ab3d25, 2 in 6 at the helper's branch): find the first, then fly it with the adaptive one.

@@ -140,6 +140,7 @@ simulation: {time_limit_s: 10}
       // brake stops, which alone avoids these collisions; off, the brake is what protects.
       s.planner.yield_rest_points = false;
       s.planner.peer_detours = false;
+      s.planner.waiting_plans = false;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -162,13 +163,14 @@ simulation: {time_limit_s: 10}
 // One of the safety_perception flights that collided before the peer-safe brake (drone 1 braked
 // for a tree, drone 0 flew into it: 0.114 m apart): paper_table1, cdd, 100 ms, simulation seed
 // 36, forest seed 37, fixed compute. Now drone 0 brakes for drone 1's brake. The liveness
-// mechanisms L5 and L6 (added later) change this flight so that no brake is needed; they are off
+// mechanisms L5-L7 (added later) change this flight so that no brake is needed; they are off
 // here to fly the case that collided.
 TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   config::Scenario s =
       config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
   s.planner.yield_rest_points = false;
   s.planner.peer_detours = false;
+  s.planner.waiting_plans = false;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;

@@ -135,6 +135,7 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_swarm = 0.0;
   o.peer_detours = false;  // L6 would find the way round (PeerDetour test below)
+  o.waiting_plans = false;  // L7 would stop short of the peer (WaitingPlan tests below)
   Planner planner(o, &w.inflated, &w.field);
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
   req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
@@ -183,6 +184,59 @@ TEST(PeerDetour, AHeadOnPeerIsPassedBeside) {
   EXPECT_GE(traj::minDistance(r.trajectory, req.peers[0].traj, req.start_time_s,
                               std::max(r.trajectory.endTime(), req.peers[0].traj.endTime())),
             sep);
+}
+
+/// A corridor 1.2 m wide along x (walls at |y| >= 0.6): no way round a peer in it. A peer flies
+/// from x = 6 towards the drone and parks at x = 3, on the drone's way to x = 7.
+struct CorridorWithParkingPeer {
+  TestWorld w{{Vec3(-2, -2, 0), Vec3(10, 2, 2)},
+              0.1,
+              {frontend::testing::box(Vec3(-2, 0.6, 0), Vec3(10, 2, 2)),
+               frontend::testing::box(Vec3(-2, -2, 0), Vec3(10, -0.6, 2))}};
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(7, 0, 1));
+  CorridorWithParkingPeer() { req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(3, 0, 1), 2.0)); }
+};
+
+TEST(WaitingPlan, StopsShortOfAPeerParkedOnTheWay) {
+  const CorridorWithParkingPeer scene;
+  const PlanRequest& req = scene.req;
+  PlannerOptions o = sceneOptions();
+  o.waiting_plans = false;
+  Planner without(o, &scene.w.inflated, &scene.w.field);
+  const PlanResult failed = without.plan(req);
+  ASSERT_FALSE(failed.ok()) << "the scene must have no way past the peer";
+  for (const CandidateOutcome& c : failed.candidates) EXPECT_FALSE(c.waiting);
+
+  o.waiting_plans = true;
+  Planner planner(o, &scene.w.inflated, &scene.w.field);
+  const PlanResult r = planner.plan(req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_TRUE(r.waiting);
+  const CandidateOutcome& chosen = r.candidates[static_cast<std::size_t>(r.chosen)];
+  EXPECT_TRUE(chosen.waiting);
+  EXPECT_EQ(chosen.verdict, V::kFeasible);
+  EXPECT_NE(chosen.note.find("waiting plan"), std::string::npos) << chosen.note;
+  // It moves towards the goal, comes to rest, and keeps J_w's C (1.0 m) from the parked peer.
+  const Vec3 end = r.trajectory.position(r.trajectory.endTime());
+  EXPECT_GT(end.x(), 1.5);  // as close as C allows (the peer rests at x = 3)
+  EXPECT_LT(r.trajectory.velocity(r.trajectory.endTime()).norm(), 1e-6);
+  const Vec3 rest = req.peers[0].traj.position(req.peers[0].traj.endTime());
+  EXPECT_GE((end - rest).norm(), 0.95);
+  const double sep = 2 * o.radius_m + o.safety_margin_m;
+  EXPECT_GE(traj::minDistance(r.trajectory, req.peers[0].traj, req.start_time_s,
+                              std::max(r.trajectory.endTime(), req.peers[0].traj.endTime())),
+            sep);
+}
+
+TEST(WaitingPlan, NoneWhenTheReplanSucceedsOrNoPeerConflicts) {
+  // The peer parks beside the corridor's end, out of the way: an ordinary plan, not a waiting one.
+  CorridorWithParkingPeer scene;
+  scene.req.peers = {movingPeer(Vec3(9, 0, 1), Vec3(9.5, 0, 1), 1.0)};
+  Planner planner(sceneOptions(), &scene.w.inflated, &scene.w.field);
+  const PlanResult r = planner.plan(scene.req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_FALSE(r.waiting);
+  for (const CandidateOutcome& c : r.candidates) EXPECT_FALSE(c.waiting);
 }
 
 TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {

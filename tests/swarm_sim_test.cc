@@ -198,6 +198,7 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   st.replan_requests = 7;
   st.emergency_stops = 8;
   st.give_ways = 9;
+  st.waiting_plans = 12;
   st.planned_peer_trajectories = 10;
   st.compute_ms = {1.0, 2.0, 3.0};
   st.last_failure = "no path";
@@ -211,6 +212,7 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   EXPECT_EQ(j["replan_requests"], 7);
   EXPECT_EQ(j["emergency_stops"], 8);
   EXPECT_EQ(j["give_ways"], 9);
+  EXPECT_EQ(j["waiting_plans"], 12);
   EXPECT_DOUBLE_EQ(j["mean_peer_trajectories_per_plan"].get<double>(), 2.5);
   EXPECT_DOUBLE_EQ(j["compute_ms"]["median"].get<double>(), 2.0);
   EXPECT_EQ(j["compute_ms"]["count"], 3);

@@ -25,6 +25,7 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
   int obstacle_free = 0, reached = 0;
   std::vector<double> stops, travel, p99, rtf, dcs, cpus;
   double dc = 0.0, plan_cpu = 0.0, dc_cpu = 0.0;
+  long replans = 0, plan_failures = 0, waiting = 0;
   for (const RunRecord* r : runs) {
     c.collision_free += r->collision_free ? 1 : 0;
     obstacle_free += r->obstacle_collision_free ? 1 : 0;
@@ -39,6 +40,9 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
     dcs.push_back(static_cast<double>(r->delay_check_failures));
     cpus.push_back(r->planning_cpu_s);
     dc_cpu += r->delay_check_cpu_ms;
+    replans += r->replans;
+    plan_failures += r->plan_failures;
+    waiting += r->waiting_plans;
     if (r->min_inter_agent_distance_m) {
       c.min_distance_m = std::min(c.min_distance_m.value_or(1e300), *r->min_inter_agent_distance_m);
     }
@@ -58,6 +62,10 @@ CellAggregate finishCell(const std::vector<const RunRecord*>& runs) {
   c.delay_check_cpu_ms_mean = dc_cpu / c.n;
   c.delay_check_failures = meanInterval(dcs);
   c.planning_cpu_s = meanInterval(cpus);
+  if (replans > 0) {
+    c.replan_success_pct = 100.0 * static_cast<double>(replans - plan_failures) / replans;
+    c.waiting_plan_pct = 100.0 * static_cast<double>(waiting) / replans;
+  }
   return c;
 }
 
@@ -109,7 +117,8 @@ void writeTableMd(const std::string& path, const std::string& title,
          "the per-run mean over drones, ± half-width of the 95% Student-t interval. Compute: "
          "median over runs of the per-run median (and p99) replan time as charged by the compute model; "
          "planning and DC CPU: measured thread CPU per run, summed over drones, of every plan call "
-         "and of the delay check's tests. Obstacle-free and at-goal: "
+         "and of the delay check's tests. Replan success: % of all plan calls of the cell that "
+         "returned a trajectory (waiting: % that were waiting plans, L7). Obstacle-free and at-goal: "
          "% of runs without an obstacle collision / with every drone at its goal. A drone that "
          "never reaches its goal counts with travel time = the simulated time limit.\n";
   std::string scenario;
@@ -121,18 +130,19 @@ void writeTableMd(const std::string& path, const std::string& title,
              "travel time s "
              "| "
              "compute median ms | compute p99 ms | obstacle-free % | at goal % | min dist m | "
-             "DC failures/run | planning CPU s/run | DC CPU ms/run | RTF | peak RSS MB |\n";
-      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "DC failures/run | planning CPU s/run | DC CPU ms/run | replan success % | waiting % | RTF | "
+             "peak RSS MB |\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     out << fmt::format(
         "| {:g} | {} | {} | {:g} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {} | "
-        "{:.1f} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
+        "{:.1f} | {:.2f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} | {} |\n",
         c.delay_ms, c.mode, c.perception, c.delta_dc_ms, c.n, pct(c.collision_free_rate),
         meanCi(c.stops, 3), meanCi(c.travel_time_s, 2), c.compute_ms_median, c.compute_ms_p99,
         100 * c.obstacle_free_rate.estimate, 100 * c.reached_rate.estimate,
         c.min_distance_m ? fmt::format("{:.3f}", *c.min_distance_m) : "-",
         c.delay_check_failures_mean, c.planning_cpu_s_mean, c.delay_check_cpu_ms_mean,
-        c.real_time_factor_mean,
+        c.replan_success_pct, c.waiting_plan_pct, c.real_time_factor_mean,
         c.peak_rss_mb_max ? fmt::format("{:.0f}", *c.peak_rss_mb_max) : "-");
   }
   file.commit();

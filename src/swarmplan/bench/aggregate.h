@@ -33,6 +33,10 @@ struct CellAggregate {
   double real_time_factor_mean = 0.0;
   double planning_cpu_s_mean = 0.0;      ///< measured planning CPU per run, summed over drones
   double delay_check_cpu_ms_mean = 0.0;  ///< measured delay-check CPU per run, summed over drones
+  /// Plan calls of every run pooled: % that returned a trajectory, and % that were waiting plans
+  /// (L7); 0 when no run records its plan calls.
+  double replan_success_pct = 0.0;
+  double waiting_plan_pct = 0.0;
   Interval delay_check_failures;         ///< per run, summed over drones, t 95%
   Interval planning_cpu_s;               ///< per run, summed over drones, t 95%
   std::optional<double> peak_rss_mb_max;

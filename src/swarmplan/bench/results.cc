@@ -58,6 +58,8 @@ RunRecord recordFrom(const nlohmann::json& j, const fs::path& dir, const fs::pat
     for (const auto& a : j["agents"]) {
       r.delay_check_failures += a.value("delay_check_failures", 0L);
       r.replans += a.value("replans", 0L);
+      r.plan_failures += a.value("plan_failures", 0L);
+      r.waiting_plans += a.value("waiting_plans", 0L);
       if (a.contains("cpu_ms") && a["cpu_ms"].is_object()) {
         r.planning_cpu_s += numberOr(a["cpu_ms"], "planning", 0.0) * 1e-3;
         r.delay_check_cpu_ms += numberOr(a["cpu_ms"], "delay_check", 0.0);
@@ -123,18 +125,18 @@ void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& reco
          "free,"
          "obstacle_collision_free,all_reached_goal,mean_travel_time_s,mean_stops,"
          "compute_ms_median,compute_ms_p99,min_inter_agent_distance_m,delay_check_failures,"
-         "replans,planning_cpu_s,delay_check_cpu_ms,delay_check_tests,sim_time_s,wall_time_s,real_time_factor,threads,peak_rss_mb,compute_model,"
+         "replans,plan_failures,waiting_plans,planning_cpu_s,delay_check_cpu_ms,delay_check_tests,sim_time_s,wall_time_s,real_time_factor,threads,peak_rss_mb,compute_model,"
          "git_commit,run_dir\n";
   for (const auto& r : records) {
     out << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.4f},{:.4f},{},"
+        "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{:.4f},{},"
         "{:.3f},{:.3f},{:.3f},{},{},{},{},{}\n",
         csvField(r.scenario), r.mode, r.perception, r.delay_ms, r.delta_dc_ms, r.trial, r.seed,
         r.map_seed, r.num_agents, r.collision_free ? 1 : 0, r.obstacle_collision_free ? 1 : 0,
         r.all_reached_goal ? 1 : 0, r.mean_travel_time_s, r.mean_stops, r.compute_ms_median,
         r.compute_ms_p99,
         r.min_inter_agent_distance_m ? fmt::format("{:.4f}", *r.min_inter_agent_distance_m) : "",
-        r.delay_check_failures, r.replans, r.planning_cpu_s, r.delay_check_cpu_ms,
+        r.delay_check_failures, r.replans, r.plan_failures, r.waiting_plans, r.planning_cpu_s, r.delay_check_cpu_ms,
         r.delay_check_tests, r.sim_time_s, r.wall_time_s, r.real_time_factor,
         r.threads > 0 ? std::to_string(r.threads) : std::string(),
         r.peak_rss_mb ? fmt::format("{:.1f}", *r.peak_rss_mb) : "", r.compute_model, r.git_commit,

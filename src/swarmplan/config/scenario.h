@@ -98,6 +98,9 @@ struct PlannerSpec {
   bool yield_rest_points = true;
   /// peer_detours (on|off): when nothing is feasible, pass the peer conflict on either side (L6)
   bool peer_detours = true;
+  /// waiting_plans (on|off): when still nothing is feasible, come to rest short of the earliest
+  /// peer conflict (planner.h, L7)
+  bool waiting_plans = true;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)
   bool lazy_front_end = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a

@@ -65,6 +65,8 @@ struct CandidateOutcome {
   std::string note;   ///< optimizer status / why it was rejected, with the numbers
   double optimize_ms = 0.0;
   int evaluations = 0;  ///< optimizer evaluations, summed over the slower retries
+  /// A waiting candidate (L7): it comes to rest short of the local goal, before a peer conflict.
+  bool waiting = false;
   traj::UniformBspline trajectory;
   /// Within v_max/a_max (+5%) and clearances after optimization.
   [[nodiscard]] bool feasible() const { return verdict == CandidateVerdict::kFeasible; }
@@ -94,6 +96,9 @@ struct PlanResult {
   int chosen = -1;  ///< index into candidates
   bool used_astar = false;
   int topo_paths = 0;
+  /// The chosen trajectory is a waiting plan (L7): it stops short of the local goal, before the
+  /// earliest conflict of the best way there.
+  bool waiting = false;
   PlanTiming timing;
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }
 };

@@ -117,6 +117,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
   }
   const CandidateOutcome& chosen = result.candidates[static_cast<std::size_t>(result.chosen)];
   result.trajectory = chosen.trajectory;
+  result.waiting = chosen.waiting;
   return finish(PlanStatus::kSuccess, chosen.note);
 }
 

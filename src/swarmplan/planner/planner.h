@@ -74,6 +74,15 @@ struct PlannerOptions {
   /// off the peer's position then; optimized with what is left of the evaluation budget.
   bool peer_detours = true;
   double detour_extra_m = 0.3;
+  /// Waiting plans (L7): when still nothing is feasible, one more candidate follows the first
+  /// optimized one's way and comes to rest short of its earliest peer conflict, at the furthest
+  /// point along it that keeps J_w's C from every peer for the rest of their stored trajectories.
+  /// It is optimized and CHECKed like any candidate (a success flagged PlanResult::waiting),
+  /// with at least waiting_evaluations left for it. Off: the replan fails and the committed
+  /// trajectory (which ends at rest where it was planned to) stays.
+  bool waiting_plans = true;
+  int waiting_evaluations = 150;
+  double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
   /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
   /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
@@ -158,6 +167,18 @@ class Planner final : public TrajectoryPlanner {
   /// PlannerOptions::peer_detours); empty without a conflict or room.
   [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,
                                               const PlanRequest& request) const;
+  /// The earliest time `failed` comes within J_w's C of a peer, and that peer.
+  struct PeerConflict {
+    double t_s;
+    const traj::PeerTrajectory* peer;
+  };
+  [[nodiscard]] std::optional<PeerConflict> earliestPeerConflict(
+      const traj::UniformBspline& failed, const PlanRequest& request) const;
+  /// L7: the way of `failed` from the start to the furthest point before its earliest peer
+  /// conflict that keeps C from every peer from then on (nullopt without a conflict or such a
+  /// point at least waiting_min_ahead_m ahead); the path ends at the stop point.
+  [[nodiscard]] std::optional<Path> waitingPath(const traj::UniformBspline& failed,
+                                                const PlanRequest& request) const;
   /// Evaluations a replan may still spend after `spent` (no bound: INT_MAX).
   [[nodiscard]] int remainingBudget(int spent) const {
     return options_.max_evaluations_per_plan > 0 ? options_.max_evaluations_per_plan - spent

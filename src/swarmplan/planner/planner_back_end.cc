@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,7 +75,10 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
   });
-  if (feasible == 0 && options_.peer_detours && first != out.end()) {
+  // An index, not the iterator: the candidates below are appended to `out`.
+  const bool has_first = first != out.end();
+  const std::size_t first_i = static_cast<std::size_t>(first - out.begin());
+  if (feasible == 0 && options_.peer_detours && has_first) {
     for (Path& detour : peerDetours(first->trajectory, req)) {
       const int budget = remainingBudget(evaluations);
       if (budget <= 0) {
@@ -84,29 +89,108 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       CandidateOutcome c = optimizeCandidate(std::move(detour), req, budget);
       evaluations += c.evaluations;
       const bool ok = c.feasible();
+      if (ok) ++feasible;
       out.push_back(std::move(c));
       if (ok) break;
     }
+  }
+  // L7: still nothing feasible: come to rest along the first candidate's way, short of its
+  // earliest peer conflict.
+  if (feasible == 0 && options_.waiting_plans && has_first) {
+    if (std::optional<Path> wait = waitingPath(out[first_i].trajectory, req)) {
+      PlanRequest stop = req;
+      stop.local_goal = wait->back();
+      const int budget = std::max(remainingBudget(evaluations), options_.waiting_evaluations);
+      CandidateOutcome c = optimizeCandidate(std::move(*wait), stop, budget);
+      c.waiting = true;
+      c.note = "waiting plan (L7): " + c.note;
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+std::optional<Path> Planner::waitingPath(const traj::UniformBspline& failed,
+                                         const PlanRequest& req) const {
+  const std::optional<PeerConflict> conflict = earliestPeerConflict(failed, req);
+  if (!conflict) return std::nullopt;
+  const auto& cost = options_.optimizer.cost;
+  const double t0 = req.start_time_s;
+  const double sample_s = 0.05;
+  // Every peer sampled from the start until its trajectory ends, with its threshold C_k in J_w's
+  // metric (eq. 7: E = diag(1, 1, 1/c)), relaxed to its distance at the start (minus ε) when it
+  // is already closer, as J_w relaxes it (never below the hard separation).
+  struct Sampled {
+    std::vector<std::pair<double, Vec3>> at;  // (time, position)
+    double c2;                                // C_k^2
+  };
+  const Vec3 e(1.0, 1.0, 1.0 / cost.ellipsoid_c);
+  const auto dist2 = [&e](const Vec3& a, const Vec3& b) {
+    return (a - b).cwiseProduct(a - b).dot(e);
+  };
+  std::vector<Sampled> peers;
+  peers.reserve(req.peers.size());
+  for (const auto& peer : req.peers) {
+    Sampled sp;
+    const double c = cost.swarmClearance(peer.radius_m);
+    const double hard = options_.radius_m + peer.radius_m + options_.safety_margin_m;
+    const double d0 = std::sqrt(dist2(req.start.pos_m, peer.traj.position(t0)));
+    const double ck = d0 < c ? std::max(hard, d0 - cost.swarm_relax_epsilon_m) : c;
+    sp.c2 = ck * ck;
+    for (double t = t0; t < peer.traj.endTime() + sample_s; t += sample_s) {
+      const double tc = std::min(t, peer.traj.endTime());
+      sp.at.emplace_back(tc, peer.traj.position(tc));
+    }
+    if (sp.at.empty()) sp.at.emplace_back(t0, peer.traj.position(peer.traj.endTime()));
+    peers.push_back(std::move(sp));
+  }
+  // A stop point s = failed(t_s) is clear when every peer keeps C_k from s from t_s on (the drone
+  // reaches s no earlier than t_s and rests there).
+  const auto clear = [&](const Vec3& s, double t_s) {
+    for (const Sampled& sp : peers) {
+      for (const auto& [t, p] : sp.at) {
+        if (t + sample_s < t_s) continue;
+        if (dist2(s, p) < sp.c2) return false;
+      }
+    }
+    return true;
+  };
+  const Vec3& start = req.start.pos_m;
+  for (double t_s = conflict->t_s; t_s > t0; t_s -= 2.0 * sample_s) {
+    const Vec3 s = failed.position(t_s);
+    if ((s - start).norm() < options_.waiting_min_ahead_m) break;
+    if (!inflated_->bounds().contains(s) || inflated_->occupiedAt(s)) continue;
+    if (!clear(s, t_s)) continue;
+    // The way there: the failed trajectory's own points (it is clear of obstacles as far as
+    // the CHECK let it come), every 0.25 s.
+    Path path{start};
+    for (double t = t0 + 0.25; t < t_s; t += 0.25) path.push_back(failed.position(t));
+    path.push_back(s);
+    return path;
+  }
+  return std::nullopt;
+}
+
+std::optional<Planner::PeerConflict> Planner::earliestPeerConflict(
+    const traj::UniformBspline& failed, const PlanRequest& req) const {
+  const auto& cost = options_.optimizer.cost;
+  std::optional<PeerConflict> out;
+  for (const auto& peer : req.peers) {
+    const auto t = traj::firstConflictTime(failed, peer.traj, req.start_time_s,
+                                           cost.swarmClearance(peer.radius_m),
+                                           options_.check_step_s);
+    if (t && (!out || *t < out->t_s)) out = PeerConflict{*t, &peer};
   }
   return out;
 }
 
 std::vector<Path> Planner::peerDetours(const traj::UniformBspline& failed,
                                        const PlanRequest& req) const {
-  // The earliest time the failed trajectory comes within J_w's C of a peer.
   const auto& cost = options_.optimizer.cost;
-  double t_hit = kInf;
-  const traj::PeerTrajectory* hit = nullptr;
-  for (const auto& peer : req.peers) {
-    const auto t = traj::firstConflictTime(failed, peer.traj, req.start_time_s,
-                                           cost.swarmClearance(peer.radius_m),
-                                           options_.check_step_s);
-    if (t && *t < t_hit) {
-      t_hit = *t;
-      hit = &peer;
-    }
-  }
-  if (hit == nullptr) return {};
+  const std::optional<PeerConflict> conflict = earliestPeerConflict(failed, req);
+  if (!conflict) return {};
+  const double t_hit = conflict->t_s;
+  const traj::PeerTrajectory* hit = conflict->peer;
   const Vec3& start = req.start.pos_m;
   const Vec3 q = failed.position(t_hit);
   const Vec3 p = hit->traj.position(t_hit);

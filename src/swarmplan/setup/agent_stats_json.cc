@@ -23,6 +23,7 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
   return {{"replans", st.replans},
           {"plan_failures", st.plan_failures},
           {"plan_failures_by_reason", st.plan_failures_by_reason},
+          {"waiting_plans", st.waiting_plans},
           {"candidate_verdicts", verdicts},
           {"late_plans", st.late_plans},
           {"delay_check_failures", st.delay_check_failures},

@@ -25,6 +25,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.guide.enabled = s.planner.guide;
   p.yield_rest_points = s.planner.yield_rest_points;
   p.peer_detours = s.planner.peer_detours;
+  p.waiting_plans = s.planner.waiting_plans;
   p.lazy_front_end = s.planner.lazy_front_end;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;

@@ -526,6 +526,7 @@ void Agent::finishPlan(planner::PlanResult result) {
     countPlanFailure("leaves reach into a far peer",
                      "the trajectory left the planning neighbourhood into a far peer's path");
   } else {
+    if (result.waiting) ++stats_.waiting_plans;
     pending_ = result.trajectory;
     ready_s_ = now + compute_s;
     dc_conflict_ = false;
