@@ -42,21 +42,25 @@ struct RecordedReplans {
   }
 };
 
-/// Replays `recorded` round-robin (args: stop_after_feasible, max evaluations per plan).
+/// Replays `recorded` round-robin (args: stop_after_feasible, max evaluations per plan, waiting
+/// plans L7 on/off). Counters: per-call thread CPU quantiles, the share of calls that returned a
+/// trajectory (success) and of those that were waiting plans (waiting).
 void replay(benchmark::State& state, const RecordedReplans& recorded) {
   planner::PlannerOptions popt = setup::plannerOptions(recorded.scenario);
   popt.stop_after_feasible = static_cast<int>(state.range(0));       // 0: every candidate
   popt.max_evaluations_per_plan = static_cast<int>(state.range(1));  // 0: no bound
+  popt.waiting_plans = state.range(2) != 0;
   planner::Planner planner(popt, recorded.maps.inflated.get(), recorded.maps.esdf.get());
   planner.setCheckField(recorded.maps.exact.get());
   std::vector<double> cpu_ms;
-  std::size_t i = 0, ok = 0, optimized = 0;
+  std::size_t i = 0, ok = 0, optimized = 0, waiting = 0;
   for (auto _ : state) {
     const planner::PlanRequest& r = recorded.requests[i++ % recorded.requests.size()];
     const double t0 = threadCpuMs();
     planner::PlanResult res = planner.plan(r);
     cpu_ms.push_back(threadCpuMs() - t0);
     ok += res.ok() ? 1 : 0;
+    waiting += res.ok() && res.waiting ? 1 : 0;
     for (const auto& c : res.candidates) optimized += c.optimized() ? 1 : 0;
     benchmark::DoNotOptimize(res);
   }
@@ -64,6 +68,7 @@ void replay(benchmark::State& state, const RecordedReplans& recorded) {
   state.counters["median_ms"] = quantile(cpu_ms, 0.5);
   state.counters["p99_ms"] = quantile(cpu_ms, 0.99);
   state.counters["success"] = static_cast<double>(ok) / n;
+  state.counters["waiting"] = static_cast<double>(waiting) / n;
   state.counters["optimized"] = static_cast<double>(optimized) / n;
   state.counters["requests"] = static_cast<double>(recorded.requests.size());
 }
@@ -80,18 +85,20 @@ void BM_ReplanCrowded(benchmark::State& state) {
   replay(state, recorded);
 }
 BENCHMARK(BM_ReplanCrowded)
-    ->ArgNames({"stop_after_feasible", "max_evals"})
-    ->Args({0, 0})
-    ->Args({1, 900})  // the default
+    ->ArgNames({"stop_after_feasible", "max_evals", "waiting"})
+    ->Args({0, 0, 1})
+    ->Args({1, 900, 0})  // the default without waiting plans (L7)
+    ->Args({1, 900, 1})  // the default
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1000);
 
 BENCHMARK(BM_ReplanPaperTable1)
-    ->ArgNames({"stop_after_feasible", "max_evals"})
-    ->Args({0, 0})  // the paper's back end: every candidate, no bound
-    ->Args({0, 900})
-    ->Args({2, 900})
-    ->Args({1, 900})  // the default
+    ->ArgNames({"stop_after_feasible", "max_evals", "waiting"})
+    ->Args({0, 0, 1})  // the paper's back end: every candidate, no bound
+    ->Args({0, 900, 1})
+    ->Args({2, 900, 1})
+    ->Args({1, 900, 0})  // the default without waiting plans (L7)
+    ->Args({1, 900, 1})  // the default
     ->Unit(benchmark::kMillisecond)
     ->Iterations(400);
 

@@ -164,6 +164,21 @@ TEST(GiveWay, PriorityWaitingAndDistance) {
   EXPECT_FALSE(swarm::giveWay(me, off, o).has_value());
 }
 
+TEST(GiveWay, ADroneStillOnItsWayDoesNotGiveWay) {
+  const swarm::GiveWayOptions o;
+  // Drone 5 blocks waiting drone 2's way, and 2 has priority; 5 gives way only once its own
+  // trajectory rests where it is (it stopped), not while it is still flying on.
+  swarm::GiveWayQuery me{5, Vec3(0, 0, 1), Vec3(10, 10, 1), 0.3};
+  const std::vector<swarm::PeerIntent> higher{waitingPeer(2, Vec3(-2, 0, 1), Vec3(3, 0, 1))};
+  me.rest_point = Vec3(2, 2, 1);  // on its way
+  EXPECT_FALSE(swarm::giveWay(me, higher, o).has_value());
+  me.rest_point = Vec3(0.1, 0, 1);  // stopped
+  EXPECT_TRUE(swarm::giveWay(me, higher, o).has_value());
+  // Parked at its goal, it gives way whatever its trajectory.
+  swarm::GiveWayQuery parked{5, Vec3(0, 0.2, 1), Vec3(0, 0.2, 1), 0.3, Vec3(2, 2, 1)};
+  EXPECT_TRUE(swarm::giveWay(parked, higher, o).has_value());
+}
+
 TEST(GiveWay, ADroneOnThePeersGoalStepsOffIt) {
   const swarm::GiveWayOptions o;
   const swarm::GiveWayQuery me{5, Vec3(3, 0.1, 1), Vec3(3, 0.1, 1), 0.3};  // parked on it

@@ -141,6 +141,8 @@ simulation: {time_limit_s: 10}
       s.planner.yield_rest_points = false;
       s.planner.peer_detours = false;
       s.planner.waiting_plans = false;
+      s.planner.limits_retry = false;
+      s.planner.polish_swarm_margin_m = 0.0;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -171,6 +173,8 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.planner.yield_rest_points = false;
   s.planner.peer_detours = false;
   s.planner.waiting_plans = false;
+  s.planner.limits_retry = false;
+  s.planner.polish_swarm_margin_m = 0.0;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;

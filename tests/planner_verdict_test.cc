@@ -228,6 +228,20 @@ TEST(WaitingPlan, StopsShortOfAPeerParkedOnTheWay) {
             sep);
 }
 
+TEST(WaitingPlan, OnlyWhenItStopsNearerTheGoalThanTheCommittedTrajectory) {
+  // The waiting plan stops at x ~ 2 (the peer parks at x = 3, C = 1 m).
+  CorridorWithParkingPeer scene;
+  Planner planner(sceneOptions(), &scene.w.inflated, &scene.w.field);
+  scene.req.committed_rest = Vec3(0.5, 0, 1);  // the committed stop is short of it: wait at x ~ 2
+  const PlanResult wait = planner.plan(scene.req);
+  ASSERT_TRUE(wait.ok()) << wait.reason;
+  EXPECT_TRUE(wait.waiting);
+  scene.req.committed_rest = Vec3(1.9, 0, 1);  // already rests about as far: nothing to gain
+  const PlanResult hold = planner.plan(scene.req);
+  EXPECT_FALSE(hold.ok());
+  for (const CandidateOutcome& c : hold.candidates) EXPECT_FALSE(c.waiting);
+}
+
 TEST(WaitingPlan, NoneWhenTheReplanSucceedsOrNoPeerConflicts) {
   // The peer parks beside the corridor's end, out of the way: an ordinary plan, not a waiting one.
   CorridorWithParkingPeer scene;

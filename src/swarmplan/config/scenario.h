@@ -101,6 +101,11 @@ struct PlannerSpec {
   /// waiting_plans (on|off): when still nothing is feasible, come to rest short of the earliest
   /// peer conflict (planner.h, L7)
   bool waiting_plans = true;
+  /// limits_retry (on|off): a usable optimization the CHECK's limits test rejects is re-timed
+  /// slower like an infeasible one (planner.h)
+  bool limits_retry = true;
+  /// polish_swarm_margin_m: J_w's margin in the limits polish (0: the solve's swarm_margin_m)
+  double polish_swarm_margin_m = optim::OptimizerOptions{}.polish_swarm_margin_m;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)
   bool lazy_front_end = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a

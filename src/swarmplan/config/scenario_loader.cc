@@ -208,6 +208,9 @@ PlannerSpec readPlanner(YamlReader r) {
   p.yield_rest_points = readSwitch(r, "yield_rest_points", p.yield_rest_points);
   p.peer_detours = readSwitch(r, "peer_detours", p.peer_detours);
   p.waiting_plans = readSwitch(r, "waiting_plans", p.waiting_plans);
+  p.limits_retry = readSwitch(r, "limits_retry", p.limits_retry);
+  p.polish_swarm_margin_m =
+      r.getDouble("polish_swarm_margin_m", p.polish_swarm_margin_m, 0.0, 10.0);
   p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);

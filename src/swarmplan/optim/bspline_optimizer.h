@@ -45,6 +45,10 @@ struct OptimizerOptions {
   int polish_max_evaluations = 60;
   double polish_feasibility_factor = 20.0;
   double polish_tolerance = 0.03;
+  /// J_w's margin in the polish (C = r_i + r_k + this; the solve's is cost.swarm_margin_m, 0.6):
+  /// next to a peer J_w's soft margin, not the CHECK's hard separation (r_i + r_k + 0.1), is what
+  /// the limits are traded against. <= 0: the solve's margin.
+  double polish_swarm_margin_m = 0.4;
 };
 
 enum class OptimizeStatus {

@@ -37,6 +37,9 @@ struct PlanRequest {
   /// local_goal; local_goal stays the fallback when no route exists.
   std::optional<Vec3> goal;
   double horizon_m = 7.0;
+  /// Where the drone's committed trajectory comes to rest, when it has one: a waiting plan (L7)
+  /// must stop nearer the goal than this by PlannerOptions::waiting_min_gain_m.
+  std::optional<Vec3> committed_rest;
 };
 
 /// What happened to one topological candidate, one class per way it can end (the typed reason;

@@ -21,6 +21,7 @@
 #include "swarmplan/map/distance_field.h"
 #include "swarmplan/map/occupancy_grid.h"
 #include "swarmplan/optim/bspline_optimizer.h"
+#include "swarmplan/optim/trajectory_checks.h"
 #include "swarmplan/planner/guide_path.h"
 #include "swarmplan/planner/plan_types.h"
 
@@ -81,8 +82,13 @@ struct PlannerOptions {
   /// with at least waiting_evaluations left for it. Off: the replan fails and the committed
   /// trajectory (which ends at rest where it was planned to) stays.
   bool waiting_plans = true;
+  /// A usable optimization result (within the optimizer's 5 %) that the CHECK's limits test (3 %,
+  /// finer sampling) rejects is re-timed slower like an infeasible one; off: it goes to the
+  /// CHECK as it is (and fails there).
+  bool limits_retry = true;
   int waiting_evaluations = 150;
   double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
+  double waiting_min_gain_m = 0.3;   ///< ... or not this much nearer the goal than committed_rest
   /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
   /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
@@ -204,6 +210,8 @@ class Planner final : public TrajectoryPlanner {
   /// wins).
   [[nodiscard]] CheckVerdict check(const traj::UniformBspline& trajectory,
                                    const PlanRequest& request) const;
+  /// The CHECK's limits test (v_max, a_max, sampled at half the CHECK step).
+  [[nodiscard]] optim::LimitsReport limitsCheck(const traj::UniformBspline& trajectory) const;
 
   PlannerOptions options_;
   const map::OccupancyGrid* inflated_;

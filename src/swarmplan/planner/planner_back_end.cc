@@ -161,6 +161,13 @@ std::optional<Path> Planner::waitingPath(const traj::UniformBspline& failed,
     if ((s - start).norm() < options_.waiting_min_ahead_m) break;
     if (!inflated_->bounds().contains(s) || inflated_->occupiedAt(s)) continue;
     if (!clear(s, t_s)) continue;
+    // The furthest clear stop: when it is no nearer the goal than where the committed
+    // trajectory already rests, waiting there gains nothing (the earlier stops still less).
+    if (req.committed_rest) {
+      const Vec3& target = req.goal ? *req.goal : req.local_goal;
+      if ((s - target).norm() > (*req.committed_rest - target).norm() - options_.waiting_min_gain_m)
+        return std::nullopt;
+    }
     // The way there: the failed trajectory's own points (it is clear of obstacles as far as
     // the CHECK let it come), every 0.25 s.
     Path path{start};
@@ -270,20 +277,27 @@ CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanReques
     c.trajectory = r.spline;
     c.evaluations += r.evaluations;
     c.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
-    if (r.usable()) break;
-    if (r.status != optim::OptimizeStatus::kInfeasible) break;
+    // A usable result the CHECK's (stricter, finer) limits test rejects is re-timed slower like
+    // an infeasible one: one limits criterion decides both.
+    const bool within_check =
+        !options_.limits_retry || !r.usable() || limitsCheck(r.spline).ok;
+    if (r.usable() && within_check) break;
+    if (r.status != optim::OptimizeStatus::kInfeasible && within_check) break;
     speed *= options_.speed_reduction;
   }
   return c;
 }
 
+optim::LimitsReport Planner::limitsCheck(const traj::UniformBspline& trajectory) const {
+  const auto& co = options_.optimizer.cost;
+  return optim::checkLimits(trajectory, co.v_max_mps, co.a_max_mps2,
+                            0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
+                            0.5 * options_.check_step_s);
+}
+
 Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
                                      const PlanRequest& req) const {
-  const auto& co = options_.optimizer.cost;
-  const auto limits =
-      optim::checkLimits(trajectory, co.v_max_mps, co.a_max_mps2,
-                         0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
-                         0.5 * options_.check_step_s);
+  const auto limits = limitsCheck(trajectory);
   if (!limits.ok) {
     return {CandidateVerdict::kLimits,
             fmt::format("; CHECK: limits v {:.2f} a {:.2f}", limits.max_velocity_mps,

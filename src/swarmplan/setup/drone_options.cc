@@ -26,6 +26,8 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.yield_rest_points = s.planner.yield_rest_points;
   p.peer_detours = s.planner.peer_detours;
   p.waiting_plans = s.planner.waiting_plans;
+  p.limits_retry = s.planner.limits_retry;
+  p.optimizer.polish_swarm_margin_m = s.planner.polish_swarm_margin_m;
   p.lazy_front_end = s.planner.lazy_front_end;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;

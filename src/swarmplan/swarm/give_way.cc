@@ -36,6 +36,8 @@ std::optional<GiveWay> giveWay(const GiveWayQuery& me, std::span<const PeerInten
                                const GiveWayOptions& options) {
   if (!options.enabled) return std::nullopt;
   const bool parked = (me.position - me.goal).norm() <= me.goal_tolerance_m;
+  const bool stopped = !me.rest_point || (*me.rest_point - me.position).norm() <= options.waiting_m;
+  if (!parked && !stopped) return std::nullopt;
   std::optional<GiveWay> best;
   double best_d = std::numeric_limits<double>::infinity();
   for (const PeerIntent& k : peers) {

@@ -43,6 +43,10 @@ struct GiveWayQuery {
   Vec3 position = Vec3::Zero();  ///< where its new trajectory starts
   Vec3 goal = Vec3::Zero();
   double goal_tolerance_m = 0.3;  ///< at the goal (parked) within this; peers arrived within it
+  /// Where its committed trajectory comes to rest (nullopt: unknown, treated as waiting). A drone
+  /// still on its way (resting farther than waiting_m from where it is) does not give way: it is
+  /// leaving, or it will stop and be waiting itself.
+  std::optional<Vec3> rest_point;
 };
 
 struct GiveWay {
