@@ -60,7 +60,7 @@ TEST(BenchCli, TinySuiteRunsResumesAndAggregates) {
       std::filesystem::exists(out + "/runs/tiny_circle/cdd/delay_50ms/trial_1/states.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/suite.yaml"));
   EXPECT_TRUE(std::filesystem::exists(out + "/table.md"));
-  for (const char* p : {"collision_free", "stops", "travel_time", "compute"}) {
+  for (const char* p : {"collision_free", "stops", "travel_time", "compute", "replan_success"}) {
     EXPECT_GT(std::filesystem::file_size(out + "/plots/tiny_circle_" + p + ".png"), 1000u) << p;
   }
   std::ifstream t(out + "/table.md");

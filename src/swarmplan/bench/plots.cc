@@ -224,6 +224,19 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
                        seriesByMode(sc, [](const auto& c) { return c.planning_cpu_s; }));
     files.push_back(base + "_planning_cpu.png");
 
+    o.title = fmt::format("{}: replan success, plan calls of all runs pooled (waiting plans count)",
+                          scenario);
+    o.y_label = "plan calls that returned a trajectory (%)";
+    o.y_min = 0.0;
+    o.y_max = 100.0;
+    viz::saveLineChart(base + "_replan_success.png", o, seriesByMode(sc, [](const auto& c) {
+                         return Interval{c.replan_success_pct, c.replan_success_pct,
+                                         c.replan_success_pct};
+                       }));
+    files.push_back(base + "_replan_success.png");
+    o.y_min.reset();
+    o.y_max.reset();
+
     const auto variants = variantIndex(sc);
     std::vector<const CellAggregate*> ordered = sc;
     std::stable_sort(ordered.begin(), ordered.end(), [&](const auto* a, const auto* b) {
