@@ -253,6 +253,27 @@ TEST(WaitingPlan, NoneWhenTheReplanSucceedsOrNoPeerConflicts) {
   for (const CandidateOutcome& c : r.candidates) EXPECT_FALSE(c.waiting);
 }
 
+TEST(LimitsRetry, AResultTheCheckRejectsIsRetimedSlower) {
+  // Open space, 10 m straight. The initial spline cruises 4 % above v_max and J_d is so weak
+  // that the optimizer keeps it there: within its own 5 % (usable), above the CHECK's 3 %.
+  const TestWorld w({Vec3(-2, -4, 0), Vec3(14, 4, 2)}, 0.2, {});
+  PlannerOptions o = sceneOptions();
+  o.nominal_speed_mps = 1.04 * o.optimizer.cost.v_max_mps;
+  o.optimizer.cost.lambda_feasibility = 1e-4;
+  o.optimizer.polish_max_evaluations = 0;
+  const PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(10, 0, 1));
+  o.limits_retry = false;
+  Planner without(o, &w.inflated, &w.field);
+  const PlanResult failed = without.plan(req);
+  ASSERT_FALSE(failed.ok()) << "the scene must give a result the CHECK's limits reject";
+  EXPECT_EQ(failed.candidates.front().verdict, V::kLimits) << failed.candidates.front().note;
+  o.limits_retry = true;
+  Planner planner(o, &w.inflated, &w.field);
+  const PlanResult r = planner.plan(req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_LE(optim::checkLimits(r.trajectory, 2.0, 3.0, 0.03, 0.01).max_velocity_mps, 2.06);
+}
+
 TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {
   // One box between start and goal: a path on either side. A peer parked beside the box on the
   // left (y > 0) blocks that side at the nominal speed; the right side stays.
