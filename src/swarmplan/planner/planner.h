@@ -82,13 +82,13 @@ struct PlannerOptions {
   /// with at least waiting_evaluations left for it. Off: the replan fails and the committed
   /// trajectory (which ends at rest where it was planned to) stays.
   bool waiting_plans = true;
+  int waiting_evaluations = 150;
+  double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
+  double waiting_min_gain_m = 0.3;   ///< ... or not this much nearer the goal than committed_rest
   /// A usable optimization result (within the optimizer's 5 %) that the CHECK's limits test (3 %,
   /// finer sampling) rejects is re-timed slower like an infeasible one; off: it goes to the
   /// CHECK as it is (and fails there).
   bool limits_retry = true;
-  int waiting_evaluations = 150;
-  double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
-  double waiting_min_gain_m = 0.3;   ///< ... or not this much nearer the goal than committed_rest
   /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
   /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
@@ -169,21 +169,24 @@ class Planner final : public TrajectoryPlanner {
   /// The lazy front end applies: the straight way start -> goal is in sight in the inflated grid,
   /// survives Algorithm 1 and the back end stops at the first feasible candidate.
   [[nodiscard]] bool lazyStraightApplies(const PlanRequest& request, const Vec3& goal) const;
-  /// L6: paths start -> beside the peer conflict -> local goal, on either side (see
-  /// PlannerOptions::peer_detours); empty without a conflict or room.
-  [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,
-                                              const PlanRequest& request) const;
-  /// The earliest time `failed` comes within J_w's C of a peer, and that peer.
+  /// The earliest time a trajectory comes within J_w's C of a peer, and that peer.
   struct PeerConflict {
     double t_s;
     const traj::PeerTrajectory* peer;
   };
   [[nodiscard]] std::optional<PeerConflict> earliestPeerConflict(
       const traj::UniformBspline& failed, const PlanRequest& request) const;
+  /// L6: paths start -> beside the peer of `failed`'s earliest conflict -> local goal, on either
+  /// side (see PlannerOptions::peer_detours); empty without room.
+  [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,
+                                              const PeerConflict& conflict,
+                                              const PlanRequest& request) const;
   /// L7: the way of `failed` from the start to the furthest point before its earliest peer
-  /// conflict that keeps C from every peer from then on (nullopt without a conflict or such a
-  /// point at least waiting_min_ahead_m ahead); the path ends at the stop point.
+  /// conflict that keeps C from every peer from then on (nullopt without such a point at least
+  /// waiting_min_ahead_m ahead and waiting_min_gain_m nearer the goal than committed_rest); the
+  /// path ends at the stop point.
   [[nodiscard]] std::optional<Path> waitingPath(const traj::UniformBspline& failed,
+                                                const PeerConflict& conflict,
                                                 const PlanRequest& request) const;
   /// Evaluations a replan may still spend after `spent` (no bound: INT_MAX).
   [[nodiscard]] int remainingBudget(int spent) const {

@@ -70,16 +70,20 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
   }
-  // L6: nothing feasible, budget left: pass the first optimized candidate's peer conflict on
-  // either side.
+  // Nothing feasible: the fallbacks L6 and L7 start from the first optimized candidate's earliest
+  // peer conflict.
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
   });
+  if (feasible > 0 || first == out.end() || !(options_.peer_detours || options_.waiting_plans))
+    return out;
   // An index, not the iterator: the candidates below are appended to `out`.
-  const bool has_first = first != out.end();
-  const std::size_t first_i = static_cast<std::size_t>(first - out.begin());
-  if (feasible == 0 && options_.peer_detours && has_first) {
-    for (Path& detour : peerDetours(first->trajectory, req)) {
+  const auto first_i = static_cast<std::size_t>(first - out.begin());
+  const std::optional<PeerConflict> conflict = earliestPeerConflict(first->trajectory, req);
+  if (!conflict) return out;
+  // L6: pass the conflicting peer on either side, with what is left of the budget.
+  if (options_.peer_detours) {
+    for (Path& detour : peerDetours(out[first_i].trajectory, *conflict, req)) {
       const int budget = remainingBudget(evaluations);
       if (budget <= 0) {
         out.push_back(
@@ -96,8 +100,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   }
   // L7: still nothing feasible: come to rest along the first candidate's way, short of its
   // earliest peer conflict.
-  if (feasible == 0 && options_.waiting_plans && has_first) {
-    if (std::optional<Path> wait = waitingPath(out[first_i].trajectory, req)) {
+  if (feasible == 0 && options_.waiting_plans) {
+    if (std::optional<Path> wait = waitingPath(out[first_i].trajectory, *conflict, req)) {
       PlanRequest stop = req;
       stop.local_goal = wait->back();
       const int budget = std::max(remainingBudget(evaluations), options_.waiting_evaluations);
@@ -111,12 +115,30 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
 }
 
 std::optional<Path> Planner::waitingPath(const traj::UniformBspline& failed,
+                                         const PeerConflict& conflict,
                                          const PlanRequest& req) const {
-  const std::optional<PeerConflict> conflict = earliestPeerConflict(failed, req);
-  if (!conflict) return std::nullopt;
   const auto& cost = options_.optimizer.cost;
   const double t0 = req.start_time_s;
   const double sample_s = 0.05;
+  const Vec3& start = req.start.pos_m;
+  // The stops to try, latest first: free in the inflated grid, back from the conflict until one
+  // lies closer than waiting_min_ahead_m to the start.
+  std::vector<std::pair<double, Vec3>> stops;  // (t_s, s = failed(t_s))
+  for (double t_s = conflict.t_s; t_s > t0; t_s -= 2.0 * sample_s) {
+    const Vec3 s = failed.position(t_s);
+    if ((s - start).norm() < options_.waiting_min_ahead_m) break;
+    if (inflated_->bounds().contains(s) && !inflated_->occupiedAt(s)) stops.emplace_back(t_s, s);
+  }
+  // A stop no nearer the goal than where the committed trajectory already rests gains nothing.
+  const auto gains = [&](const Vec3& s) {
+    if (!req.committed_rest) return true;
+    const Vec3& target = req.goal ? *req.goal : req.local_goal;
+    return (s - target).norm() <=
+           (*req.committed_rest - target).norm() - options_.waiting_min_gain_m;
+  };
+  // Without a stop that gains, the peers need not be sampled.
+  if (std::none_of(stops.begin(), stops.end(), [&](const auto& st) { return gains(st.second); }))
+    return std::nullopt;
   // Every peer sampled from the start until its trajectory ends, with its threshold C_k in J_w's
   // metric (eq. 7: E = diag(1, 1, 1/c)), relaxed to its distance at the start (minus ε) when it
   // is already closer, as J_w relaxes it (never below the hard separation).
@@ -155,19 +177,10 @@ std::optional<Path> Planner::waitingPath(const traj::UniformBspline& failed,
     }
     return true;
   };
-  const Vec3& start = req.start.pos_m;
-  for (double t_s = conflict->t_s; t_s > t0; t_s -= 2.0 * sample_s) {
-    const Vec3 s = failed.position(t_s);
-    if ((s - start).norm() < options_.waiting_min_ahead_m) break;
-    if (!inflated_->bounds().contains(s) || inflated_->occupiedAt(s)) continue;
+  for (const auto& [t_s, s] : stops) {
     if (!clear(s, t_s)) continue;
-    // The furthest clear stop: when it is no nearer the goal than where the committed
-    // trajectory already rests, waiting there gains nothing (the earlier stops still less).
-    if (req.committed_rest) {
-      const Vec3& target = req.goal ? *req.goal : req.local_goal;
-      if ((s - target).norm() > (*req.committed_rest - target).norm() - options_.waiting_min_gain_m)
-        return std::nullopt;
-    }
+    // The furthest clear stop decides: when it gains nothing, the earlier ones gain still less.
+    if (!gains(s)) return std::nullopt;
     // The way there: the failed trajectory's own points (it is clear of obstacles as far as
     // the CHECK let it come), every 0.25 s.
     Path path{start};
@@ -192,12 +205,11 @@ std::optional<Planner::PeerConflict> Planner::earliestPeerConflict(
 }
 
 std::vector<Path> Planner::peerDetours(const traj::UniformBspline& failed,
+                                       const PeerConflict& conflict,
                                        const PlanRequest& req) const {
   const auto& cost = options_.optimizer.cost;
-  const std::optional<PeerConflict> conflict = earliestPeerConflict(failed, req);
-  if (!conflict) return {};
-  const double t_hit = conflict->t_s;
-  const traj::PeerTrajectory* hit = conflict->peer;
+  const double t_hit = conflict.t_s;
+  const traj::PeerTrajectory* hit = conflict.peer;
   const Vec3& start = req.start.pos_m;
   const Vec3 q = failed.position(t_hit);
   const Vec3 p = hit->traj.position(t_hit);

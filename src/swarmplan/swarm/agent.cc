@@ -130,7 +130,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
 }
 
 bool Agent::committedToGoal() const {
-  return (committed_.position(committed_.endTime()) - options_.goal).norm() <=
+  return (committedRest() - options_.goal).norm() <=
          0.5 * options_.goal_tolerance_m;
 }
 
@@ -473,7 +473,7 @@ planner::PlanRequest Agent::startPlan(TimeS now) {
   req.start.pos_m = committed_.position(point_a_s_);
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
-  req.committed_rest = committed_.position(committed_.endTime());
+  req.committed_rest = committedRest();
   aim(&req, now);
   // Peers that cannot come near the new trajectory stay out of the plan: Alg. 1, J_w and the
   // CHECK cost grows with every peer, and with many drones most are far away. The new
@@ -556,7 +556,7 @@ std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
 
 std::optional<GiveWay> Agent::askGiveWay(const Vec3& from, TimeS now) const {
   const GiveWayQuery me{options_.id, from, options_.goal, options_.goal_tolerance_m,
-                        committed_.position(committed_.endTime())};
+                        committedRest()};
   const std::vector<PeerIntent> peers = peerIntents(now);
   return giveWay(me, peers, options_.give_way);
 }

@@ -185,6 +185,8 @@ class Agent {
   [[nodiscard]] const std::optional<planner::PlanResult>& lastPlan() const { return last_plan_; }
   /// True once the committed trajectory ends at the goal.
   [[nodiscard]] bool committedToGoal() const;
+  /// Where the committed trajectory comes to rest (its end).
+  [[nodiscard]] Vec3 committedRest() const { return committed_.position(committed_.endTime()); }
 
   /// Asks for a replan at the next step at or after `now`, also when the committed trajectory
   /// already ends at the goal (e.g. the drone's own map changed under it). While a plan is being

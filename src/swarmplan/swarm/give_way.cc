@@ -25,10 +25,15 @@ Vec3 awayFrom(const Vec3& p, const Vec3& on_way, const Vec3& way_dir) {
   return right.normalized();
 }
 
+/// The trajectory rests (ends) within waiting_m of where the drone is: it has stopped.
+bool restsWhereItIs(const Vec3& rest_point, const Vec3& position, const GiveWayOptions& options) {
+  return (rest_point - position).norm() < options.waiting_m;
+}
+
 }  // namespace
 
 bool isWaiting(const PeerIntent& peer, double goal_tolerance_m, const GiveWayOptions& options) {
-  return (peer.rest_point - peer.position).norm() < options.waiting_m &&
+  return restsWhereItIs(peer.rest_point, peer.position, options) &&
          (peer.rest_point - peer.goal).norm() > goal_tolerance_m;
 }
 
@@ -36,7 +41,7 @@ std::optional<GiveWay> giveWay(const GiveWayQuery& me, std::span<const PeerInten
                                const GiveWayOptions& options) {
   if (!options.enabled) return std::nullopt;
   const bool parked = (me.position - me.goal).norm() <= me.goal_tolerance_m;
-  const bool stopped = !me.rest_point || (*me.rest_point - me.position).norm() <= options.waiting_m;
+  const bool stopped = !me.rest_point || restsWhereItIs(*me.rest_point, me.position, options);
   if (!parked && !stopped) return std::nullopt;
   std::optional<GiveWay> best;
   double best_d = std::numeric_limits<double>::infinity();
