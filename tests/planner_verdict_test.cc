@@ -186,13 +186,16 @@ TEST(PeerDetour, AHeadOnPeerIsPassedBeside) {
             sep);
 }
 
-/// A corridor 1.2 m wide along x (walls at |y| >= 0.6): no way round a peer in it. A peer flies
-/// from x = 6 towards the drone and parks at x = 3, on the drone's way to x = 7.
+/// A corridor 1.2 m wide along x (walls at |y| >= 0.6) and 1.2 m high (floor below z = 0.4,
+/// ceiling above z = 1.6): no way round or over a peer in it. A peer flies from x = 6 towards
+/// the drone and parks at x = 3, on the drone's way to x = 7.
 struct CorridorWithParkingPeer {
   TestWorld w{{Vec3(-2, -2, 0), Vec3(10, 2, 2)},
               0.1,
               {frontend::testing::box(Vec3(-2, 0.6, 0), Vec3(10, 2, 2)),
-               frontend::testing::box(Vec3(-2, -2, 0), Vec3(10, -0.6, 2))}};
+               frontend::testing::box(Vec3(-2, -2, 0), Vec3(10, -0.6, 2)),
+               frontend::testing::box(Vec3(-2, -0.6, 0), Vec3(10, 0.6, 0.4)),
+               frontend::testing::box(Vec3(-2, -0.6, 1.6), Vec3(10, 0.6, 2))}};
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(7, 0, 1));
   CorridorWithParkingPeer() { req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(3, 0, 1), 2.0)); }
 };
@@ -261,6 +264,7 @@ TEST(LimitsRetry, AResultTheCheckRejectsIsRetimedSlower) {
   o.nominal_speed_mps = 1.04 * o.optimizer.cost.v_max_mps;
   o.optimizer.cost.lambda_feasibility = 1e-4;
   o.optimizer.polish_max_evaluations = 0;
+  o.optimizer.smoothness_preconditioner_mu = 0.0;  // it finds its way back within the 3 % here
   const PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(10, 0, 1));
   o.limits_retry = false;
   Planner without(o, &w.inflated, &w.field);
@@ -298,6 +302,74 @@ TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {
   }
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_FALSE(r.candidates[static_cast<std::size_t>(r.chosen)].prunedByPeers());
+}
+
+// ---- The final goal pinned (L8) and the map bounds in the CHECK. ----
+
+
+/// Open space; the drone flies its last 1.8 m to its final goal; a peer hovers 1.0 m above it,
+/// drifting 2 cm (not at rest for the whole plan, so J_w keeps its full C there: 1.0 m against
+/// an ellipsoidal distance of 0.5 m). The CHECK (0.5 m, Euclidean) allows the goal.
+struct PeerAboveTheGoal {
+  TestWorld w{{Vec3(-2, -3, 0), Vec3(8, 3, 3)}, 0.2, {}};
+  PlanRequest req = straightRequest(Vec3(2.2, 0, 1), Vec3(4, 0, 1));
+  PeerAboveTheGoal() {
+    req.goal = Vec3(4, 0, 1);
+    req.peers.push_back(movingPeer(Vec3(4.02, 0, 2), Vec3(4, 0, 2), 1.0));
+  }
+};
+
+
+TEST(PinnedGoal, APeerNearTheGoalDoesNotHoldTheEndShortOfIt) {
+  const PeerAboveTheGoal scene;
+  PlannerOptions o = sceneOptions();
+  o.guide.enabled = false;
+  o.pin_final_goal = false;
+  Planner free_end(o, &scene.w.inflated, &scene.w.field);
+  const PlanResult held = free_end.plan(scene.req);
+  ASSERT_TRUE(held.ok()) << held.reason;
+  const Vec3 end_free = held.trajectory.position(held.trajectory.endTime());
+  EXPECT_GT((end_free - *scene.req.goal).norm(), 0.1) << "J_w does not hold the end: vacuous";
+  o.pin_final_goal = true;
+  Planner pinned_end(o, &scene.w.inflated, &scene.w.field);
+  const PlanResult r = pinned_end.plan(scene.req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_LT((r.trajectory.position(r.trajectory.endTime()) - *scene.req.goal).norm(), 1e-9);
+  EXPECT_LT(r.trajectory.velocity(r.trajectory.endTime()).norm(), 1e-9);
+}
+
+TEST(MapBounds, TheCheckRejectsATrajectoryLeavingTheMapAndAStartOutsideComesBack) {
+  // A low room (z <= 1.3): with J_b off, a drone dodging a head-on peer flying 0.25 m below its
+  // line climbs out of it, and the CHECK must say so.
+  const TestWorld w({Vec3(-2, -3, 0), Vec3(10, 3, 1.3)}, 0.1, {});
+  PlannerOptions o = sceneOptions();
+  o.optimizer.cost.lambda_bounds = 0.0;
+  o.peer_detours = false;
+  o.waiting_plans = false;
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(8, 0, 1));
+  req.peers.push_back(movingPeer(Vec3(8, 0, 0.75), Vec3(0, 0, 0.75), 4.0));
+  Planner planner(o, &w.inflated, &w.field);
+  const PlanResult r = planner.plan(req);
+  bool left = false;
+  for (const CandidateOutcome& c : r.candidates) {
+    left = left || c.note.find("leaves the map") != std::string::npos;
+  }
+  EXPECT_TRUE(left) << r.reason;
+  if (r.ok()) {
+    for (double t = r.trajectory.startTime(); t <= r.trajectory.endTime(); t += 0.01) {
+      EXPECT_LE(r.trajectory.position(t).z(), 1.3 + 1e-6) << "t " << t;
+    }
+  }
+  // A start 5 cm above the ceiling (tracking error at the bound): the front end searches from
+  // inside, and the plan goes no higher and comes back in.
+  Planner open(sceneOptions(), &w.inflated, &w.field);
+  const PlanRequest out = straightRequest(Vec3(0, 0, 1.35), Vec3(6, 0, 1));
+  const PlanResult back = open.plan(out);
+  ASSERT_TRUE(back.ok()) << back.reason;
+  for (double t = back.trajectory.startTime(); t <= back.trajectory.endTime(); t += 0.01) {
+    EXPECT_LE(back.trajectory.position(t).z(), 1.35 + 1e-6) << "t " << t;
+  }
+  EXPECT_LE(back.trajectory.position(back.trajectory.endTime()).z(), 1.3);
 }
 
 }  // namespace

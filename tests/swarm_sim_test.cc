@@ -52,10 +52,12 @@ TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
 }
 
 TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
-  // circle10 at 300 ms (RMADER's largest delay): without the delay check (EGO-Swarm-like)
-  // drones act on stale plans and two of them collide; with it (δ_DC 350 ms) none do.
-  config::Scenario s = load("configs/scenarios/circle10.yaml");
-  s.simulation.time_limit_s = 20.0;  // the crossing at the centre happens within 10 s
+  // 20 drones on an 8 m circle at 300 ms (RMADER's largest delay): without the delay check
+  // (EGO-Swarm-like) drones act on stale plans and two of them collide (0.08 m); with it
+  // (δ_DC 350 ms) none do (0.73 m). (circle10 collided here until the smoothness
+  // preconditioner; its swarm now keeps J_w's margin even on stale plans.)
+  config::Scenario s = load("configs/scenarios/live_circle20.yaml");
+  s.simulation.time_limit_s = 20.0;  // the crossing at the centre happens within 12 s
   const auto none = fly(s, swarm::DelayMode::kNone, 300.0, 1);
   const auto cdd = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
   EXPECT_FALSE(none.result.metrics.collisionFree())

@@ -106,6 +106,11 @@ struct PlannerSpec {
   bool limits_retry = true;
   /// polish_swarm_margin_m: J_w's margin in the limits polish (0: the solve's swarm_margin_m)
   double polish_swarm_margin_m = optim::OptimizerOptions{}.polish_swarm_margin_m;
+  /// smoothness_preconditioner_mu: the back end's L-BFGS on J_s's metric (A + mu I; 0: off, the
+  /// paper's plain control points; optim/smoothness_preconditioner.h)
+  double smoothness_preconditioner_mu = optim::OptimizerOptions{}.smoothness_preconditioner_mu;
+  /// pin_final_goal (on|off): a plan to the final goal ends exactly there (planner.h, L8)
+  bool pin_final_goal = true;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)
   bool lazy_front_end = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a

@@ -211,6 +211,9 @@ PlannerSpec readPlanner(YamlReader r) {
   p.limits_retry = readSwitch(r, "limits_retry", p.limits_retry);
   p.polish_swarm_margin_m =
       r.getDouble("polish_swarm_margin_m", p.polish_swarm_margin_m, 0.0, 10.0);
+  p.smoothness_preconditioner_mu = r.getDouble(
+      "smoothness_preconditioner_mu", p.smoothness_preconditioner_mu, 0.0, 1000.0);
+  p.pin_final_goal = readSwitch(r, "pin_final_goal", p.pin_final_goal);
   p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
@@ -221,6 +224,7 @@ PlannerSpec readPlanner(YamlReader r) {
   c.lambda_feasibility = r.getDouble("lambda_feasibility", c.lambda_feasibility, 0.0, 1e6);
   c.lambda_swarm = r.getDouble("lambda_swarm", c.lambda_swarm, 0.0, 1e6);
   c.lambda_terminal = r.getDouble("lambda_terminal", c.lambda_terminal, 0.0, 1e6);
+  c.lambda_bounds = r.getDouble("lambda_bounds", c.lambda_bounds, 0.0, 1e6);
   c.safe_distance_m = r.getDouble("obstacle_safe_distance_m", c.safe_distance_m, 0.0, 10.0);
   c.swarm_margin_m = r.getDouble("swarm_margin_m", c.swarm_margin_m, 0.0, 10.0);
   p.nominal_speed_fraction =

@@ -1,6 +1,8 @@
 // Obstacle shapes of the world model and their exact geometry.
 #pragma once
 
+#include <algorithm>
+
 #include <variant>
 #include <vector>
 
@@ -33,6 +35,10 @@ struct Bounds {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
   [[nodiscard]] Vec3 size() const { return max - min; }
+  /// How far p lies outside (the largest excess over the axes; 0 inside).
+  [[nodiscard]] double outside(const Vec3& p) const {
+    return std::max({0.0, (min - p).maxCoeff(), (p - max).maxCoeff()});
+  }
 };
 
 /// The ground-truth world: bounds, grid resolution and obstacle shapes.

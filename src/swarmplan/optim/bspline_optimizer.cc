@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <new>
+#include <optional>
 #include <nlopt.hpp>
 #include <stdexcept>
 #include <vector>
 
 #include "swarmplan/common/check.h"
+#include "swarmplan/optim/smoothness_preconditioner.h"
 #include "swarmplan/optim/trajectory_checks.h"
 #include "swarmplan/optim/trajectory_cost.h"
 
@@ -40,13 +42,17 @@ struct CallbackData {
   /// End at rest: the last three control points are one decision variable (q_{N-2} = q_{N-1} =
   /// q_N gives zero end velocity and acceleration).
   bool tie_end = false;
+  /// NLopt's variables are y = L^T x (SmoothnessPreconditioner); null: the control points.
+  const SmoothnessPreconditioner* precond = nullptr;
+  std::vector<double> x;  ///< control-point workspace for y -> x
 };
 
-/// Decision vector -> free control points (columns kFixed.. of q).
+/// Decision vector -> free control points (columns kFixed.. of q; with a fixed end the last
+/// three stay as they are).
 void unpack(const double* x, Eigen::Index vars, bool tie_end, Eigen::Matrix3Xd* q) {
   const Eigen::Index n = q->cols();
   const Eigen::Map<const Eigen::Matrix3Xd> xv(x, 3, vars);
-  q->middleCols(n - (tie_end ? vars + 2 : vars), vars) = xv;
+  q->middleCols(BsplineOptimizer::kFixedControlPoints, vars) = xv;
   if (tie_end) {
     q->col(n - 2) = xv.col(vars - 1);
     q->col(n - 1) = xv.col(vars - 1);
@@ -58,7 +64,7 @@ void packGradient(const Eigen::Matrix3Xd& grad, Eigen::Index vars, bool tie_end,
                   double* g) {
   const Eigen::Index n = grad.cols();
   Eigen::Map<Eigen::Matrix3Xd> gv(g, 3, vars);
-  gv = scale * grad.middleCols(n - (tie_end ? vars + 2 : vars), vars);
+  gv = scale * grad.middleCols(BsplineOptimizer::kFixedControlPoints, vars);
   if (tie_end) gv.col(vars - 1) += scale * (grad.col(n - 2) + grad.col(n - 1));
 }
 
@@ -66,6 +72,10 @@ double objective(unsigned n, const double* x, double* g, void* raw) {
   auto* d = static_cast<CallbackData*>(raw);
   ++d->evaluations;
   const Eigen::Index vars = static_cast<Eigen::Index>(n / 3);
+  if (d->precond != nullptr) {
+    d->precond->toControlSpace(x, d->x.data());
+    x = d->x.data();
+  }
   unpack(x, vars, d->tie_end, &d->q);
   d->spline->setControlPoints(d->q);
   const double f = d->cost->evaluate(*d->spline, g != nullptr ? &d->grad : nullptr);
@@ -75,7 +85,10 @@ double objective(unsigned n, const double* x, double* g, void* raw) {
     return HUGE_VAL;
   }
   const double inv_scale = 1.0 / d->objective_scale;
-  if (g != nullptr) packGradient(d->grad, vars, d->tie_end, inv_scale, g);
+  if (g != nullptr) {
+    packGradient(d->grad, vars, d->tie_end, inv_scale, g);
+    if (d->precond != nullptr) d->precond->toSolveGradient(g);
+  }
   return f * inv_scale;
 }
 
@@ -104,9 +117,10 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   constexpr int kFixed = BsplineOptimizer::kFixedControlPoints;
   SolveOutcome out;
   const int n = spline->numControlPoints();
-  const bool tie_end = options.end_at_rest && n >= kFixed + 3;
+  const bool fix_end = options.end_fixed && n >= kFixed + 4;
+  const bool tie_end = !fix_end && options.end_at_rest && n >= kFixed + 3;
   const int free_cols = n - kFixed;
-  const int vars = tie_end ? free_cols - 2 : free_cols;
+  const int vars = fix_end ? free_cols - 3 : tie_end ? free_cols - 2 : free_cols;
   const auto dim = static_cast<unsigned>(3 * vars);
   CallbackData data;
   data.cost = &cost;
@@ -121,12 +135,28 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   data.grad.setZero(3, n);
   std::vector<double> x(dim);
   Eigen::Map<Eigen::Matrix3Xd>(x.data(), 3, vars) = data.q.middleCols(kFixed, vars);
+  std::optional<SmoothnessPreconditioner> precond;
+  if (options.smoothness_preconditioner_mu > 0.0) {
+    precond.emplace(n, kFixed, vars, tie_end, options.smoothness_preconditioner_mu);
+    if (precond->ok()) {
+      data.precond = &*precond;
+      data.x.resize(dim);
+      precond->toSolveSpace(x.data());
+    }
+  }
   // NLopt's L-BFGS starts with the step -g: scale J so that this step is initial_step_m long.
   // L-BFGS is scale invariant afterwards and ftol_rel is relative, so only that step changes.
   cost.evaluate(*spline, &data.grad);
   ++data.evaluations;
   std::vector<double> g0v(dim);
   packGradient(data.grad, vars, tie_end, 1.0, g0v.data());
+  if (data.precond != nullptr) {
+    // The first step -g_y moves the control points by -L^{-T} g_y = -A^{-1} g_x: that one is
+    // scaled to initial_step_m.
+    data.precond->toSolveGradient(g0v.data());
+    data.precond->toControlSpace(g0v.data(), data.x.data());
+    g0v = data.x;
+  }
   const double g0 = Eigen::Map<const Eigen::VectorXd>(g0v.data(), dim).norm();
   if (std::isfinite(g0) && g0 > options.initial_step_m) {
     data.objective_scale = g0 / options.initial_step_m;
@@ -161,6 +191,10 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   out.evaluations = data.evaluations;
   if (out.status == SolveStatus::kConverged || out.status == SolveStatus::kMaxEvaluations) {
     Eigen::Matrix3Xd q = data.q;
+    if (data.precond != nullptr) {
+      data.precond->toControlSpace(x.data(), data.x.data());
+      x = data.x;
+    }
     unpack(x.data(), vars, tie_end, &q);
     f *= data.objective_scale;
     if (!q.allFinite() || !std::isfinite(f)) {
@@ -290,6 +324,11 @@ OptimizeResult BsplineOptimizer::optimize(const UniformBspline& initial,
   result.initial_cost = cost.evaluate(initial, nullptr);
   result.spline = initial;
   UniformBspline current = initial;
+  if (options_.end_fixed && current.numControlPoints() >= kFixedControlPoints + 4) {
+    Eigen::Matrix3Xd q = current.controlPoints();
+    q.rightCols(3).colwise() = goal;
+    current.setControlPoints(q);
+  }
   std::string history;
   for (int attempt = 0;; ++attempt) {
     const SolveOutcome so = solve(cost, options_, &current);

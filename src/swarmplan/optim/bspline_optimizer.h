@@ -28,6 +28,11 @@ struct OptimizerOptions {
   double initial_step_m = 0.2;
   /// Stored L-BFGS corrections (NLopt vector storage; 0 = NLopt default).
   int lbfgs_memory = 6;
+  /// Smoothness preconditioner: L-BFGS runs on y = L^T x, L L^T = J_s's Hessian (third
+  /// differences of the control points) + mu I, so each step deforms the trajectory smoothly
+  /// (the metric of CHOMP's covariant gradient; smoothness_preconditioner.h). With it the first
+  /// step initial_step_m is measured in y. 0: off (plain control points, as the paper).
+  double smoothness_preconditioner_mu = 0.005;
   /// Accepted relative violation of v_max / a_max after the solve (0.05 = 5 %).
   double limit_tolerance = 0.05;
   /// Maximum number of time reallocations (stretch dt, refit, re-solve).
@@ -37,6 +42,9 @@ struct OptimizerOptions {
   /// Keep the trajectory ending at rest: the last three control points move as one (needs >= 6
   /// control points; shorter splines keep their last points free).
   bool end_at_rest = true;
+  /// End at rest at the goal: the last three control points are set to `goal` and held (needs
+  /// >= 7 control points; shorter splines fall back to end_at_rest). J_t is then 0.
+  bool end_fixed = false;
   /// Sampling step of the limit check, as a fraction of dt.
   double check_step_fraction = 0.1;
   /// Limits polish: a solve that ends above polish_tolerance of v_max / a_max (J_d is a soft

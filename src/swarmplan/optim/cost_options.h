@@ -19,7 +19,7 @@ struct CostOptions {
   /// λt: terminal cost ||p(t_end) - goal||^2.
   double lambda_terminal = 10.0;
   /// λb: soft map bounds (only when use_bounds).
-  double lambda_bounds = 100.0;
+  double lambda_bounds = 1000.0;
 
   /// J_c: required distance from the ESDF surface, metres (drone radius + margin).
   double safe_distance_m = 0.5;

@@ -213,7 +213,14 @@ std::optional<Planner::LocalGoal> Planner::clampLocalGoal(const PlanRequest& req
 Planner::FrontEnd Planner::runFrontEnd(const PlanRequest& req, const LocalGoal& goal) const {
   FrontEnd front;
   front.local_goal = goal.goal;
-  const Vec3& start = req.start.pos_m;
+  // A start just outside the map (tracking error at a bound) is searched from the nearest point
+  // half a voxel inside; every path still begins at the real start (pathToBspline).
+  const auto& b = inflated_->bounds();
+  const double h = 0.5 * inflated_->resolution();
+  const Vec3 start = b.outside(req.start.pos_m) > 0.0
+                         ? Vec3(req.start.pos_m.cwiseMax(b.min + Vec3::Constant(h))
+                                    .cwiseMin(b.max - Vec3::Constant(h)))
+                         : req.start.pos_m;
   if ((goal.goal - start).norm() < 2.0 * inflated_->resolution()) {
     front.paths.push_back({start, goal.goal});
     return front;

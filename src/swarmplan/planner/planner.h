@@ -89,6 +89,13 @@ struct PlannerOptions {
   /// finer sampling) rejects is re-timed slower like an infeasible one; off: it goes to the
   /// CHECK as it is (and fails there).
   bool limits_retry = true;
+  /// A candidate whose local goal is the final goal (PlanRequest::goal), from a start within
+  /// pin_goal_within_m of it, ends at rest exactly there (optim::OptimizerOptions::end_fixed):
+  /// J_w cannot hold its end short of the goal beside a peer that rests near it (L8). Farther
+  /// out the end stays free, pulled by J_t (a goal behind an obstacle the drone has not fully
+  /// seen is not forced on it). Off: the end is always free.
+  bool pin_final_goal = true;
+  double pin_goal_within_m = 2.0;
   /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
   /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the

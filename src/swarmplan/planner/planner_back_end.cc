@@ -265,7 +265,11 @@ CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanReques
                                               int evaluation_budget) const {
   CandidateOutcome c;
   c.verdict = CandidateVerdict::kPathTooShort;  // until the optimizer runs
-  optim::BsplineOptimizer optimizer(options_.optimizer);
+  optim::OptimizerOptions oo = options_.optimizer;
+  oo.end_fixed = options_.pin_final_goal && req.goal &&
+                 (req.local_goal - *req.goal).norm() < 1e-6 &&
+                 (req.start.pos_m - *req.goal).norm() <= options_.pin_goal_within_m;
+  optim::BsplineOptimizer optimizer(oo);
   double speed = options_.nominal_speed_mps;
   for (int attempt = 0; attempt <= options_.max_speed_reductions; ++attempt) {
     if (attempt > 0 && c.evaluations >= evaluation_budget) {
@@ -325,6 +329,18 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
     return {CandidateVerdict::kObstacle,
             fmt::format("; CHECK: obstacle clearance {:.3f} m < {:.3f} m", clear.min_clearance_m,
                         required)};
+  }
+  // The map: no sample farther outside its bounds than the start (a trajectory never leaves it;
+  // from a start outside it, it does not go farther out).
+  const auto& bounds = inflated_->bounds();
+  const double allowed_out = bounds.outside(req.start.pos_m) + 1e-6;
+  for (double t = trajectory.startTime(); t <= trajectory.endTime() + 1e-9;
+       t += options_.check_step_s) {
+    const double out = bounds.outside(trajectory.position(std::min(t, trajectory.endTime())));
+    if (out > allowed_out) {
+      return {CandidateVerdict::kObstacle,
+              fmt::format("; CHECK: leaves the map by {:.3f} m at t {:.2f} s", out, t)};
+    }
   }
   // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends; a peer
   // already closer at the start must not come closer than it is, never below touching (the
