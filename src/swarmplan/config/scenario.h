@@ -109,6 +109,8 @@ struct PlannerSpec {
   /// smoothness_preconditioner_mu: the back end's L-BFGS on J_s's metric (A + mu I; 0: off, the
   /// paper's plain control points; optim/smoothness_preconditioner.h)
   double smoothness_preconditioner_mu = optim::OptimizerOptions{}.smoothness_preconditioner_mu;
+  /// optimizer_evaluations: NLopt evaluations per solve (optim::OptimizerOptions::max_evaluations)
+  int optimizer_evaluations = optim::OptimizerOptions{}.max_evaluations;
   /// pin_final_goal (on|off): a plan to the final goal ends exactly there (planner.h, L8)
   bool pin_final_goal = true;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)

@@ -214,6 +214,8 @@ PlannerSpec readPlanner(YamlReader r) {
   p.smoothness_preconditioner_mu = r.getDouble(
       "smoothness_preconditioner_mu", p.smoothness_preconditioner_mu, 0.0, 1000.0);
   p.pin_final_goal = readSwitch(r, "pin_final_goal", p.pin_final_goal);
+  p.optimizer_evaluations =
+      r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);
   p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
