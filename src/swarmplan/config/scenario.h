@@ -111,6 +111,8 @@ struct PlannerSpec {
   double smoothness_preconditioner_mu = optim::OptimizerOptions{}.smoothness_preconditioner_mu;
   /// optimizer_evaluations: NLopt evaluations per solve (optim::OptimizerOptions::max_evaluations)
   int optimizer_evaluations = optim::OptimizerOptions{}.max_evaluations;
+  /// optimizer_relative_tolerance: NLopt ftol_rel of a solve (OptimizerOptions::relative_tolerance)
+  double optimizer_relative_tolerance = optim::OptimizerOptions{}.relative_tolerance;
   /// pin_final_goal (on|off): a plan to the final goal ends exactly there (planner.h, L8)
   bool pin_final_goal = true;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)

@@ -216,6 +216,8 @@ PlannerSpec readPlanner(YamlReader r) {
   p.pin_final_goal = readSwitch(r, "pin_final_goal", p.pin_final_goal);
   p.optimizer_evaluations =
       r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);
+  p.optimizer_relative_tolerance = r.getDouble(
+      "optimizer_relative_tolerance", p.optimizer_relative_tolerance, 1e-12, 0.1);
   p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);

@@ -31,6 +31,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.optimizer.smoothness_preconditioner_mu = s.planner.smoothness_preconditioner_mu;
   p.pin_final_goal = s.planner.pin_final_goal;
   p.optimizer.max_evaluations = s.planner.optimizer_evaluations;
+  p.optimizer.relative_tolerance = s.planner.optimizer_relative_tolerance;
   p.lazy_front_end = s.planner.lazy_front_end;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
