@@ -6,7 +6,7 @@ name: none_fixed
 scenarios: [../scenarios/live_circle10.yaml, {file: ../scenarios/circle10.yaml, trials: 1}]
 modes: [none]
 delays_ms: [0, 50, 100, 200, 300]
-trials: 10
+trials: 20
 vary_map_seed: false
 compute: fixed
 write_states: sample
