@@ -143,10 +143,10 @@ simulation: {time_limit_s: 10}
       s.planner.waiting_plans = false;
       s.planner.limits_retry = false;
       s.planner.polish_swarm_margin_m = 0.0;
-      // With the preconditioner the leader, braked against the full wall, then moves along it
-      // at its map clearance and grazes it in one case (0.195 m true clearance at 80 ms, x =
-      // -1.0): the voxel map's overestimate exceeds the CHECK's allowance (docs/design.md,
-      // section 8). Off, the flights are the ones this test was written for.
+      // With the preconditioner (off by default with perception) the leader, braked against the
+      // full wall, then moves along it at its map clearance and grazes it in 2 of 18 cases
+      // (0.158-0.195 m true clearance): the voxel map's overestimate exceeds the CHECK's
+      // allowance (docs/design.md, section 8).
       s.planner.smoothness_preconditioner_mu = 0.0;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;

@@ -107,8 +107,10 @@ struct PlannerSpec {
   /// polish_swarm_margin_m: J_w's margin in the limits polish (0: the solve's swarm_margin_m)
   double polish_swarm_margin_m = optim::OptimizerOptions{}.polish_swarm_margin_m;
   /// smoothness_preconditioner_mu: the back end's L-BFGS on J_s's metric (A + mu I; 0: off, the
-  /// paper's plain control points; optim/smoothness_preconditioner.h)
-  double smoothness_preconditioner_mu = optim::OptimizerOptions{}.smoothness_preconditioner_mu;
+  /// paper's plain control points; optim/smoothness_preconditioner.h). Unset: 0.005, but 0 with
+  /// perception (setup::plannerOptions: a converged solve sits where J_c balances the other
+  /// terms, nearer obstacles than the voxel map's error allows for; measured in the README).
+  std::optional<double> smoothness_preconditioner_mu;
   /// optimizer_evaluations: NLopt evaluations per solve (optim::OptimizerOptions::max_evaluations)
   int optimizer_evaluations = optim::OptimizerOptions{}.max_evaluations;
   /// optimizer_relative_tolerance: NLopt ftol_rel of a solve (OptimizerOptions::relative_tolerance)

@@ -211,8 +211,8 @@ PlannerSpec readPlanner(YamlReader r) {
   p.limits_retry = readSwitch(r, "limits_retry", p.limits_retry);
   p.polish_swarm_margin_m =
       r.getDouble("polish_swarm_margin_m", p.polish_swarm_margin_m, 0.0, 10.0);
-  p.smoothness_preconditioner_mu = r.getDouble(
-      "smoothness_preconditioner_mu", p.smoothness_preconditioner_mu, 0.0, 1000.0);
+  p.smoothness_preconditioner_mu =
+      r.getOptionalDouble("smoothness_preconditioner_mu", 0.0, 1000.0);
   p.pin_final_goal = readSwitch(r, "pin_final_goal", p.pin_final_goal);
   p.optimizer_evaluations =
       r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);

@@ -28,7 +28,8 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.waiting_plans = s.planner.waiting_plans;
   p.limits_retry = s.planner.limits_retry;
   p.optimizer.polish_swarm_margin_m = s.planner.polish_swarm_margin_m;
-  p.optimizer.smoothness_preconditioner_mu = s.planner.smoothness_preconditioner_mu;
+  p.optimizer.smoothness_preconditioner_mu = s.planner.smoothness_preconditioner_mu.value_or(
+      s.perception.enabled ? 0.0 : optim::OptimizerOptions{}.smoothness_preconditioner_mu);
   p.pin_final_goal = s.planner.pin_final_goal;
   p.optimizer.max_evaluations = s.planner.optimizer_evaluations;
   p.optimizer.relative_tolerance = s.planner.optimizer_relative_tolerance;
