@@ -12,7 +12,7 @@ scenarios:
 modes: [cdd]
 delays_ms: [0, 50, 100, 200, 300]
 delta_dc_ms: [75, 125, 175, 250, 350]
-trials: 5
+trials: 20
 vary_map_seed: false
 compute: measured
 write_states: sample
