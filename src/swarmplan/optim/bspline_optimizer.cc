@@ -47,6 +47,12 @@ struct CallbackData {
   std::vector<double> x;  ///< control-point workspace for y -> x
 };
 
+/// OptimizerOptions::end_fixed applies: the spline is long enough to hold its last three control
+/// points and keep one decision column.
+bool holdsEnd(const OptimizerOptions& options, int num_control_points) {
+  return options.end_fixed && num_control_points >= BsplineOptimizer::kFixedControlPoints + 4;
+}
+
 /// Decision vector -> free control points (columns kFixed.. of q; with a fixed end the last
 /// three stay as they are).
 void unpack(const double* x, Eigen::Index vars, bool tie_end, Eigen::Matrix3Xd* q) {
@@ -117,7 +123,7 @@ SolveOutcome solve(TrajectoryCost& cost, const OptimizerOptions& options, Unifor
   constexpr int kFixed = BsplineOptimizer::kFixedControlPoints;
   SolveOutcome out;
   const int n = spline->numControlPoints();
-  const bool fix_end = options.end_fixed && n >= kFixed + 4;
+  const bool fix_end = holdsEnd(options, n);
   const bool tie_end = !fix_end && options.end_at_rest && n >= kFixed + 3;
   const int free_cols = n - kFixed;
   const int vars = fix_end ? free_cols - 3 : tie_end ? free_cols - 2 : free_cols;
@@ -324,7 +330,7 @@ OptimizeResult BsplineOptimizer::optimize(const UniformBspline& initial,
   result.initial_cost = cost.evaluate(initial, nullptr);
   result.spline = initial;
   UniformBspline current = initial;
-  if (options_.end_fixed && current.numControlPoints() >= kFixedControlPoints + 4) {
+  if (holdsEnd(options_, current.numControlPoints())) {
     Eigen::Matrix3Xd q = current.controlPoints();
     q.rightCols(3).colwise() = goal;
     current.setControlPoints(q);

@@ -30,8 +30,8 @@ struct OptimizerOptions {
   int lbfgs_memory = 6;
   /// Smoothness preconditioner: L-BFGS runs on y = L^T x, L L^T = J_s's Hessian (third
   /// differences of the control points) + mu I, so each step deforms the trajectory smoothly
-  /// (the metric of CHOMP's covariant gradient; smoothness_preconditioner.h). With it the first
-  /// step initial_step_m is measured in y. 0: off (plain control points, as the paper).
+  /// (the metric of CHOMP's covariant gradient; smoothness_preconditioner.h). The first step
+  /// still moves the control points initial_step_m. 0: off (plain control points, as the paper).
   double smoothness_preconditioner_mu = 0.005;
   /// Accepted relative violation of v_max / a_max after the solve (0.05 = 5 %).
   double limit_tolerance = 0.05;

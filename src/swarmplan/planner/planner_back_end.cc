@@ -332,9 +332,16 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
   }
   // The map: no sample farther outside its bounds than the start (a trajectory never leaves it;
   // from a start outside it, it does not go farther out).
+  // `outside` is convex and the curve lies in its control points' hull, so when no control point
+  // is farther out the samples are not either (most trajectories: no sampling).
   const auto& bounds = inflated_->bounds();
   const double allowed_out = bounds.outside(req.start.pos_m) + 1e-6;
-  for (double t = trajectory.startTime(); t <= trajectory.endTime() + 1e-9;
+  const Eigen::Matrix3Xd& q = trajectory.controlPoints();
+  bool hull_inside = true;
+  for (Eigen::Index i = 0; i < q.cols() && hull_inside; ++i) {
+    hull_inside = bounds.outside(q.col(i)) <= allowed_out;
+  }
+  for (double t = trajectory.startTime(); !hull_inside && t <= trajectory.endTime() + 1e-9;
        t += options_.check_step_s) {
     const double out = bounds.outside(trajectory.position(std::min(t, trajectory.endTime())));
     if (out > allowed_out) {
