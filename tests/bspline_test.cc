@@ -129,6 +129,22 @@ TEST(UniformBspline, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(UniformBspline, VelocityAndAccelerationIsBitForBitTheSeparateCalls) {
+  Rng rng(8);
+  for (int degree = 0; degree <= 5; ++degree) {
+    Eigen::Matrix3Xd q = Eigen::Matrix3Xd::Random(3, degree + 6);
+    const UniformBspline s(q, 1.5, 0.27, degree);
+    for (int i = 0; i < 200; ++i) {
+      const double t = rng.uniform(1.0, s.endTime() + 0.5);
+      Vec3 v;
+      Vec3 a;
+      s.velocityAndAcceleration(t, &v, &a);
+      EXPECT_EQ(v, s.velocity(t)) << "degree " << degree << " t " << t;
+      EXPECT_EQ(a, s.acceleration(t)) << "degree " << degree << " t " << t;
+    }
+  }
+}
+
 TEST(UniformBspline, DerivativeSplineEqualsVelocity) {
   Rng rng(4);
   const UniformBspline s(randomPoints(rng, 12), 3.0, 0.2);

@@ -190,6 +190,99 @@ TEST(OptimCost, SwarmValueAndGradient) {
   }
 }
 
+/// J_w and its gradient summed over every sample and every peer, with no pruning: the
+/// definition (eq. 6-7) the pruned loop must reproduce.
+double bruteForceSwarmCost(const UniformBspline& s, const std::vector<PeerTrajectory>& peers,
+                           const CostOptions& o, Eigen::Matrix3Xd* grad) {
+  const double ez = 1.0 / std::sqrt(o.ellipsoid_c);
+  const double h = s.knotSpan() / o.swarm_samples_per_segment;
+  const int num_samples = s.numSegments() * o.swarm_samples_per_segment + 1;
+  double cost = 0.0;
+  for (int j = 0; j < num_samples; ++j) {
+    const double t = s.startTime() + j * h;
+    double u = 0.0;
+    const int seg = s.locate(t, &u);
+    UniformBspline::Weights w;
+    s.basisWeights(u, 0, &w);
+    const Vec3 p = s.position(t);
+    for (const PeerTrajectory& peer : peers) {
+      const Vec3 diff = peer.traj.position(t) - p;
+      const Vec3 r(diff.x(), diff.y(), ez * diff.z());
+      const double d = r.norm() - o.swarmClearance(peer.radius_m);
+      if (d >= 0.0) continue;
+      cost += h * d * d;
+      const Vec3 dd_dp = -Vec3(r.x(), r.y(), ez * r.z()) / r.norm();
+      for (int m = 0; m < 4; ++m)
+        grad->col(seg + m) += w[static_cast<size_t>(m)] * h * 2.0 * d * dd_dp;
+    }
+  }
+  return cost;
+}
+
+TEST(OptimCost, SwarmCandidatesSkipOnlyPairsWithoutCost) {
+  // A crowd: eight peers, some crossing the own trajectory, some far; the candidate list (built
+  // once, reused while the control points move less than its margin) must give the value and
+  // gradient of the unpruned sum after small moves, after moves just inside the margin aimed at
+  // the peers, and after large moves (which rebuild it).
+  CostOptions o;
+  o.ellipsoid_c = 2.0;
+  Rng rng(41);
+  int with_cost = 0;
+  int pruned = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    UniformBspline s(randomAlong(rng, Vec3(0, 0, 1), Vec3(4, 0, 1), 16, 0.3), 3.0, 0.25);
+    std::vector<PeerTrajectory> peers;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 a(rng.uniform(-1, 5), rng.uniform(-3, 3), rng.uniform(0.5, 1.5));
+      const Vec3 b(rng.uniform(-1, 5), rng.uniform(-3, 3), rng.uniform(0.5, 1.5));
+      peers.push_back({UniformBspline(randomAlong(rng, a, b, 10, 0.2), rng.uniform(2.5, 3.5), 0.3),
+                       0.2, k + 1});
+    }
+    const SwarmSamples grid = prepareSwarmSamples(s, peers, o);
+    SwarmCandidates candidates;
+    candidates.margin_m = 0.3;
+    int expected_rebuilds = 0;
+    for (int step = 0; step < 12; ++step) {
+      Eigen::Matrix3Xd q = s.controlPoints();
+      // Steps 0-3 tiny, 4-7 just inside the margin towards a peer, 8-11 large.
+      const double size = step < 4 ? 0.01 : step < 8 ? 0.2 : 1.0;
+      const bool rebuild = step == 0 || step >= 8;
+      expected_rebuilds += rebuild ? 1 : 0;
+      if (step > 0) {
+        const Vec3 towards =
+            (peers[static_cast<size_t>(step % 8)].traj.position(4.0) - s.position(4.0))
+                .normalized();
+        for (Eigen::Index i = 3; i < q.cols(); ++i) {
+          // Within the margin: every point moves by at most size in the scaled metric.
+          const Vec3 move = size < 1.0 ? Vec3(size / std::sqrt(2.0) * towards.x(),
+                                              size / std::sqrt(2.0) * towards.y(), 0.0)
+                                       : Vec3::Random() * size;
+          q.col(i) = candidates.q_ref.cols() == q.cols() && !rebuild
+                         ? Eigen::Vector3d(candidates.q_ref.col(i) + move)
+                         : Eigen::Vector3d(q.col(i) + move);
+        }
+        s.setControlPoints(q);
+      }
+      Eigen::Matrix3Xd g_ref = Eigen::Matrix3Xd::Zero(3, q.cols());
+      Eigen::Matrix3Xd g_plain = g_ref;
+      Eigen::Matrix3Xd g_cand = g_ref;
+      const double ref = bruteForceSwarmCost(s, peers, o, &g_ref);
+      const double plain = swarmCost(s, grid, o, 1.0, &g_plain);
+      const double cand = swarmCost(s, grid, o, 1.0, &g_cand, &candidates);
+      EXPECT_EQ(plain, cand) << "trial " << trial << " step " << step;
+      EXPECT_EQ(g_plain, g_cand) << "trial " << trial << " step " << step;
+      EXPECT_NEAR(plain, ref, 1e-12 * (1.0 + ref)) << "trial " << trial << " step " << step;
+      EXPECT_LT((g_plain - g_ref).norm(), 1e-10 * (1.0 + g_ref.norm()));
+      EXPECT_EQ(candidates.rebuilds, expected_rebuilds) << "trial " << trial << " step " << step;
+      with_cost += ref > 0.0 ? 1 : 0;
+      const size_t all_pairs = (grid.run_begin.size() - 1) * peers.size();
+      pruned += candidates.peers.size() < all_pairs ? 1 : 0;
+    }
+  }
+  EXPECT_GT(with_cost, 100) << "too few steps with a peer closer than C: the test is vacuous";
+  EXPECT_GT(pruned, 200) << "the candidate list never skipped a pair";
+}
+
 TEST(OptimCost, TerminalAndBoundsValueAndGradient) {
   Rng rng(15);
   const UniformBspline s(randomAlong(rng, Vec3(0, 0, 1), Vec3(4, 0, 1), 10, 0.3), 0.0, 0.25);

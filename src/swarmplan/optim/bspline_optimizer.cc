@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <new>
-#include <optional>
 #include <nlopt.hpp>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -260,7 +260,8 @@ int polishLimits(const OptimizerOptions& options, const map::DistanceField* fiel
   OptimizerOptions stiff = options;
   stiff.cost.lambda_feasibility *= options.polish_feasibility_factor;
   stiff.cost.lambda_swarm *= options.polish_feasibility_factor;  // keeps the peers as they were
-  if (options.polish_swarm_margin_m > 0.0) stiff.cost.swarm_margin_m = options.polish_swarm_margin_m;
+  if (options.polish_swarm_margin_m > 0.0)
+    stiff.cost.swarm_margin_m = options.polish_swarm_margin_m;
   // The stiff hinge aims inside the limits: a soft hinge's minimum lies just above its corner.
   stiff.cost.v_max_mps *= 1.0 - options.polish_tolerance;
   stiff.cost.a_max_mps2 *= 1.0 - options.polish_tolerance;

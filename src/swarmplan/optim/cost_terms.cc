@@ -9,6 +9,9 @@
 namespace swarmplan::optim {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Rounding slack of J_w's box test: a sampled position is a rounded convex combination of its
+/// segment's control points, so it can lie outside their box by ~1e-15 m.
+constexpr double kBoxSlackM = 1e-9;
 }  // namespace
 namespace {
 
@@ -160,21 +163,77 @@ SwarmSamples prepareSwarmSamples(const UniformBspline& spline,
     const double e_goal = resting ? ellipsoidal(peer_end - anchors->goal) : kInf;
     out.clearance_m.push_back(relaxedSwarmClearance(options, peer.radius_m, e_start, e_goal));
   }
+  const Vec3 scale_e(1.0, 1.0, ez);  // E^{1/2}
   for (int j = 0; j < num_samples; ++j) {
     const double t = out.t0_s + j * out.h_s;
     double u = 0.0;
     const auto js = static_cast<size_t>(j);
     out.segment[js] = spline.locate(t, &u);
     spline.basisWeights(u, 0, &out.weights[js]);
+    const bool new_run = j == 0 || out.segment[js] != out.segment[js - 1];
+    if (new_run) {
+      out.run_begin.push_back(j);
+      out.peer_box_lo.resize(out.peer_box_lo.size() + peers.size(), Vec3::Constant(kInf));
+      out.peer_box_hi.resize(out.peer_box_hi.size() + peers.size(), Vec3::Constant(-kInf));
+    }
+    const size_t box0 = out.peer_box_lo.size() - peers.size();
     for (size_t k = 0; k < peers.size(); ++k) {
-      out.peer_positions[js * peers.size() + k] = peers[k].traj.position(t);
+      const Vec3 pk = peers[k].traj.position(t);
+      out.peer_positions[js * peers.size() + k] = pk;
+      const Vec3 e = pk.cwiseProduct(scale_e);
+      out.peer_box_lo[box0 + k] = out.peer_box_lo[box0 + k].cwiseMin(e);
+      out.peer_box_hi[box0 + k] = out.peer_box_hi[box0 + k].cwiseMax(e);
     }
   }
+  out.run_begin.push_back(num_samples);
   return out;
 }
 
+namespace {
+
+/// max_i ||E^{1/2}(q_i - q_ref_i)||; +infinity when the counts differ.
+double scaledDisplacement(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& q_ref,
+                          const Vec3& scale_e) {
+  if (q.cols() != q_ref.cols()) return kInf;
+  double worst2 = 0.0;
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    worst2 = std::max(worst2, (q.col(i) - q_ref.col(i)).cwiseProduct(scale_e).squaredNorm());
+  }
+  return std::sqrt(worst2);
+}
+
+/// Rebuilds `c` at q: run r keeps the peers whose box of samples is within C_k + margin of the
+/// box of the run's own segment's control points (both E^{1/2}-scaled).
+void buildCandidates(const Eigen::Matrix3Xd& q, int degree, const SwarmSamples& samples,
+                     const Vec3& scale_e, SwarmCandidates* c) {
+  const auto num_peers = static_cast<size_t>(samples.num_peers);
+  const size_t num_runs = samples.run_begin.size() - 1;
+  c->q_ref = q;
+  c->run_begin.clear();
+  c->peers.clear();
+  ++c->rebuilds;
+  for (size_t r = 0; r < num_runs; ++r) {
+    c->run_begin.push_back(static_cast<int>(c->peers.size()));
+    const int seg = samples.segment[static_cast<size_t>(samples.run_begin[r])];
+    const auto hull = q.middleCols(seg, degree + 1);
+    const Vec3 own_lo = hull.rowwise().minCoeff().cwiseProduct(scale_e);
+    const Vec3 own_hi = hull.rowwise().maxCoeff().cwiseProduct(scale_e);
+    for (size_t k = 0; k < num_peers; ++k) {
+      const Vec3 gap = (samples.peer_box_lo[r * num_peers + k] - own_hi)
+                           .cwiseMax(own_lo - samples.peer_box_hi[r * num_peers + k])
+                           .cwiseMax(0.0);
+      const double reach = samples.clearance_m[k] + c->margin_m + kBoxSlackM;
+      if (gap.squaredNorm() < reach * reach) c->peers.push_back(static_cast<int>(k));
+    }
+  }
+  c->run_begin.push_back(static_cast<int>(c->peers.size()));
+}
+
+}  // namespace
+
 double swarmCost(const UniformBspline& spline, const SwarmSamples& samples,
-                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad) {
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad,
+                 SwarmCandidates* candidates) {
   const Eigen::Matrix3Xd& q = spline.controlPoints();
   checkGrad(q, grad);
   SP_CHECK(samples.matches(spline), "swarm samples were prepared for another timing");
@@ -184,26 +243,45 @@ double swarmCost(const UniformBspline& spline, const SwarmSamples& samples,
   const double ez = 1.0 / std::sqrt(options.ellipsoid_c);
   const double h = samples.h_s;
   const auto num_peers = static_cast<size_t>(samples.num_peers);
+  const Vec3 scale_e(1.0, 1.0, ez);
+  // The pairs that can have cost: every own sample of a run lies in the hull of its segment's
+  // control points, so the distance between the boxes bounds the E^{1/2} distance from below,
+  // less how far the control points moved since the list was built (each sample is a convex
+  // combination of them).
+  SwarmCandidates local;
+  local.margin_m = 0.0;
+  SwarmCandidates& c = candidates != nullptr ? *candidates : local;
+  if (candidates == nullptr || scaledDisplacement(q, c.q_ref, scale_e) > c.margin_m - kBoxSlackM) {
+    buildCandidates(q, spline.degree(), samples, scale_e, &c);
+  }
   double cost = 0.0;
-  for (size_t j = 0; j < samples.segment.size(); ++j) {
-    const int s = samples.segment[j];
-    const UniformBspline::Weights& w = samples.weights[j];
-    Vec3 p = Vec3::Zero();
-    for (int m = 0; m <= spline.degree(); ++m) p += w[static_cast<size_t>(m)] * q.col(s + m);
-    for (size_t k = 0; k < num_peers; ++k) {
-      const double clearance = samples.clearance_m[k];  // C
-      const Vec3 diff = samples.peer_positions[j * num_peers + k] - p;
-      const Vec3 r(diff.x(), diff.y(), ez * diff.z());  // E^{1/2}(p_k - p)
-      const double norm2 = r.squaredNorm();
-      if (norm2 >= clearance * clearance) continue;  // d >= 0: no cost, no sqrt
-      const double norm = std::sqrt(norm2);
-      const double d = norm - clearance;
-      if (d >= 0.0) continue;
-      cost += h * d * d;
-      if (grad != nullptr && norm > 1e-12) {
-        // ∂d/∂p = -E^{1/2} r / ||r||.
-        const Vec3 dd_dp = -Vec3(r.x(), r.y(), ez * r.z()) / norm;
-        distribute(spline, s, w, scale * h * 2.0 * d * dd_dp, grad);
+  const size_t num_runs = samples.run_begin.size() - 1;
+  for (size_t r = 0; r < num_runs; ++r) {
+    const auto pair_begin = static_cast<size_t>(c.run_begin[r]);
+    const auto pair_end = static_cast<size_t>(c.run_begin[r + 1]);
+    if (pair_begin == pair_end) continue;
+    for (auto j = static_cast<size_t>(samples.run_begin[r]);
+         j < static_cast<size_t>(samples.run_begin[r + 1]); ++j) {
+      const int s = samples.segment[j];
+      const UniformBspline::Weights& w = samples.weights[j];
+      Vec3 p = Vec3::Zero();
+      for (int m = 0; m <= spline.degree(); ++m) p += w[static_cast<size_t>(m)] * q.col(s + m);
+      for (size_t i = pair_begin; i < pair_end; ++i) {  // the others have no cost here
+        const auto k = static_cast<size_t>(c.peers[i]);
+        const double clearance = samples.clearance_m[k];  // C
+        const Vec3 diff = samples.peer_positions[j * num_peers + k] - p;
+        const Vec3 r_e(diff.x(), diff.y(), ez * diff.z());  // E^{1/2}(p_k - p)
+        const double norm2 = r_e.squaredNorm();
+        if (norm2 >= clearance * clearance) continue;  // d >= 0: no cost, no sqrt
+        const double norm = std::sqrt(norm2);
+        const double d = norm - clearance;
+        if (d >= 0.0) continue;
+        cost += h * d * d;
+        if (grad != nullptr && norm > 1e-12) {
+          // ∂d/∂p = -E^{1/2} r / ||r||.
+          const Vec3 dd_dp = -Vec3(r_e.x(), r_e.y(), ez * r_e.z()) / norm;
+          distribute(spline, s, w, scale * h * 2.0 * d * dd_dp, grad);
+        }
       }
     }
   }

@@ -60,6 +60,14 @@ struct SwarmSamples {
   std::vector<Vec3> peer_positions;
   /// C of each peer.
   std::vector<double> clearance_m;
+  /// Runs of consecutive samples in one own segment: run r holds the samples
+  /// run_begin[r] .. run_begin[r + 1] - 1 (run_begin has one entry more than there are runs).
+  std::vector<int> run_begin;
+  /// peer_box_lo/hi[r * num_peers + k]: the box of peer k's sample positions in run r, in
+  /// E^{1/2}-scaled coordinates (z times 1/sqrt(c)). J_w skips a run for a peer when that box is
+  /// farther than C_k from the box of the own segment's control points (scaled alike).
+  std::vector<Vec3> peer_box_lo;
+  std::vector<Vec3> peer_box_hi;
 
   /// True when built for the timing of `spline`.
   [[nodiscard]] bool matches(const traj::UniformBspline& spline) const;
@@ -85,9 +93,26 @@ SwarmSamples prepareSwarmSamples(const traj::UniformBspline& spline,
                                  std::span<const traj::PeerTrajectory> peers,
                                  const CostOptions& options, const SwarmAnchors* anchors = nullptr);
 
+/// The (run, peer) pairs of a grid that can have J_w cost while the control points stay within
+/// margin_m (E^{1/2} metric, per control point) of q_ref; swarmCost skips the others, whose cost
+/// is zero there, and rebuilds the list when the control points have moved farther. An
+/// optimizer's evaluations move them little, so one list serves many evaluations.
+struct SwarmCandidates {
+  double margin_m = 0.3;
+  Eigen::Matrix3Xd q_ref;
+  /// Run r's peers are peers[run_begin[r] .. run_begin[r + 1] - 1].
+  std::vector<int> run_begin;
+  std::vector<int> peers;
+  /// How often the list was built.
+  int rebuilds = 0;
+};
+
 /// J_w from a prepared grid (samples.matches(spline) must hold; throws UsageError otherwise).
+/// With candidates (built for this grid), only their pairs are visited: the same value and
+/// gradient, bit for bit.
 double swarmCost(const traj::UniformBspline& spline, const SwarmSamples& samples,
-                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad);
+                 const CostOptions& options, double scale, Eigen::Matrix3Xd* grad,
+                 SwarmCandidates* candidates = nullptr);
 
 /// J_t = ||p(t_end) - goal||^2 with p(t_end) = (q_{n-3} + 4 q_{n-2} + q_{n-1}) / 6.
 double terminalCost(const traj::UniformBspline& spline, const Vec3& goal, double scale,

@@ -10,8 +10,8 @@ SmoothnessPreconditioner::SmoothnessPreconditioner(int n, int fixed, int vars, b
                                                    double mu)
     : vars_(vars) {
   SP_CHECK(vars > 0 && fixed >= 0 && (tie_end ? n == fixed + vars + 2 : n >= fixed + vars),
-           "preconditioner: {} control points, {} fixed, {} decision columns, tie_end {}", n,
-           fixed, vars, tie_end);
+           "preconditioner: {} control points, {} fixed, {} decision columns, tie_end {}", n, fixed,
+           vars, tie_end);
   SP_CHECK(mu > 0.0, "preconditioner: mu = {} must be > 0", mu);
   // Decision column of control point `col` (-1: fixed).
   const auto var_of = [&](int col) {

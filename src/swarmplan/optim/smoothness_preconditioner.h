@@ -30,9 +30,9 @@ class SmoothnessPreconditioner {
   [[nodiscard]] bool ok() const { return ok_; }
 
   /// In-place maps of 3 x vars column-major decision vectors (x: control points, y: the solve's).
-  void toSolveSpace(double* x_to_y) const;              ///< y = L^T x
+  void toSolveSpace(double* x_to_y) const;                ///< y = L^T x
   void toControlSpace(const double* y, double* x) const;  ///< x = L^{-T} y
-  void toSolveGradient(double* gx_to_gy) const;          ///< g_y = L^{-1} g_x
+  void toSolveGradient(double* gx_to_gy) const;           ///< g_y = L^{-1} g_x
 
  private:
   Eigen::Index vars_;

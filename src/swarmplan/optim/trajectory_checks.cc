@@ -45,8 +45,11 @@ LimitsReport checkLimits(const traj::UniformBspline& spline, double v_max_mps, d
                          double tolerance, double step_s) {
   LimitsReport r;
   forEachSample(spline, step_s, [&](double t) {
-    r.max_velocity_mps = std::max(r.max_velocity_mps, spline.velocity(t).norm());
-    r.max_acceleration_mps2 = std::max(r.max_acceleration_mps2, spline.acceleration(t).norm());
+    Vec3 v;
+    Vec3 a;
+    spline.velocityAndAcceleration(t, &v, &a);
+    r.max_velocity_mps = std::max(r.max_velocity_mps, v.norm());
+    r.max_acceleration_mps2 = std::max(r.max_acceleration_mps2, a.norm());
   });
   r.ok = r.max_velocity_mps <= (1.0 + tolerance) * v_max_mps &&
          r.max_acceleration_mps2 <= (1.0 + tolerance) * a_max_mps2;

@@ -17,6 +17,7 @@ TrajectoryCost::TrajectoryCost(const CostOptions& options, const map::DistanceFi
 void TrajectoryCost::prepare(const traj::UniformBspline& spline) {
   const SwarmAnchors anchors{spline.position(spline.startTime()), goal_};
   swarm_samples_ = prepareSwarmSamples(spline, peers_, options_, &anchors);
+  swarm_candidates_ = SwarmCandidates{};
 }
 
 double TrajectoryCost::evaluate(const traj::UniformBspline& spline, Eigen::Matrix3Xd* grad,
@@ -34,9 +35,10 @@ double TrajectoryCost::evaluate(const traj::UniformBspline& spline, Eigen::Matri
         o.lambda_feasibility * feasibilityCost(q, spline.knotSpan(), o, o.lambda_feasibility, grad);
   }
   if (!peers_.empty() && o.lambda_swarm != 0.0) {
-    b.swarm = o.lambda_swarm * (swarm_samples_.matches(spline)
-                                    ? swarmCost(spline, swarm_samples_, o, o.lambda_swarm, grad)
-                                    : swarmCost(spline, peers_, o, o.lambda_swarm, grad));
+    b.swarm = o.lambda_swarm *
+              (swarm_samples_.matches(spline)
+                   ? swarmCost(spline, swarm_samples_, o, o.lambda_swarm, grad, &swarm_candidates_)
+                   : swarmCost(spline, peers_, o, o.lambda_swarm, grad));
   }
   if (o.lambda_terminal != 0.0) {
     b.terminal = o.lambda_terminal * terminalCost(spline, goal_, o.lambda_terminal, grad);

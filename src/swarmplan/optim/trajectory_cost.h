@@ -36,6 +36,8 @@ class TrajectoryCost {
   std::span<const traj::PeerTrajectory> peers_;
   Vec3 goal_;
   SwarmSamples swarm_samples_;
+  /// J_w's candidate pairs for swarm_samples_ (a cache: evaluate stays logically const).
+  mutable SwarmCandidates swarm_candidates_;
 };
 
 }  // namespace swarmplan::optim

@@ -196,17 +196,16 @@ std::optional<Planner::PeerConflict> Planner::earliestPeerConflict(
   const auto& cost = options_.optimizer.cost;
   std::optional<PeerConflict> out;
   for (const auto& peer : req.peers) {
-    const auto t = traj::firstConflictTime(failed, peer.traj, req.start_time_s,
-                                           cost.swarmClearance(peer.radius_m),
-                                           options_.check_step_s);
+    const auto t =
+        traj::firstConflictTime(failed, peer.traj, req.start_time_s,
+                                cost.swarmClearance(peer.radius_m), options_.check_step_s);
     if (t && (!out || *t < out->t_s)) out = PeerConflict{*t, &peer};
   }
   return out;
 }
 
 std::vector<Path> Planner::peerDetours(const traj::UniformBspline& failed,
-                                       const PeerConflict& conflict,
-                                       const PlanRequest& req) const {
+                                       const PeerConflict& conflict, const PlanRequest& req) const {
   const auto& cost = options_.optimizer.cost;
   const double t_hit = conflict.t_s;
   const traj::PeerTrajectory* hit = conflict.peer;
@@ -295,8 +294,7 @@ CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanReques
     c.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
     // A usable result the CHECK's (stricter, finer) limits test rejects is re-timed slower like
     // an infeasible one: one limits criterion decides both.
-    const bool within_check =
-        !options_.limits_retry || !r.usable() || limitsCheck(r.spline).ok;
+    const bool within_check = !options_.limits_retry || !r.usable() || limitsCheck(r.spline).ok;
     if (r.usable() && within_check) break;
     if (r.status != optim::OptimizeStatus::kInfeasible && within_check) break;
     speed *= options_.speed_reduction;
@@ -306,9 +304,10 @@ CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanReques
 
 optim::LimitsReport Planner::limitsCheck(const traj::UniformBspline& trajectory) const {
   const auto& co = options_.optimizer.cost;
-  return optim::checkLimits(trajectory, co.v_max_mps, co.a_max_mps2,
-                            0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
-                            0.5 * options_.check_step_s);
+  return optim::checkLimits(
+      trajectory, co.v_max_mps, co.a_max_mps2,
+      0.6 * options_.optimizer.limit_tolerance,  // finer sampling stays in 5 %
+      0.5 * options_.check_step_s);
 }
 
 Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
@@ -352,24 +351,27 @@ Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
   // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends; a peer
   // already closer at the start must not come closer than it is, never below touching (the
   // obstacles' relaxedClearance rule).
-  double min_peer = kInf;
-  double min_sep_violation = kInf;
-  for (const auto& peer : req.peers) {
+  // The test stops at a peer's first sample closer than its separation (most peers have none,
+  // and firstConflictTime skips the samples whose segments are too far apart); only a rejected
+  // trajectory pays for the closest distance over all peers, which its note reports.
+  const auto separation = [&](const traj::PeerTrajectory& peer) {
     const double touching = options_.radius_m + peer.radius_m;
     const double d_start =
         (trajectory.position(req.start_time_s) - peer.traj.position(req.start_time_s)).norm();
-    const double sep =
-        optim::relaxedClearance(touching + options_.safety_margin_m, touching + 1e-3, d_start);
+    return optim::relaxedClearance(touching + options_.safety_margin_m, touching + 1e-3, d_start);
+  };
+  const bool violated = std::any_of(req.peers.begin(), req.peers.end(), [&](const auto& peer) {
+    return traj::conflicts(trajectory, peer.traj, req.start_time_s, separation(peer),
+                           options_.check_step_s);
+  });
+  if (!violated) return {};
+  double min_peer = kInf;
+  for (const auto& peer : req.peers) {
     const double t_to = std::max(trajectory.endTime(), peer.traj.endTime());
-    const double d =
-        traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to, options_.check_step_s);
-    min_peer = std::min(min_peer, d);
-    min_sep_violation = std::min(min_sep_violation, d - sep);
+    min_peer = std::min(min_peer, traj::minDistance(trajectory, peer.traj, req.start_time_s, t_to,
+                                                    options_.check_step_s));
   }
-  if (min_sep_violation < 0.0) {
-    return {CandidateVerdict::kPeer, fmt::format("; CHECK: peer distance {:.3f} m", min_peer)};
-  }
-  return {};
+  return {CandidateVerdict::kPeer, fmt::format("; CHECK: peer distance {:.3f} m", min_peer)};
 }
 
 }  // namespace swarmplan::planner

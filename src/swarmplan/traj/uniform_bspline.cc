@@ -104,8 +104,47 @@ int UniformBspline::locate(double t, double* u) const {
   return s;
 }
 
+namespace {
+
+// basisWeights for a fixed order K = p + 1 and derivative order R: the same operations in the
+// same order as the general loop below (so the same bits), unrolled by the compiler. The cubic
+// splines of the planner are evaluated millions of times per flight.
+template <int K, int R>
+void fixedBasisWeights(const Eigen::Matrix<double, 6, 6>& m, double u, double scale,
+                       UniformBspline::Weights* w) {
+  std::array<double, K> powers{};
+  double p = 1.0;
+  for (int i = R; i < K; ++i) {
+    double c = 1.0;
+    for (int f = i - R + 1; f <= i; ++f) c *= f;
+    powers[static_cast<size_t>(i)] = c * p;
+    p *= u;
+  }
+  for (int j = 0; j < K; ++j) {
+    double acc = 0.0;
+    for (int i = R; i < K; ++i) acc += powers[static_cast<size_t>(i)] * m(i, j);
+    (*w)[static_cast<size_t>(j)] = acc * scale;
+  }
+  for (size_t j = K; j < w->size(); ++j) (*w)[j] = 0.0;
+}
+
+}  // namespace
+
 void UniformBspline::basisWeights(double u, int order, Weights* w) const {
   SP_CHECK(order >= 0, "derivative order {} must be >= 0", order);
+  if (degree_ == 3 && order <= 3) {
+    const double scale = inv_dt_pow_[static_cast<size_t>(order)];
+    switch (order) {
+      case 0:
+        return fixedBasisWeights<4, 0>(m_, u, scale, w);
+      case 1:
+        return fixedBasisWeights<4, 1>(m_, u, scale, w);
+      case 2:
+        return fixedBasisWeights<4, 2>(m_, u, scale, w);
+      default:
+        return fixedBasisWeights<4, 3>(m_, u, scale, w);
+    }
+  }
   const int k = degree_ + 1;
   w->fill(0.0);
   if (order > degree_) return;
@@ -134,8 +173,27 @@ Vec3 UniformBspline::evaluate(double t, int order) const {
   Weights w;
   basisWeights(u, order, &w);
   Vec3 r = Vec3::Zero();
+  if (degree_ == 3) {
+    for (int j = 0; j < 4; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
+    return r;
+  }
   for (int j = 0; j <= degree_; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
   return r;
+}
+
+void UniformBspline::velocityAndAcceleration(double t, Vec3* velocity, Vec3* acceleration) const {
+  double u = 0.0;
+  const int s = locate(t, &u);
+  Weights w;
+  const auto combine = [&](int order) {
+    Vec3 r = Vec3::Zero();
+    if (order > degree_) return r;
+    basisWeights(u, order, &w);
+    for (int j = 0; j <= degree_; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
+    return r;
+  };
+  *velocity = combine(1);
+  *acceleration = combine(2);
 }
 
 UniformBspline UniformBspline::derivative() const {

@@ -70,6 +70,9 @@ class UniformBspline {
   /// order-th time derivative at t (order >= 0; zero for order > degree).
   [[nodiscard]] Vec3 evaluate(double t, int order) const;
 
+  /// velocity(t) and acceleration(t) with one segment look-up (the same values, bit for bit).
+  void velocityAndAcceleration(double t, Vec3* velocity, Vec3* acceleration) const;
+
   /// Locates t (clamped): returns the segment s (its first control point is q_s) and sets *u.
   int locate(double t, double* u) const;
   /// Weights w[0..p] of q_s..q_{s+p} for the order-th time derivative at local parameter u:
