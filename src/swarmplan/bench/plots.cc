@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -41,9 +42,10 @@ viz::Rgb cellColor(const CellAggregate& c, int variant_index) {
       viz::Rgb{0.84, 0.15, 0.16}, viz::Rgb{0.12, 0.47, 0.71}, viz::Rgb{0.17, 0.63, 0.17},
       viz::Rgb{1.00, 0.50, 0.05}, viz::Rgb{0.58, 0.40, 0.74}, viz::Rgb{0.55, 0.34, 0.29},
       viz::Rgb{0.89, 0.47, 0.76}, viz::Rgb{0.09, 0.75, 0.81}};
-  viz::Rgb col = variant_index < 0 ? modeColor(c.mode)
-                                   : kVariantColors[static_cast<std::size_t>(variant_index) %
-                                                    kVariantColors.size()];
+  viz::Rgb col =
+      variant_index < 0
+          ? modeColor(c.mode)
+          : kVariantColors[static_cast<std::size_t>(variant_index) % kVariantColors.size()];
   if (c.perception == "on") col = {0.55 * col.r, 0.55 * col.g, 0.55 * col.b};
   return col;
 }
@@ -116,22 +118,19 @@ std::vector<viz::Series> seriesByDrones(const std::vector<const CellAggregate*>&
   return seriesAgainst(cells, metric, [](const CellAggregate& c) { return c.num_agents; });
 }
 
-/// With cells of two or more drone counts: failed delay checks, stops, travel time and planning
-/// CPU per drone against the drone count, one file per delay and metric (by_drones_*.png).
-/// A scene's variants ("SCENE@VARIANT") are series; different scenes of one size share a point
-/// only through their series, so a suite should hold one scene per size.
-std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
-                                                const std::vector<CellAggregate>& cells) {
+/// One family's by-drones plots (none when it has a single drone count).
+std::vector<std::string> plotsOfFamily(const std::string& plot_dir, const std::string& family,
+                                       const std::vector<const CellAggregate*>& cells) {
   std::map<double, std::vector<const CellAggregate*>> by_delay;
   std::set<int> sizes;
-  for (const auto& c : cells) {
-    by_delay[c.delay_ms].push_back(&c);
-    sizes.insert(c.num_agents);
+  for (const CellAggregate* c : cells) {
+    by_delay[c->delay_ms].push_back(c);
+    sizes.insert(c->num_agents);
   }
   std::vector<std::string> files;
   if (sizes.size() < 2) return files;
   std::set<std::string> scenes;
-  for (const auto& c : cells) scenes.insert(sceneAndVariant(c.scenario).first);
+  for (const CellAggregate* c : cells) scenes.insert(sceneAndVariant(c->scenario).first);
   std::string scene_list;
   for (const auto& n : scenes) scene_list += (scene_list.empty() ? "" : ", ") + n;
   for (const auto& entry : by_delay) {
@@ -142,7 +141,8 @@ std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
     const auto save = [&](const std::string& what, const std::string& title,
                           const std::string& y_label, const Metric& metric) {
       const std::string file =
-          (std::filesystem::path(plot_dir) / fmt::format("by_drones_{}_{:g}ms.png", what, delay))
+          (std::filesystem::path(plot_dir) /
+           fmt::format("by_drones_{}_{}_{:g}ms.png", safePathComponent(family), what, delay))
               .string();
       o.title = fmt::format("{} at {:g} ms (mean, 95% t interval; {})", title, delay, scene_list);
       o.y_label = y_label;
@@ -164,6 +164,33 @@ std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
   return files;
 }
 
+/// The family of a scene: its name without the trailing drone count ("live_circle20" ->
+/// "live_circle", "scale_32" -> "scale"). Scenes of one family differ only in size, so they
+/// share a drone-count axis; other scenes do not.
+std::string sceneFamily(const std::string& scene) {
+  std::size_t end = scene.size();
+  while (end > 0 && std::isdigit(static_cast<unsigned char>(scene[end - 1])) != 0) --end;
+  while (end > 0 && (scene[end - 1] == '_' || scene[end - 1] == '-')) --end;
+  return end == 0 ? scene : scene.substr(0, end);
+}
+
+/// For each scene family with cells of two or more drone counts: failed delay checks, stops,
+/// travel time and planning CPU per drone against the drone count, one file per family, delay
+/// and metric (by_drones_FAMILY_*.png). A scene's variants ("SCENE@VARIANT") are series.
+std::vector<std::string> plotsAgainstDroneCount(const std::string& plot_dir,
+                                                const std::vector<CellAggregate>& cells) {
+  std::map<std::string, std::vector<const CellAggregate*>> by_family;
+  for (const auto& c : cells)
+    by_family[sceneFamily(sceneAndVariant(c.scenario).first)].push_back(&c);
+  std::vector<std::string> files;
+  for (const auto& family_entry : by_family) {
+    const std::string& family = family_entry.first;
+    const auto family_files = plotsOfFamily(plot_dir, family, family_entry.second);
+    files.insert(files.end(), family_files.begin(), family_files.end());
+  }
+  return files;
+}
+
 }  // namespace
 
 std::vector<std::string> writePlots(const std::string& plot_dir,
@@ -180,8 +207,8 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
       runs_lo = std::min(runs_lo, c->n);
       runs_hi = std::max(runs_hi, c->n);
     }
-    const std::string runs = runs_lo == runs_hi ? std::to_string(runs_lo)
-                                                : fmt::format("{}-{}", runs_lo, runs_hi);
+    const std::string runs =
+        runs_lo == runs_hi ? std::to_string(runs_lo) : fmt::format("{}-{}", runs_lo, runs_hi);
     viz::ChartOptions o;
     o.x_label = "one-way network delay (ms)";
 
@@ -210,8 +237,8 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
                        seriesByMode(sc, [](const auto& c) { return c.travel_time_s; }));
     files.push_back(base + "_travel_time.png");
 
-    o.title = fmt::format("{}: failed delay checks per run, all drones (mean, 95% t interval)",
-                          scenario);
+    o.title =
+        fmt::format("{}: failed delay checks per run, all drones (mean, 95% t interval)", scenario);
     o.y_label = "failed delay checks per run";
     viz::saveLineChart(base + "_delay_check_failures.png", o,
                        seriesByMode(sc, [](const auto& c) { return c.delay_check_failures; }));
@@ -229,10 +256,10 @@ std::vector<std::string> writePlots(const std::string& plot_dir,
     o.y_label = "plan calls that returned a trajectory (%)";
     o.y_min = 0.0;
     o.y_max = 100.0;
-    viz::saveLineChart(base + "_replan_success.png", o, seriesByMode(sc, [](const auto& c) {
-                         return Interval{c.replan_success_pct, c.replan_success_pct,
-                                         c.replan_success_pct};
-                       }));
+    viz::saveLineChart(
+        base + "_replan_success.png", o, seriesByMode(sc, [](const auto& c) {
+          return Interval{c.replan_success_pct, c.replan_success_pct, c.replan_success_pct};
+        }));
     files.push_back(base + "_replan_success.png");
     o.y_min.reset();
     o.y_max.reset();
