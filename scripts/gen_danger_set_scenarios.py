@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes configs/scenarios/danger_set/*.yaml: delay-check variants of crowded scenes and of the
-paper's scenes, for configs/bench/danger_set.yaml and configs/bench/paper_comparison.yaml
+paper's scenes, for configs/bench/danger_set.yaml, configs/bench/paper_comparison.yaml and
+configs/bench/scale_comparison.yaml
 (issue 15: the paper's comparison with its own definitions, and which peers cdd watches).
 
 Each variant is a copy of a scene with only the planner's delay-check keys set, named
@@ -26,7 +27,9 @@ import os
 OUT = "configs/scenarios/danger_set"
 SCENES = {"live_circle10": "configs/scenarios/live_circle10.yaml",
           "live_circle20": "configs/scenarios/live_circle20.yaml",
+          "scale_10": "configs/scenarios/scale_10.yaml",
           "scale_32": "configs/scenarios/scale_32.yaml",
+          "scale_64": "configs/scenarios/scale_64.yaml",
           "circle10": "configs/scenarios/circle10.yaml",
           "paper_table1": "configs/scenarios/paper_table1.yaml"}
 VARIANTS = {"publication": "failure_rule: publication, danger_set: endpoints",
