@@ -416,6 +416,7 @@ TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   s.planner.limits_retry = false;
   s.planner.polish_swarm_margin_m = 0.0;
   s.planner.smoothness_preconditioner_mu = 0.0;
+  s.planner.keep_committed_way = false;
   run::RunOptions o;
   // The fixed δ_DC (100 ms against latencies up to 140 ms) collides in some seeds (1 in 8 at
   // 3ab3d25, 2 in 6 at the helper's branch): find the first, then fly it with the adaptive one.

@@ -148,6 +148,12 @@ simulation: {time_limit_s: 10}
       // (0.158-0.195 m true clearance): the voxel map's overestimate exceeds the CHECK's
       // allowance (docs/design.md, section 8).
       s.planner.smoothness_preconditioner_mu = 0.0;
+      // L9 (keeping the committed way, added later) changes these flights; with it on and the
+      // mechanisms above off, at 50 ms with the follower at -1.2 m the leader, moving along the
+      // wall with its camera looking along it, plans through the part of the wall it has not
+      // seen (unknown space is free) and touches it (0.029 m): design section 8. With every
+      // default on, all 18 configurations are collision-free (checked when L9 landed).
+      s.planner.keep_committed_way = false;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -181,6 +187,7 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.planner.limits_retry = false;
   s.planner.polish_swarm_margin_m = 0.0;
   s.planner.smoothness_preconditioner_mu = 0.0;
+  s.planner.keep_committed_way = false;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;

@@ -6,6 +6,7 @@
 
 #include "cli_test_util.h"
 #include "swarmplan/config/scenario_loader.h"
+#include "swarmplan/run/overrides.h"
 #include "swarmplan/run/run_summary.h"
 #include "swarmplan/run/scenario_run.h"
 #include "swarmplan/setup/agent_stats_json.h"
@@ -146,6 +147,26 @@ TEST(SwarmSim, MazeNeedsTheGuide) {
   s.simulation.time_limit_s = 15.0;
   const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 1);
   EXPECT_TRUE(lost.result.metrics.collisionFree());
+  EXPECT_FALSE(lost.result.metrics.allReachedGoal());
+}
+
+TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
+  // scale_10, forest seed 6, seed 7: drone 0 reaches a narrow way between a cylinder and a box.
+  // Topo-PRM samples its roadmap anew each replan and finds that way only some of the time; when
+  // it does not, the drone is sent round the cylinder, turns back, finds the short way again, and
+  // so on: without L9 it hovers there from 17 s to the time limit. With the committed way as a
+  // candidate every drone is home by 23 s.
+  config::Scenario s = load("configs/scenarios/scale_10.yaml");
+  run::RunOverrides o;
+  o.map_seed = 6;
+  run::applyOverrides(s, o);
+  s.simulation.time_limit_s = 35.0;
+  const auto kept = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
+  expectEveryDroneHome(kept);
+  EXPECT_TRUE(kept.result.metrics.collisionFree());
+  if (testing::smallScale()) return;
+  s.planner.keep_committed_way = false;
+  const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
 }
 

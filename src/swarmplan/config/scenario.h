@@ -119,6 +119,8 @@ struct PlannerSpec {
   bool pin_final_goal = true;
   /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)
   bool lazy_front_end = true;
+  /// keep_committed_way (on|off): the committed way is a candidate when Topo-PRM runs (L9)
+  bool keep_committed_way = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
   /// replan (with a delay check only; swarm/agent.h)
   bool peer_brake = swarm::AgentOptions{}.peer_brake;

@@ -40,6 +40,9 @@ struct PlanRequest {
   /// Where the drone's committed trajectory comes to rest, when it has one: a waiting plan (L7)
   /// must stop nearer the goal than this by PlannerOptions::waiting_min_gain_m.
   std::optional<Vec3> committed_rest;
+  /// The committed trajectory from start_time_s to where it comes to rest, sampled (empty: no
+  /// committed way); the planner may keep it as a candidate (PlannerOptions::keep_committed_way).
+  Path committed_way;
 };
 
 /// What happened to one topological candidate, one class per way it can end (the typed reason;

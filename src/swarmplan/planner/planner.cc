@@ -100,6 +100,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
   result.used_astar = front.used_astar;
   result.timing.frontend_ms = (now() - t_front) * 1e3;
   if (front.failure != PlanStatus::kSuccess) return finish(front.failure, std::move(front.reason));
+  addCommittedWay(req, &front);
   PlanRequest request = req;
   request.local_goal = front.local_goal;
 
@@ -108,8 +109,8 @@ PlanResult Planner::plan(const PlanRequest& req) {
   result.timing.prune_ms = (now() - t_prune) * 1e3;
 
   const double t_opt = now();
-  result.candidates = optimizeCandidates(std::move(front.paths), pruned, request,
-                                         straight ? &*straight : nullptr);
+  result.candidates =
+      optimizeCandidates(std::move(front.paths), pruned, request, straight ? &*straight : nullptr);
   result.chosen = chooseResult(result.candidates);
   result.timing.optimize_ms += (now() - t_opt) * 1e3;
   if (result.chosen < 0) {
@@ -261,6 +262,30 @@ Planner::AStarFallback Planner::astarFallback(const Vec3& start, const LocalGoal
     if (a.result.ok()) a.goal = g;
   }
   return a;
+}
+
+void Planner::addCommittedWay(const PlanRequest& req, FrontEnd* front) const {
+  if (!options_.keep_committed_way || req.committed_way.size() < 2) return;
+  const double res = inflated_->resolution();
+  Path way = req.committed_way;
+  way.front() = req.start.pos_m;
+  if (pathLength(way) < 2.0 * res) return;  // a stop, not a way
+  // Held to the front end's standard: free in the inflated grid, as a Topo-PRM path is (a way
+  // planned on an older map may now hug an obstacle seen since, where the optimizer's and the
+  // CHECK's clearance on a voxel map is optimistic).
+  for (std::size_t i = 1; i < way.size(); ++i) {
+    if (!map::lineOfSight(*inflated_, way[i - 1], way[i])) return;
+  }
+  // The way must end at the local goal the other candidates end at: a straight segment from its
+  // end, in sight in the inflated grid, or none.
+  if ((way.back() - front->local_goal).norm() > 1e-9) {
+    if (!map::lineOfSight(*inflated_, way.back(), front->local_goal)) return;
+    way.push_back(front->local_goal);
+  }
+  const double length = pathLength(way);
+  const auto at = std::find_if(front->paths.begin(), front->paths.end(),
+                               [&](const Path& p) { return pathLength(p) > length; });
+  front->paths.insert(at, std::move(way));
 }
 
 std::vector<bool> Planner::prunePaths(const std::vector<Path>& paths,

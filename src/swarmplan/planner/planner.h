@@ -68,7 +68,7 @@ struct PlannerOptions {
   /// point (the end of each stored trajectory): a trajectory never plans to stop where a peer's
   /// plan already stops. Off: aim where the guide says.
   bool yield_rest_points = true;
-  double rest_step_m = 0.2;      ///< radial step of the rings searched around the aim
+  double rest_step_m = 0.2;       ///< radial step of the rings searched around the aim
   double rest_min_ahead_m = 1.0;  ///< no aim closer to the start than this (then keep the aim)
   /// Peer detours (L6): when no candidate is feasible, two more candidate paths pass the first
   /// optimized one's earliest peer conflict (within J_w's C) on either side, C + detour_extra_m
@@ -101,6 +101,13 @@ struct PlannerOptions {
   /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
   /// straight way as its shortest path (it does whenever it is in sight); off: always Topo-PRM.
   bool lazy_front_end = true;
+  /// Keep the committed way (L9): when Topo-PRM runs, the rest of the committed trajectory
+  /// (PlanRequest::committed_way), when it is free in the inflated grid and extended straight to
+  /// the local goal when that is in sight, is one more candidate, ranked by length like the
+  /// others. Topo-PRM samples its roadmap anew each
+  /// replan and may miss a narrow way it found before; without it a drone sent round the long
+  /// way turns back, finds the short way again, and so on (a livelock seen in a forest).
+  bool keep_committed_way = true;
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -164,6 +171,8 @@ class Planner final : public TrajectoryPlanner {
   [[nodiscard]] FrontEnd runFrontEnd(const PlanRequest& request, const LocalGoal& goal) const;
   /// A* towards the goal, then towards goals stepped back along `back` (goal in a pocket).
   [[nodiscard]] AStarFallback astarFallback(const Vec3& start, const LocalGoal& goal) const;
+  /// L9: adds the committed way to front->paths (in length order) when it applies.
+  void addCommittedWay(const PlanRequest& request, FrontEnd* front) const;
   /// Algorithm 1 ("Pure"): which paths collide with a peer at the nominal speed (never all).
   [[nodiscard]] std::vector<bool> prunePaths(const std::vector<Path>& paths,
                                              const PlanRequest& request) const;
@@ -181,8 +190,8 @@ class Planner final : public TrajectoryPlanner {
     double t_s;
     const traj::PeerTrajectory* peer;
   };
-  [[nodiscard]] std::optional<PeerConflict> earliestPeerConflict(
-      const traj::UniformBspline& failed, const PlanRequest& request) const;
+  [[nodiscard]] std::optional<PeerConflict> earliestPeerConflict(const traj::UniformBspline& failed,
+                                                                 const PlanRequest& request) const;
   /// L6: paths start -> beside the peer of `failed`'s earliest conflict -> local goal, on either
   /// side (see PlannerOptions::peer_detours); empty without room.
   [[nodiscard]] std::vector<Path> peerDetours(const traj::UniformBspline& failed,

@@ -92,8 +92,8 @@ swarm::PeerStoreOptions withPeerRange(const AgentOptions& o) {
   in.v_max_mps = o.v_max_mps;
   in.plan_reach_m = 2.0 * o.horizon_m;  // startPlan's reach_m, enforced in finishPlan
   in.republish_period_s = o.republish_period_s;
-  in.max_window_s = std::max(o.delay_check.window_s,
-                             o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
+  in.max_window_s =
+      std::max(o.delay_check.window_s, o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
   in.plan_budget_s = o.plan_budget_s;
   in.knot_span_s = o.knot_span_s;
   r.inputs = in;
@@ -130,8 +130,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
 }
 
 bool Agent::committedToGoal() const {
-  return (committedRest() - options_.goal).norm() <=
-         0.5 * options_.goal_tolerance_m;
+  return (committedRest() - options_.goal).norm() <= 0.5 * options_.goal_tolerance_m;
 }
 
 std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg> inbox) {
@@ -341,8 +340,7 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
   if (committed_.restTime() <= rest_s + 1e-9) return false;         // already stopping as fast
   double clearance_m = 0.0;
-  const UniformBspline brake =
-      chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
+  const UniformBspline brake = chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
   commitBrake(brake, now, clearance_m);
   return true;
 }
@@ -419,9 +417,8 @@ void Agent::onMessage(const TrajectoryMsg& msg, TimeS now) {
   if (watching) delayCheck(msg.kind, peer, now);
   if (msg.isCommitted()) watch_peers_ = true;  // watchPeers() looks at it this step
   // A peer trajectory that conflicts with what this drone executes calls for a replan now.
-  const bool may_conflict =
-      !boxesApart(committed_, peer, now, options_.separation_m) &&
-      traj::conflicts(committed_, peer, now, options_.separation_m);
+  const bool may_conflict = !boxesApart(committed_, peer, now, options_.separation_m) &&
+                            traj::conflicts(committed_, peer, now, options_.separation_m);
   if (phase_ != AgentPhase::kDone && may_conflict) {
     next_replan_s_ = std::min(next_replan_s_, now);
   }
@@ -455,6 +452,15 @@ void Agent::trimHistory(TimeS now) {
   committed_ = UniformBspline(q, t0, dt, committed_.degree());
 }
 
+Path Agent::committedWay(TimeS from) const {
+  Path way;
+  const double rest = std::max(from, committed_.restTime());
+  const double dt = committed_.knotSpan();
+  for (double t = from; t < rest; t += dt) way.push_back(committed_.position(t));
+  way.push_back(committed_.position(rest));
+  return way;
+}
+
 TimeS Agent::pointA(TimeS now) const {
   // The first knot of the committed trajectory after planning and the delay check end.
   const double dt = committed_.knotSpan();
@@ -474,6 +480,7 @@ planner::PlanRequest Agent::startPlan(TimeS now) {
   req.start.vel_mps = committed_.velocity(point_a_s_);
   req.start.acc_mps2 = committed_.acceleration(point_a_s_);
   req.committed_rest = committedRest();
+  req.committed_way = committedWay(point_a_s_);
   aim(&req, now);
   // Peers that cannot come near the new trajectory stay out of the plan: Alg. 1, J_w and the
   // CHECK cost grows with every peer, and with many drones most are far away. The new

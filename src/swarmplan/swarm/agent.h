@@ -70,10 +70,10 @@ struct AgentOptions {
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
   double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
   double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;       ///< required centre distance in conflict checks
-  double history_s = 1.0;          ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;   ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;   ///< brake when the unsafe time is within the stop time plus this
+  double separation_m = 0.5;      ///< required centre distance in conflict checks
+  double history_s = 1.0;         ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
+  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
   /// With a delay check: brake when a peer's executed (committed or brake) trajectory comes
   /// within the radii sum plus brake_margin_m of the committed one sooner than a replan started
   /// now could take over (its point A) or the stop could come to rest, plus brake_reaction_s.
@@ -103,8 +103,8 @@ struct AgentEvent {
 
 /// Counters for the run summary.
 struct AgentStats {
-  int replans = 0;               ///< plan calls
-  int plan_failures = 0;         ///< plan calls without a trajectory (status != success)
+  int replans = 0;        ///< plan calls
+  int plan_failures = 0;  ///< plan calls without a trajectory (status != success)
   /// Successful plan calls whose trajectory is a waiting plan (L7: rests short of the local goal).
   int waiting_plans = 0;
   int late_plans = 0;            ///< plans that finished too late to reach A in time
@@ -116,7 +116,7 @@ struct AgentStats {
   int peer_brakes = 0;      ///< of which for a peer's executed trajectory (peer_brake)
   /// Brakes whose best candidate still came closer than separation_m to a held peer trajectory.
   int brakes_near_peer = 0;
-  int give_ways = 0;        ///< steps aside for a waiting peer (give_way.h)
+  int give_ways = 0;  ///< steps aside for a waiting peer (give_way.h)
   /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call
@@ -187,6 +187,9 @@ class Agent {
   [[nodiscard]] bool committedToGoal() const;
   /// Where the committed trajectory comes to rest (its end).
   [[nodiscard]] Vec3 committedRest() const { return committed_.position(committed_.endTime()); }
+  /// The committed trajectory from `from` to where it comes to rest, one point per knot span
+  /// (PlanRequest::committed_way).
+  [[nodiscard]] Path committedWay(TimeS from) const;
 
   /// Asks for a replan at the next step at or after `now`, also when the committed trajectory
   /// already ends at the goal (e.g. the drone's own map changed under it). While a plan is being
@@ -277,8 +280,8 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_brake_ = false;       // an emergency stop waits to be published
-  bool watch_peers_ = false;         // watchPeers() is due (a possible collision with a peer)
+  bool publish_brake_ = false;  // an emergency stop waits to be published
+  bool watch_peers_ = false;    // watchPeers() is due (a possible collision with a peer)
   TimeS next_peer_watch_s_ = 0.0;
   Vec3 aside_ = Vec3::Zero();        // aim while giving way
   TimeS aside_until_s_ = -1.0;       // giving way until then
