@@ -155,12 +155,16 @@ TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   // Topo-PRM samples its roadmap anew each replan and finds that way only some of the time; when
   // it does not, the drone is sent round the cylinder, turns back, finds the short way again, and
   // so on: without L9 it hovers there from 17 s to the time limit. With the committed way as a
-  // candidate every drone is home by 23 s.
+  // candidate every drone is home by 23 s. The case was found with every solve preconditioned
+  // (precondition_on_retry off, as before it was added); with the default back end the same
+  // flight gets home either way, so the case is flown with the old one, and once as shipped.
   config::Scenario s = load("configs/scenarios/scale_10.yaml");
   run::RunOverrides o;
   o.map_seed = 6;
   run::applyOverrides(s, o);
   s.simulation.time_limit_s = 35.0;
+  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 7));
+  s.planner.precondition_on_retry = false;
   const auto kept = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
   expectEveryDroneHome(kept);
   EXPECT_TRUE(kept.result.metrics.collisionFree());
@@ -168,6 +172,25 @@ TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   s.planner.keep_committed_way = false;
   const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
+}
+
+TEST(SwarmSim, PlainSolveFirstEndsTheCreepBeforeNarrowWays) {
+  // scale_32, forest seed 5, seed 4, cdd, 50 ms: with every solve preconditioned a drone's
+  // converged plans dwell before a narrow way between two boxes (J_c pays per control point
+  // inside it), each replan starts from such a plan, and the drone creeps and stalls short of
+  // its goal for the rest of the flight (1 to 7 of 40 forest runs per cell at d475928). Solving
+  // plainly first, in J_s's metric only when that fails, every drone is home.
+  if (testing::smallScale()) GTEST_SKIP() << "32-drone flights: full scale only";
+  config::Scenario s = load("configs/scenarios/scale_32.yaml");
+  run::RunOverrides o;
+  o.map_seed = 5;
+  run::applyOverrides(s, o);
+  s.simulation.time_limit_s = 40.0;
+  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 4));
+  s.planner.precondition_on_retry = false;
+  const auto creep = fly(s, swarm::DelayMode::kCdd, 50.0, 4);
+  EXPECT_TRUE(creep.result.metrics.collisionFree());
+  EXPECT_FALSE(creep.result.metrics.allReachedGoal());
 }
 
 TEST(SwarmSim, FixedComputeIsDeterministic) {

@@ -121,6 +121,9 @@ struct PlannerSpec {
   bool lazy_front_end = true;
   /// keep_committed_way (on|off): the committed way is a candidate when Topo-PRM runs (L9)
   bool keep_committed_way = true;
+  /// precondition_on_retry (on|off): the smoothness preconditioner only for a candidate whose
+  /// plain solve failed (planner.h)
+  bool precondition_on_retry = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
   /// replan (with a delay check only; swarm/agent.h)
   bool peer_brake = swarm::AgentOptions{}.peer_brake;

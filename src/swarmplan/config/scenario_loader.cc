@@ -220,6 +220,7 @@ PlannerSpec readPlanner(YamlReader r) {
       "optimizer_relative_tolerance", p.optimizer_relative_tolerance, 1e-12, 0.1);
   p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
   p.keep_committed_way = readSwitch(r, "keep_committed_way", p.keep_committed_way);
+  p.precondition_on_retry = readSwitch(r, "precondition_on_retry", p.precondition_on_retry);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
   p.seed = r.getSeed("seed", p.seed);

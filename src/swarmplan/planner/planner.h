@@ -108,6 +108,13 @@ struct PlannerOptions {
   /// replan and may miss a narrow way it found before; without it a drone sent round the long
   /// way turns back, finds the short way again, and so on (a livelock seen in a forest).
   bool keep_committed_way = true;
+  /// The smoothness preconditioner (optimizer.smoothness_preconditioner_mu > 0) as a retry: each
+  /// candidate is first optimized plainly (the paper's solve) and only a result that fails (not
+  /// feasible after the CHECK) is optimized again in J_s's metric. Off: every solve is
+  /// preconditioned. A converged preconditioned solve in a forest dwells before a narrow way
+  /// between obstacles (J_c on control points pays for each one inside it), and replanning every
+  /// period from such a plan made drones creep and stall; the plain solve keeps the path's pace.
+  bool precondition_on_retry = true;
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -216,15 +223,19 @@ class Planner final : public TrajectoryPlanner {
   /// Algorithm 1 for one path: does it, flown at the nominal speed from the request start,
   /// collide with any peer trajectory?
   [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
-  /// Optimizes one candidate (optimizeWithRetries) and CHECKs the result: the verdict.
+  /// Optimizes one candidate (optimizeWithRetries) and CHECKs the result: the verdict. With
+  /// precondition_on_retry, a first (plain) result that fails is optimized again in J_s's metric.
   CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request,
                                      int evaluation_budget) const;
+  /// optimizeWithRetries + CHECK with the given preconditioner μ (0: the plain solve).
+  [[nodiscard]] CandidateOutcome optimizeAndCheck(const Path& path, const PlanRequest& request,
+                                                  int evaluation_budget, double mu) const;
   /// Minimizes J (eq. 5-7) from the path's initial spline, re-timing it slower while it is
   /// infeasible and evaluations of the replan's budget remain (the first attempt always runs).
   /// Verdict kPathTooShort when the optimizer never ran, kOptimizerFailed (to be CHECKed)
   /// otherwise; the path is not copied into the outcome.
   [[nodiscard]] CandidateOutcome optimizeWithRetries(const Path& path, const PlanRequest& request,
-                                                     int evaluation_budget) const;
+                                                     int evaluation_budget, double mu) const;
   /// CHECK of an optimized trajectory: limits, obstacle clearance, peer distance (first failure
   /// wins).
   [[nodiscard]] CheckVerdict check(const traj::UniformBspline& trajectory,

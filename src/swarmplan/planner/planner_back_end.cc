@@ -249,22 +249,38 @@ int Planner::chooseResult(const std::vector<CandidateOutcome>& candidates) {
 CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
                                             int evaluation_budget) const {
   const double t_begin = now();
-  CandidateOutcome c = optimizeWithRetries(path, req, evaluation_budget);
+  const double mu = options_.optimizer.smoothness_preconditioner_mu;
+  const bool retry = options_.precondition_on_retry && mu > 0.0;
+  CandidateOutcome c = optimizeAndCheck(path, req, evaluation_budget, retry ? 0.0 : mu);
+  if (retry && !c.feasible() && c.verdict != CandidateVerdict::kPathTooShort &&
+      c.evaluations < evaluation_budget) {
+    CandidateOutcome again = optimizeAndCheck(path, req, evaluation_budget - c.evaluations, mu);
+    again.evaluations += c.evaluations;
+    again.note = fmt::format("{} | in J_s's metric: {}", c.note, again.note);
+    c = std::move(again);
+  }
   c.path = std::move(path);
+  c.optimize_ms = (now() - t_begin) * 1e3;
+  return c;
+}
+
+CandidateOutcome Planner::optimizeAndCheck(const Path& path, const PlanRequest& req,
+                                           int evaluation_budget, double mu) const {
+  CandidateOutcome c = optimizeWithRetries(path, req, evaluation_budget, mu);
   if (c.verdict == CandidateVerdict::kOptimizerFailed && !c.trajectory.empty()) {
     CheckVerdict checked = check(c.trajectory, req);
     c.verdict = checked.verdict;
     c.note += checked.note;
   }
-  c.optimize_ms = (now() - t_begin) * 1e3;
   return c;
 }
 
 CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanRequest& req,
-                                              int evaluation_budget) const {
+                                              int evaluation_budget, double mu) const {
   CandidateOutcome c;
   c.verdict = CandidateVerdict::kPathTooShort;  // until the optimizer runs
   optim::OptimizerOptions oo = options_.optimizer;
+  oo.smoothness_preconditioner_mu = mu;
   oo.end_fixed = options_.pin_final_goal && req.goal &&
                  (req.local_goal - *req.goal).norm() < 1e-6 &&
                  (req.start.pos_m - *req.goal).norm() <= options_.pin_goal_within_m;

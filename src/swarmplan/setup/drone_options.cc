@@ -35,6 +35,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   p.optimizer.relative_tolerance = s.planner.optimizer_relative_tolerance;
   p.lazy_front_end = s.planner.lazy_front_end;
   p.keep_committed_way = s.planner.keep_committed_way;
+  p.precondition_on_retry = s.planner.precondition_on_retry;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
