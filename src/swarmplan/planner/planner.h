@@ -108,10 +108,11 @@ struct PlannerOptions {
   /// replan and may miss a narrow way it found before; without it a drone sent round the long
   /// way turns back, finds the short way again, and so on (a livelock seen in a forest).
   bool keep_committed_way = true;
-  /// The smoothness preconditioner (optimizer.smoothness_preconditioner_mu > 0) as a retry: each
-  /// candidate is first optimized plainly (the paper's solve) and only a result that fails (not
-  /// feasible after the CHECK) is optimized again in J_s's metric. Off: every solve is
-  /// preconditioned. A converged preconditioned solve in a forest dwells before a narrow way
+  /// The smoothness preconditioner (optimizer.smoothness_preconditioner_mu > 0) where it helps,
+  /// the other solve as a retry: a candidate whose way meets a peer (Algorithm 1's test) is
+  /// optimized in J_s's metric first, any other plainly first (the paper's solve); a result that
+  /// fails (not feasible after the CHECK) is optimized again in the other metric. Off: every
+  /// solve is preconditioned. A converged preconditioned solve in a forest dwells before a narrow way
   /// between obstacles (J_c on control points pays for each one inside it), and replanning every
   /// period from such a plan made drones creep and stall; the plain solve keeps the path's pace.
   bool precondition_on_retry = true;

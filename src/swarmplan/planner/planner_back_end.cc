@@ -251,12 +251,19 @@ CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
   const double t_begin = now();
   const double mu = options_.optimizer.smoothness_preconditioner_mu;
   const bool retry = options_.precondition_on_retry && mu > 0.0;
-  CandidateOutcome c = optimizeAndCheck(path, req, evaluation_budget, retry ? 0.0 : mu);
+  // A way that meets a peer (Algorithm 1's test) needs the coordinated move of many control
+  // points that J_s's metric gives; past obstacles alone the plain solve keeps the path's pace.
+  // Either way, a failed first solve is retried in the other metric.
+  const bool metric_first = !retry || (!req.peers.empty() && collidesWithPeers(path, req));
+  CandidateOutcome c = optimizeAndCheck(path, req, evaluation_budget, metric_first ? mu : 0.0);
   if (retry && !c.feasible() && c.verdict != CandidateVerdict::kPathTooShort &&
       c.evaluations < evaluation_budget) {
-    CandidateOutcome again = optimizeAndCheck(path, req, evaluation_budget - c.evaluations, mu);
+    const double mu_again = metric_first ? 0.0 : mu;
+    CandidateOutcome again =
+        optimizeAndCheck(path, req, evaluation_budget - c.evaluations, mu_again);
     again.evaluations += c.evaluations;
-    again.note = fmt::format("{} | in J_s's metric: {}", c.note, again.note);
+    again.note = fmt::format("{} | {}: {}", c.note, mu_again > 0.0 ? "in J_s's metric" : "plain",
+                             again.note);
     c = std::move(again);
   }
   c.path = std::move(path);
