@@ -150,6 +150,16 @@ TEST(SwarmSim, MazeNeedsTheGuide) {
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
 }
 
+/// A scale scene with its forest drawn from `map_seed`, flown for at most time_limit_s.
+config::Scenario forest(const std::string& rel, std::uint64_t map_seed, double time_limit_s) {
+  config::Scenario s = load(rel);
+  run::RunOverrides o;
+  o.map_seed = map_seed;
+  run::applyOverrides(s, o);
+  s.simulation.time_limit_s = time_limit_s;
+  return s;
+}
+
 TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   // scale_10, forest seed 6, seed 7: drone 0 reaches a narrow way between a cylinder and a box.
   // Topo-PRM samples its roadmap anew each replan and finds that way only some of the time; when
@@ -158,11 +168,7 @@ TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   // candidate every drone is home by 23 s. The case was found with every solve preconditioned
   // (precondition_on_retry off, as before it was added); with the default back end the same
   // flight gets home either way, so the case is flown with the old one, and once as shipped.
-  config::Scenario s = load("configs/scenarios/scale_10.yaml");
-  run::RunOverrides o;
-  o.map_seed = 6;
-  run::applyOverrides(s, o);
-  s.simulation.time_limit_s = 35.0;
+  config::Scenario s = forest("configs/scenarios/scale_10.yaml", 6, 35.0);
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 7));
   s.planner.precondition_on_retry = false;
   const auto kept = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
@@ -181,11 +187,7 @@ TEST(SwarmSim, PlainSolveFirstEndsTheCreepBeforeNarrowWays) {
   // its goal for the rest of the flight (1 to 7 of 40 forest runs per cell at d475928). Solving
   // plainly first, in J_s's metric only when that fails, every drone is home.
   if (testing::smallScale()) GTEST_SKIP() << "32-drone flights: full scale only";
-  config::Scenario s = load("configs/scenarios/scale_32.yaml");
-  run::RunOverrides o;
-  o.map_seed = 5;
-  run::applyOverrides(s, o);
-  s.simulation.time_limit_s = 40.0;
+  config::Scenario s = forest("configs/scenarios/scale_32.yaml", 5, 40.0);
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 4));
   s.planner.precondition_on_retry = false;
   const auto creep = fly(s, swarm::DelayMode::kCdd, 50.0, 4);
