@@ -2,7 +2,7 @@
 # home? The scale suite's measured runs found drones that never arrived there (a topology
 # flip-flop, fixed by L9, and a creep in a narrow gap between two boxes); fixed compute, so a
 # failing run can be flown again with `swarmplan sim ... --seed i --map-seed (scenario seed + i)`.
-# 40 runs, about 5 min at --jobs 2 on this 2-core machine.
+# 40 runs, 81 s at --jobs 1 on this 2-core machine (loaded by other suites).
 name: forest_liveness
 scenarios:
   - ../scenarios/scale_10.yaml
