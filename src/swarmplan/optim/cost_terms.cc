@@ -5,13 +5,12 @@
 #include <limits>
 
 #include "swarmplan/common/check.h"
+#include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::optim {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Rounding slack of J_w's box test: a sampled position is a rounded convex combination of its
-/// segment's control points, so it can lie outside their box by ~1e-15 m.
-constexpr double kBoxSlackM = 1e-9;
+using traj::kHullSlackM;
 }  // namespace
 namespace {
 
@@ -219,11 +218,11 @@ void buildCandidates(const Eigen::Matrix3Xd& q, int degree, const SwarmSamples& 
     const Vec3 own_lo = hull.rowwise().minCoeff().cwiseProduct(scale_e);
     const Vec3 own_hi = hull.rowwise().maxCoeff().cwiseProduct(scale_e);
     for (size_t k = 0; k < num_peers; ++k) {
-      const Vec3 gap = (samples.peer_box_lo[r * num_peers + k] - own_hi)
-                           .cwiseMax(own_lo - samples.peer_box_hi[r * num_peers + k])
-                           .cwiseMax(0.0);
-      const double reach = samples.clearance_m[k] + c->margin_m + kBoxSlackM;
-      if (gap.squaredNorm() < reach * reach) c->peers.push_back(static_cast<int>(k));
+      const double gap = traj::boxDistance(samples.peer_box_lo[r * num_peers + k],
+                                           samples.peer_box_hi[r * num_peers + k], own_lo, own_hi);
+      if (gap < samples.clearance_m[k] + c->margin_m + kHullSlackM) {
+        c->peers.push_back(static_cast<int>(k));
+      }
     }
   }
   c->run_begin.push_back(static_cast<int>(c->peers.size()));
@@ -251,7 +250,7 @@ double swarmCost(const UniformBspline& spline, const SwarmSamples& samples,
   SwarmCandidates local;
   local.margin_m = 0.0;
   SwarmCandidates& c = candidates != nullptr ? *candidates : local;
-  if (candidates == nullptr || scaledDisplacement(q, c.q_ref, scale_e) > c.margin_m - kBoxSlackM) {
+  if (candidates == nullptr || scaledDisplacement(q, c.q_ref, scale_e) > c.margin_m - kHullSlackM) {
     buildCandidates(q, spline.degree(), samples, scale_e, &c);
   }
   double cost = 0.0;

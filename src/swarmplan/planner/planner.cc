@@ -84,7 +84,9 @@ PlanResult Planner::plan(const PlanRequest& req) {
     PlanRequest request = req;
     request.local_goal = goal->goal;
     const double t_opt = now();
-    straight = optimizeCandidate(Path{req.start.pos_m, goal->goal}, request, remainingBudget(0));
+    // lazyStraightApplies: the straight way meets no peer.
+    straight = optimizeCandidate(Path{req.start.pos_m, goal->goal}, request, remainingBudget(0),
+                                 /*meets_peer=*/false);
     result.timing.optimize_ms = (now() - t_opt) * 1e3;
     if (straight->feasible()) {
       result.candidates.push_back(std::move(*straight));
@@ -105,12 +107,12 @@ PlanResult Planner::plan(const PlanRequest& req) {
   request.local_goal = front.local_goal;
 
   const double t_prune = now();
-  const std::vector<bool> pruned = prunePaths(front.paths, request);
+  const std::vector<bool> meets = meetPeers(front.paths, request);
   result.timing.prune_ms = (now() - t_prune) * 1e3;
 
   const double t_opt = now();
   result.candidates =
-      optimizeCandidates(std::move(front.paths), pruned, request, straight ? &*straight : nullptr);
+      optimizeCandidates(std::move(front.paths), meets, request, straight ? &*straight : nullptr);
   result.chosen = chooseResult(result.candidates);
   result.timing.optimize_ms += (now() - t_opt) * 1e3;
   if (result.chosen < 0) {
@@ -128,7 +130,7 @@ bool Planner::lazyStraightApplies(const PlanRequest& req, const Vec3& goal) cons
   // runFrontEnd's own single-path case, and a start the front end would not accept as is.
   if ((goal - start).norm() < 2.0 * inflated_->resolution()) return false;
   if (inflated_->occupiedAt(start) || !map::lineOfSight(*inflated_, start, goal)) return false;
-  return req.peers.empty() || !collidesWithPeers(Path{start, goal}, req);
+  return !meetsPeer(Path{start, goal}, req);
 }
 
 Vec3 Planner::aimPoint(const PlanRequest& req) {
@@ -288,17 +290,14 @@ void Planner::addCommittedWay(const PlanRequest& req, FrontEnd* front) const {
   front->paths.insert(at, std::move(way));
 }
 
-std::vector<bool> Planner::prunePaths(const std::vector<Path>& paths,
-                                      const PlanRequest& req) const {
-  // Algorithm 1 (Pure): drop candidates that collide with peers, never all of them.
-  std::vector<bool> pruned(paths.size(), false);
-  int kept = 0;
-  for (std::size_t i = 0; i < paths.size(); ++i) {
-    pruned[i] = !req.peers.empty() && collidesWithPeers(paths[i], req);
-    if (!pruned[i]) ++kept;
-  }
-  if (kept == 0) std::fill(pruned.begin(), pruned.end(), false);
-  return pruned;
+std::vector<bool> Planner::meetPeers(const std::vector<Path>& paths, const PlanRequest& req) const {
+  std::vector<bool> meets(paths.size(), false);
+  for (std::size_t i = 0; i < paths.size(); ++i) meets[i] = meetsPeer(paths[i], req);
+  return meets;
+}
+
+bool Planner::meetsPeer(const Path& path, const PlanRequest& req) const {
+  return !req.peers.empty() && collidesWithPeers(path, req);
 }
 
 bool Planner::collidesWithPeers(const Path& path, const PlanRequest& req) const {

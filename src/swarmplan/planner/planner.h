@@ -3,7 +3,7 @@
 // per surviving candidate (eq. 5-7, NLopt L-BFGS), CHECK of every result, lowest feasible cost
 // wins. Clock-free: timings are recorded only through an injected clock.
 //
-// plan() runs named stages that pass values: clampLocalGoal -> runFrontEnd -> prunePaths
+// plan() runs named stages that pass values: clampLocalGoal -> runFrontEnd -> meetPeers
 // (Algorithm 1) -> optimizeCandidates (back end + CHECK, planner_back_end.cc) -> chooseResult.
 // Every candidate ends with a CandidateVerdict; a failed replan's PlanStatus is failureStatus of
 // the verdicts.
@@ -104,17 +104,18 @@ struct PlannerOptions {
   /// Keep the committed way (L9): when Topo-PRM runs, the rest of the committed trajectory
   /// (PlanRequest::committed_way), when it is free in the inflated grid and extended straight to
   /// the local goal when that is in sight, is one more candidate, ranked by length like the
-  /// others. Topo-PRM samples its roadmap anew each
-  /// replan and may miss a narrow way it found before; without it a drone sent round the long
-  /// way turns back, finds the short way again, and so on (a livelock seen in a forest).
+  /// others. Topo-PRM samples its roadmap anew each replan and may miss a narrow way it found
+  /// before; without it a drone sent round the long way turns back, finds the short way again,
+  /// and so on (a livelock seen in a forest).
   bool keep_committed_way = true;
   /// The smoothness preconditioner (optimizer.smoothness_preconditioner_mu > 0) where it helps,
   /// the other solve as a retry: a candidate whose way meets a peer (Algorithm 1's test) is
-  /// optimized in J_s's metric first, any other plainly first (the paper's solve); a result that
-  /// fails (not feasible after the CHECK) is optimized again in the other metric. Off: every
-  /// solve is preconditioned. A converged preconditioned solve in a forest dwells before a narrow way
-  /// between obstacles (J_c on control points pays for each one inside it), and replanning every
-  /// period from such a plan made drones creep and stall; the plain solve keeps the path's pace.
+  /// optimized in J_s's metric first, any other plainly first (the paper's solve); a result
+  /// that fails (not feasible after the CHECK) is optimized again in the other metric. Off:
+  /// every solve is preconditioned. A converged preconditioned solve in a forest dwells before
+  /// a narrow way between obstacles (J_c on control points pays for each one inside it), and
+  /// replanning every period from such a plan made drones creep and stall; the plain solve
+  /// keeps the path's pace.
   bool precondition_on_retry = true;
 };
 
@@ -181,14 +182,17 @@ class Planner final : public TrajectoryPlanner {
   [[nodiscard]] AStarFallback astarFallback(const Vec3& start, const LocalGoal& goal) const;
   /// L9: adds the committed way to front->paths (in length order) when it applies.
   void addCommittedWay(const PlanRequest& request, FrontEnd* front) const;
-  /// Algorithm 1 ("Pure"): which paths collide with a peer at the nominal speed (never all).
-  [[nodiscard]] std::vector<bool> prunePaths(const std::vector<Path>& paths,
-                                             const PlanRequest& request) const;
-  /// The back end, shortest path first: skipped (enough feasible / budget spent), pruned, or
-  /// optimized and CHECKed; one outcome per path, in order.
-  /// `known`: an outcome already computed for one of the paths (the lazy straight candidate).
+  /// Algorithm 1's test for every path (meetsPeer).
+  [[nodiscard]] std::vector<bool> meetPeers(const std::vector<Path>& paths,
+                                            const PlanRequest& request) const;
+  /// Algorithm 1's test: the path, flown at the nominal speed, meets a peer (collidesWithPeers).
+  [[nodiscard]] bool meetsPeer(const Path& path, const PlanRequest& request) const;
+  /// The back end, shortest path first: skipped (enough feasible / budget spent), pruned
+  /// (Algorithm 1 "Pure": it meets a peer, and not every path does), or optimized and CHECKed;
+  /// one outcome per path, in order. `meets`: meetPeers(paths). `known`: an outcome already
+  /// computed for one of the paths (the lazy straight candidate).
   [[nodiscard]] std::vector<CandidateOutcome> optimizeCandidates(
-      std::vector<Path> paths, const std::vector<bool>& pruned, const PlanRequest& request,
+      std::vector<Path> paths, const std::vector<bool>& meets, const PlanRequest& request,
       const CandidateOutcome* known = nullptr) const;
   /// The lazy front end applies: the straight way start -> goal is in sight in the inflated grid,
   /// survives Algorithm 1 and the back end stops at the first feasible candidate.
@@ -225,9 +229,11 @@ class Planner final : public TrajectoryPlanner {
   /// collide with any peer trajectory?
   [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
   /// Optimizes one candidate (optimizeWithRetries) and CHECKs the result: the verdict. With
-  /// precondition_on_retry, a first (plain) result that fails is optimized again in J_s's metric.
-  CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request,
-                                     int evaluation_budget) const;
+  /// precondition_on_retry: in J_s's metric first when the path meets a peer (meets_peer, the
+  /// caller's Algorithm 1 verdict), plainly first otherwise; a failed result is optimized again
+  /// in the other metric.
+  CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request, int evaluation_budget,
+                                     bool meets_peer) const;
   /// optimizeWithRetries + CHECK with the given preconditioner μ (0: the plain solve).
   [[nodiscard]] CandidateOutcome optimizeAndCheck(const Path& path, const PlanRequest& request,
                                                   int evaluation_budget, double mu) const;

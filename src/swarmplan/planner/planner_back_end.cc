@@ -43,11 +43,13 @@ CandidateOutcome notOptimized(Path path, CandidateVerdict verdict, int feasible,
 }  // namespace
 
 std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> paths,
-                                                          const std::vector<bool>& pruned,
+                                                          const std::vector<bool>& meets,
                                                           const PlanRequest& req,
                                                           const CandidateOutcome* known) const {
   // Back end: one optimization per surviving candidate, shortest first, until
-  // stop_after_feasible are feasible or the evaluation budget is spent.
+  // stop_after_feasible are feasible or the evaluation budget is spent. Algorithm 1 (Pure) drops
+  // the candidates that meet a peer, never all of them.
+  const bool all_meet = std::all_of(meets.begin(), meets.end(), [](bool m) { return m; });
   std::vector<CandidateOutcome> out;
   out.reserve(paths.size());
   int feasible = 0, evaluations = 0;
@@ -55,7 +57,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     const bool enough =
         options_.stop_after_feasible > 0 && feasible >= options_.stop_after_feasible;
     const bool spent = remainingBudget(evaluations) <= 0;
-    if (enough || spent || pruned[i]) {
+    const bool pruned = meets[i] && !all_meet;
+    if (enough || spent || pruned) {
       const CandidateVerdict v = enough  ? CandidateVerdict::kSkippedEnoughFeasible
                                  : spent ? CandidateVerdict::kSkippedBudget
                                          : CandidateVerdict::kPrunedByPeers;
@@ -65,7 +68,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     const int budget = remainingBudget(evaluations);
     // The lazy front end's straight candidate is not optimized twice (same path, same request).
     const bool reuse = known != nullptr && paths[i] == known->path;
-    CandidateOutcome c = reuse ? *known : optimizeCandidate(std::move(paths[i]), req, budget);
+    CandidateOutcome c =
+        reuse ? *known : optimizeCandidate(std::move(paths[i]), req, budget, meets[i]);
     evaluations += c.evaluations;
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
@@ -90,7 +94,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
             notOptimized(std::move(detour), CandidateVerdict::kSkippedBudget, 0, evaluations));
         continue;
       }
-      CandidateOutcome c = optimizeCandidate(std::move(detour), req, budget);
+      const bool meets_peer = meetsPeer(detour, req);
+      CandidateOutcome c = optimizeCandidate(std::move(detour), req, budget, meets_peer);
       evaluations += c.evaluations;
       const bool ok = c.feasible();
       if (ok) ++feasible;
@@ -105,7 +110,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       PlanRequest stop = req;
       stop.local_goal = wait->back();
       const int budget = std::max(remainingBudget(evaluations), options_.waiting_evaluations);
-      CandidateOutcome c = optimizeCandidate(std::move(*wait), stop, budget);
+      const bool meets_peer = meetsPeer(*wait, stop);
+      CandidateOutcome c = optimizeCandidate(std::move(*wait), stop, budget, meets_peer);
       c.waiting = true;
       c.note = "waiting plan (L7): " + c.note;
       out.push_back(std::move(c));
@@ -247,14 +253,14 @@ int Planner::chooseResult(const std::vector<CandidateOutcome>& candidates) {
 }
 
 CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
-                                            int evaluation_budget) const {
+                                            int evaluation_budget, bool meets_peer) const {
   const double t_begin = now();
   const double mu = options_.optimizer.smoothness_preconditioner_mu;
   const bool retry = options_.precondition_on_retry && mu > 0.0;
   // A way that meets a peer (Algorithm 1's test) needs the coordinated move of many control
   // points that J_s's metric gives; past obstacles alone the plain solve keeps the path's pace.
   // Either way, a failed first solve is retried in the other metric.
-  const bool metric_first = !retry || (!req.peers.empty() && collidesWithPeers(path, req));
+  const bool metric_first = !retry || meets_peer;
   CandidateOutcome c = optimizeAndCheck(path, req, evaluation_budget, metric_first ? mu : 0.0);
   if (retry && !c.feasible() && c.verdict != CandidateVerdict::kPathTooShort &&
       c.evaluations < evaluation_budget) {

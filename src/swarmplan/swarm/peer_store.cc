@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "swarmplan/traj/trajectory_distance.h"
+
 namespace swarmplan::swarm {
 
 bool sameFrom(const traj::UniformBspline& a, const traj::UniformBspline& b, TimeS t) {
@@ -98,11 +100,6 @@ bool dynamicsWithinHull(const traj::TrajectoryMsg& m, const MessageCheckOptions&
   return true;
 }
 
-/// Distance between two axis-aligned boxes (0 when they overlap).
-double boxDistance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b) {
-  return (lo_a - hi_b).cwiseMax(lo_b - hi_a).cwiseMax(0.0).norm();
-}
-
 }  // namespace
 
 bool boxesApart(const traj::UniformBspline& a, const traj::UniformBspline& b, TimeS t_from,
@@ -111,7 +108,7 @@ bool boxesApart(const traj::UniformBspline& a, const traj::UniformBspline& b, Ti
   Vec3 lo_a, hi_a, lo_b, hi_b;
   boxFrom(a, t_from, &lo_a, &hi_a);
   boxFrom(b, t_from, &lo_b, &hi_b);
-  return boxDistance(lo_a, hi_a, lo_b, hi_b) > distance + 1e-6;
+  return traj::boxDistance(lo_a, hi_a, lo_b, hi_b) > distance + 1e-6;
 }
 
 double peerHearingGapS(const PeerReachInputs& in) {
@@ -232,7 +229,8 @@ void PeerStore::expire(TimeS now) {
       if (now - peer.pending_new->received_s > options_.new_ttl_s) {
         peer.pending_new.reset();
       } else {
-        next_expiry_s_ = std::min(next_expiry_s_, peer.pending_new->received_s + options_.new_ttl_s);
+        next_expiry_s_ =
+            std::min(next_expiry_s_, peer.pending_new->received_s + options_.new_ttl_s);
       }
     }
     it = (peer.committed || peer.pending_new) ? std::next(it) : peers_.erase(it);
@@ -243,7 +241,7 @@ bool PeerStore::boxOutOfRange(const Vec3& lo, const Vec3& hi, double peer_radius
   const double m = options_.range.margin_m + std::max(0.0, peer_radius_m);
   const Vec3 outside = (lo - reach_centre_).cwiseMax(reach_centre_ - hi).cwiseMax(0.0);
   if (outside.squaredNorm() <= std::pow(options_.range.reach_m + m, 2)) return false;
-  return boxDistance(lo, hi, own_lo_, own_hi_) > m;
+  return traj::boxDistance(lo, hi, own_lo_, own_hi_) > m;
 }
 
 bool PeerStore::outOfRange(const std::vector<Vec3>& control_points, TimeS start_s, double dt_s,

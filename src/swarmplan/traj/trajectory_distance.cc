@@ -7,10 +7,6 @@
 namespace swarmplan::traj {
 namespace {
 
-/// Rounding slack of the hull bound: a sampled position is a rounded convex combination of its
-/// segment's control points, so it can lie outside their box by ~1e-15 m.
-constexpr double kBoundSlackM = 1e-9;
-
 /// A lower bound on the distance between a and b at every instant at which a is in segment sa
 /// and b in segment sb: the distance between the axis-aligned boxes of the two segments'
 /// control points (each point of a segment lies in its control points' convex hull).
@@ -55,10 +51,8 @@ class SegmentPairBound {
   double boxDistance(int sa, int sb) const {
     const auto qa = a_.controlPoints().middleCols(sa, a_.degree() + 1);
     const auto qb = b_.controlPoints().middleCols(sb, b_.degree() + 1);
-    const Vec3 gap = (qb.rowwise().minCoeff() - qa.rowwise().maxCoeff())
-                         .cwiseMax(qa.rowwise().minCoeff() - qb.rowwise().maxCoeff())
-                         .cwiseMax(0.0);
-    return gap.norm();
+    return traj::boxDistance(qa.rowwise().minCoeff(), qa.rowwise().maxCoeff(),
+                             qb.rowwise().minCoeff(), qb.rowwise().maxCoeff());
   }
 
   const UniformBspline& a_;
@@ -79,7 +73,7 @@ double minDistance(const UniformBspline& a, const UniformBspline& b, double t_fr
   for (int k = 0; k <= n;) {
     const double t = std::min(t_to, t_from + k * step_s);
     // Samples whose segments' boxes are farther apart than the best so far cannot lower it.
-    if (bound.at(t) > best + kBoundSlackM) {
+    if (bound.at(t) > best + kHullSlackM) {
       k = bound.skipTo(k, t_from, step_s, n);
       continue;
     }
@@ -97,7 +91,7 @@ std::optional<double> firstConflictTime(const UniformBspline& a, const UniformBs
   const int n = std::max(1, static_cast<int>(std::ceil((t_to - t_from) / step_s)));
   for (int k = 0; k <= n;) {
     const double t = std::min(t_to, t_from + k * step_s);
-    if (bound.at(t) > separation_m + kBoundSlackM) {
+    if (bound.at(t) > separation_m + kHullSlackM) {
       k = bound.skipTo(k, t_from, step_s, n);
       continue;
     }

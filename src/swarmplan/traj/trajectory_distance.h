@@ -9,6 +9,15 @@
 
 namespace swarmplan::traj {
 
+/// Rounding slack of a convex-hull bound: a sampled position is a rounded convex combination of
+/// its segment's control points, so it can lie outside their box by ~1e-15 m.
+inline constexpr double kHullSlackM = 1e-9;
+
+/// Distance between two axis-aligned boxes (0 when they overlap).
+inline double boxDistance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b) {
+  return (lo_a - hi_b).cwiseMax(lo_b - hi_a).cwiseMax(0.0).norm();
+}
+
 /// Minimum centre distance between a and b over [t_from, t_to], sampled every step_s (and at
 /// both ends). +infinity for an empty interval.
 double minDistance(const UniformBspline& a, const UniformBspline& b, double t_from, double t_to,

@@ -106,34 +106,46 @@ int UniformBspline::locate(double t, double* u) const {
 
 namespace {
 
-// basisWeights for a fixed order K = p + 1 and derivative order R: the same operations in the
-// same order as the general loop below (so the same bits), unrolled by the compiler. The cubic
-// splines of the planner are evaluated millions of times per flight.
-template <int K, int R>
-void fixedBasisWeights(const Eigen::Matrix<double, 6, 6>& m, double u, double scale,
-                       UniformBspline::Weights* w) {
-  std::array<double, K> powers{};
+/// The weights of the r-th derivative of the k = p + 1 basis functions at u (w[j] for q_{s+j},
+/// times `scale` = dt^-r; the entries from k on are 0): d^r/du^r of u^i is i!/(i-r)! u^(i-r).
+/// Inlined with constant k and r (fixedBasisWeights) the compiler unrolls it: the same
+/// operations in the same order, so the same bits, for the cubics evaluated millions of times
+/// per flight.
+[[gnu::always_inline]] inline void weightsLoop(const Eigen::Matrix<double, 6, 6>& m, double u,
+                                               int k, int r, double scale,
+                                               UniformBspline::Weights* w) {
+  std::array<double, UniformBspline::kMaxDegree + 1> powers{};
   double p = 1.0;
-  for (int i = R; i < K; ++i) {
+  for (int i = r; i < k; ++i) {
     double c = 1.0;
-    for (int f = i - R + 1; f <= i; ++f) c *= f;
+    for (int f = i - r + 1; f <= i; ++f) c *= f;
     powers[static_cast<size_t>(i)] = c * p;
     p *= u;
   }
-  for (int j = 0; j < K; ++j) {
+  for (int j = 0; j < k; ++j) {
     double acc = 0.0;
-    for (int i = R; i < K; ++i) acc += powers[static_cast<size_t>(i)] * m(i, j);
+    for (int i = r; i < k; ++i) acc += powers[static_cast<size_t>(i)] * m(i, j);
     (*w)[static_cast<size_t>(j)] = acc * scale;
   }
-  for (size_t j = K; j < w->size(); ++j) (*w)[j] = 0.0;
+  for (auto j = static_cast<size_t>(k); j < w->size(); ++j) (*w)[j] = 0.0;
+}
+
+template <int K, int R>
+void fixedBasisWeights(const Eigen::Matrix<double, 6, 6>& m, double u, double scale,
+                       UniformBspline::Weights* w) {
+  weightsLoop(m, u, K, R, scale, w);
 }
 
 }  // namespace
 
 void UniformBspline::basisWeights(double u, int order, Weights* w) const {
   SP_CHECK(order >= 0, "derivative order {} must be >= 0", order);
-  if (degree_ == 3 && order <= 3) {
-    const double scale = inv_dt_pow_[static_cast<size_t>(order)];
+  if (order > degree_) {
+    w->fill(0.0);
+    return;
+  }
+  const double scale = inv_dt_pow_[static_cast<size_t>(order)];
+  if (degree_ == 3) {
     switch (order) {
       case 0:
         return fixedBasisWeights<4, 0>(m_, u, scale, w);
@@ -145,55 +157,30 @@ void UniformBspline::basisWeights(double u, int order, Weights* w) const {
         return fixedBasisWeights<4, 3>(m_, u, scale, w);
     }
   }
-  const int k = degree_ + 1;
-  w->fill(0.0);
-  if (order > degree_) return;
-  // d^order/du^order of u^i is i!/(i-order)! u^(i-order).
-  std::array<double, kMaxDegree + 1> powers{};
-  double p = 1.0;
-  for (int i = order; i < k; ++i) {
-    double c = 1.0;
-    for (int f = i - order + 1; f <= i; ++f) c *= f;
-    powers[static_cast<size_t>(i)] = c * p;
-    p *= u;
-  }
-  const double scale = inv_dt_pow_[static_cast<size_t>(order)];
-  for (int j = 0; j < k; ++j) {
-    double acc = 0.0;
-    for (int i = order; i < k; ++i) acc += powers[static_cast<size_t>(i)] * m_(i, j);
-    (*w)[static_cast<size_t>(j)] = acc * scale;
-  }
+  weightsLoop(m_, u, degree_ + 1, order, scale, w);
+}
+
+Vec3 UniformBspline::combine(int s, double u, int order) const {
+  if (order > degree_) return Vec3::Zero();
+  Weights w;
+  basisWeights(u, order, &w);
+  Vec3 r = Vec3::Zero();
+  for (int j = 0; j <= degree_; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
+  return r;
 }
 
 Vec3 UniformBspline::evaluate(double t, int order) const {
   SP_CHECK(order >= 0, "derivative order {} must be >= 0", order);
   double u = 0.0;
   const int s = locate(t, &u);
-  if (order > degree_) return Vec3::Zero();
-  Weights w;
-  basisWeights(u, order, &w);
-  Vec3 r = Vec3::Zero();
-  if (degree_ == 3) {
-    for (int j = 0; j < 4; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
-    return r;
-  }
-  for (int j = 0; j <= degree_; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
-  return r;
+  return combine(s, u, order);
 }
 
 void UniformBspline::velocityAndAcceleration(double t, Vec3* velocity, Vec3* acceleration) const {
   double u = 0.0;
   const int s = locate(t, &u);
-  Weights w;
-  const auto combine = [&](int order) {
-    Vec3 r = Vec3::Zero();
-    if (order > degree_) return r;
-    basisWeights(u, order, &w);
-    for (int j = 0; j <= degree_; ++j) r += w[static_cast<size_t>(j)] * q_.col(s + j);
-    return r;
-  };
-  *velocity = combine(1);
-  *acceleration = combine(2);
+  *velocity = combine(s, u, 1);
+  *acceleration = combine(s, u, 2);
 }
 
 UniformBspline UniformBspline::derivative() const {

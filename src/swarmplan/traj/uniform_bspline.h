@@ -102,6 +102,8 @@ class UniformBspline {
                             const KinematicState& start, const KinematicState& end);
 
  private:
+  /// The order-th derivative in segment s at local parameter u: sum_j w[j] q_{s+j}.
+  [[nodiscard]] Vec3 combine(int s, double u, int order) const;
   [[nodiscard]] double maxDerivativeNorm(int order) const;
   [[nodiscard]] double maxSampledNorm(int order, double step_s) const;
   void computeBasisMatrix();
