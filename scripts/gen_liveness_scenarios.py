@@ -9,6 +9,7 @@ even under fixed compute and without a forest.
   live_circle20   20 drones on an 8 m circle, each to the antipodal point
   live_circle32   32 drones on a 10 m circle
   live_gap        6 drones swapping sides of a wall through one 1.2 m wide gap
+  live_gap_lossy  the same over a bad radio (200 ms, 0-100 ms jitter, 30 % loss)
   live_corridor   8 drones swapping ends of a 2.4 m wide, 20 m long corridor on two altitude
                   layers, goals stacked 1.0 m apart vertically
   live_formation  2 x 6 drones on 1 m grids swapping places (goals 1 m apart)
@@ -27,10 +28,9 @@ VEHICLE = """vehicle:
   a_max_mps2: 2.0"""
 
 
-def tail(time_limit_s, stagger_s=0.5):
+def tail(time_limit_s, stagger_s=0.5, network="  delay_ms: 50\n"):
     return f"""network:
-  delay_ms: 50
-planner:
+{network}planner:
   mode: cdd
 simulation:
   time_limit_s: {time_limit_s}
@@ -76,7 +76,7 @@ agents:
 {tail(time_limit)}""")
 
 
-def gap():
+def gap(name="live_gap", extra_comment="", network="  delay_ms: 50\n"):
     # Wall at x in [-0.1, 0.1] across the map, gap of 1.2 m at y in [-0.6, 0.6], full height.
     obstacles = "  obstacles:\n" + box([-0.1, -8, 0], [0.1, -0.6, 2.5]) + box(
         [-0.1, 0.6, 0], [0.1, 8, 2.5])
@@ -84,13 +84,13 @@ def gap():
     for i, y in enumerate([-2.0, 0.0, 2.0]):
         pairs.append(([-4.0, y, 1.2], [4.0, -y, 1.2]))
         pairs.append(([4.0, y, 1.2], [-4.0, -y, 1.2]))
-    write("live_gap", "6 drones swap sides of a wall through its only gap, 1.2 m wide (the drones\n"
-          "are 0.4 m wide and keep 0.5 m apart: one at a time).",
+    write(name, "6 drones swap sides of a wall through its only gap, 1.2 m wide (the drones\n"
+          "are 0.4 m wide and keep 0.5 m apart: one at a time)." + extra_comment,
           f"""map:
   bounds: {{min: [-8, -8, 0], max: [8, 8, 2.5]}}
   resolution_m: 0.1
 {obstacles}{VEHICLE}
-{agents_block(pairs)}{tail(90)}""")
+{agents_block(pairs)}{tail(90, network=network)}""")
 
 
 def corridor():
@@ -163,6 +163,9 @@ if __name__ == "__main__":
     circle(20, 8.0, 90)
     circle(32, 10.0, 120)
     gap()
+    gap("live_gap_lossy", "\nA bad radio: 200 ms delay, 0-100 ms uniform jitter, 30 % loss.",
+        "  delay_ms: 200\n  jitter_ms: 100\n  jitter: uniform\n  loss_probability: 0.3\n"
+        "  seed: 3\n")
     corridor()
     formation()
     maze()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "perception_test_util.h"
@@ -43,7 +44,9 @@ struct WallScene {
 
 TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
   const WallScene s;
-  FusedMap fm(s.b, s.res);
+  FusedMapOptions observed_only;
+  observed_only.occluded_depth_m = 0.0;  // what the frame observes (the prior: next test)
+  FusedMap fm(s.b, s.res, observed_only);
   fm.integrate(s.frame());
   const auto& g = fm.occupancy();
   int face = 0, carved = 0, behind = 0, outside = 0, occupied = 0;
@@ -93,6 +96,60 @@ TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
   ASSERT_TRUE(fm.lastUpdateBox().has_value());
   EXPECT_EQ(fm.lastUpdateBox()->lo.x(), 20);
   EXPECT_EQ(fm.lastUpdateBox()->hi.x(), 20);
+}
+
+// The occluded-depth prior: the voxel layer right behind the seen face (inside the 0.4 m wall,
+// hidden from the camera) is occupied in the binary view while still unknown, the layer beyond
+// the depth is not, and the first rays through the layer (the wall gone, seen from behind) free
+// it. Without the prior the layer is free: a thin wall is half as thick in the map as it is.
+TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
+  const WallScene s;
+  const Vec3 hidden(3.3, 0.1, 1.1);  // voxel [3.2, 3.4): inside the wall, 0.15-0.35 m behind the face
+  const Vec3 beyond(3.7, 0.1, 1.1);  // voxel [3.6, 3.8): past the wall and past the depth
+  FusedMapOptions none;
+  none.occluded_depth_m = 0.0;
+  FusedMap without(s.b, s.res, none);
+  FusedMap with(s.b, s.res);  // default depth 0.2 m
+  ASSERT_DOUBLE_EQ(with.options().occluded_depth_m, 0.2);
+  const DepthImage img = s.frame();
+  without.integrate(img);
+  with.integrate(img);
+  EXPECT_FALSE(without.occupancy().occupiedAt(hidden));
+  EXPECT_TRUE(with.occupancy().occupiedAt(hidden));
+  EXPECT_EQ(with.stateAt(hidden), VoxelState::kUnknown);  // a prior, not an observation
+  EXPECT_FALSE(with.occupancy().occupiedAt(beyond));
+  EXPECT_GT(with.stats().occluded_voxels, 200u);
+  EXPECT_EQ(without.stats().occluded_voxels, 0u);
+  // The observed voxels are the same in both maps.
+  forEachVoxel(with.occupancy(), [&](const Vec3i& idx) {
+    ASSERT_EQ(with.state(idx), without.state(idx));
+    if (with.state(idx) != VoxelState::kUnknown) {
+      ASSERT_EQ(with.occupancy().occupied(idx), without.occupancy().occupied(idx));
+    }
+  });
+  // Every prior voxel lies inside the wall here (the wall is thicker than the depth).
+  forEachVoxel(with.occupancy(), [&](const Vec3i& idx) {
+    if (with.state(idx) == VoxelState::kUnknown && with.occupancy().occupied(idx)) {
+      const double x = with.occupancy().toCenter(idx).x();
+      ASSERT_TRUE(x > 3.05 && x < 3.45) << x;  // the face layer (at the fov's edge) or behind
+    }
+  });
+  // The field and the inflated grid follow the prior, and the local update agrees with a full
+  // rebuild.
+  const Vec3 front(2.6, 0.1, 1.1);
+  const map::Esdf full(with.occupancy());
+  EXPECT_NEAR(with.esdf().distance(front), full.distance(front), 1e-5);
+  EXPECT_TRUE(with.inflated().occupiedAt(Vec3(3.5, 0.1, 1.1)));   // 0.2 m from the prior layer
+  EXPECT_FALSE(without.inflated().occupiedAt(Vec3(3.5, 0.1, 1.1)));
+  // Seen from behind with the wall gone, the rays pass through the layer: observed free.
+  Rng rng(2);
+  const DepthImage from_behind =
+      DepthCamera().render(Vec3(6.0, 0.0, 1.0), cameraRotation(std::numbers::pi), {}, s.b, rng);
+  with.integrate(from_behind);
+  EXPECT_EQ(with.stateAt(hidden), VoxelState::kFree);
+  EXPECT_FALSE(with.occupancy().occupiedAt(hidden));
+  const map::Esdf rebuilt(with.occupancy());
+  EXPECT_NEAR(with.esdf().distance(hidden), rebuilt.distance(hidden), 1e-5);
 }
 
 TEST(PerceptionFusedMap, UnknownPolicy) {

@@ -154,6 +154,11 @@ simulation: {time_limit_s: 10}
       // seen (unknown space is free) and touches it (0.029 m): design section 8. With every
       // default on, all 18 configurations are collision-free (checked when L9 landed).
       s.planner.keep_committed_way = false;
+      // The occluded-depth prior (added later) changes these flights too; with it on and the
+      // mechanisms above off, at 80 ms with the follower at -1.5 m and peer_brake off the
+      // leader turns into the unseen part of the wall the same way (design section 8). With
+      // every default on, all 18 configurations are collision-free with and without it.
+      s.perception.fusion.occluded_depth_m = 0.0;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -188,6 +193,7 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.planner.polish_swarm_margin_m = 0.0;
   s.planner.smoothness_preconditioner_mu = 0.0;
   s.planner.keep_committed_way = false;
+  s.perception.fusion.occluded_depth_m = 0.0;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;
@@ -203,6 +209,46 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   int peer_brakes = 0;
   for (const auto& a : r.summary["agents"]) peer_brakes += a["peer_brakes"].get<int>();
   EXPECT_GE(peer_brakes, 1);
+}
+
+// live_gap_lossy with perception, simulation seed 1: drone 2 crosses the gap near its lower edge,
+// where the thin wall's far voxel layer was never seen. With unknown space free that layer is
+// free in its map, the wall is half as thick there, and the drone grazed the corner (true
+// clearance 0.182 m against its 0.2 m radius). With the occluded-depth prior the hidden layer is
+// occupied until seen (0.29 m). If the side without the prior stops grazing, the case no longer
+// attacks the mechanism: find another.
+TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
+  config::Scenario s =
+      config::loadScenario(testing::sourcePath("configs/scenarios/live_gap_lossy.yaml"));
+  s.perception.enabled = true;
+  s.simulation.seed = 1;
+  s.simulation.compute_model = config::ComputeModel::kFixed;
+  double clearance[2] = {0.0, 0.0};
+  for (const bool prior : {false, true}) {
+    s.perception.fusion.occluded_depth_m = prior ? 0.2 : 0.0;
+    const auto r = run::runSimulation(s, run::RunOptions{});
+    double least = 1e9;
+    for (const auto& a : r.summary["agents"]) {
+      least = std::min(least, a["min_obstacle_clearance_m"].get<double>());
+    }
+    clearance[prior ? 1 : 0] = least;
+    SCOPED_TRACE(::testing::Message() << "prior " << prior << ", least clearance " << least);
+    EXPECT_TRUE(r.result.metrics.collisionFree());
+    EXPECT_TRUE(r.result.metrics.allReachedGoal());
+    if (prior) {
+      EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
+      int occluded = 0;
+      for (const auto& a : r.summary["perception"]["agents"]) {
+        occluded += a["occluded_voxels"].get<int>();
+        // The prior is right about the voxels it occupies (inside an obstacle) nearly always.
+        EXPECT_GE(a["occluded_true_occupied_voxels"].get<double>(),
+                  0.9 * a["occluded_voxels"].get<double>());
+      }
+      EXPECT_GT(occluded, 0);
+    }
+  }
+  EXPECT_LT(clearance[0], s.vehicle.radius_m);  // without the prior: the graze
+  EXPECT_GE(clearance[1], s.vehicle.radius_m + 0.05);
 }
 
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {

@@ -13,6 +13,8 @@ namespace {
 constexpr std::uint8_t kObserved = 1;
 constexpr std::uint8_t kHit = 2;   // hit in the frame being fused
 constexpr std::uint8_t kMiss = 4;  // passed through in the frame being fused
+constexpr std::uint8_t kOccluded = 8;  // never observed, behind a hit of the frame being fused
+constexpr std::uint8_t kFrameBits = kHit | kMiss | kOccluded;
 
 map::OccupancyGrid initialGrid(const map::Bounds& bounds, double resolution_m,
                                UnknownPolicy policy) {
@@ -55,6 +57,11 @@ bool clipSegment(const map::Bounds& bounds, const Vec3& a, const Vec3& b, Vec3* 
   return true;
 }
 
+Vec3i indexOf(std::size_t lin, const Vec3i& n) {
+  return Vec3i(static_cast<int>(lin % n.x()), static_cast<int>((lin / n.x()) % n.y()),
+               static_cast<int>(lin / (static_cast<std::size_t>(n.x()) * n.y())));
+}
+
 void growBox(std::optional<VoxelBox>* box, const Vec3i& idx) {
   if (!box->has_value()) {
     *box = VoxelBox{idx, idx};
@@ -85,6 +92,8 @@ FusedMap::FusedMap(const map::Bounds& bounds, double resolution_m, const FusedMa
            "ESDF margin {} m must be >= 0", o.esdf_margin_m);
   SP_CHECK(std::isfinite(o.inflation_m) && o.inflation_m >= 0.0, "inflation {} m must be >= 0",
            o.inflation_m);
+  SP_CHECK(std::isfinite(o.occluded_depth_m) && o.occluded_depth_m >= 0.0,
+           "occluded depth {} m must be >= 0", o.occluded_depth_m);
   inflation_voxels_ = voxelsFor(o.inflation_m, resolution_m);
   margin_voxels_ = std::max(voxelsFor(o.esdf_margin_m, resolution_m), 2 * inflation_voxels_);
   const std::size_t n = esdf_.grid().voxelCount();
@@ -100,7 +109,7 @@ void FusedMap::integrate(const DepthImage& image) {
 
 void FusedMap::markVoxel(std::size_t linear, std::uint8_t bit) {
   std::uint8_t& f = flags_[linear];
-  if ((f & (kHit | kMiss)) == 0) touched_.push_back(static_cast<std::uint32_t>(linear));
+  if ((f & kFrameBits) == 0) touched_.push_back(static_cast<std::uint32_t>(linear));
   f |= bit;
 }
 
@@ -139,6 +148,15 @@ void FusedMap::fuseFrame(const DepthImage& image) {
   };
   // One std::function for all rays (a temporary per call would allocate per ray).
   const std::function<bool(const Vec3i&)> visit_fn = visit;
+  // Behind a hit: never-observed voxels not yet marked in this frame (a miss or hit of any ray
+  // of the frame wins in applyMarks).
+  const std::function<bool(const Vec3i&)> occluded_fn = [&](const Vec3i& idx) {
+    if (!grid.inside(idx)) return true;
+    const std::size_t lin = grid.linear(idx);
+    if ((flags_[lin] & (kObserved | kFrameBits)) == 0) markVoxel(lin, kOccluded);
+    return true;
+  };
+  const double occluded_depth = options_.occluded_depth_m;
 
   for (int v = 0; v < image.height_px; v += stride) {
     for (int u = 0; u < image.width_px; u += stride) {
@@ -157,6 +175,10 @@ void FusedMap::fuseFrame(const DepthImage& image) {
         if (bounds.contains(p)) {
           const Vec3i idx = grid.toIndex(p);
           if (grid.inside(idx)) markVoxel(grid.linear(idx), kHit);
+          if (occluded_depth > 0.0 &&
+              clipSegment(bounds, p, p + occluded_depth * dir, &a, &b)) {
+            map::traverse(grid, a, b, occluded_fn);
+          }
         }
       }
     }
@@ -188,6 +210,18 @@ void FusedMap::applyMarks() {
   const std::uint8_t* occ = grid.data().data();
   for (const std::uint32_t lin : touched_) {
     const std::uint8_t f = flags_[lin];
+    if ((f & (kHit | kMiss)) == 0) {
+      // Only occluded (never observed, behind a hit): occupied in the binary view, still
+      // unknown, no log-odds; the first ray that observes it decides (a miss frees it).
+      flags_[lin] = 0;
+      if (occ[lin] == 0) {
+        grid.set(indexOf(lin, n), true);
+        growBox(&pending_box_, indexOf(lin, n));
+        ++stats_.voxels_changed;
+        ++stats_.occluded_voxels;
+      }
+      continue;
+    }
     double l0 = log_odds_[lin];
     double delta = options_.miss_log_odds;
     if ((f & kHit) != 0) {
@@ -201,8 +235,7 @@ void FusedMap::applyMarks() {
     const bool was = occ[lin] != 0;
     const bool now = l >= options_.occupied_threshold_log_odds;
     if (was != now) {
-      const Vec3i idx(static_cast<int>(lin % n.x()), static_cast<int>((lin / n.x()) % n.y()),
-                      static_cast<int>(lin / (static_cast<std::size_t>(n.x()) * n.y())));
+      const Vec3i idx = indexOf(lin, n);
       grid.set(idx, now);
       growBox(&pending_box_, idx);
       ++stats_.voxels_changed;

@@ -18,13 +18,21 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
                           const std::vector<map::Obstacle>& obstacles) {
   const Vec3i& n = truth.size();
   std::int64_t known = 0, occupied = 0, false_free = 0, false_occupied = 0, truth_seen = 0;
+  std::int64_t assumed = 0, assumed_true = 0;  // unknown, occupied by the occluded-depth prior
   double false_free_depth = 0.0;  // deepest false-free voxel centre below an obstacle surface
   for (int k = 0; k < n.z(); ++k) {
     for (int j = 0; j < n.y(); ++j) {
       for (int i = 0; i < n.x(); ++i) {
         const Vec3i idx(i, j, k);
         const perception::VoxelState st = m.state(idx);
-        if (st == perception::VoxelState::kUnknown) continue;
+        if (st == perception::VoxelState::kUnknown) {
+          if (m.options().unknown_policy == perception::UnknownPolicy::kFree &&
+              m.occupancy().occupied(idx)) {
+            ++assumed;
+            assumed_true += truth.occupied(idx) ? 1 : 0;
+          }
+          continue;
+        }
         ++known;
         const bool occ = truth.occupied(idx);
         truth_seen += occ ? 1 : 0;
@@ -46,7 +54,9 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
           {"observed_true_occupied_voxels", truth_seen},
           {"false_free_voxels", false_free},
           {"false_free_max_depth_m", false_free_depth},
-          {"false_occupied_voxels", false_occupied}};
+          {"false_occupied_voxels", false_occupied},
+          {"occluded_voxels", assumed},
+          {"occluded_true_occupied_voxels", assumed_true}};
 }
 
 }  // namespace
@@ -88,6 +98,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
             {"hit_log_odds", f.hit_log_odds},
             {"miss_log_odds", f.miss_log_odds},
             {"occupied_threshold_log_odds", f.occupied_threshold_log_odds},
+            {"occluded_depth_m", f.occluded_depth_m},
             {"inflation_m", setup::mapInflationM(s)}}},
           {"initial_scan_frames", s.perception.initial_scan_frames},
           {"start_free_radius_m", s.perception.start_free_radius_m},

@@ -1,0 +1,34 @@
+# 6 drones swap sides of a wall through its only gap, 1.2 m wide (the drones
+# are 0.4 m wide and keep 0.5 m apart: one at a time).
+# A bad radio: 200 ms delay, 0-100 ms uniform jitter, 30 % loss.
+# Written by scripts/gen_liveness_scenarios.py.
+name: live_gap_lossy
+map:
+  bounds: {min: [-8, -8, 0], max: [8, 8, 2.5]}
+  resolution_m: 0.1
+  obstacles:
+    - {type: box, min: [-0.1, -8, 0], max: [0.1, -0.6, 2.5]}
+    - {type: box, min: [-0.1, 0.6, 0], max: [0.1, 8, 2.5]}
+vehicle:
+  radius_m: 0.2
+  v_max_mps: 2.0
+  a_max_mps2: 2.0
+agents:
+  - {start: [-4, -2, 1.2], goal: [4, 2, 1.2]}
+  - {start: [4, -2, 1.2], goal: [-4, 2, 1.2]}
+  - {start: [-4, 0, 1.2], goal: [4, 0, 1.2]}
+  - {start: [4, 0, 1.2], goal: [-4, 0, 1.2]}
+  - {start: [-4, 2, 1.2], goal: [4, -2, 1.2]}
+  - {start: [4, 2, 1.2], goal: [-4, -2, 1.2]}
+network:
+  delay_ms: 200
+  jitter_ms: 100
+  jitter: uniform
+  loss_probability: 0.3
+  seed: 3
+planner:
+  mode: cdd
+simulation:
+  time_limit_s: 90
+  compute_model: fixed
+  start_stagger_s: 0.5
