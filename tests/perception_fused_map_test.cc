@@ -44,9 +44,7 @@ struct WallScene {
 
 TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
   const WallScene s;
-  FusedMapOptions observed_only;
-  observed_only.occluded_depth_m = 0.0;  // what the frame observes (the prior: next test)
-  FusedMap fm(s.b, s.res, observed_only);
+  FusedMap fm(s.b, s.res);  // what the frame observes (the occluded-depth prior: next test)
   fm.integrate(s.frame());
   const auto& g = fm.occupancy();
   int face = 0, carved = 0, behind = 0, outside = 0, occupied = 0;
@@ -109,8 +107,10 @@ TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
   FusedMapOptions none;
   none.occluded_depth_m = 0.0;
   FusedMap without(s.b, s.res, none);
-  FusedMap with(s.b, s.res);  // default depth 0.2 m
-  ASSERT_DOUBLE_EQ(with.options().occluded_depth_m, 0.2);
+  FusedMapOptions prior;
+  prior.occluded_depth_m = 0.2;
+  FusedMap with(s.b, s.res, prior);
+  ASSERT_DOUBLE_EQ(FusedMapOptions{}.occluded_depth_m, 0.0);  // off by default
   const DepthImage img = s.frame();
   without.integrate(img);
   with.integrate(img);

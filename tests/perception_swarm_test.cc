@@ -154,11 +154,10 @@ simulation: {time_limit_s: 10}
       // seen (unknown space is free) and touches it (0.029 m): design section 8. With every
       // default on, all 18 configurations are collision-free (checked when L9 landed).
       s.planner.keep_committed_way = false;
-      // The occluded-depth prior (added later) changes these flights too; with it on and the
-      // mechanisms above off, at 80 ms with the follower at -1.5 m and peer_brake off the
-      // leader turns into the unseen part of the wall the same way (design section 8). With
-      // every default on, all 18 configurations are collision-free with and without it.
-      s.perception.fusion.occluded_depth_m = 0.0;
+      // The occluded-depth prior (off by default) changes these flights too: with it on and the
+      // mechanisms above off, at 80 ms with the follower at -1.5 m and peer_brake off, the
+      // leader turns into the unseen part of the wall the same way. With every default on, all
+      // 18 configurations are collision-free with and without it.
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -193,7 +192,6 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.planner.polish_swarm_margin_m = 0.0;
   s.planner.smoothness_preconditioner_mu = 0.0;
   s.planner.keep_committed_way = false;
-  s.perception.fusion.occluded_depth_m = 0.0;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;
@@ -215,8 +213,9 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
 // where the thin wall's far voxel layer was never seen. With unknown space free that layer is
 // free in its map, the wall is half as thick there, and the drone grazed the corner (true
 // clearance 0.182 m against its 0.2 m radius). With the occluded-depth prior the hidden layer is
-// occupied until seen (0.29 m). If the side without the prior stops grazing, the case no longer
-// attacks the mechanism: find another.
+// occupied until seen (0.29 m). The prior is off by default (it did not remove every graze and
+// left maze drones stuck: README "Perception"); this flies the one case it fixes. If the side
+// without the prior stops grazing, the case no longer attacks the mechanism: find another.
 TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
   config::Scenario s =
       config::loadScenario(testing::sourcePath("configs/scenarios/live_gap_lossy.yaml"));

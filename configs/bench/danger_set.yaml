@@ -9,7 +9,7 @@
 # on 2 cores (run it in stages: --trials 40 first; runs already on disk are skipped).
 name: danger_set
 scenarios:
-  - {file: ../scenarios/danger_set/live_circle10@literal.yaml, trials: 210}
+  - {file: ../scenarios/danger_set/live_circle10@literal.yaml, trials: 270}
   - {file: ../scenarios/danger_set/live_circle10@swept.yaml, trials: 170}
   - {file: ../scenarios/danger_set/live_circle10@conflict.yaml, modes: [all, cdd], trials: 10}
   - {file: ../scenarios/danger_set/live_circle10@publication.yaml, modes: [all], trials: 2}

@@ -1,5 +1,5 @@
 # Perception in the narrow scenes: every drone plans in the map its own depth camera fused
-# (unknown space free, the occluded-depth prior on) through a wall's only 1.2 m gap (also over a
+# (the defaults: unknown space free, no occluded-depth prior) through a wall's only 1.2 m gap (also over a
 # bad radio: live_gap_lossy, 0-100 ms jitter, 30 % loss), a maze and a two-layer corridor
 # (configs/scenarios/live_*.yaml). Thin walls seen from one side and corners passed close are
 # where a fused map is most wrong. Target: 0 obstacle and 0 drone collisions, every drone home.

@@ -74,8 +74,9 @@ struct FusedMapOptions {
   double occupied_clear_radius_m = 0.02;
   UnknownPolicy unknown_policy = UnknownPolicy::kFree;
   /// Never-observed voxels within this depth behind a hit, along the ray, count as occupied until
-  /// observed (see the header comment). 0 disables the prior.
-  double occluded_depth_m = 0.2;
+  /// observed (see the header comment). 0 (the default) disables the prior: measured, it removed
+  /// one graze at a gap's corner but not others, and left maze drones stuck (README).
+  double occluded_depth_m = 0.0;
   /// Integrate every stride-th pixel along both image axes. 2 (a quarter of the rays) keeps the
   /// ray spacing at 5 m (0.125 m with 160 px over 90 deg) below a 0.2 m voxel and costs a
   /// quarter of the traversal time; 1 uses every pixel.
