@@ -44,7 +44,9 @@ struct WallScene {
 
 TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
   const WallScene s;
-  FusedMap fm(s.b, s.res);  // what the frame observes (the occluded-depth prior: next test)
+  FusedMapOptions observed_only;
+  observed_only.occluded_layer = false;  // what the frame observes (the prior: next test)
+  FusedMap fm(s.b, s.res, observed_only);
   fm.integrate(s.frame());
   const auto& g = fm.occupancy();
   int face = 0, carved = 0, behind = 0, outside = 0, occupied = 0;
@@ -96,21 +98,19 @@ TEST(PerceptionFusedMap, WallFrameMarksFaceCarvesFrontLeavesRestUnknown) {
   EXPECT_EQ(fm.lastUpdateBox()->hi.x(), 20);
 }
 
-// The occluded-depth prior: the voxel layer right behind the seen face (inside the 0.4 m wall,
-// hidden from the camera) is occupied in the binary view while still unknown, the layer beyond
-// the depth is not, and the first rays through the layer (the wall gone, seen from behind) free
-// it. Without the prior the layer is free: a thin wall is half as thick in the map as it is.
-TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
+// The occluded-layer prior: the voxel layer right behind the seen face (inside the 0.4 m wall,
+// hidden from the camera) is occupied in the binary view while still unknown, the layer beyond it
+// is not, and the first rays through the layer (the wall gone, seen from behind) free it. Without
+// the prior the layer is free: a thin wall is one voxel thick in the map.
+TEST(PerceptionFusedMap, OccludedLayerOccupiesTheHiddenLayerUntilObserved) {
   const WallScene s;
-  const Vec3 hidden(3.3, 0.1, 1.1);  // voxel [3.2, 3.4): inside the wall, 0.15-0.35 m behind the face
-  const Vec3 beyond(3.7, 0.1, 1.1);  // voxel [3.6, 3.8): past the wall and past the depth
+  const Vec3 hidden(3.3, 0.1, 1.1);  // voxel [3.2, 3.4): inside the wall, behind the face voxel
+  const Vec3 beyond(3.5, 0.1, 1.1);  // voxel [3.4, 3.6): two voxels behind the face
   FusedMapOptions none;
-  none.occluded_depth_m = 0.0;
+  none.occluded_layer = false;
   FusedMap without(s.b, s.res, none);
-  FusedMapOptions prior;
-  prior.occluded_depth_m = 0.2;
-  FusedMap with(s.b, s.res, prior);
-  ASSERT_DOUBLE_EQ(FusedMapOptions{}.occluded_depth_m, 0.0);  // off by default
+  FusedMap with(s.b, s.res);
+  ASSERT_TRUE(with.options().occluded_layer);  // on by default
   const DepthImage img = s.frame();
   without.integrate(img);
   with.integrate(img);
@@ -127,11 +127,12 @@ TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
       ASSERT_EQ(with.occupancy().occupied(idx), without.occupancy().occupied(idx));
     }
   });
-  // Every prior voxel lies inside the wall here (the wall is thicker than the depth).
+  // Every prior voxel lies inside the wall: behind a face voxel (x centre 3.3), or in the face
+  // layer itself beside a voxel a ray entered sideways (the face cuts the voxels at x = 3.05).
   forEachVoxel(with.occupancy(), [&](const Vec3i& idx) {
     if (with.state(idx) == VoxelState::kUnknown && with.occupancy().occupied(idx)) {
       const double x = with.occupancy().toCenter(idx).x();
-      ASSERT_TRUE(x > 3.05 && x < 3.45) << x;  // the face layer (at the fov's edge) or behind
+      ASSERT_TRUE(std::abs(x - 3.3) < 1e-9 || std::abs(x - 3.1) < 1e-9) << x;
     }
   });
   // The field and the inflated grid follow the prior, and the local update agrees with a full
@@ -139,7 +140,7 @@ TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
   const Vec3 front(2.6, 0.1, 1.1);
   const map::Esdf full(with.occupancy());
   EXPECT_NEAR(with.esdf().distance(front), full.distance(front), 1e-5);
-  EXPECT_TRUE(with.inflated().occupiedAt(Vec3(3.5, 0.1, 1.1)));   // 0.2 m from the prior layer
+  EXPECT_TRUE(with.inflated().occupiedAt(Vec3(3.5, 0.1, 1.1)));  // 0.2 m from the prior layer
   EXPECT_FALSE(without.inflated().occupiedAt(Vec3(3.5, 0.1, 1.1)));
   // Seen from behind with the wall gone, the rays pass through the layer: observed free.
   Rng rng(2);
@@ -150,6 +151,27 @@ TEST(PerceptionFusedMap, OccludedDepthOccupiesTheHiddenLayerUntilObserved) {
   EXPECT_FALSE(with.occupancy().occupiedAt(hidden));
   const map::Esdf rebuilt(with.occupancy());
   EXPECT_NEAR(with.esdf().distance(hidden), rebuilt.distance(hidden), 1e-5);
+}
+
+// A ray grazing a wall along its face and hitting it near its end puts the prior inside the wall
+// (across the face the ray entered through), not past the end along the ray.
+TEST(PerceptionFusedMap, OccludedLayerFollowsTheSurfaceNotTheRay) {
+  // Wall x in [1.0, 1.4], y in [-3, 1.0]; the camera at (0.5, -2.5) looks along +y, beside it.
+  const map::Bounds b = bounds(Vec3(-1, -4, 0), Vec3(4, 4, 2));
+  const std::vector<map::Obstacle> wall = {box(Vec3(1.0, -3.0, 0.0), Vec3(1.4, 1.0, 2.0))};
+  FusedMap m(b, 0.2);
+  Rng rng(3);
+  m.integrate(DepthCamera().render(Vec3(0.5, -2.5, 1.0), cameraRotation(0.5 * std::numbers::pi),
+                                   wall, b, rng));
+  int prior = 0;
+  forEachVoxel(m.occupancy(), [&](const Vec3i& idx) {
+    if (m.state(idx) == VoxelState::kUnknown && m.occupancy().occupied(idx)) {
+      ++prior;
+      const Vec3 c = m.occupancy().toCenter(idx);
+      ASSERT_TRUE(c.x() > 1.0 && c.x() < 1.4 && c.y() < 1.0) << c.transpose();  // inside
+    }
+  });
+  EXPECT_GT(prior, 10);
 }
 
 TEST(PerceptionFusedMap, UnknownPolicy) {

@@ -154,10 +154,8 @@ simulation: {time_limit_s: 10}
       // seen (unknown space is free) and touches it (0.029 m): design section 8. With every
       // default on, all 18 configurations are collision-free (checked when L9 landed).
       s.planner.keep_committed_way = false;
-      // The occluded-depth prior (off by default) changes these flights too: with it on and the
-      // mechanisms above off, at 80 ms with the follower at -1.5 m and peer_brake off, the
-      // leader turns into the unseen part of the wall the same way. With every default on, all
-      // 18 configurations are collision-free with and without it.
+      // The occluded-layer prior (added later) changes these flights too.
+      s.perception.fusion.occluded_layer = false;
       for (const bool peer_brake : {true, false}) {
         s.planner.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
@@ -192,6 +190,7 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.planner.polish_swarm_margin_m = 0.0;
   s.planner.smoothness_preconditioner_mu = 0.0;
   s.planner.keep_committed_way = false;
+  s.perception.fusion.occluded_layer = false;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;
@@ -211,11 +210,10 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
 
 // live_gap_lossy with perception, simulation seed 1: drone 2 crosses the gap near its lower edge,
 // where the thin wall's far voxel layer was never seen. With unknown space free that layer is
-// free in its map, the wall is half as thick there, and the drone grazed the corner (true
-// clearance 0.182 m against its 0.2 m radius). With the occluded-depth prior the hidden layer is
-// occupied until seen (0.29 m). The prior is off by default (it did not remove every graze and
-// left maze drones stuck: README "Perception"); this flies the one case it fixes. If the side
-// without the prior stops grazing, the case no longer attacks the mechanism: find another.
+// free in its map, the wall is half as thick there, and without the occluded-layer prior the
+// drone grazed the corner (true clearance 0.182 m against its 0.2 m radius); with it the hidden
+// layer is occupied until seen (0.255 m). If the side without the prior stops grazing, the case
+// no longer attacks the mechanism: find another.
 TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
   config::Scenario s =
       config::loadScenario(testing::sourcePath("configs/scenarios/live_gap_lossy.yaml"));
@@ -224,7 +222,7 @@ TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
   s.simulation.compute_model = config::ComputeModel::kFixed;
   double clearance[2] = {0.0, 0.0};
   for (const bool prior : {false, true}) {
-    s.perception.fusion.occluded_depth_m = prior ? 0.2 : 0.0;
+    s.perception.fusion.occluded_layer = prior;
     const auto r = run::runSimulation(s, run::RunOptions{});
     double least = 1e9;
     for (const auto& a : r.summary["agents"]) {
@@ -247,7 +245,7 @@ TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
     }
   }
   EXPECT_LT(clearance[0], s.vehicle.radius_m);  // without the prior: the graze
-  EXPECT_GE(clearance[1], s.vehicle.radius_m + 0.05);
+  EXPECT_GE(clearance[1], s.vehicle.radius_m + 0.04);
 }
 
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {

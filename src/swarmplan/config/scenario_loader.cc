@@ -293,7 +293,7 @@ perception::FusedMapOptions readFusion(YamlReader r) {
   f.unknown_policy = r.getEnum("unknown", f.unknown_policy);
   f.pixel_stride = r.getInt("pixel_stride", f.pixel_stride, 1, 64);
   f.esdf_margin_m = r.getDouble("esdf_margin_m", f.esdf_margin_m, 0.0, 20.0);
-  f.occluded_depth_m = r.getDouble("occluded_depth_m", f.occluded_depth_m, 0.0, 5.0);
+  f.occluded_layer = readSwitch(r, "occluded_layer", f.occluded_layer);
   r.finish();
   return f;
 }

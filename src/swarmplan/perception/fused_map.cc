@@ -92,8 +92,6 @@ FusedMap::FusedMap(const map::Bounds& bounds, double resolution_m, const FusedMa
            "ESDF margin {} m must be >= 0", o.esdf_margin_m);
   SP_CHECK(std::isfinite(o.inflation_m) && o.inflation_m >= 0.0, "inflation {} m must be >= 0",
            o.inflation_m);
-  SP_CHECK(std::isfinite(o.occluded_depth_m) && o.occluded_depth_m >= 0.0,
-           "occluded depth {} m must be >= 0", o.occluded_depth_m);
   inflation_voxels_ = voxelsFor(o.inflation_m, resolution_m);
   margin_voxels_ = std::max(voxelsFor(o.esdf_margin_m, resolution_m), 2 * inflation_voxels_);
   const std::size_t n = esdf_.grid().voxelCount();
@@ -131,8 +129,13 @@ void FusedMap::fuseFrame(const DepthImage& image) {
   const double clear_r2 = options_.occupied_clear_radius_m * options_.occupied_clear_radius_m;
   std::uint64_t visits = 0;
   Vec3 dir;
+  // The last two distinct voxels the free part of the current ray visited: the voxel the ray
+  // came from into its hit voxel (the occluded layer lies across that face).
+  Vec3i last(-1, -1, -1), before_last(-1, -1, -1);
   const auto visit = [&](const Vec3i& idx) {
     ++visits;
+    before_last = last;
+    last = idx;
     if (!grid.inside(idx)) return true;
     const std::size_t lin = grid.linear(idx);
     // Most visits repeat a voxel an earlier ray of this frame already marked (hits win anyway).
@@ -148,16 +151,6 @@ void FusedMap::fuseFrame(const DepthImage& image) {
   };
   // One std::function for all rays (a temporary per call would allocate per ray).
   const std::function<bool(const Vec3i&)> visit_fn = visit;
-  // Behind a hit: never-observed voxels not yet marked in this frame (a miss or hit of any ray
-  // of the frame wins in applyMarks).
-  const std::function<bool(const Vec3i&)> occluded_fn = [&](const Vec3i& idx) {
-    if (!grid.inside(idx)) return true;
-    const std::size_t lin = grid.linear(idx);
-    if ((flags_[lin] & (kObserved | kFrameBits)) == 0) markVoxel(lin, kOccluded);
-    return true;
-  };
-  const double occluded_depth = options_.occluded_depth_m;
-
   for (int v = 0; v < image.height_px; v += stride) {
     for (int u = 0; u < image.width_px; u += stride) {
       ++stats_.rays;
@@ -167,6 +160,7 @@ void FusedMap::fuseFrame(const DepthImage& image) {
       const double len = hit ? std::max(0.0, d) : range;
       const double free_len = hit ? len - eps : len;
       Vec3 a, b;
+      last = before_last = Vec3i(-1, -1, -1);
       if (free_len > 0.0 && clipSegment(bounds, o, o + free_len * dir, &a, &b)) {
         map::traverse(grid, a, b, visit_fn);
       }
@@ -174,10 +168,19 @@ void FusedMap::fuseFrame(const DepthImage& image) {
         const Vec3 p = o + (len + eps) * dir;
         if (bounds.contains(p)) {
           const Vec3i idx = grid.toIndex(p);
-          if (grid.inside(idx)) markVoxel(grid.linear(idx), kHit);
-          if (occluded_depth > 0.0 &&
-              clipSegment(bounds, p, p + occluded_depth * dir, &a, &b)) {
-            map::traverse(grid, a, b, occluded_fn);
+          if (grid.inside(idx)) {
+            markVoxel(grid.linear(idx), kHit);
+            if (options_.occluded_layer) {
+              // The ray entered the hit voxel from `from` (a face neighbour: the traversal steps
+              // one axis at a time); the voxel across the opposite face is hidden behind it.
+              const Vec3i from = last == idx ? before_last : last;
+              const Vec3i step = idx - from;
+              const Vec3i behind = idx + step;
+              if (step.cwiseAbs().sum() == 1 && grid.inside(behind)) {
+                const std::size_t lin = grid.linear(behind);
+                if ((flags_[lin] & (kObserved | kFrameBits)) == 0) markVoxel(lin, kOccluded);
+              }
+            }
           }
         }
       }

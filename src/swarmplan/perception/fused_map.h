@@ -16,16 +16,18 @@
 //
 // Voxel states: unknown (never updated), occupied (log-odds >= occupied threshold) or free.
 // The binary view marks occupied voxels plus, with UnknownPolicy::kOccupied, unknown ones, and,
-// with occluded_depth_m > 0, the unknown voxels just behind a seen surface (below).
+// with occluded_layer, the unknown voxels right behind a seen surface (below).
 //
-// Occluded depth (a prior, not an observation): obstacles have thickness, and the voxels right
-// behind a surface a ray hit are hidden from that camera. Without the prior a thin wall seen
-// from one side is half as thick in the map as it is (the far voxel layer stays unknown = free),
-// and a drone passing the wall's end plans around a corner that is not where the map says; with
-// the prior every never-observed voxel within occluded_depth_m behind a hit along its ray counts
-// as occupied in the binary view (and so in the ESDF and the inflated grid) until a ray observes
-// it: any miss through it frees it (it has no log-odds to outvote), any hit keeps it occupied.
-// It stays unknown in state() and in the statistics.
+// Occluded layer (a prior, not an observation): obstacles have thickness, and the voxel right
+// behind a surface voxel a ray hit is hidden from that camera. Without the prior a thin wall seen
+// from one side is one voxel thick in the map however thick it is (the far layer stays unknown =
+// free), and a drone passing the wall's end plans around a corner that is not where the map says.
+// With it, for every hit the never-observed voxel across the hit voxel's far face (opposite the
+// face the ray entered through, which follows the surface rather than the ray, so a ray grazing a
+// wall's end does not put the prior past the end) counts as occupied in the binary view (and so
+// in the ESDF and the inflated grid) until a ray observes it: any miss through it frees it (it
+// has no log-odds to outvote), any hit keeps it occupied. It stays unknown in state() and in the
+// statistics.
 //
 // ESDF exactness (see map::Esdf::updateBox): after a frame the field is recomputed only on the
 // box of voxels whose binary state changed, grown by the margin. Inside that box a value is exact
@@ -73,10 +75,9 @@ struct FusedMapOptions {
   /// Values >= resolution * sqrt(3) / 2 disable the rule.
   double occupied_clear_radius_m = 0.02;
   UnknownPolicy unknown_policy = UnknownPolicy::kFree;
-  /// Never-observed voxels within this depth behind a hit, along the ray, count as occupied until
-  /// observed (see the header comment). 0 (the default) disables the prior: measured, it removed
-  /// one graze at a gap's corner but not others, and left maze drones stuck (README).
-  double occluded_depth_m = 0.0;
+  /// The never-observed voxel behind each hit voxel counts as occupied until observed (see the
+  /// header comment).
+  bool occluded_layer = true;
   /// Integrate every stride-th pixel along both image axes. 2 (a quarter of the rays) keeps the
   /// ray spacing at 5 m (0.125 m with 160 px over 90 deg) below a 0.2 m voxel and costs a
   /// quarter of the traversal time; 1 uses every pixel.
@@ -92,7 +93,7 @@ struct FusedMapStats {
   std::uint64_t voxel_visits = 0;    ///< voxels visited by the traversals (with repeats)
   std::uint64_t voxel_updates = 0;   ///< log-odds updates (at most one per voxel and frame)
   std::uint64_t voxels_changed = 0;  ///< binary state flips
-  std::uint64_t occluded_voxels = 0; ///< never-observed voxels set occupied by the occluded depth
+  std::uint64_t occluded_voxels = 0; ///< never-observed voxels set occupied by the occluded layer
   std::uint64_t esdf_updates = 0;    ///< local ESDF recomputations
   std::uint64_t esdf_voxels = 0;     ///< voxels recomputed by them (grown boxes)
 };

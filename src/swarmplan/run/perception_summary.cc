@@ -18,7 +18,7 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
                           const std::vector<map::Obstacle>& obstacles) {
   const Vec3i& n = truth.size();
   std::int64_t known = 0, occupied = 0, false_free = 0, false_occupied = 0, truth_seen = 0;
-  std::int64_t assumed = 0, assumed_true = 0;  // unknown, occupied by the occluded-depth prior
+  std::int64_t assumed = 0, assumed_true = 0;  // unknown, occupied by the occluded layer
   double false_free_depth = 0.0;  // deepest false-free voxel centre below an obstacle surface
   for (int k = 0; k < n.z(); ++k) {
     for (int j = 0; j < n.y(); ++j) {
@@ -98,7 +98,7 @@ nlohmann::json perceptionSummary(const config::Scenario& s,
             {"hit_log_odds", f.hit_log_odds},
             {"miss_log_odds", f.miss_log_odds},
             {"occupied_threshold_log_odds", f.occupied_threshold_log_odds},
-            {"occluded_depth_m", f.occluded_depth_m},
+            {"occluded_layer", f.occluded_layer},
             {"inflation_m", setup::mapInflationM(s)}}},
           {"initial_scan_frames", s.perception.initial_scan_frames},
           {"start_free_radius_m", s.perception.start_free_radius_m},
