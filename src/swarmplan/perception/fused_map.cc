@@ -211,40 +211,38 @@ void FusedMap::applyMarks() {
   map::OccupancyGrid& grid = esdf_.mutableGrid();
   const Vec3i& n = grid.size();
   const std::uint8_t* occ = grid.data().data();
+  std::uint64_t updates = 0;
   for (const std::uint32_t lin : touched_) {
     const std::uint8_t f = flags_[lin];
-    if ((f & (kHit | kMiss)) == 0) {
-      // Only occluded (never observed, behind a hit): occupied in the binary view, still
-      // unknown, no log-odds; the first ray that observes it decides (a miss frees it).
+    // Only occluded (never observed, behind a hit): occupied in the binary view, still unknown,
+    // no log-odds; the first ray that observes it decides (a miss frees it).
+    const bool occluded_only = (f & (kHit | kMiss)) == 0;
+    bool now = true;
+    if (occluded_only) {
       flags_[lin] = 0;
-      if (occ[lin] == 0) {
-        grid.set(indexOf(lin, n), true);
-        growBox(&pending_box_, indexOf(lin, n));
-        ++stats_.voxels_changed;
-        ++stats_.occluded_voxels;
+    } else {
+      double l0 = log_odds_[lin];
+      double delta = options_.miss_log_odds;
+      if ((f & kHit) != 0) {
+        delta = options_.hit_log_odds;
+        if (options_.hit_overrides_free) l0 = std::max(l0, 0.0);
       }
-      continue;
+      const float l =
+          static_cast<float>(std::clamp(l0 + delta, options_.min_log_odds, options_.max_log_odds));
+      log_odds_[lin] = l;
+      flags_[lin] = kObserved;
+      now = l >= options_.occupied_threshold_log_odds;
+      ++updates;
     }
-    double l0 = log_odds_[lin];
-    double delta = options_.miss_log_odds;
-    if ((f & kHit) != 0) {
-      delta = options_.hit_log_odds;
-      if (options_.hit_overrides_free) l0 = std::max(l0, 0.0);
-    }
-    const float l =
-        static_cast<float>(std::clamp(l0 + delta, options_.min_log_odds, options_.max_log_odds));
-    log_odds_[lin] = l;
-    flags_[lin] = kObserved;
-    const bool was = occ[lin] != 0;
-    const bool now = l >= options_.occupied_threshold_log_odds;
-    if (was != now) {
+    if ((occ[lin] != 0) != now) {
       const Vec3i idx = indexOf(lin, n);
       grid.set(idx, now);
       growBox(&pending_box_, idx);
       ++stats_.voxels_changed;
+      if (occluded_only) ++stats_.occluded_voxels;
     }
   }
-  stats_.voxel_updates += touched_.size();
+  stats_.voxel_updates += updates;
   touched_.clear();
 }
 

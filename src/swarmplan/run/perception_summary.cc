@@ -18,7 +18,7 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
                           const std::vector<map::Obstacle>& obstacles) {
   const Vec3i& n = truth.size();
   std::int64_t known = 0, occupied = 0, false_free = 0, false_occupied = 0, truth_seen = 0;
-  std::int64_t assumed = 0, assumed_true = 0;  // unknown, occupied by the occluded layer
+  std::int64_t occluded = 0, occluded_true = 0;  // unknown, occupied by the occluded layer
   double false_free_depth = 0.0;  // deepest false-free voxel centre below an obstacle surface
   for (int k = 0; k < n.z(); ++k) {
     for (int j = 0; j < n.y(); ++j) {
@@ -28,8 +28,8 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
         if (st == perception::VoxelState::kUnknown) {
           if (m.options().unknown_policy == perception::UnknownPolicy::kFree &&
               m.occupancy().occupied(idx)) {
-            ++assumed;
-            assumed_true += truth.occupied(idx) ? 1 : 0;
+            ++occluded;
+            occluded_true += truth.occupied(idx) ? 1 : 0;
           }
           continue;
         }
@@ -55,8 +55,8 @@ nlohmann::json mapQuality(const perception::FusedMap& m, const map::OccupancyGri
           {"false_free_voxels", false_free},
           {"false_free_max_depth_m", false_free_depth},
           {"false_occupied_voxels", false_occupied},
-          {"occluded_voxels", assumed},
-          {"occluded_true_occupied_voxels", assumed_true}};
+          {"occluded_voxels", occluded},
+          {"occluded_true_occupied_voxels", occluded_true}};
 }
 
 }  // namespace
