@@ -49,7 +49,7 @@ void replay(benchmark::State& state, const RecordedReplans& recorded) {
   planner::PlannerOptions popt = setup::plannerOptions(recorded.scenario);
   popt.stop_after_feasible = static_cast<int>(state.range(0));       // 0: every candidate
   popt.max_evaluations_per_plan = static_cast<int>(state.range(1));  // 0: no bound
-  popt.waiting_plans = state.range(2) != 0;
+  if (state.range(2) == 0) popt.pipeline.remove(planner::CandidateSource::kWaiting);
   planner::Planner planner(popt, recorded.maps.inflated.get(), recorded.maps.esdf.get());
   planner.setCheckField(recorded.maps.exact.get());
   std::vector<double> cpu_ms;

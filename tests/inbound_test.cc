@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "early_back_end.h"
 #include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/swarm_recorder.h"
@@ -410,13 +411,7 @@ TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   config::Scenario s = config::parseScenario(kJitteryCircle, "circle10_jitter60.yaml");
   // The liveness mechanisms L5-L7 make these collisions rarer (none in seeds 1..12); off,
   // the swarm flies as when the case was found.
-  s.planner.yield_rest_points = false;
-  s.planner.peer_detours = false;
-  s.planner.waiting_plans = false;
-  s.planner.limits_retry = false;
-  s.planner.polish_swarm_margin_m = 0.0;
-  s.planner.smoothness_preconditioner_mu = 0.0;
-  s.planner.keep_committed_way = false;
+  testing::useEarlyBackEnd(s);
   run::RunOptions o;
   // The fixed δ_DC (100 ms against latencies up to 140 ms) collides in some seeds (1 in 8 at
   // 3ab3d25, 2 in 6 at the helper's branch): find the first, then fly it with the adaptive one.

@@ -82,7 +82,7 @@ planner::PlanResult planBesideRestingPeer(const Vec3& goal, const Vec3& rest, bo
       config::loadScenario(testing::sourcePath("configs/scenarios/circle10.yaml"));
   static const setup::WorldMaps maps = setup::buildMaps(s);
   planner::PlannerOptions o = setup::plannerOptions(s);
-  o.yield_rest_points = yield;
+  if (!yield) o.pipeline.remove(planner::AimRule::kYieldRestPoints);
   planner::Planner planner(o, maps.inflated.get(), maps.esdf.get());
   planner.setCheckField(maps.exact.get());
   planner::PlanRequest req;

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "cli_test_util.h"
+#include "early_back_end.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/scenario_run.h"
 #include "test_scale.h"
@@ -138,22 +139,14 @@ simulation: {time_limit_s: 10}
       config::Scenario s = config::parseScenario(text, "late_wall_follow.yaml");
       // L5 (rest-point yielding) keeps the follower's plans from stopping where the leader's
       // brake stops, which alone avoids these collisions; off, the brake is what protects.
-      s.planner.yield_rest_points = false;
-      s.planner.peer_detours = false;
-      s.planner.waiting_plans = false;
-      s.planner.limits_retry = false;
-      s.planner.polish_swarm_margin_m = 0.0;
-      // With the preconditioner (off by default with perception) the leader, braked against the
-      // full wall, then moves along it at its map clearance and grazes it in 2 of 18 cases
-      // (0.158-0.195 m true clearance): the voxel map's overestimate exceeds the CHECK's
-      // allowance (docs/design.md, section 8).
-      s.planner.smoothness_preconditioner_mu = 0.0;
-      // L9 (keeping the committed way, added later) changes these flights; with it on and the
-      // mechanisms above off, at 50 ms with the follower at -1.2 m the leader, moving along the
-      // wall with its camera looking along it, plans through the part of the wall it has not
-      // seen (unknown space is free) and touches it (0.029 m): design section 8. With every
-      // default on, all 18 configurations are collision-free (checked when L9 landed).
-      s.planner.keep_committed_way = false;
+      // Without the preconditioner (off by default with perception): the leader, braked
+      // against the full wall, then moves along it at its map clearance and grazes it in 2 of
+      // 18 cases (0.158-0.195 m true clearance): the voxel map's overestimate exceeds the
+      // CHECK's allowance (docs/design.md, section 8). Without the committed way: at 50 ms with
+      // the follower at -1.2 m the leader plans through the part of the wall it has not seen
+      // (unknown space is free) and touches it (0.029 m). With the default pipeline all 18
+      // configurations are collision-free (checked when the committed way landed).
+      testing::useEarlyBackEnd(s);
       // The occluded-layer prior (added later) changes these flights too.
       s.perception.fusion.occluded_layer = false;
       for (const bool peer_brake : {true, false}) {
@@ -183,13 +176,7 @@ simulation: {time_limit_s: 10}
 TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   config::Scenario s =
       config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
-  s.planner.yield_rest_points = false;
-  s.planner.peer_detours = false;
-  s.planner.waiting_plans = false;
-  s.planner.limits_retry = false;
-  s.planner.polish_swarm_margin_m = 0.0;
-  s.planner.smoothness_preconditioner_mu = 0.0;
-  s.planner.keep_committed_way = false;
+  testing::useEarlyBackEnd(s);
   s.perception.fusion.occluded_layer = false;
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);

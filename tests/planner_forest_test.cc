@@ -75,8 +75,7 @@ TEST(PlannerForest, LazyFrontEndPlansWhatTheFullOneDoes) {
   const setup::WorldMaps maps = setup::buildMaps(s);
   planner::PlannerOptions lazy_o = setup::plannerOptions(s);
   planner::PlannerOptions full_o = lazy_o;
-  lazy_o.lazy_front_end = true;
-  full_o.lazy_front_end = false;
+  full_o.pipeline.remove(planner::CandidateSource::kStraight);
   planner::Planner lazy(lazy_o, maps.inflated.get(), maps.esdf.get());
   planner::Planner full(full_o, maps.inflated.get(), maps.esdf.get());
   lazy.setCheckField(maps.exact.get());

@@ -16,6 +16,7 @@ namespace swarmplan::planner {
 namespace {
 
 using V = CandidateVerdict;
+using S = SolveStep;
 
 constexpr V kAll[] = {V::kFeasible,      V::kPrunedByPeers, V::kSkippedEnoughFeasible,
                       V::kSkippedBudget, V::kPathTooShort,  V::kOptimizerFailed,
@@ -134,8 +135,8 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
   const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_swarm = 0.0;
-  o.peer_detours = false;  // L6 would find the way round (PeerDetour test below)
-  o.waiting_plans = false;  // L7 would stop short of the peer (WaitingPlan tests below)
+  o.pipeline.remove(CandidateSource::kPeerDetours);  // would find the way round (PeerDetour)
+  o.pipeline.remove(CandidateSource::kWaiting);  // would stop short of the peer (WaitingPlan)
   Planner planner(o, &w.inflated, &w.field);
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
   req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
@@ -204,14 +205,14 @@ TEST(WaitingPlan, StopsShortOfAPeerParkedOnTheWay) {
   const CorridorWithParkingPeer scene;
   const PlanRequest& req = scene.req;
   PlannerOptions o = sceneOptions();
-  o.waiting_plans = false;
+  PlannerOptions with = o;
+  o.pipeline.remove(CandidateSource::kWaiting);
   Planner without(o, &scene.w.inflated, &scene.w.field);
   const PlanResult failed = without.plan(req);
   ASSERT_FALSE(failed.ok()) << "the scene must have no way past the peer";
   for (const CandidateOutcome& c : failed.candidates) EXPECT_FALSE(c.waiting);
 
-  o.waiting_plans = true;
-  Planner planner(o, &scene.w.inflated, &scene.w.field);
+  Planner planner(with, &scene.w.inflated, &scene.w.field);
   const PlanResult r = planner.plan(req);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_TRUE(r.waiting);
@@ -266,13 +267,15 @@ TEST(LimitsRetry, AResultTheCheckRejectsIsRetimedSlower) {
   o.optimizer.polish_max_evaluations = 0;
   o.optimizer.smoothness_preconditioner_mu = 0.0;  // it finds its way back within the 3 % here
   const PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(10, 0, 1));
-  o.limits_retry = false;
+  PlannerOptions with = o;
+  for (S& step : o.pipeline.solve) {
+    if (step == S::kSlower) step = S::kSlowerIfInfeasible;
+  }
   Planner without(o, &w.inflated, &w.field);
   const PlanResult failed = without.plan(req);
   ASSERT_FALSE(failed.ok()) << "the scene must give a result the CHECK's limits reject";
   EXPECT_EQ(failed.candidates.front().verdict, V::kLimits) << failed.candidates.front().note;
-  o.limits_retry = true;
-  Planner planner(o, &w.inflated, &w.field);
+  Planner planner(with, &w.inflated, &w.field);
   const PlanResult r = planner.plan(req);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_LE(optim::checkLimits(r.trajectory, 2.0, 3.0, 0.03, 0.01).max_velocity_mps, 2.06);
@@ -323,15 +326,15 @@ struct PeerAboveTheGoal {
 TEST(PinnedGoal, APeerNearTheGoalDoesNotHoldTheEndShortOfIt) {
   const PeerAboveTheGoal scene;
   PlannerOptions o = sceneOptions();
-  o.guide.enabled = false;
-  o.pin_final_goal = false;
+  o.pipeline.remove(AimRule::kGuide);
+  PlannerOptions with = o;
+  o.pipeline.remove(AimRule::kPinGoal);
   Planner free_end(o, &scene.w.inflated, &scene.w.field);
   const PlanResult held = free_end.plan(scene.req);
   ASSERT_TRUE(held.ok()) << held.reason;
   const Vec3 end_free = held.trajectory.position(held.trajectory.endTime());
   EXPECT_GT((end_free - *scene.req.goal).norm(), 0.1) << "J_w does not hold the end: vacuous";
-  o.pin_final_goal = true;
-  Planner pinned_end(o, &scene.w.inflated, &scene.w.field);
+  Planner pinned_end(with, &scene.w.inflated, &scene.w.field);
   const PlanResult r = pinned_end.plan(scene.req);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_LT((r.trajectory.position(r.trajectory.endTime()) - *scene.req.goal).norm(), 1e-9);
@@ -344,8 +347,7 @@ TEST(MapBounds, TheCheckRejectsATrajectoryLeavingTheMapAndAStartOutsideComesBack
   const TestWorld w({Vec3(-2, -3, 0), Vec3(10, 3, 1.3)}, 0.1, {});
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_bounds = 0.0;
-  o.peer_detours = false;
-  o.waiting_plans = false;
+  o.pipeline.remove(CandidateSource::kPeerDetours).remove(CandidateSource::kWaiting);
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(8, 0, 1));
   req.peers.push_back(movingPeer(Vec3(8, 0, 0.75), Vec3(0, 0, 0.75), 4.0));
   Planner planner(o, &w.inflated, &w.field);

@@ -143,12 +143,16 @@ TEST(SwarmSim, MazeNeedsTheGuide) {
   s.simulation.time_limit_s = 60.0;
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 1));
   if (testing::smallScale()) return;
-  s.planner.guide = false;
+  s.planner.pipeline.remove(planner::AimRule::kGuide);
   s.simulation.time_limit_s = 15.0;
   const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 1);
   EXPECT_TRUE(lost.result.metrics.collisionFree());
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
 }
+
+/// Every solve in J_s's metric, as before the plain solve came first.
+const std::vector<planner::SolveStep> kEverySolveSmooth{
+    planner::SolveStep::kSmooth, planner::SolveStep::kSlower, planner::SolveStep::kSlower};
 
 /// A scale scene with its forest drawn from `map_seed`, flown for at most time_limit_s.
 config::Scenario forest(const std::string& rel, std::uint64_t map_seed, double time_limit_s) {
@@ -170,12 +174,12 @@ TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   // flight gets home either way, so the case is flown with the old one, and once as shipped.
   config::Scenario s = forest("configs/scenarios/scale_10.yaml", 6, 35.0);
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 7));
-  s.planner.precondition_on_retry = false;
+  s.planner.pipeline.solve = kEverySolveSmooth;
   const auto kept = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
   expectEveryDroneHome(kept);
   EXPECT_TRUE(kept.result.metrics.collisionFree());
   if (testing::smallScale()) return;
-  s.planner.keep_committed_way = false;
+  s.planner.pipeline.remove(planner::CandidateSource::kCommittedWay);
   const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
 }
@@ -189,7 +193,7 @@ TEST(SwarmSim, PlainSolveFirstEndsTheCreepBeforeNarrowWays) {
   if (testing::smallScale()) GTEST_SKIP() << "32-drone flights: full scale only";
   config::Scenario s = forest("configs/scenarios/scale_32.yaml", 5, 40.0);
   expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 4));
-  s.planner.precondition_on_retry = false;
+  s.planner.pipeline.solve = kEverySolveSmooth;
   const auto creep = fly(s, swarm::DelayMode::kCdd, 50.0, 4);
   EXPECT_TRUE(creep.result.metrics.collisionFree());
   EXPECT_FALSE(creep.result.metrics.allReachedGoal());

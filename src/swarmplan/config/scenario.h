@@ -91,19 +91,14 @@ struct PlannerSpec {
   double horizon_m = swarm::AgentOptions{}.horizon_m;  ///< local goal distance towards the goal
   double replan_period_s = swarm::AgentOptions{}.replan_period_s;      ///< between two replans
   double safety_margin_m = planner::PlannerOptions{}.safety_margin_m;  ///< beyond the radii sum
-  /// give_way (on|off), give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h)
+  /// give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h); on when planner.aim
+  /// holds give_way.
   swarm::GiveWayOptions give_way;
-  bool guide = true;        ///< guide (on|off): aim along a route to the goal (GuidePath)
-  /// yield_rest_points (on|off): aim short of the peers' planned stops (planner.h, L5)
-  bool yield_rest_points = true;
-  /// peer_detours (on|off): when nothing is feasible, pass the peer conflict on either side (L6)
-  bool peer_detours = true;
-  /// waiting_plans (on|off): when still nothing is feasible, come to rest short of the earliest
-  /// peer conflict (planner.h, L7)
-  bool waiting_plans = true;
-  /// limits_retry (on|off): a usable optimization the CHECK's limits test rejects is re-timed
-  /// slower like an infeasible one (planner.h)
-  bool limits_retry = true;
+  /// profile (default | paper): the pipeline and defaults the keys below start from.
+  planner::Profile profile = planner::Profile::kDefault;
+  /// aim, candidates, solve: the liveness pipeline as ordered lists (planner/pipeline.h).
+  planner::Pipeline pipeline = planner::pipelineOf(planner::Profile::kDefault);
+  double retime_factor = planner::PlannerOptions{}.retime_factor;  ///< each `slower` step
   /// polish_swarm_margin_m: J_w's margin in the limits polish (0: the solve's swarm_margin_m)
   double polish_swarm_margin_m = optim::OptimizerOptions{}.polish_swarm_margin_m;
   /// smoothness_preconditioner_mu: the back end's L-BFGS on J_s's metric (A + mu I; 0: off, the
@@ -115,15 +110,6 @@ struct PlannerSpec {
   int optimizer_evaluations = optim::OptimizerOptions{}.max_evaluations;
   /// optimizer_relative_tolerance: NLopt ftol_rel of a solve (OptimizerOptions::relative_tolerance)
   double optimizer_relative_tolerance = optim::OptimizerOptions{}.relative_tolerance;
-  /// pin_final_goal (on|off): a plan to the final goal ends exactly there (planner.h, L8)
-  bool pin_final_goal = true;
-  /// lazy_front_end (on|off): Topo-PRM only when the straight way is not enough (planner.h)
-  bool lazy_front_end = true;
-  /// keep_committed_way (on|off): the committed way is a candidate when Topo-PRM runs (L9)
-  bool keep_committed_way = true;
-  /// precondition_on_retry (on|off): the smoothness preconditioner only for a candidate whose
-  /// plain solve failed (planner.h)
-  bool precondition_on_retry = true;
   /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
   /// replan (with a delay check only; swarm/agent.h)
   bool peer_brake = swarm::AgentOptions{}.peer_brake;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -181,8 +182,45 @@ bool readSwitch(YamlReader& r, const std::string& key, bool fallback) {
   return v == "on" || v == "true";
 }
 
+/// Keys of the planner section that the liveness pipeline replaced, and what to write instead.
+constexpr std::array<std::pair<const char*, const char*>, 10> kRemovedPlannerKeys{{
+    {"guide", "remove 'guide' from planner.aim to turn it off"},
+    {"give_way", "remove 'give_way' from planner.aim to turn it off"},
+    {"yield_rest_points", "remove 'yield_rest_points' from planner.aim to turn it off"},
+    {"pin_final_goal", "remove 'pin_goal' from planner.aim to turn it off"},
+    {"lazy_front_end", "remove 'straight' from planner.candidates to turn it off"},
+    {"keep_committed_way", "remove 'committed_way' from planner.candidates to turn it off"},
+    {"peer_detours", "remove 'peer_detours' from planner.candidates to turn it off"},
+    {"waiting_plans", "remove 'waiting' from planner.candidates to turn it off"},
+    {"limits_retry", "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
+    {"precondition_on_retry",
+     "off is planner.solve: [smooth, slower, slower] (every solve in J_s's metric)"},
+}};
+
 PlannerSpec readPlanner(YamlReader r) {
   PlannerSpec p;
+  for (const auto& [key, instead] : kRemovedPlannerKeys) {
+    if (r.has(key)) {
+      r.fail(key, fmt::format("this switch was replaced by the liveness pipeline: {} "
+                              "(docs/parameters.md)",
+                              instead));
+    }
+  }
+  // The profile first: it sets the pipeline and the defaults the other keys start from.
+  p.profile = r.getEnum("profile", p.profile);
+  p.pipeline = planner::pipelineOf(p.profile);
+  if (p.profile == planner::Profile::kPaper) {
+    p.stop_after_feasible = 0;   // every candidate optimized, the lowest cost wins
+    p.cost.swarm_relax = false;  // J_w's constant C
+    p.peer_brake = false;        // no brake for peers (the paper has none)
+  }
+  p.pipeline.aim = r.getEnumList("aim", p.pipeline.aim);
+  p.pipeline.candidates = r.getEnumList("candidates", p.pipeline.candidates);
+  p.pipeline.solve = r.getEnumList("solve", p.pipeline.solve);
+  if (const std::string e = planner::pipelineError(p.pipeline); !e.empty()) {
+    r.fail(e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
+  }
+  p.retime_factor = r.getDouble("retime_factor", p.retime_factor, 0.1, 0.99);
   p.mode = r.getEnum("mode", p.mode);
   p.failure_rule = r.getEnum("failure_rule", p.failure_rule);
   p.danger_set = r.getEnum("danger_set", p.danger_set);
@@ -200,27 +238,15 @@ PlannerSpec readPlanner(YamlReader r) {
   p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
   p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
   swarm::GiveWayOptions& g = p.give_way;
-  g.enabled = readSwitch(r, "give_way", g.enabled);
   g.lane_m = r.getDouble("give_way_lane_m", g.lane_m, 0.0, 20.0);
   g.aside_m = r.getDouble("give_way_aside_m", g.aside_m, 0.1, 20.0);
   g.hold_s = r.getDouble("give_way_hold_s", g.hold_s, 0.1, 60.0);
-  p.guide = readSwitch(r, "guide", p.guide);
-  p.yield_rest_points = readSwitch(r, "yield_rest_points", p.yield_rest_points);
-  p.peer_detours = readSwitch(r, "peer_detours", p.peer_detours);
-  p.waiting_plans = readSwitch(r, "waiting_plans", p.waiting_plans);
-  p.limits_retry = readSwitch(r, "limits_retry", p.limits_retry);
   p.polish_swarm_margin_m =
       r.getDouble("polish_swarm_margin_m", p.polish_swarm_margin_m, 0.0, 10.0);
-  p.smoothness_preconditioner_mu =
-      r.getOptionalDouble("smoothness_preconditioner_mu", 0.0, 1000.0);
-  p.pin_final_goal = readSwitch(r, "pin_final_goal", p.pin_final_goal);
-  p.optimizer_evaluations =
-      r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);
-  p.optimizer_relative_tolerance = r.getDouble(
-      "optimizer_relative_tolerance", p.optimizer_relative_tolerance, 1e-12, 0.1);
-  p.lazy_front_end = readSwitch(r, "lazy_front_end", p.lazy_front_end);
-  p.keep_committed_way = readSwitch(r, "keep_committed_way", p.keep_committed_way);
-  p.precondition_on_retry = readSwitch(r, "precondition_on_retry", p.precondition_on_retry);
+  p.smoothness_preconditioner_mu = r.getOptionalDouble("smoothness_preconditioner_mu", 0.0, 1000.0);
+  p.optimizer_evaluations = r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);
+  p.optimizer_relative_tolerance =
+      r.getDouble("optimizer_relative_tolerance", p.optimizer_relative_tolerance, 1e-12, 0.1);
   p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
   p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
   p.seed = r.getSeed("seed", p.seed);

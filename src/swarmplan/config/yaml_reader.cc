@@ -309,6 +309,28 @@ std::string YamlReader::getChoice(const std::string& key, const std::string& fal
   return v;
 }
 
+std::vector<std::string> YamlReader::getNameList(const std::string& key,
+                                                 const std::vector<std::string>& allowed) {
+  read_.insert(key);
+  std::vector<std::string> out;
+  if (!has(key)) return out;
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) fail(key, fmt::format("expected a list [a, b, ...], got {}", typeName(n)));
+  std::string names;
+  for (const auto& a : allowed) names += (names.empty() ? "" : ", ") + a;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      fail(key, fmt::format("entry {} is {} (allowed: {})", i, typeName(n[i]), names));
+    }
+    const std::string v = n[i].Scalar();
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      fail(key, fmt::format("'{}' is not allowed (allowed: {})", v, names));
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
 Vec3 YamlReader::requireVec3(const std::string& key) {
   read_.insert(key);
   if (!has(key)) fail(key, "required [x, y, z] is missing");

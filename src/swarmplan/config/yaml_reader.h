@@ -44,6 +44,22 @@ class YamlReader {
         getChoice(key, std::string(enumName(fallback)), {names.begin(), names.end()});
     return *parseEnum<E>(text);
   }
+  /// A list of enum values by name ([a, b, ...], possibly empty); absent: `fallback`.
+  template <typename E>
+  std::vector<E> getEnumList(const std::string& key, const std::vector<E>& fallback) {
+    if (!has(key)) {
+      read_.insert(key);
+      return fallback;
+    }
+    std::vector<E> out;
+    for (const std::string& text : getNameList(key, enumNames<E>())) {
+      out.push_back(*parseEnum<E>(text));
+    }
+    return out;
+  }
+  /// The names of a list whose every entry is one of `allowed` (errors list them).
+  std::vector<std::string> getNameList(const std::string& key,
+                                       const std::vector<std::string>& allowed);
   Vec3 requireVec3(const std::string& key);
   /// [x, y, z] with every entry in [lo, hi].
   Vec3 requireVec3(const std::string& key, double lo, double hi);

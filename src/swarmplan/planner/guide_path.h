@@ -22,7 +22,6 @@
 namespace swarmplan::planner {
 
 struct GuideOptions {
-  bool enabled = true;             ///< planner.guide: off aims straight at the goal (as before)
   double rebuild_m = 2.0;          ///< re-plan the route when the start is this far from it
   double sample_step_m = 0.2;      ///< carrot candidates along the route, this far apart
   int max_expansions = 2'000'000;  ///< A* budget of one route

@@ -125,7 +125,8 @@ PlanResult Planner::plan(const PlanRequest& req) {
 }
 
 bool Planner::lazyStraightApplies(const PlanRequest& req, const Vec3& goal) const {
-  if (!options_.lazy_front_end || options_.stop_after_feasible != 1) return false;
+  if (!options_.pipeline.has(CandidateSource::kStraight) || options_.stop_after_feasible != 1)
+    return false;
   const Vec3& start = req.start.pos_m;
   // runFrontEnd's own single-path case, and a start the front end would not accept as is.
   if ((goal - start).norm() < 2.0 * inflated_->resolution()) return false;
@@ -134,7 +135,8 @@ bool Planner::lazyStraightApplies(const PlanRequest& req, const Vec3& goal) cons
 }
 
 Vec3 Planner::aimPoint(const PlanRequest& req) {
-  if (!options_.guide.enabled || !req.goal || !req.goal->allFinite()) return req.local_goal;
+  if (!options_.pipeline.has(AimRule::kGuide) || !req.goal || !req.goal->allFinite())
+    return req.local_goal;
   constexpr std::size_t kRoutesKept = 32;
   auto guide = std::find_if(guides_.begin(), guides_.end(), [&](const GuidePath& g) {
     return (g.goal() - *req.goal).norm() <= 1e-9;
@@ -149,7 +151,7 @@ Vec3 Planner::aimPoint(const PlanRequest& req) {
 }
 
 Vec3 Planner::yieldRestPoints(const PlanRequest& req, const Vec3& aim) const {
-  if (!options_.yield_rest_points || req.peers.empty()) return aim;
+  if (!options_.pipeline.has(AimRule::kYieldRestPoints) || req.peers.empty()) return aim;
   if (req.goal && (aim - *req.goal).norm() <= 1e-6) return aim;  // G1: never away from the goal
   const auto& cost = options_.optimizer.cost;
   // Clear of every peer's rest point by C in J_w's metric (eq. 7: E = diag(1, 1, 1/c)); the rest
@@ -267,7 +269,8 @@ Planner::AStarFallback Planner::astarFallback(const Vec3& start, const LocalGoal
 }
 
 void Planner::addCommittedWay(const PlanRequest& req, FrontEnd* front) const {
-  if (!options_.keep_committed_way || req.committed_way.size() < 2) return;
+  if (!options_.pipeline.has(CandidateSource::kCommittedWay) || req.committed_way.size() < 2)
+    return;
   const double res = inflated_->resolution();
   Path way = req.committed_way;
   way.front() = req.start.pos_m;

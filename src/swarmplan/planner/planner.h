@@ -23,7 +23,9 @@
 #include "swarmplan/optim/bspline_optimizer.h"
 #include "swarmplan/optim/trajectory_checks.h"
 #include "swarmplan/planner/guide_path.h"
+#include "swarmplan/planner/pipeline.h"
 #include "swarmplan/planner/plan_types.h"
+#include "swarmplan/planner/solve_schedule.h"
 
 namespace swarmplan::planner {
 
@@ -51,72 +53,34 @@ struct PlannerOptions {
   [[nodiscard]] double floorClearanceM() const {
     return radius_m + std::min(obstacle_floor_margin_m, obstacle_margin_m);
   }
-  double goal_backoff_m = 1.0;   ///< step of the local-goal fallback when no path exists
-  int max_speed_reductions = 2;  ///< re-time a too-fast candidate this many times
+  double goal_backoff_m = 1.0;  ///< step of the local-goal fallback when no path exists
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize
   /// every candidate, as the paper's parallel back end does). The rest are recorded as skipped.
   int stop_after_feasible = 1;
   /// Optimizer evaluations (summed over candidates and retries) after which a replan starts no
   /// further optimization: bounds the latency of a failing replan (0: no bound).
   int max_evaluations_per_plan = 900;
-  double speed_reduction = 0.75;  ///< nominal speed factor per reduction
-  double pure_step_s = 0.05;      ///< Algorithm 1 sampling step
-  double check_step_s = 0.02;     ///< CHECK sampling step
-  GuideOptions guide;             ///< the route to PlanRequest::goal (GuidePath)
-  /// Rest-point yielding (docs/design.md, L5): an aim point that is not the final goal moves to
+  double pure_step_s = 0.05;   ///< Algorithm 1 sampling step
+  double check_step_s = 0.02;  ///< CHECK sampling step
+  /// The liveness pipeline: aim rules, candidate sources and the solve schedule (pipeline.h).
+  Pipeline pipeline = pipelineOf(Profile::kDefault);
+  double retime_factor = 0.75;  ///< nominal speed factor of each retime step of the schedule
+  GuideOptions guide;           ///< the route to PlanRequest::goal (aim rule guide)
+  /// Aim rule yield_rest_points (aim_rules.h): an aim point that is not the final goal moves to
   /// the nearest point at least J_w's C (in J_w's ellipsoidal metric) from every peer's rest
-  /// point (the end of each stored trajectory): a trajectory never plans to stop where a peer's
-  /// plan already stops. Off: aim where the guide says.
-  bool yield_rest_points = true;
-  double rest_step_m = 0.2;       ///< radial step of the rings searched around the aim
+  /// point (the end of each stored trajectory), searched on rings rest_step_m apart.
+  double rest_step_m = 0.2;
   double rest_min_ahead_m = 1.0;  ///< no aim closer to the start than this (then keep the aim)
-  /// Peer detours (L6): when no candidate is feasible, two more candidate paths pass the first
-  /// optimized one's earliest peer conflict (within J_w's C) on either side, C + detour_extra_m
-  /// off the peer's position then; optimized with what is left of the evaluation budget.
-  bool peer_detours = true;
+  /// Source peer_detours: two paths pass the first optimized candidate's earliest peer conflict
+  /// (within J_w's C) on either side, C + detour_extra_m off the peer's position then.
   double detour_extra_m = 0.3;
-  /// Waiting plans (L7): when still nothing is feasible, one more candidate follows the first
-  /// optimized one's way and comes to rest short of its earliest peer conflict, at the furthest
-  /// point along it that keeps J_w's C from every peer for the rest of their stored trajectories.
-  /// It is optimized and CHECKed like any candidate (a success flagged PlanResult::waiting),
-  /// with at least waiting_evaluations left for it. Off: the replan fails and the committed
-  /// trajectory (which ends at rest where it was planned to) stays.
-  bool waiting_plans = true;
+  /// Source waiting: at least this many evaluations are left for the waiting plan.
   int waiting_evaluations = 150;
   double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
   double waiting_min_gain_m = 0.3;   ///< ... or not this much nearer the goal than committed_rest
-  /// A usable optimization result (within the optimizer's 5 %) that the CHECK's limits test (3 %,
-  /// finer sampling) rejects is re-timed slower like an infeasible one; off: it goes to the
-  /// CHECK as it is (and fails there).
-  bool limits_retry = true;
-  /// A candidate whose local goal is the final goal (PlanRequest::goal), from a start within
-  /// pin_goal_within_m of it, ends at rest exactly there (optim::OptimizerOptions::end_fixed):
-  /// J_w cannot hold its end short of the goal beside a peer that rests near it (L8). Farther
-  /// out the end stays free, pulled by J_t (a goal behind an obstacle the drone has not fully
-  /// seen is not forced on it). Off: the end is always free.
-  bool pin_final_goal = true;
+  /// Aim rule pin_goal: a plan to the final goal from within this distance of it ends at rest
+  /// exactly there (optim::OptimizerOptions::end_fixed).
   double pin_goal_within_m = 2.0;
-  /// Lazy front end: with stop_after_feasible = 1, first optimize the straight way to the local
-  /// goal when it is in sight and survives Algorithm 1; run Topo-PRM only when that candidate is
-  /// infeasible. The plan is the one the full front end gives whenever Topo-PRM returns the
-  /// straight way as its shortest path (it does whenever it is in sight); off: always Topo-PRM.
-  bool lazy_front_end = true;
-  /// Keep the committed way (L9): when Topo-PRM runs, the rest of the committed trajectory
-  /// (PlanRequest::committed_way), when it is free in the inflated grid and extended straight to
-  /// the local goal when that is in sight, is one more candidate, ranked by length like the
-  /// others. Topo-PRM samples its roadmap anew each replan and may miss a narrow way it found
-  /// before; without it a drone sent round the long way turns back, finds the short way again,
-  /// and so on (a livelock seen in a forest).
-  bool keep_committed_way = true;
-  /// The smoothness preconditioner (optimizer.smoothness_preconditioner_mu > 0) where it helps,
-  /// the other solve as a retry: a candidate whose way meets a peer (Algorithm 1's test) is
-  /// optimized in J_s's metric first, any other plainly first (the paper's solve); a result
-  /// that fails (not feasible after the CHECK) is optimized again in the other metric. Off:
-  /// every solve is preconditioned. A converged preconditioned solve in a forest dwells before
-  /// a narrow way between obstacles (J_c on control points pays for each one inside it), and
-  /// replanning every period from such a plan made drones creep and stall; the plain solve
-  /// keeps the path's pace.
-  bool precondition_on_retry = true;
 };
 
 /// Wall-clock reader in seconds, injected by callers that want a timing breakdown.
@@ -157,12 +121,6 @@ class Planner final : public TrajectoryPlanner {
     frontend::AStarResult result;
     Vec3 goal;
   };
-  /// What a CHECK adds to a candidate.
-  struct CheckVerdict {
-    CandidateVerdict verdict = CandidateVerdict::kFeasible;
-    std::string note;  ///< "; CHECK: ..." on a failure, empty otherwise
-  };
-
   [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
 
   // The stages of plan(), in order.
@@ -228,21 +186,14 @@ class Planner final : public TrajectoryPlanner {
   /// Algorithm 1 for one path: does it, flown at the nominal speed from the request start,
   /// collide with any peer trajectory?
   [[nodiscard]] bool collidesWithPeers(const Path& path, const PlanRequest& request) const;
-  /// Optimizes one candidate (optimizeWithRetries) and CHECKs the result: the verdict. With
-  /// precondition_on_retry: in J_s's metric first when the path meets a peer (meets_peer, the
-  /// caller's Algorithm 1 verdict), plainly first otherwise; a failed result is optimized again
-  /// in the other metric.
+  /// Optimizes one candidate by the solve schedule (solve_schedule.h) and CHECKs the result.
+  /// meets_peer: the caller's Algorithm 1 verdict (the schedule's kAuto metric).
   CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request, int evaluation_budget,
                                      bool meets_peer) const;
-  /// optimizeWithRetries + CHECK with the given preconditioner μ (0: the plain solve).
-  [[nodiscard]] CandidateOutcome optimizeAndCheck(const Path& path, const PlanRequest& request,
-                                                  int evaluation_budget, double mu) const;
-  /// Minimizes J (eq. 5-7) from the path's initial spline, re-timing it slower while it is
-  /// infeasible and evaluations of the replan's budget remain (the first attempt always runs).
-  /// Verdict kPathTooShort when the optimizer never ran, kOptimizerFailed (to be CHECKed)
-  /// otherwise; the path is not copied into the outcome.
-  [[nodiscard]] CandidateOutcome optimizeWithRetries(const Path& path, const PlanRequest& request,
-                                                     int evaluation_budget, double mu) const;
+  /// One solve of the schedule: the path's initial spline at `speed_mps`, minimized in metric mu.
+  [[nodiscard]] SolveAttempt solveOnce(const Path& path, const PlanRequest& request,
+                                       const optim::OptimizerOptions& options, double mu,
+                                       double speed_mps) const;
   /// CHECK of an optimized trajectory: limits, obstacle clearance, peer distance (first failure
   /// wins).
   [[nodiscard]] CheckVerdict check(const traj::UniformBspline& trajectory,

@@ -14,6 +14,7 @@
 #include "swarmplan/map/raycast.h"
 #include "swarmplan/optim/trajectory_checks.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/planner/solve_schedule.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::planner {
@@ -79,14 +80,15 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
   });
-  if (feasible > 0 || first == out.end() || !(options_.peer_detours || options_.waiting_plans))
-    return out;
+  const bool detours = options_.pipeline.has(CandidateSource::kPeerDetours);
+  const bool waiting = options_.pipeline.has(CandidateSource::kWaiting);
+  if (feasible > 0 || first == out.end() || !(detours || waiting)) return out;
   // An index, not the iterator: the candidates below are appended to `out`.
   const auto first_i = static_cast<std::size_t>(first - out.begin());
   const std::optional<PeerConflict> conflict = earliestPeerConflict(first->trajectory, req);
   if (!conflict) return out;
   // L6: pass the conflicting peer on either side, with what is left of the budget.
-  if (options_.peer_detours) {
+  if (detours) {
     for (Path& detour : peerDetours(out[first_i].trajectory, *conflict, req)) {
       const int budget = remainingBudget(evaluations);
       if (budget <= 0) {
@@ -105,7 +107,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   }
   // L7: still nothing feasible: come to rest along the first candidate's way, short of its
   // earliest peer conflict.
-  if (feasible == 0 && options_.waiting_plans) {
+  if (feasible == 0 && waiting) {
     if (std::optional<Path> wait = waitingPath(out[first_i].trajectory, *conflict, req)) {
       PlanRequest stop = req;
       stop.local_goal = wait->back();
@@ -255,80 +257,52 @@ int Planner::chooseResult(const std::vector<CandidateOutcome>& candidates) {
 CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
                                             int evaluation_budget, bool meets_peer) const {
   const double t_begin = now();
-  const double mu = options_.optimizer.smoothness_preconditioner_mu;
-  const bool retry = options_.precondition_on_retry && mu > 0.0;
-  // A way that meets a peer (Algorithm 1's test) needs the coordinated move of many control
-  // points that J_s's metric gives; past obstacles alone the plain solve keeps the path's pace.
-  // Either way, a failed first solve is retried in the other metric.
-  const bool metric_first = !retry || meets_peer;
-  CandidateOutcome c = optimizeAndCheck(path, req, evaluation_budget, metric_first ? mu : 0.0);
-  if (retry && !c.feasible() && c.verdict != CandidateVerdict::kPathTooShort &&
-      c.evaluations < evaluation_budget) {
-    const double mu_again = metric_first ? 0.0 : mu;
-    CandidateOutcome again =
-        optimizeAndCheck(path, req, evaluation_budget - c.evaluations, mu_again);
-    again.evaluations += c.evaluations;
-    again.note = fmt::format("{} | {}: {}", c.note, mu_again > 0.0 ? "in J_s's metric" : "plain",
-                             again.note);
-    c = std::move(again);
-  }
+  SolveSchedule schedule{.steps = options_.pipeline.solve,
+                         .retime_factor = options_.retime_factor,
+                         .nominal_speed_mps = options_.nominal_speed_mps,
+                         .mu = options_.optimizer.smoothness_preconditioner_mu,
+                         .meets_peer = meets_peer,
+                         .evaluation_budget = evaluation_budget};
+  // Aim rule pin_goal: a plan to the final goal from near it ends at rest exactly there.
+  optim::OptimizerOptions oo = options_.optimizer;
+  oo.end_fixed = options_.pipeline.has(AimRule::kPinGoal) && req.goal &&
+                 (req.local_goal - *req.goal).norm() < 1e-6 &&
+                 (req.start.pos_m - *req.goal).norm() <= options_.pin_goal_within_m;
+  SolveCallbacks callbacks{
+      .solve = [&](double mu, double speed) { return solveOnce(path, req, oo, mu, speed); },
+      .within_limits = [&](const traj::UniformBspline& t) { return limitsCheck(t).ok; },
+      .check = [&](const traj::UniformBspline& t) { return check(t, req); }};
+  CandidateOutcome c = runSolveSchedule(schedule, callbacks);
   c.path = std::move(path);
   c.optimize_ms = (now() - t_begin) * 1e3;
   return c;
 }
 
-CandidateOutcome Planner::optimizeAndCheck(const Path& path, const PlanRequest& req,
-                                           int evaluation_budget, double mu) const {
-  CandidateOutcome c = optimizeWithRetries(path, req, evaluation_budget, mu);
-  if (c.verdict == CandidateVerdict::kOptimizerFailed && !c.trajectory.empty()) {
-    CheckVerdict checked = check(c.trajectory, req);
-    c.verdict = checked.verdict;
-    c.note += checked.note;
+SolveAttempt Planner::solveOnce(const Path& path, const PlanRequest& req,
+                                const optim::OptimizerOptions& options, double mu,
+                                double speed_mps) const {
+  SolveAttempt a;
+  traj::PathFitOptions fit;
+  fit.nominal_speed_mps = speed_mps;
+  fit.nominal_acceleration_mps2 = options_.nominal_accel_mps2;
+  fit.knot_span_s = options_.knot_span_s;
+  const traj::UniformBspline initial = traj::pathToBspline(path, req.start, req.start_time_s, fit);
+  if (initial.numControlPoints() <= optim::BsplineOptimizer::kFixedControlPoints) {
+    a.too_short = true;
+    return a;
   }
-  return c;
-}
-
-CandidateOutcome Planner::optimizeWithRetries(const Path& path, const PlanRequest& req,
-                                              int evaluation_budget, double mu) const {
-  CandidateOutcome c;
-  c.verdict = CandidateVerdict::kPathTooShort;  // until the optimizer runs
-  optim::OptimizerOptions oo = options_.optimizer;
+  optim::OptimizerOptions oo = options;
   oo.smoothness_preconditioner_mu = mu;
-  oo.end_fixed = options_.pin_final_goal && req.goal &&
-                 (req.local_goal - *req.goal).norm() < 1e-6 &&
-                 (req.start.pos_m - *req.goal).norm() <= options_.pin_goal_within_m;
   optim::BsplineOptimizer optimizer(oo);
-  double speed = options_.nominal_speed_mps;
-  for (int attempt = 0; attempt <= options_.max_speed_reductions; ++attempt) {
-    if (attempt > 0 && c.evaluations >= evaluation_budget) {
-      c.note += "; no slower retry: evaluation budget of the replan spent";
-      break;
-    }
-    traj::PathFitOptions fit;
-    fit.nominal_speed_mps = speed;
-    fit.nominal_acceleration_mps2 = options_.nominal_accel_mps2;
-    fit.knot_span_s = options_.knot_span_s;
-    const traj::UniformBspline initial =
-        traj::pathToBspline(path, req.start, req.start_time_s, fit);
-    if (initial.numControlPoints() <= optim::BsplineOptimizer::kFixedControlPoints) {
-      c.note = "path too short to optimize";
-      break;
-    }
-    // Minimizes J = λs·J_s + λc·J_c + λd·J_d + λw·J_w (eq. 5), J_w against the peers (eq. 6-7).
-    optim::OptimizeResult r = optimizer.optimize(initial, field_, req.peers, req.local_goal);
-    c.verdict = CandidateVerdict::kOptimizerFailed;  // until the CHECK says otherwise
-    c.cost = r.cost.total;
-    c.trajectory = r.spline;
-    c.evaluations += r.evaluations;
-    c.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
-    // A usable result the CHECK's (stricter, finer) limits test rejects is re-timed slower like
-    // an infeasible one: one limits criterion decides both.
-    const bool within_check = !options_.limits_retry || !r.usable() || limitsCheck(r.spline).ok;
-    if (r.usable() && within_check) break;
-    if (r.status != optim::OptimizeStatus::kInfeasible && within_check) break;
-    speed *= options_.speed_reduction;
-  }
-  return c;
+  // Minimizes J = λs·J_s + λc·J_c + λd·J_d + λw·J_w (eq. 5), J_w against the peers (eq. 6-7).
+  optim::OptimizeResult r = optimizer.optimize(initial, field_, req.peers, req.local_goal);
+  a.usable = r.usable();
+  a.infeasible = r.status == optim::OptimizeStatus::kInfeasible;
+  a.cost = r.cost.total;
+  a.evaluations = r.evaluations;
+  a.note = fmt::format("{} ({} evals): {}", optim::toString(r.status), r.evaluations, r.reason);
+  a.trajectory = std::move(r.spline);
+  return a;
 }
 
 optim::LimitsReport Planner::limitsCheck(const traj::UniformBspline& trajectory) const {
@@ -339,8 +313,7 @@ optim::LimitsReport Planner::limitsCheck(const traj::UniformBspline& trajectory)
       0.5 * options_.check_step_s);
 }
 
-Planner::CheckVerdict Planner::check(const traj::UniformBspline& trajectory,
-                                     const PlanRequest& req) const {
+CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRequest& req) const {
   const auto limits = limitsCheck(trajectory);
   if (!limits.ok) {
     return {CandidateVerdict::kLimits,

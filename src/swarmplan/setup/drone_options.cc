@@ -22,20 +22,13 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
     p.obstacle_floor_margin_m = 0.0;
   }
   p.astar.max_expansions = 60000;  // bounds a failing replan's latency
-  p.guide.enabled = s.planner.guide;
-  p.yield_rest_points = s.planner.yield_rest_points;
-  p.peer_detours = s.planner.peer_detours;
-  p.waiting_plans = s.planner.waiting_plans;
-  p.limits_retry = s.planner.limits_retry;
+  p.pipeline = s.planner.pipeline;
+  p.retime_factor = s.planner.retime_factor;
   p.optimizer.polish_swarm_margin_m = s.planner.polish_swarm_margin_m;
   p.optimizer.smoothness_preconditioner_mu = s.planner.smoothness_preconditioner_mu.value_or(
       s.perception.enabled ? 0.0 : optim::OptimizerOptions{}.smoothness_preconditioner_mu);
-  p.pin_final_goal = s.planner.pin_final_goal;
   p.optimizer.max_evaluations = s.planner.optimizer_evaluations;
   p.optimizer.relative_tolerance = s.planner.optimizer_relative_tolerance;
-  p.lazy_front_end = s.planner.lazy_front_end;
-  p.keep_committed_way = s.planner.keep_committed_way;
-  p.precondition_on_retry = s.planner.precondition_on_retry;
   p.optimizer.cost = s.planner.cost;  // λ's, J_c safe distance, J_w margin (eq. 5-7)
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
@@ -77,6 +70,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
   a.give_way = s.planner.give_way;
+  a.give_way.enabled = s.planner.pipeline.has(planner::AimRule::kGiveWay);
   a.peer_brake = s.planner.peer_brake;
   for (const auto& peer : s.agents) {
     if (peer.id != id) a.peer_goals[peer.id] = peer.goal;
