@@ -70,7 +70,7 @@ PlanResult Planner::plan(const PlanRequest& req) {
   if (!finiteRequest(req)) {
     return finish(PlanStatus::kInvalidRequest, "non-finite start state, goal or time");
   }
-  const std::optional<LocalGoal> goal = clampLocalGoal(req, yieldRestPoints(req, aimPoint(req)));
+  const std::optional<LocalGoal> goal = clampLocalGoal(req, aimAt(req));
   if (!goal) {
     return finish(PlanStatus::kGoalUnreachable,
                   "no free local goal between the start and the goal");
@@ -150,51 +150,6 @@ Vec3 Planner::aimPoint(const PlanRequest& req) {
   return aim.value_or(req.local_goal);
 }
 
-Vec3 Planner::yieldRestPoints(const PlanRequest& req, const Vec3& aim) const {
-  if (!options_.pipeline.has(AimRule::kYieldRestPoints) || req.peers.empty()) return aim;
-  if (req.goal && (aim - *req.goal).norm() <= 1e-6) return aim;  // G1: never away from the goal
-  const auto& cost = options_.optimizer.cost;
-  // Clear of every peer's rest point by C in J_w's metric (eq. 7: E = diag(1, 1, 1/c)); the rest
-  // points are evaluated once, not for every probed point.
-  const double sqrt_c = std::sqrt(cost.ellipsoid_c);
-  std::vector<std::pair<Vec3, double>> rests;  // (rest point, C^2)
-  rests.reserve(req.peers.size());
-  for (const auto& peer : req.peers) {
-    const double c = cost.swarmClearance(peer.radius_m);
-    rests.emplace_back(peer.traj.position(peer.traj.endTime()), c * c);
-  }
-  const auto clear = [&](const Vec3& p) {
-    for (const auto& [rest, c2] : rests) {
-      Vec3 d = rest - p;
-      d.z() /= sqrt_c;
-      if (d.squaredNorm() < c2) return false;
-    }
-    return true;
-  };
-  if (clear(aim)) return aim;
-  // The nearest clear point to the aim: on horizontal rings around it, free in the inflated
-  // grid, no closer to the start than rest_min_ahead_m.
-  const double c_max = cost.swarmClearance(options_.radius_m);
-  constexpr int kDirections = 16;
-  for (double r = options_.rest_step_m; r <= 2.0 * c_max + 1e-9; r += options_.rest_step_m) {
-    std::optional<Vec3> best;
-    double best_goal = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < kDirections; ++k) {
-      const double th = 2.0 * M_PI * k / kDirections;
-      const Vec3 p = aim + r * Vec3(std::cos(th), std::sin(th), 0.0);
-      if ((p - req.start.pos_m).norm() < options_.rest_min_ahead_m) continue;
-      if (!inflated_->bounds().contains(p) || inflated_->occupiedAt(p) || !clear(p)) continue;
-      const double to_goal = req.goal ? (p - *req.goal).norm() : 0.0;  // ties: nearer the goal
-      if (to_goal < best_goal) {
-        best_goal = to_goal;
-        best = p;
-      }
-    }
-    if (best) return *best;
-  }
-  return aim;
-}
-
 std::optional<Planner::LocalGoal> Planner::clampLocalGoal(const PlanRequest& req,
                                                           const Vec3& aim) const {
   // A local goal inside an (inflated) obstacle slides back towards the start until it is free.
@@ -230,7 +185,14 @@ Planner::FrontEnd Planner::runFrontEnd(const PlanRequest& req, const LocalGoal& 
     front.paths.push_back({start, goal.goal});
     return front;
   }
-  frontend::TopoResult topo = topo_.search(start, goal.goal, *inflated_, *field_, req.seed);
+  frontend::TopoResult topo;
+  if (options_.pipeline.has(CandidateSource::kTopo)) {
+    topo = topo_.search(start, goal.goal, *inflated_, *field_, req.seed);
+  } else {  // the ablation without topology: A* alone
+    topo.status = inflated_->occupiedAt(start) ? frontend::TopoStatus::kStartInCollision
+                                               : frontend::TopoStatus::kNoPath;
+    topo.reason = "topo is not in planner.candidates";
+  }
   front.topo_paths = static_cast<int>(topo.paths.size());
   if (topo.ok()) {
     front.paths = std::move(topo.paths);
@@ -269,28 +231,19 @@ Planner::AStarFallback Planner::astarFallback(const Vec3& start, const LocalGoal
 }
 
 void Planner::addCommittedWay(const PlanRequest& req, FrontEnd* front) const {
-  if (!options_.pipeline.has(CandidateSource::kCommittedWay) || req.committed_way.size() < 2)
-    return;
-  const double res = inflated_->resolution();
-  Path way = req.committed_way;
-  way.front() = req.start.pos_m;
-  if (pathLength(way) < 2.0 * res) return;  // a stop, not a way
-  // Held to the front end's standard: free in the inflated grid, as a Topo-PRM path is (a way
-  // planned on an older map may now hug an obstacle seen since, where the optimizer's and the
-  // CHECK's clearance on a voxel map is optimistic).
-  for (std::size_t i = 1; i < way.size(); ++i) {
-    if (!map::lineOfSight(*inflated_, way[i - 1], way[i])) return;
-  }
-  // The way must end at the local goal the other candidates end at: a straight segment from its
-  // end, in sight in the inflated grid, or none.
-  if ((way.back() - front->local_goal).norm() > 1e-9) {
-    if (!map::lineOfSight(*inflated_, way.back(), front->local_goal)) return;
-    way.push_back(front->local_goal);
-  }
-  const double length = pathLength(way);
+  if (!options_.pipeline.has(CandidateSource::kCommittedWay)) return;
+  std::optional<Path> way = committedWay(context(), req, front->local_goal);
+  if (!way) return;
+  const double length = pathLength(*way);
   const auto at = std::find_if(front->paths.begin(), front->paths.end(),
                                [&](const Path& p) { return pathLength(p) > length; });
-  front->paths.insert(at, std::move(way));
+  front->paths.insert(at, std::move(*way));
+}
+
+Vec3 Planner::aimAt(const PlanRequest& req) {
+  const Vec3 aim = aimPoint(req);
+  if (!options_.pipeline.has(AimRule::kYieldRestPoints)) return aim;
+  return yieldRestPoints(context(), req, aim);
 }
 
 std::vector<bool> Planner::meetPeers(const std::vector<Path>& paths, const PlanRequest& req) const {

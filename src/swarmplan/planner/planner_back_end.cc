@@ -85,11 +85,12 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   if (feasible > 0 || first == out.end() || !(detours || waiting)) return out;
   // An index, not the iterator: the candidates below are appended to `out`.
   const auto first_i = static_cast<std::size_t>(first - out.begin());
-  const std::optional<PeerConflict> conflict = earliestPeerConflict(first->trajectory, req);
+  const std::optional<PeerConflict> conflict =
+      earliestPeerConflict(context(), first->trajectory, req);
   if (!conflict) return out;
   // L6: pass the conflicting peer on either side, with what is left of the budget.
   if (detours) {
-    for (Path& detour : peerDetours(out[first_i].trajectory, *conflict, req)) {
+    for (Path& detour : peerDetours(context(), out[first_i].trajectory, *conflict, req)) {
       const int budget = remainingBudget(evaluations);
       if (budget <= 0) {
         out.push_back(
@@ -108,7 +109,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   // L7: still nothing feasible: come to rest along the first candidate's way, short of its
   // earliest peer conflict.
   if (feasible == 0 && waiting) {
-    if (std::optional<Path> wait = waitingPath(out[first_i].trajectory, *conflict, req)) {
+    if (std::optional<Path> wait =
+            waitingPath(context(), out[first_i].trajectory, *conflict, req)) {
       PlanRequest stop = req;
       stop.local_goal = wait->back();
       const int budget = std::max(remainingBudget(evaluations), options_.waiting_evaluations);
@@ -118,126 +120,6 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       c.note = "waiting plan (L7): " + c.note;
       out.push_back(std::move(c));
     }
-  }
-  return out;
-}
-
-std::optional<Path> Planner::waitingPath(const traj::UniformBspline& failed,
-                                         const PeerConflict& conflict,
-                                         const PlanRequest& req) const {
-  const auto& cost = options_.optimizer.cost;
-  const double t0 = req.start_time_s;
-  const double sample_s = 0.05;
-  const Vec3& start = req.start.pos_m;
-  // The stops to try, latest first: free in the inflated grid, back from the conflict until one
-  // lies closer than waiting_min_ahead_m to the start.
-  std::vector<std::pair<double, Vec3>> stops;  // (t_s, s = failed(t_s))
-  for (double t_s = conflict.t_s; t_s > t0; t_s -= 2.0 * sample_s) {
-    const Vec3 s = failed.position(t_s);
-    if ((s - start).norm() < options_.waiting_min_ahead_m) break;
-    if (inflated_->bounds().contains(s) && !inflated_->occupiedAt(s)) stops.emplace_back(t_s, s);
-  }
-  // A stop no nearer the goal than where the committed trajectory already rests gains nothing.
-  const auto gains = [&](const Vec3& s) {
-    if (!req.committed_rest) return true;
-    const Vec3& target = req.goal ? *req.goal : req.local_goal;
-    return (s - target).norm() <=
-           (*req.committed_rest - target).norm() - options_.waiting_min_gain_m;
-  };
-  // Without a stop that gains, the peers need not be sampled.
-  if (std::none_of(stops.begin(), stops.end(), [&](const auto& st) { return gains(st.second); }))
-    return std::nullopt;
-  // Every peer sampled from the start until its trajectory ends, with its threshold C_k in J_w's
-  // metric (eq. 7: E = diag(1, 1, 1/c)), relaxed to its distance at the start (minus ε) when it
-  // is already closer, as J_w relaxes it (never below the hard separation).
-  struct Sampled {
-    std::vector<std::pair<double, Vec3>> at;  // (time, position)
-    double c2;                                // C_k^2
-  };
-  const Vec3 e(1.0, 1.0, 1.0 / cost.ellipsoid_c);
-  const auto dist2 = [&e](const Vec3& a, const Vec3& b) {
-    return (a - b).cwiseProduct(a - b).dot(e);
-  };
-  std::vector<Sampled> peers;
-  peers.reserve(req.peers.size());
-  for (const auto& peer : req.peers) {
-    Sampled sp;
-    const double c = cost.swarmClearance(peer.radius_m);
-    const double hard = options_.radius_m + peer.radius_m + options_.safety_margin_m;
-    const double d0 = std::sqrt(dist2(req.start.pos_m, peer.traj.position(t0)));
-    const double ck = d0 < c ? std::max(hard, d0 - cost.swarm_relax_epsilon_m) : c;
-    sp.c2 = ck * ck;
-    for (double t = t0; t < peer.traj.endTime() + sample_s; t += sample_s) {
-      const double tc = std::min(t, peer.traj.endTime());
-      sp.at.emplace_back(tc, peer.traj.position(tc));
-    }
-    if (sp.at.empty()) sp.at.emplace_back(t0, peer.traj.position(peer.traj.endTime()));
-    peers.push_back(std::move(sp));
-  }
-  // A stop point s = failed(t_s) is clear when every peer keeps C_k from s from t_s on (the drone
-  // reaches s no earlier than t_s and rests there).
-  const auto clear = [&](const Vec3& s, double t_s) {
-    for (const Sampled& sp : peers) {
-      for (const auto& [t, p] : sp.at) {
-        if (t + sample_s < t_s) continue;
-        if (dist2(s, p) < sp.c2) return false;
-      }
-    }
-    return true;
-  };
-  for (const auto& [t_s, s] : stops) {
-    if (!clear(s, t_s)) continue;
-    // The furthest clear stop decides: when it gains nothing, the earlier ones gain still less.
-    if (!gains(s)) return std::nullopt;
-    // The way there: the failed trajectory's own points (it is clear of obstacles as far as
-    // the CHECK let it come), every 0.25 s.
-    Path path{start};
-    for (double t = t0 + 0.25; t < t_s; t += 0.25) path.push_back(failed.position(t));
-    path.push_back(s);
-    return path;
-  }
-  return std::nullopt;
-}
-
-std::optional<Planner::PeerConflict> Planner::earliestPeerConflict(
-    const traj::UniformBspline& failed, const PlanRequest& req) const {
-  const auto& cost = options_.optimizer.cost;
-  std::optional<PeerConflict> out;
-  for (const auto& peer : req.peers) {
-    const auto t =
-        traj::firstConflictTime(failed, peer.traj, req.start_time_s,
-                                cost.swarmClearance(peer.radius_m), options_.check_step_s);
-    if (t && (!out || *t < out->t_s)) out = PeerConflict{*t, &peer};
-  }
-  return out;
-}
-
-std::vector<Path> Planner::peerDetours(const traj::UniformBspline& failed,
-                                       const PeerConflict& conflict, const PlanRequest& req) const {
-  const auto& cost = options_.optimizer.cost;
-  const double t_hit = conflict.t_s;
-  const traj::PeerTrajectory* hit = conflict.peer;
-  const Vec3& start = req.start.pos_m;
-  const Vec3 q = failed.position(t_hit);
-  const Vec3 p = hit->traj.position(t_hit);
-  Vec3 along = req.local_goal - start;
-  along.z() = 0.0;
-  if (along.norm() < 1e-6) return {};
-  along.normalize();
-  // Sideways, horizontal: the side the drone is on first (the right-hand side when head on).
-  Vec3 side = q - p;
-  side.z() = 0.0;
-  side -= side.dot(along) * along;
-  if (side.norm() < 1e-3) side = Vec3(along.y(), -along.x(), 0.0);
-  side.normalize();
-  const double d = cost.swarmClearance(hit->radius_m) + options_.detour_extra_m;
-  std::vector<Path> out;
-  for (const double sign : {1.0, -1.0}) {
-    const Vec3 w = p + sign * d * side;
-    if (!inflated_->bounds().contains(w) || inflated_->occupiedAt(w)) continue;
-    if (!map::lineOfSight(*inflated_, start, w) || !map::lineOfSight(*inflated_, w, req.local_goal))
-      continue;
-    out.push_back(Path{start, w, req.local_goal});
   }
   return out;
 }
@@ -265,9 +147,7 @@ CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
                          .evaluation_budget = evaluation_budget};
   // Aim rule pin_goal: a plan to the final goal from near it ends at rest exactly there.
   optim::OptimizerOptions oo = options_.optimizer;
-  oo.end_fixed = options_.pipeline.has(AimRule::kPinGoal) && req.goal &&
-                 (req.local_goal - *req.goal).norm() < 1e-6 &&
-                 (req.start.pos_m - *req.goal).norm() <= options_.pin_goal_within_m;
+  oo.end_fixed = pinsGoal(options_, req);
   SolveCallbacks callbacks{
       .solve = [&](double mu, double speed) { return solveOnce(path, req, oo, mu, speed); },
       .within_limits = [&](const traj::UniformBspline& t) { return limitsCheck(t).ok; },

@@ -1,0 +1,68 @@
+// The options of one drone's planner (planner.h), with the liveness pipeline it runs.
+#pragma once
+
+#include <algorithm>
+
+#include "swarmplan/frontend/astar.h"
+#include "swarmplan/frontend/topo_prm.h"
+#include "swarmplan/optim/bspline_optimizer.h"
+#include "swarmplan/planner/guide_path.h"
+#include "swarmplan/planner/pipeline.h"
+
+namespace swarmplan::planner {
+
+struct PlannerOptions {
+  frontend::TopoPrmOptions topo;
+  frontend::AStarOptions astar;
+  optim::OptimizerOptions optimizer;
+  double radius_m = 0.2;           ///< own body radius
+  double knot_span_s = 0.15;       ///< dt of every trajectory (the agent's knot grid)
+  double nominal_speed_mps = 1.7;  ///< timing of the initial spline of a candidate path
+  double nominal_accel_mps2 = 1.2;
+  double safety_margin_m = 0.1;  ///< CHECK: peers farther than r_i + r_k + margin
+  /// CHECK: obstacle clearance (in the check field) >= radius + margin. Covers the tracking error
+  /// of the controller (a few cm) and the chord between check samples. A voxel ESDF check field
+  /// may overestimate the clearance by up to resolution * sqrt(3) (measured: 0.24 m at 0.2 m,
+  /// map_obstacle_field_test); the exact map::ObstacleField does not.
+  double obstacle_margin_m = 0.05;
+  /// The part of the margin never given up: from a start closer than radius + obstacle_margin_m
+  /// the CHECK asks only for the start's clearance (optim::relaxedClearance), down to
+  /// radius + obstacle_floor_margin_m.
+  double obstacle_floor_margin_m = 0.05;
+  /// radius + obstacle_margin_m: the CHECK clearance from a start that has it.
+  [[nodiscard]] double requiredClearanceM() const { return radius_m + obstacle_margin_m; }
+  /// The lowest the relaxed CHECK clearance goes: radius + min(floor margin, margin).
+  [[nodiscard]] double floorClearanceM() const {
+    return radius_m + std::min(obstacle_floor_margin_m, obstacle_margin_m);
+  }
+  double goal_backoff_m = 1.0;  ///< step of the local-goal fallback when no path exists
+  /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize
+  /// every candidate, as the paper's parallel back end does). The rest are recorded as skipped.
+  int stop_after_feasible = 1;
+  /// Optimizer evaluations (summed over candidates and retries) after which a replan starts no
+  /// further optimization: bounds the latency of a failing replan (0: no bound).
+  int max_evaluations_per_plan = 900;
+  double pure_step_s = 0.05;   ///< Algorithm 1 sampling step
+  double check_step_s = 0.02;  ///< CHECK sampling step
+  /// The liveness pipeline: aim rules, candidate sources and the solve schedule (pipeline.h).
+  Pipeline pipeline = pipelineOf(Profile::kDefault);
+  double retime_factor = 0.75;  ///< nominal speed factor of each retime step of the schedule
+  GuideOptions guide;           ///< the route to PlanRequest::goal (aim rule guide)
+  /// Aim rule yield_rest_points (aim_rules.h): an aim point that is not the final goal moves to
+  /// the nearest point at least J_w's C (in J_w's ellipsoidal metric) from every peer's rest
+  /// point (the end of each stored trajectory), searched on rings rest_step_m apart.
+  double rest_step_m = 0.2;
+  double rest_min_ahead_m = 1.0;  ///< no aim closer to the start than this (then keep the aim)
+  /// Source peer_detours: two paths pass the first optimized candidate's earliest peer conflict
+  /// (within J_w's C) on either side, C + detour_extra_m off the peer's position then.
+  double detour_extra_m = 0.3;
+  /// Source waiting: at least this many evaluations are left for the waiting plan.
+  int waiting_evaluations = 150;
+  double waiting_min_ahead_m = 0.3;  ///< no waiting plan stopping closer to the start than this
+  double waiting_min_gain_m = 0.3;   ///< ... or not this much nearer the goal than committed_rest
+  /// Aim rule pin_goal: a plan to the final goal from within this distance of it ends at rest
+  /// exactly there (optim::OptimizerOptions::end_fixed).
+  double pin_goal_within_m = 2.0;
+};
+
+}  // namespace swarmplan::planner
