@@ -333,7 +333,7 @@ void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const Flight
       launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid));
   run::drawFlight(s, paths, a.out + "/flight.png",
                   fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
-                              s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
+                              s.name, swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
                               j["collision_free"].get<bool>() ? "yes" : "NO"));
   writeJson(a.out, "summary.json", j);
   if (!a.quiet) printLaunchResult(a.out, j, r.wall_time_s);
@@ -350,7 +350,7 @@ int runLaunch(const LaunchArgs& a) {
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
   if (!a.quiet) {
     fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
                a.domain, l.timeout_s);
     std::fflush(stdout);
   }

@@ -83,7 +83,7 @@ int runSim(const SimArgs& a) {
   ro.threads = a.threads;
   if (!a.quiet) {
     fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
-               s.name, s.agents.size(), swarm::toString(s.planner.mode), s.network.delay_ms,
+               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
                s.simulation.seed, config::toString(s.simulation.compute_model),
                s.perception.enabled ? "on" : "off");
   }
@@ -106,7 +106,7 @@ Command addSimCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
   cmd->add_option("--mode", a->mode,
                   "Delay handling: none (EGO-Swarm-like), all (RMADER-like), cdd (the paper); "
-                  "default: the scenario's planner.mode")
+                  "default: the scenario's delay_check.check.mode")
       ->check(CLI::IsMember(enumNames<swarm::DelayMode>()));
   cmd->add_option("--delay-ms", a->delay_ms, "Fixed one-way network delay (ms)")
       ->check(FiniteRange(0.0, 10000.0));

@@ -341,7 +341,11 @@ TEST(Agent, BrakeFollowsTheCurveItWasOn) {
 
 TEST(Agent, OnlyPeersThatCanComeNearArePlannedAgainst) {
   StraightPlanner planner(0.15);
-  Agent agent(options(DelayMode::kNone), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  // Without re-publication the store keeps every peer (no range rule, peer_store.h): the
+  // planner's own reach decides whom it plans against.
+  AgentOptions o = options(DelayMode::kNone);
+  o.republish_period_s = 0.0;
+  Agent agent(o, Vec3(0, 0, 1), 0.0, &planner, kFixed);
   // Hovering 3 m and 40 m away; a third 40 m away flies to 2 m from the drone's start.
   const traj::UniformBspline incoming(
       std::vector<Vec3>{Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(40, 0, 1), Vec3(30, 0, 1),

@@ -15,8 +15,8 @@ inline void useEarlyBackEnd(config::Scenario& s) {
   s.planner.pipeline.candidates = {CandidateSource::kStraight, CandidateSource::kTopo};
   s.planner.pipeline.solve = {SolveStep::kPlain, SolveStep::kSlowerIfInfeasible,
                               SolveStep::kSlowerIfInfeasible};
-  s.planner.polish_swarm_margin_m = 0.0;
-  s.planner.smoothness_preconditioner_mu = 0.0;
+  s.planner.optimizer.polish_swarm_margin_m = 0.0;
+  s.planner.optimizer.smoothness_preconditioner_mu = 0.0;
 }
 
 }  // namespace swarmplan::testing

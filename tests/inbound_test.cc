@@ -351,14 +351,14 @@ vehicle: {radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}
 agents:
   circle: {count: 10, radius_m: 10.0, z_m: 1.0, center: [0, 0]}
 network: {delay_ms: 80, jitter_ms: 60, jitter: uniform}
-planner: {mode: cdd, delta_dc_ms: 100}
+delay_check: {mode: cdd, delta_dc_ms: 100}
 simulation: {time_limit_s: 60, compute_model: fixed, seed: 3}
 )";
 
 TEST(InboundConfig, KeysAndRoster) {
   const config::Scenario on = config::parseScenario(kJitteryCircle, "a.yaml");
-  EXPECT_TRUE(on.planner.adaptive.enabled);              // default on
-  EXPECT_DOUBLE_EQ(on.planner.republish_period_s, 0.5);  // default 0.5 s (README)
+  EXPECT_TRUE(on.delay_check.adaptive.enabled);              // default on
+  EXPECT_DOUBLE_EQ(on.agent.republish_period_s, 0.5);  // default 0.5 s (README)
   const swarm::AgentOptions a = setup::agentOptions(on, 3);
   EXPECT_EQ(a.peers.check.roster.size(), 10u);
   EXPECT_DOUBLE_EQ(a.peers.check.v_max_mps, 2.0);
@@ -366,19 +366,20 @@ TEST(InboundConfig, KeysAndRoster) {
   const std::string text =
       std::string(kJitteryCircle) +
       "\n"
-      "planner: {mode: cdd, delta_dc_ms: 100, adaptive_delta_dc: off, "
-      "delta_dc_max_ms: 300, delta_dc_margin_ms: 30, republish_period_s: 0.25}\n";
-  // (a second `planner` key would be a duplicate: build the text without the first one)
+      "delay_check: {mode: cdd, delta_dc_ms: 100, adaptive: off, "
+      "adaptive_max_ms: 300, adaptive_margin_ms: 30}\n"
+      "agent: {republish_period_s: 0.25}\n";
+  // (a second `delay_check` key would be a duplicate: build the text without the first one)
   std::string yaml = text;
-  yaml.erase(yaml.find("planner: {mode: cdd, delta_dc_ms: 100}\n"),
-             std::string("planner: {mode: cdd, delta_dc_ms: 100}\n").size());
+  yaml.erase(yaml.find("delay_check: {mode: cdd, delta_dc_ms: 100}\n"),
+             std::string("delay_check: {mode: cdd, delta_dc_ms: 100}\n").size());
   const config::Scenario off = config::parseScenario(yaml, "b.yaml");
-  EXPECT_FALSE(off.planner.adaptive.enabled);
-  EXPECT_DOUBLE_EQ(off.planner.adaptive.max_window_s, 0.3);
-  EXPECT_DOUBLE_EQ(off.planner.adaptive.margin_s, 0.03);
-  EXPECT_DOUBLE_EQ(off.planner.republish_period_s, 0.25);
+  EXPECT_FALSE(off.delay_check.adaptive.enabled);
+  EXPECT_DOUBLE_EQ(off.delay_check.adaptive.max_window_s, 0.3);
+  EXPECT_DOUBLE_EQ(off.delay_check.adaptive.margin_s, 0.03);
+  EXPECT_DOUBLE_EQ(off.agent.republish_period_s, 0.25);
   std::string bad = yaml;
-  bad.replace(bad.find("adaptive_delta_dc: off"), 22, "adaptive_delta_dc: maybe");
+  bad.replace(bad.find("adaptive: off"), 13, "adaptive: maybe");
   EXPECT_THROW(config::parseScenario(bad, "c.yaml"), config::ConfigError);
 }
 
@@ -418,14 +419,14 @@ TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   std::optional<run::RunOutcome> fixed;
   for (std::uint64_t seed = 1; seed <= 12 && !fixed; ++seed) {
     s.simulation.seed = seed;
-    s.planner.adaptive.enabled = false;
+    s.delay_check.adaptive.enabled = false;
     run::RunOutcome r = run::runSimulation(s, o);
     if (!r.result.metrics.collisionFree()) fixed = std::move(r);
   }
   ASSERT_TRUE(fixed.has_value()) << "no seed in 1..12 collides with the fixed check";
   SCOPED_TRACE(::testing::Message() << "seed " << s.simulation.seed);
   EXPECT_GT(fixed->summary["inbound"]["late_beyond_dc"].get<int>(), 0);
-  s.planner.adaptive.enabled = true;
+  s.delay_check.adaptive.enabled = true;
   const run::RunOutcome adaptive = run::runSimulation(s, o);
   EXPECT_TRUE(adaptive.result.metrics.collisionFree());
   // Late only while it learns (the first messages, e.g. every drone's hover at t = 0).

@@ -141,7 +141,7 @@ void expectSameFlight(const Flown& a, const Flown& b, int threads) {
 config::Scenario scale10(double delay_ms, swarm::DelayMode mode) {
   config::Scenario s = config::loadScenario(testing::sourcePath("configs/scenarios/scale_10.yaml"));
   s.network.delay_ms = delay_ms;
-  s.planner.mode = mode;
+  s.delay_check.check.mode = mode;
   s.simulation.seed = 7;
   s.simulation.compute_model = config::ComputeModel::kFixed;
   s.simulation.time_limit_s = testing::smallScale() ? 2.0 : 6.0;

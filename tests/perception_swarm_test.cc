@@ -18,7 +18,7 @@ namespace {
 run::RunOutcome flyPerceiving(config::Scenario s, std::uint64_t map_seed, double delay_ms,
                               const std::string& out = "") {
   s.perception.enabled = true;
-  s.planner.mode = swarm::DelayMode::kCdd;
+  s.delay_check.check.mode = swarm::DelayMode::kCdd;
   s.network.delay_ms = delay_ms;
   s.simulation.seed = map_seed;
   s.simulation.compute_model = config::ComputeModel::kFixed;
@@ -150,7 +150,7 @@ simulation: {time_limit_s: 10}
       // The occluded-layer prior (added later) changes these flights too.
       s.perception.fusion.occluded_layer = false;
       for (const bool peer_brake : {true, false}) {
-        s.planner.peer_brake = peer_brake;
+        s.agent.peer_brake = peer_brake;
         const auto r = flyPerceiving(s, 1, delay);
         const double d = r.result.metrics.min_inter_agent_distance_m;
         SCOPED_TRACE(::testing::Message() << "delay " << delay << " ms, follower at x = " << b
@@ -181,7 +181,7 @@ TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   s.map.generator->seed = 37;
   s.world = config::buildWorld(s);
   s.perception.enabled = true;
-  s.planner.mode = swarm::DelayMode::kCdd;
+  s.delay_check.check.mode = swarm::DelayMode::kCdd;
   s.network.delay_ms = 100.0;
   s.simulation.seed = 36;
   s.simulation.compute_model = config::ComputeModel::kFixed;

@@ -118,6 +118,7 @@ PlannerOptions sceneOptions() {
   PlannerOptions o;
   o.optimizer.cost.v_max_mps = 2.0;
   o.optimizer.cost.a_max_mps2 = 3.0;
+  o.nominal_accel_fraction = 0.4;  // the initial timing's 1.2 m/s^2
   return o;
 }
 
@@ -262,7 +263,7 @@ TEST(LimitsRetry, AResultTheCheckRejectsIsRetimedSlower) {
   // that the optimizer keeps it there: within its own 5 % (usable), above the CHECK's 3 %.
   const TestWorld w({Vec3(-2, -4, 0), Vec3(14, 4, 2)}, 0.2, {});
   PlannerOptions o = sceneOptions();
-  o.nominal_speed_mps = 1.04 * o.optimizer.cost.v_max_mps;
+  o.nominal_speed_fraction = 1.04;
   o.optimizer.cost.lambda_feasibility = 1e-4;
   o.optimizer.polish_max_evaluations = 0;
   o.optimizer.smoothness_preconditioner_mu = 0.0;  // it finds its way back within the 3 % here

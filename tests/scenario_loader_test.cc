@@ -34,7 +34,7 @@ TEST(ScenarioLoader, DefaultsFillMissingSections) {
   EXPECT_EQ(s.agents.size(), 2u);
   EXPECT_DOUBLE_EQ(s.vehicle.v_max_mps, 2.0);
   EXPECT_DOUBLE_EQ(s.map.resolution_m, 0.2);
-  EXPECT_EQ(s.planner.mode, DelayMode::kCdd);
+  EXPECT_EQ(s.delay_check.check.mode, DelayMode::kCdd);
   EXPECT_EQ(s.simulation.compute_model, ComputeModel::kFixed);
   EXPECT_TRUE(s.world.obstacles.empty());
 }
@@ -71,7 +71,8 @@ TEST(ScenarioLoader, WrongTypeIsNamed) {
 
 TEST(ScenarioLoader, OutOfRangeNamesAllowedRange) {
   expectError(kMinimal + "vehicle: {v_max_mps: -1}\n", {"vehicle.v_max_mps", "-1", "allowed"});
-  expectError(kMinimal + "planner: {mode: fast}\n", {"planner.mode", "all, cdd, none"});
+  expectError(kMinimal + "delay_check: {mode: fast}\n", {"delay_check.mode", "all, cdd, none"});
+  expectError(kMinimal + "planner: {mode: cdd}\n", {"planner.mode", "moved to delay_check.mode"});
   expectError(kMinimal + "network: {loss_probability: 1.5}\n",
               {"network.loss_probability", "[0, 0.99]"});
 }

@@ -21,7 +21,7 @@ config::Scenario load(const std::string& rel) {
 
 run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms, std::uint64_t seed,
                     const std::string& out = "") {
-  s.planner.mode = mode;
+  s.delay_check.check.mode = mode;
   s.network.delay_ms = delay_ms;
   s.simulation.seed = seed;
   s.simulation.compute_model = config::ComputeModel::kFixed;

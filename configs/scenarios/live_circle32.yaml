@@ -13,7 +13,7 @@ agents:
   circle: {count: 32, radius_m: 10.0, z_m: 1.0, center: [0, 0]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 120

@@ -23,7 +23,7 @@ agents:
   - {start: [12, 0.6, 2], goal: [-12, 0.6, 2]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 120

@@ -24,7 +24,7 @@ agents:
   - {start: [4, 1, 1.8], goal: [-4, -1, 1.8]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 60

@@ -21,7 +21,7 @@ agents:
   - {start: [4, 2, 1.2], goal: [-4, -2, 1.2]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 90

@@ -26,7 +26,7 @@ network:
   jitter: uniform
   loss_probability: 0.3
   seed: 3
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 90

@@ -28,7 +28,7 @@ agents:
   - {start: [2, -6, 1], goal: [-2, 6, 1]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 120

@@ -33,10 +33,12 @@ network:
   jitter: uniform
   loss_probability: 0.0
 planner:
+  max_topo_paths: 5
+agent:
+  horizon_m: 7.0
+delay_check:
   mode: cdd
   failure_rule: conflict
-  max_topo_paths: 5
-  horizon_m: 7.0
 simulation:
   time_limit_s: 60
   goal_tolerance_m: 0.3

@@ -35,7 +35,7 @@ agents:
 network:
   delay_ms: 50
   range_m: 75
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 60

@@ -14,7 +14,7 @@ agents:
   circle: {count: 20, radius_m: 8.0, z_m: 1.0, center: [0, 0]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
   failure_rule: conflict
   danger_set: endpoints

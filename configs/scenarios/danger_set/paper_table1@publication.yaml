@@ -34,9 +34,11 @@ network:
   jitter: uniform
   loss_probability: 0.0
 planner:
-  mode: cdd
   max_topo_paths: 5
+agent:
   horizon_m: 7.0
+delay_check:
+  mode: cdd
   failure_rule: publication
   danger_set: endpoints
 simulation:

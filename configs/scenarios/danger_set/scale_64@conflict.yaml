@@ -90,7 +90,7 @@ agents:
 network:
   delay_ms: 50
   range_m: 75
-planner:
+delay_check:
   mode: cdd
   failure_rule: conflict
   danger_set: endpoints

@@ -7,5 +7,6 @@ vehicle: {radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}
 agents:
   circle: {count: 10, radius_m: 10.0, z_m: 1.0, center: [0, 0]}
 network: {delay_ms: 80, jitter_ms: 80, jitter: uniform, loss_probability: 0.0}
-planner: {mode: cdd, delta_dc_ms: 100, adaptive_delta_dc: on, republish_period_s: 0.5}
+agent: {republish_period_s: 0.5}
+delay_check: {mode: cdd, delta_dc_ms: 100, adaptive: on}
 simulation: {time_limit_s: 60, compute_model: fixed}

@@ -12,7 +12,7 @@ agents:
   circle: {count: 10, radius_m: 10.0, z_m: 1.0, center: [0, 0]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 60

@@ -18,7 +18,7 @@ agents:
   - {start: [-4.0, 2.0, 1.0], goal: [4.0, -2.0, 1.0]}
 network:
   delay_ms: 20
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 30

@@ -34,7 +34,7 @@ agents:
   - {start: [-12, 13.5, 1.0], goal: [12, 1.5, 1.0]}
 network:
   delay_ms: 50
-planner:
+delay_check:
   mode: cdd
 simulation:
   time_limit_s: 60

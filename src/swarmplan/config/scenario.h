@@ -9,6 +9,7 @@
 
 #include "swarmplan/comm/link_model.h"
 #include "swarmplan/common/enum_names.h"
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/frontend/topo_prm.h"
 #include "swarmplan/map/forest_generator.h"
@@ -69,57 +70,15 @@ struct NetworkSpec {
 using swarm::DelayCheckRule;
 using swarm::DelayMode;
 
-/// planner: one default per parameter. The module option structs are embedded (the loader reads
-/// into them) or a scalar takes its default from the module that uses it; setup/ turns the spec
-/// into PlannerOptions and AgentOptions.
-struct PlannerSpec {
-  DelayMode mode = swarm::DelayCheckOptions{}.mode;
-  DelayCheckRule failure_rule = swarm::DelayCheckOptions{}.rule;
-  /// danger_set: endpoints (Alg. 2) | swept (swarm/delay_check.h), which peers cdd watches
-  swarm::DangerSet danger_set = swarm::DelayCheckOptions{}.danger_set;
-  std::optional<double> delta_dc_ms;  ///< δ_DC; default: max network delay + 50 ms
-  std::optional<double> t_max_ms;     ///< t_max for x_max = v_max t_max; default: horizon / v_max
-  /// Latency-aware δ_DC: adaptive_delta_dc (on), delta_dc_quantile (0.99), delta_dc_margin_ms
-  /// (50), delta_dc_max_ms (1000); never below the configured δ_DC.
-  swarm::AdaptiveDelayOptions adaptive{.enabled = true};
-  /// republish_period_s: the committed trajectory again after this long without one (0: never).
-  /// Default 0.5 s: a lost committed message is recovered within 0.5 s plus the latency.
-  double republish_period_s = 0.5;
-  int max_topo_paths = frontend::TopoPrmOptions{}.max_paths;  ///< K candidates per replan
-  /// Optimize shortest first until this many are feasible (0: all).
-  int stop_after_feasible = planner::PlannerOptions{}.stop_after_feasible;
-  double horizon_m = swarm::AgentOptions{}.horizon_m;  ///< local goal distance towards the goal
-  double replan_period_s = swarm::AgentOptions{}.replan_period_s;      ///< between two replans
-  double safety_margin_m = planner::PlannerOptions{}.safety_margin_m;  ///< beyond the radii sum
-  /// give_way_lane_m, give_way_aside_m, give_way_hold_s (swarm/give_way.h); on when planner.aim
-  /// holds give_way.
-  swarm::GiveWayOptions give_way;
-  /// profile (default | paper): the pipeline and defaults the keys below start from.
-  planner::Profile profile = planner::Profile::kDefault;
-  /// aim, candidates, solve: the liveness pipeline as ordered lists (planner/pipeline.h).
-  planner::Pipeline pipeline = planner::pipelineOf(planner::Profile::kDefault);
-  double retime_factor = planner::PlannerOptions{}.retime_factor;  ///< each `slower` step
-  /// polish_swarm_margin_m: J_w's margin in the limits polish (0: the solve's swarm_margin_m)
-  double polish_swarm_margin_m = optim::OptimizerOptions{}.polish_swarm_margin_m;
-  /// smoothness_preconditioner_mu: the back end's L-BFGS on J_s's metric (A + mu I; 0: off, the
-  /// paper's plain control points; optim/smoothness_preconditioner.h). Unset: 0.005, but 0 with
-  /// perception (setup::plannerOptions: a converged solve sits where J_c balances the other
-  /// terms, nearer obstacles than the voxel map's error allows for; measured in the README).
-  std::optional<double> smoothness_preconditioner_mu;
-  /// optimizer_evaluations: NLopt evaluations per solve (optim::OptimizerOptions::max_evaluations)
-  int optimizer_evaluations = optim::OptimizerOptions{}.max_evaluations;
-  /// optimizer_relative_tolerance: NLopt ftol_rel of a solve (OptimizerOptions::relative_tolerance)
-  double optimizer_relative_tolerance = optim::OptimizerOptions{}.relative_tolerance;
-  /// peer_brake (on|off): brake for a peer's executed trajectory that collides too soon for a
-  /// replan (with a delay check only; swarm/agent.h)
-  bool peer_brake = swarm::AgentOptions{}.peer_brake;
-  std::uint64_t seed = 11;  ///< front-end sampling seed
-  /// Back end, eq. (5): λ_s, λ_c, λ_d, λ_w, λ_t, J_c's safe distance, J_w's margin and
-  /// swarm_relax (on|off, the relaxed J_w thresholds) are read
-  /// here; the vehicle fields (v_max, a_max, radius) are set from `vehicle` by setup/.
-  optim::CostOptions cost;
-  double nominal_speed_fraction = 0.85;  ///< initial timing speed as a fraction of v_max
+/// delay_check: Algorithm 2-3's options, the latency-aware window and the window's defaults.
+struct DelayCheckSpec {
+  swarm::DelayCheckOptions check;        ///< mode, failure_rule, danger_set
+  swarm::AdaptiveDelayOptions adaptive;  ///< adaptive, adaptive_quantile, adaptive_*_ms
+  std::optional<double> delta_dc_ms;     ///< δ_DC; default: max network delay + 50 ms
+  std::optional<double> t_max_ms;        ///< t_max for x_max = v_max t_max; default: horizon / v_max
 };
+/// The delay_check section's rows.
+const ParamTable<DelayCheckSpec>& delayCheckSpecParams();
 
 enum class ComputeModel { kFixed, kMeasured };
 
@@ -167,7 +126,21 @@ struct Scenario {
   VehicleSpec vehicle;
   std::vector<AgentSpec> agents;
   NetworkSpec network;
-  PlannerSpec planner;
+  /// planner.profile: the pipeline and defaults the planner, optimizer and agent sections start
+  /// from (planner/pipeline.h).
+  planner::Profile profile = planner::Profile::kDefault;
+  /// planner.seed: the front-end sampling seed, combined per drone with its id and
+  /// simulation.seed (setup::agentOptions).
+  std::uint64_t planner_seed = 11;
+  /// Sections planner (plannerParams) and optimizer (optimizerParams: planner.optimizer); the
+  /// vehicle's radius and limits are set from `vehicle` by setup/.
+  planner::PlannerOptions planner;
+  /// optimizer.smoothness_preconditioner_mu was given; otherwise it is 0 when perception is on
+  /// (setup::plannerOptions): a converged solve sits where J_c balances the other terms, nearer
+  /// obstacles than the voxel map's error allows for.
+  bool preconditioner_given = false;
+  swarm::AgentOptions agent;  ///< section agent (agentParams); the mission's fields by setup/
+  DelayCheckSpec delay_check;
   SimulationSpec simulation;
   PerceptionSpec perception;
   /// The world built from `map` (generator + explicit obstacles), filled by loadScenario.

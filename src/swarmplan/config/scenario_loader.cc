@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/param_reader.h"
 #include "swarmplan/config/yaml_reader.h"
 #include "swarmplan/map/forest_generator.h"
 
@@ -192,13 +193,54 @@ constexpr std::array<std::pair<const char*, const char*>, 10> kRemovedPlannerKey
     {"keep_committed_way", "remove 'committed_way' from planner.candidates to turn it off"},
     {"peer_detours", "remove 'peer_detours' from planner.candidates to turn it off"},
     {"waiting_plans", "remove 'waiting' from planner.candidates to turn it off"},
-    {"limits_retry", "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
+    {"limits_retry",
+     "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
     {"precondition_on_retry",
      "off is planner.solve: [smooth, slower, slower] (every solve in J_s's metric)"},
 }};
 
-PlannerSpec readPlanner(YamlReader r) {
-  PlannerSpec p;
+/// Keys that moved from the planner section to the section of the module they configure.
+constexpr std::array<std::pair<const char*, const char*>, 27> kMovedPlannerKeys{{
+    {"mode", "delay_check.mode"},
+    {"failure_rule", "delay_check.failure_rule"},
+    {"danger_set", "delay_check.danger_set"},
+    {"delta_dc_ms", "delay_check.delta_dc_ms"},
+    {"t_max_ms", "delay_check.t_max_ms"},
+    {"adaptive_delta_dc", "delay_check.adaptive"},
+    {"delta_dc_quantile", "delay_check.adaptive_quantile"},
+    {"delta_dc_margin_ms", "delay_check.adaptive_margin_ms"},
+    {"delta_dc_max_ms", "delay_check.adaptive_max_ms"},
+    {"republish_period_s", "agent.republish_period_s"},
+    {"horizon_m", "agent.horizon_m"},
+    {"replan_period_s", "agent.replan_period_s"},
+    {"give_way_lane_m", "agent.give_way_lane_m"},
+    {"give_way_aside_m", "agent.give_way_aside_m"},
+    {"give_way_hold_s", "agent.give_way_hold_s"},
+    {"peer_brake", "agent.peer_brake"},
+    {"polish_swarm_margin_m", "optimizer.polish_swarm_margin_m"},
+    {"smoothness_preconditioner_mu", "optimizer.smoothness_preconditioner_mu"},
+    {"optimizer_evaluations", "optimizer.max_evaluations"},
+    {"optimizer_relative_tolerance", "optimizer.relative_tolerance"},
+    {"lambda_smooth", "optimizer.lambda_smooth"},
+    {"lambda_obstacle", "optimizer.lambda_obstacle"},
+    {"lambda_feasibility", "optimizer.lambda_feasibility"},
+    {"lambda_swarm", "optimizer.lambda_swarm"},
+    {"lambda_terminal", "optimizer.lambda_terminal"},
+    {"obstacle_safe_distance_m", "optimizer.obstacle_safe_distance_m"},
+    {"swarm_relax", "optimizer.swarm_relax"},
+}};
+
+/// The defaults a profile gives before the planner, optimizer and agent sections are read.
+void applyProfile(Scenario& s) {
+  s.planner.pipeline = planner::pipelineOf(s.profile);
+  if (s.profile == planner::Profile::kPaper) {
+    s.planner.stop_after_feasible = 0;          // every candidate optimized, the lowest cost wins
+    s.planner.optimizer.cost.swarm_relax = false;  // J_w's constant C
+    s.agent.peer_brake = false;                 // the paper has no brake for peers
+  }
+}
+
+void readPlanner(YamlReader r, Scenario& s) {
   for (const auto& [key, instead] : kRemovedPlannerKeys) {
     if (r.has(key)) {
       r.fail(key, fmt::format("this switch was replaced by the liveness pipeline: {} "
@@ -206,63 +248,28 @@ PlannerSpec readPlanner(YamlReader r) {
                               instead));
     }
   }
-  // The profile first: it sets the pipeline and the defaults the other keys start from.
-  p.profile = r.getEnum("profile", p.profile);
-  p.pipeline = planner::pipelineOf(p.profile);
-  if (p.profile == planner::Profile::kPaper) {
-    p.stop_after_feasible = 0;   // every candidate optimized, the lowest cost wins
-    p.cost.swarm_relax = false;  // J_w's constant C
-    p.peer_brake = false;        // no brake for peers (the paper has none)
+  for (const auto& [key, moved] : kMovedPlannerKeys) {
+    if (r.has(key)) {
+      r.fail(key, fmt::format("moved to {} (sections follow the modules: agent, delay_check, "
+                              "planner, optimizer; docs/parameters.md)",
+                              moved));
+    }
   }
-  p.pipeline.aim = r.getEnumList("aim", p.pipeline.aim);
-  p.pipeline.candidates = r.getEnumList("candidates", p.pipeline.candidates);
-  p.pipeline.solve = r.getEnumList("solve", p.pipeline.solve);
-  if (const std::string e = planner::pipelineError(p.pipeline); !e.empty()) {
+  s.profile = r.getEnum("profile", s.profile);
+  applyProfile(s);
+  s.planner_seed = r.getSeed("seed", s.planner_seed);
+  readTable(r, planner::plannerParams(), s.planner);
+  if (const std::string e = planner::pipelineError(s.planner.pipeline); !e.empty()) {
     r.fail(e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
   }
-  p.retime_factor = r.getDouble("retime_factor", p.retime_factor, 0.1, 0.99);
-  p.mode = r.getEnum("mode", p.mode);
-  p.failure_rule = r.getEnum("failure_rule", p.failure_rule);
-  p.danger_set = r.getEnum("danger_set", p.danger_set);
-  p.delta_dc_ms = r.getOptionalDouble("delta_dc_ms", 0.0, 10000.0);
-  p.t_max_ms = r.getOptionalDouble("t_max_ms", 0.0, 10000.0);
-  swarm::AdaptiveDelayOptions& a = p.adaptive;
-  a.enabled = readSwitch(r, "adaptive_delta_dc", a.enabled);
-  a.quantile = r.getDouble("delta_dc_quantile", a.quantile, 0.5, 1.0);
-  a.margin_s = r.getDouble("delta_dc_margin_ms", a.margin_s * 1e3, 0.0, 10000.0) * 1e-3;
-  a.max_window_s = r.getDouble("delta_dc_max_ms", a.max_window_s * 1e3, 0.0, 10000.0) * 1e-3;
-  p.republish_period_s = r.getDouble("republish_period_s", p.republish_period_s, 0.0, 60.0);
-  p.max_topo_paths = r.getInt("max_topo_paths", p.max_topo_paths, 1, 20);
-  p.stop_after_feasible = r.getInt("stop_after_feasible", p.stop_after_feasible, 0, 20);
-  p.horizon_m = r.getDouble("horizon_m", p.horizon_m, 1.0, 100.0);
-  p.replan_period_s = r.getDouble("replan_period_s", p.replan_period_s, 0.01, 10.0);
-  p.safety_margin_m = r.getDouble("safety_margin_m", p.safety_margin_m, 0.0, 5.0);
-  swarm::GiveWayOptions& g = p.give_way;
-  g.lane_m = r.getDouble("give_way_lane_m", g.lane_m, 0.0, 20.0);
-  g.aside_m = r.getDouble("give_way_aside_m", g.aside_m, 0.1, 20.0);
-  g.hold_s = r.getDouble("give_way_hold_s", g.hold_s, 0.1, 60.0);
-  p.polish_swarm_margin_m =
-      r.getDouble("polish_swarm_margin_m", p.polish_swarm_margin_m, 0.0, 10.0);
-  p.smoothness_preconditioner_mu = r.getOptionalDouble("smoothness_preconditioner_mu", 0.0, 1000.0);
-  p.optimizer_evaluations = r.getInt("optimizer_evaluations", p.optimizer_evaluations, 10, 100000);
-  p.optimizer_relative_tolerance =
-      r.getDouble("optimizer_relative_tolerance", p.optimizer_relative_tolerance, 1e-12, 0.1);
-  p.peer_brake = readSwitch(r, "peer_brake", p.peer_brake);
-  p.cost.swarm_relax = readSwitch(r, "swarm_relax", p.cost.swarm_relax);
-  p.seed = r.getSeed("seed", p.seed);
-  optim::CostOptions& c = p.cost;
-  c.lambda_smooth = r.getDouble("lambda_smooth", c.lambda_smooth, 0.0, 1e6);
-  c.lambda_obstacle = r.getDouble("lambda_obstacle", c.lambda_obstacle, 0.0, 1e6);
-  c.lambda_feasibility = r.getDouble("lambda_feasibility", c.lambda_feasibility, 0.0, 1e6);
-  c.lambda_swarm = r.getDouble("lambda_swarm", c.lambda_swarm, 0.0, 1e6);
-  c.lambda_terminal = r.getDouble("lambda_terminal", c.lambda_terminal, 0.0, 1e6);
-  c.lambda_bounds = r.getDouble("lambda_bounds", c.lambda_bounds, 0.0, 1e6);
-  c.safe_distance_m = r.getDouble("obstacle_safe_distance_m", c.safe_distance_m, 0.0, 10.0);
-  c.swarm_margin_m = r.getDouble("swarm_margin_m", c.swarm_margin_m, 0.0, 10.0);
-  p.nominal_speed_fraction =
-      r.getDouble("nominal_speed_fraction", p.nominal_speed_fraction, 0.1, 1.0);
   r.finish();
-  return p;
+}
+
+/// Reads a section whose every key is a row of `table`.
+template <typename T>
+void readSection(YamlReader r, const ParamTable<T>& table, T& out) {
+  readTable(r, table, out);
+  r.finish();
 }
 
 SimulationSpec readSimulation(YamlReader r) {
@@ -384,6 +391,22 @@ void checkMapMemory(const Scenario& s, const YAML::Node& root) {
 
 }  // namespace
 
+const ParamTable<DelayCheckSpec>& delayCheckSpecParams() {
+  static const ParamTable<DelayCheckSpec> t = [] {
+    using D = DelayCheckSpec;
+    ParamTable<D> p;
+    p.include(swarm::delayCheckParams(), &D::check);
+    p.optionalNumber("delta_dc_ms", &D::delta_dc_ms, 0, 10000, "ms",
+                     "δ_DC, the window after publishing `new`; unset: the largest network delay "
+                     "(+ jitter) + 50 ms");
+    p.optionalNumber("t_max_ms", &D::t_max_ms, 0, 10000, "ms",
+                     "t_max of Alg. 2 (x_max = v_max t_max); unset: agent.horizon_m / v_max");
+    p.include(swarm::adaptiveDelayParams(), &D::adaptive);
+    return p;
+  }();
+  return t;
+}
+
 double mapMemoryBytes(const MapSpec& map, bool perception, std::size_t agents) {
   const double per_voxel =
       kMapBytesPerVoxel + (perception ? kFusedBytesPerVoxel * static_cast<double>(agents) : 0.0);
@@ -488,9 +511,17 @@ Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& 
   s.vehicle = readVehicle(r.child("vehicle"));
   s.agents = readAgents(r.node("agents"), source);
   s.network = readNetwork(r.child("network"));
-  s.planner = readPlanner(r.child("planner"));
+  readPlanner(r.child("planner"), s);
+  readSection(r.child("optimizer"), optim::optimizerParams(), s.planner.optimizer);
+  readSection(r.child("agent"), swarm::agentParams(), s.agent);
+  readSection(r.child("delay_check"), delayCheckSpecParams(), s.delay_check);
   s.simulation = readSimulation(r.child("simulation"));
   s.perception = readPerception(r);
+  if (root.IsMap()) {
+    const YAML::Node opt = root["optimizer"];
+    s.preconditioner_given = opt.IsDefined() && opt.IsMap() &&
+                             opt["smoothness_preconditioner_mu"].IsDefined();
+  }
   if (s.perception.camera.rate_hz > s.simulation.control_rate_hz) {
     throw ConfigError(fmt::format(
         "{}: perception.camera.rate_hz: {} Hz is above simulation.control_rate_hz = {} Hz "

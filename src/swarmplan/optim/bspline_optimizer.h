@@ -59,6 +59,9 @@ struct OptimizerOptions {
   double polish_swarm_margin_m = 0.4;
 };
 
+/// The optimizer section of a scenario: these rows and costParams().
+const ParamTable<OptimizerOptions>& optimizerParams();
+
 enum class OptimizeStatus {
   kSuccess,        ///< converged and within the limits
   kMaxIterations,  ///< evaluation budget exhausted; spline within the limits, usable

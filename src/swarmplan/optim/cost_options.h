@@ -3,6 +3,7 @@
 // J_t (terminal, toward the local goal) and J_b (soft map bounds) are additions to the paper.
 #pragma once
 
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/types.h"
 
 namespace swarmplan::optim {
@@ -61,6 +62,10 @@ struct CostOptions {
                                    : own_radius_m + peer_radius_m + swarm_margin_m;
   }
 };
+
+/// The keys of CostOptions in the scenario's optimizer section (the vehicle's limits and radius
+/// come from the vehicle section).
+const ParamTable<CostOptions>& costParams();
 
 /// Weighted contributions λ·J of each term and their sum.
 struct CostBreakdown {

@@ -44,8 +44,8 @@ Planner::Planner(PlannerOptions options, const map::OccupancyGrid* inflated,
       astar_(options_.astar) {
   SP_CHECK(inflated_ != nullptr && field_ != nullptr, "planner needs an inflated grid and a field");
   SP_CHECK(options_.knot_span_s > 0.0, "knot_span_s = {} must be > 0", options_.knot_span_s);
-  SP_CHECK(options_.nominal_speed_mps > 0.0, "nominal_speed_mps = {} must be > 0",
-           options_.nominal_speed_mps);
+  SP_CHECK(options_.nominalSpeedMps() > 0.0, "nominal speed {} m/s must be > 0",
+           options_.nominalSpeedMps());
   auto& cost = options_.optimizer.cost;
   cost.own_radius_m = options_.radius_m;
   cost.swarm_hard_margin_m = options_.safety_margin_m;
@@ -258,7 +258,7 @@ bool Planner::meetsPeer(const Path& path, const PlanRequest& req) const {
 
 bool Planner::collidesWithPeers(const Path& path, const PlanRequest& req) const {
   const double length = pathLength(path);
-  const double v = options_.nominal_speed_mps;
+  const double v = options_.nominalSpeedMps();
   const double duration = length / v;
   ArcLengthCursor cursor(path);
   for (double s = 0.0; s <= duration + 1e-9; s += options_.pure_step_s) {

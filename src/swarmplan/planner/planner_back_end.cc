@@ -141,7 +141,7 @@ CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
   const double t_begin = now();
   SolveSchedule schedule{.steps = options_.pipeline.solve,
                          .retime_factor = options_.retime_factor,
-                         .nominal_speed_mps = options_.nominal_speed_mps,
+                         .nominal_speed_mps = options_.nominalSpeedMps(),
                          .mu = options_.optimizer.smoothness_preconditioner_mu,
                          .meets_peer = meets_peer,
                          .evaluation_budget = evaluation_budget};
@@ -164,7 +164,7 @@ SolveAttempt Planner::solveOnce(const Path& path, const PlanRequest& req,
   SolveAttempt a;
   traj::PathFitOptions fit;
   fit.nominal_speed_mps = speed_mps;
-  fit.nominal_acceleration_mps2 = options_.nominal_accel_mps2;
+  fit.nominal_acceleration_mps2 = options_.nominalAccelMps2();
   fit.knot_span_s = options_.knot_span_s;
   const traj::UniformBspline initial = traj::pathToBspline(path, req.start, req.start_time_s, fit);
   if (initial.numControlPoints() <= optim::BsplineOptimizer::kFixedControlPoints) {

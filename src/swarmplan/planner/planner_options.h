@@ -13,12 +13,20 @@ namespace swarmplan::planner {
 
 struct PlannerOptions {
   frontend::TopoPrmOptions topo;
-  frontend::AStarOptions astar;
+  frontend::AStarOptions astar{.max_expansions = 60000};  ///< bounds a failing replan's latency
   optim::OptimizerOptions optimizer;
   double radius_m = 0.2;           ///< own body radius
   double knot_span_s = 0.15;       ///< dt of every trajectory (the agent's knot grid)
-  double nominal_speed_mps = 1.7;  ///< timing of the initial spline of a candidate path
-  double nominal_accel_mps2 = 1.2;
+  /// Timing of the initial spline of a candidate path: this fraction of optimizer.cost's v_max
+  /// and a_max.
+  double nominal_speed_fraction = 0.85;
+  double nominal_accel_fraction = 0.6;
+  [[nodiscard]] double nominalSpeedMps() const {
+    return nominal_speed_fraction * optimizer.cost.v_max_mps;
+  }
+  [[nodiscard]] double nominalAccelMps2() const {
+    return nominal_accel_fraction * optimizer.cost.a_max_mps2;
+  }
   double safety_margin_m = 0.1;  ///< CHECK: peers farther than r_i + r_k + margin
   /// CHECK: obstacle clearance (in the check field) >= radius + margin. Covers the tracking error
   /// of the controller (a few cm) and the chord between check samples. A voxel ESDF check field
@@ -64,5 +72,8 @@ struct PlannerOptions {
   /// exactly there (optim::OptimizerOptions::end_fixed).
   double pin_goal_within_m = 2.0;
 };
+
+/// The planner section of a scenario (the optimizer's rows are its own section).
+const ParamTable<PlannerOptions>& plannerParams();
 
 }  // namespace swarmplan::planner

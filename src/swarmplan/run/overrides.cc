@@ -31,10 +31,10 @@ bool parseOnOff(const std::string& text, const std::string& what) {
 }
 
 void applyOverrides(config::Scenario& s, const RunOverrides& o) {
-  if (o.mode) s.planner.mode = *o.mode;
+  if (o.mode) s.delay_check.check.mode = *o.mode;
   if (o.delay_ms) s.network.delay_ms = *o.delay_ms;
   if (o.jitter_ms) s.network.jitter_ms = *o.jitter_ms;
-  if (o.delta_dc_ms) s.planner.delta_dc_ms = *o.delta_dc_ms;
+  if (o.delta_dc_ms) s.delay_check.delta_dc_ms = *o.delta_dc_ms;
   if (o.seed) s.simulation.seed = *o.seed;
   if (o.compute) s.simulation.compute_model = *o.compute;
   if (o.time_limit_s) s.simulation.time_limit_s = *o.time_limit_s;

@@ -14,10 +14,10 @@ namespace swarmplan::run {
 
 /// Every field is optional; an absent field keeps the scenario's value.
 struct RunOverrides {
-  std::optional<swarm::DelayMode> mode;         ///< planner.mode
+  std::optional<swarm::DelayMode> mode;         ///< delay_check.check.mode
   std::optional<double> delay_ms;               ///< network.delay_ms, one-way, ms
   std::optional<double> jitter_ms;              ///< network.jitter_ms, ms
-  std::optional<double> delta_dc_ms;            ///< planner.delta_dc_ms (δ_DC), ms
+  std::optional<double> delta_dc_ms;            ///< delay_check.delta_dc_ms (δ_DC), ms
   std::optional<std::uint64_t> seed;            ///< simulation.seed (network, planner)
   std::optional<std::uint64_t> map_seed;        ///< map.generator.seed (forests only)
   std::optional<config::ComputeModel> compute;  ///< simulation.compute_model

@@ -47,13 +47,13 @@ void addRunHeader(nlohmann::json& summary, const config::Scenario& s,
                   const std::string& compute_model, const std::vector<double>& compute_ms) {
   summary["scenario"] = s.name;
   summary["scenario_file"] = s.source_file;
-  summary["mode"] = swarm::toString(s.planner.mode);
-  summary["failure_rule"] = swarm::toString(s.planner.failure_rule);
-  summary["danger_set"] = swarm::toString(s.planner.danger_set);
+  summary["mode"] = swarm::toString(s.delay_check.check.mode);
+  summary["failure_rule"] = swarm::toString(s.delay_check.check.rule);
+  summary["danger_set"] = swarm::toString(s.delay_check.check.danger_set);
   summary["seed"] = s.simulation.seed;
   summary["map_seed"] = s.map.generator ? s.map.generator->seed : 0;
   summary["network_seed"] = s.network.seed;
-  summary["planner_seed"] = s.planner.seed;
+  summary["planner_seed"] = s.planner_seed;
   summary["delay_ms"] = s.network.delay_ms;
   summary["jitter_ms"] = s.network.jitter_ms;
   summary["loss_probability"] = s.network.loss_probability;

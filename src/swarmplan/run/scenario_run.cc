@@ -306,7 +306,7 @@ void writePictures(const config::Scenario& s, const RunOptions& options, const R
   drawFlight(s, f.paths, options.out_dir + "/flight.png",
              fmt::format("{} | mode {} | delay {} ms | seed {} | perception {} | "
                          "collision-free {}",
-                         s.name, swarm::toString(s.planner.mode), s.network.delay_ms,
+                         s.name, swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
                          s.simulation.seed, s.perception.enabled ? "on" : "off",
                          f.result.metrics.collisionFree() ? "yes" : "NO"));
   // What drone 0 saw: its own map at the end of the run.

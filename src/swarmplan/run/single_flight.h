@@ -30,7 +30,7 @@ struct SingleFlight {
 };
 
 /// Flies agent `agent_index` of the scenario alone; planning time is not charged (perfect
-/// tracking of the committed trajectory, replans every planner.replan_period_s). The clock, if
+/// tracking of the committed trajectory, replans every agent.replan_period_s). The clock, if
 /// given, fills the timing breakdown of every plan.
 SingleFlight flySingle(const config::Scenario& s, int agent_index, double step_s = 0.01,
                        const std::function<double()>& clock = {});

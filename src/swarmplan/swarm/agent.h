@@ -87,12 +87,16 @@ struct AgentOptions {
   AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
   /// Re-publish the committed trajectory when nothing was published as committed for this long
   /// (not during a delay check), so a lost committed message is recovered; 0: never.
-  double republish_period_s = 0.0;
+  double republish_period_s = 0.5;
   /// CPU time of the calling thread, seconds (sim::threadCpuSeconds); empty: not measured.
   /// Statistics only (AgentStats::plan_cpu_ms, delay_check_cpu_ms): nothing decides on it, so a
   /// fixed-compute run flies the same with and without it.
   std::function<double()> cpu_clock;
 };
+
+/// The agent section of a scenario (the mission's fields, the vehicle's and the delay check's
+/// come from their own sections).
+const ParamTable<AgentOptions>& agentParams();
 
 /// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
 /// "emergency_stop" or "give_way".

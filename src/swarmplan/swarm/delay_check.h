@@ -5,6 +5,7 @@
 // and a test. See docs/design.md, "Delay Check".
 #pragma once
 
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/swarm/delay_mode.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -20,6 +21,10 @@ struct DelayCheckOptions {
   /// end points.
   DangerSet danger_set = DangerSet::kSwept;
 };
+
+/// mode, failure_rule, danger_set of the scenario's delay_check section (δ_DC and t_max are the
+/// scenario's delta_dc_ms and t_max_ms, whose defaults follow the network).
+const ParamTable<DelayCheckOptions>& delayCheckParams();
 
 class DelayCheck {
  public:

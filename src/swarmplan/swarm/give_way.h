@@ -16,18 +16,22 @@
 #include <optional>
 #include <span>
 
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/types.h"
 
 namespace swarmplan::swarm {
 
 struct GiveWayOptions {
-  bool enabled = true;     ///< planner.give_way: off never steps aside
+  bool enabled = true;     ///< aim rule give_way (planner.aim): off never steps aside
   double near_m = 3.0;     ///< only peers this close are looked at
   double lane_m = 1.0;     ///< blocking: this close to a waiting peer's way or goal
   double aside_m = 1.6;    ///< a drone giving way aims this far off the peer's way
   double hold_s = 2.0;     ///< and keeps that aim this long before asking again
   double waiting_m = 0.3;  ///< waiting: the trajectory ends this close to where the peer is
 };
+
+/// The give_way_* keys of the scenario's agent section (on/off is planner.aim's give_way).
+const ParamTable<GiveWayOptions>& giveWayParams();
 
 /// What a drone knows about one peer at the time of a plan.
 struct PeerIntent {

@@ -7,18 +7,22 @@
 #pragma once
 
 #include <cstddef>
+#include "swarmplan/common/params.h"
 #include <vector>
 
 namespace swarmplan::swarm {
 
 struct AdaptiveDelayOptions {
-  bool enabled = false;    ///< off: δ_DC stays the configured value (latency still measured)
+  bool enabled = true;     ///< off: δ_DC stays the configured value (latency still measured)
   double quantile = 0.99;  ///< of the latency window
   double margin_s = 0.05;  ///< δ_DC = quantile + this, when raised
   double trigger_margin_s = 0.02;  ///< raise when the configured δ_DC < quantile + this
   double max_window_s = 1.0;       ///< upper bound of the raised δ_DC
   std::size_t samples = 256;       ///< sliding window of latencies
 };
+
+/// The adaptive_* keys of the scenario's delay_check section.
+const ParamTable<AdaptiveDelayOptions>& adaptiveDelayParams();
 
 class LatencyMonitor {
  public:
