@@ -5,9 +5,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "output_dir.h"
+#include "swarmplan/config/parameters.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/run/scenario_run.h"
@@ -29,6 +31,7 @@ struct SimArgs {
   int threads = 0;
   bool no_states = false;
   bool quiet = false;
+  std::vector<std::string> settings;  // --set section.key=value
 };
 
 /// The run's headline figures on stdout.
@@ -75,6 +78,7 @@ int runSim(const SimArgs& a) {
   o.time_limit_s = a.time_limit_s;
   if (!a.perception.empty()) o.perception = run::parseOnOff(a.perception, "--perception");
   run::applyOverrides(s, o);
+  for (const std::string& setting : a.settings) config::applySetting(s, setting);
   makeOutputDir(a.out);
   run::RunOptions ro;
   ro.out_dir = a.out;
@@ -83,8 +87,8 @@ int runSim(const SimArgs& a) {
   ro.threads = a.threads;
   if (!a.quiet) {
     fmt::print("sim: {} ({} drones), mode {}, delay {} ms, seed {}, compute {}, perception {}\n",
-               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
-               s.simulation.seed, config::toString(s.simulation.compute_model),
+               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode),
+               s.network.delay_ms, s.simulation.seed, config::toString(s.simulation.compute_model),
                s.perception.enabled ? "on" : "off");
   }
   const run::RunOutcome r = run::runSimulation(s, ro);
@@ -135,6 +139,9 @@ Command addSimCommand(CLI::App& app) {
                   "N, but for wall_time_s, real_time_factor, threads and the perception frame "
                   "times)")
       ->check(FiniteRange(1, 1024));
+  cmd->add_option("--set", a->settings,
+                  "Set a scenario parameter for this run: section.key=value (repeatable; the "
+                  "keys are in docs/parameters.md, e.g. planner.candidates=[topo,waiting])");
   cmd->add_flag("--no-states", a->no_states, "Do not write states.csv");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   return [cmd, a]() {

@@ -54,5 +54,6 @@ Command addLaunchCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
 Command addSecurityCommand(CLI::App& app);
+Command addParamsCommand(CLI::App& app);
 
 }  // namespace swarmplan::apps

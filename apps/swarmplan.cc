@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   commands.push_back(swarmplan::apps::addViewCommand(app));
   commands.push_back(swarmplan::apps::addExportCommand(app));
   commands.push_back(swarmplan::apps::addSecurityCommand(app));
+  commands.push_back(swarmplan::apps::addParamsCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -65,8 +65,8 @@ class ParamTable {
     return *this;
   }
   ParamTable& integer(std::string name, int T::*m, int lo, int hi, std::string doc) {
-    return integer(std::move(name), std::function<int&(T&)>([m](T& t) -> int& { return t.*m; }),
-                   lo, hi, std::move(doc));
+    return integer(std::move(name), std::function<int&(T&)>([m](T& t) -> int& { return t.*m; }), lo,
+                   hi, std::move(doc));
   }
   /// An integer reached through `get` (a member of a member).
   ParamTable& integer(std::string name, std::function<int&(T&)> get, int lo, int hi,
@@ -182,7 +182,7 @@ class ParamTable {
 template <typename T>
 std::string paramValueText(const Param<T>& p, const T& t);
 
-/// Shortest text that reads back as the same double (17 significant digits at most).
+/// Shortest text that reads back as the same double.
 std::string numberText(double v);
 
 template <typename T>

@@ -17,13 +17,17 @@ void readParam(YamlReader& r, const Param<T>& p, T& out) {
   switch (p.kind) {
     case ParamKind::kNumber: {
       double& v = p.number(out);
-      if (r.has(p.name)) v = r.getDouble(p.name, v / p.scale, p.lo, p.hi) * p.scale;
-      else (void)r.node(p.name);
+      if (r.has(p.name))
+        v = r.getDouble(p.name, v / p.scale, p.lo, p.hi) * p.scale;
+      else
+        (void)r.node(p.name);
       return;
     }
     case ParamKind::kOptionalNumber:
-      if (r.has(p.name)) p.optional_number(out) = r.getOptionalDouble(p.name, p.lo, p.hi);
-      else (void)r.node(p.name);
+      if (r.has(p.name))
+        p.optional_number(out) = r.getOptionalDouble(p.name, p.lo, p.hi);
+      else
+        (void)r.node(p.name);
       return;
     case ParamKind::kInteger: {
       int& v = p.integer(out);
@@ -43,14 +47,16 @@ void readParam(YamlReader& r, const Param<T>& p, T& out) {
       return;
     }
     case ParamKind::kChoice: {
-      const std::string text = r.getChoice(p.name, p.names(out).at(0),
-                                           {p.choices.begin(), p.choices.end()});
+      const std::string text =
+          r.getChoice(p.name, p.names(out).at(0), {p.choices.begin(), p.choices.end()});
       p.set_names(out, {text});
       return;
     }
     case ParamKind::kChoiceList:
-      if (r.has(p.name)) p.set_names(out, r.getNameList(p.name, p.choices));
-      else (void)r.node(p.name);
+      if (r.has(p.name))
+        p.set_names(out, r.getNameList(p.name, p.choices));
+      else
+        (void)r.node(p.name);
       return;
   }
 }

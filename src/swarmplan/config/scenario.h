@@ -75,7 +75,7 @@ struct DelayCheckSpec {
   swarm::DelayCheckOptions check;        ///< mode, failure_rule, danger_set
   swarm::AdaptiveDelayOptions adaptive;  ///< adaptive, adaptive_quantile, adaptive_*_ms
   std::optional<double> delta_dc_ms;     ///< δ_DC; default: max network delay + 50 ms
-  std::optional<double> t_max_ms;        ///< t_max for x_max = v_max t_max; default: horizon / v_max
+  std::optional<double> t_max_ms;  ///< t_max for x_max = v_max t_max; default: horizon / v_max
 };
 /// The delay_check section's rows.
 const ParamTable<DelayCheckSpec>& delayCheckSpecParams();

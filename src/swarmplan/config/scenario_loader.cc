@@ -193,8 +193,7 @@ constexpr std::array<std::pair<const char*, const char*>, 10> kRemovedPlannerKey
     {"keep_committed_way", "remove 'committed_way' from planner.candidates to turn it off"},
     {"peer_detours", "remove 'peer_detours' from planner.candidates to turn it off"},
     {"waiting_plans", "remove 'waiting' from planner.candidates to turn it off"},
-    {"limits_retry",
-     "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
+    {"limits_retry", "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
     {"precondition_on_retry",
      "off is planner.solve: [smooth, slower, slower] (every solve in J_s's metric)"},
 }};
@@ -234,9 +233,9 @@ constexpr std::array<std::pair<const char*, const char*>, 27> kMovedPlannerKeys{
 void applyProfile(Scenario& s) {
   s.planner.pipeline = planner::pipelineOf(s.profile);
   if (s.profile == planner::Profile::kPaper) {
-    s.planner.stop_after_feasible = 0;          // every candidate optimized, the lowest cost wins
+    s.planner.stop_after_feasible = 0;  // every candidate optimized, the lowest cost wins
     s.planner.optimizer.cost.swarm_relax = false;  // J_w's constant C
-    s.agent.peer_brake = false;                 // the paper has no brake for peers
+    s.agent.peer_brake = false;                    // the paper has no brake for peers
   }
 }
 
@@ -519,8 +518,8 @@ Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& 
   s.perception = readPerception(r);
   if (root.IsMap()) {
     const YAML::Node opt = root["optimizer"];
-    s.preconditioner_given = opt.IsDefined() && opt.IsMap() &&
-                             opt["smoothness_preconditioner_mu"].IsDefined();
+    s.preconditioner_given =
+        opt.IsDefined() && opt.IsMap() && opt["smoothness_preconditioner_mu"].IsDefined();
   }
   if (s.perception.camera.rate_hz > s.simulation.control_rate_hz) {
     throw ConfigError(fmt::format(

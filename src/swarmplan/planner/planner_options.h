@@ -15,8 +15,8 @@ struct PlannerOptions {
   frontend::TopoPrmOptions topo;
   frontend::AStarOptions astar{.max_expansions = 60000};  ///< bounds a failing replan's latency
   optim::OptimizerOptions optimizer;
-  double radius_m = 0.2;           ///< own body radius
-  double knot_span_s = 0.15;       ///< dt of every trajectory (the agent's knot grid)
+  double radius_m = 0.2;      ///< own body radius
+  double knot_span_s = 0.15;  ///< dt of every trajectory (the agent's knot grid)
   /// Timing of the initial spline of a candidate path: this fraction of optimizer.cost's v_max
   /// and a_max.
   double nominal_speed_fraction = 0.85;

@@ -20,9 +20,10 @@ const ParamTable<PlannerOptions>& plannerParams() {
         "solve schedule of each candidate: solve steps (auto, auto_swapped, plain, smooth; a "
         "later one runs when the CHECK rejects) each followed by retime steps (slower, "
         "slower_if_infeasible)");
-    p.number("retime_factor", &P::retime_factor, 0.1, 0.99, "",
-             "speed factor of each retime step");
-    p.integer("max_topo_paths", std::function<int&(P&)>([](P& o) -> int& { return o.topo.max_paths; }), 1, 20, "K: Topo-PRM candidates per replan");
+    p.number("retime_factor", &P::retime_factor, 0.1, 0.99, "", "speed factor of each retime step");
+    p.integer("max_topo_paths",
+              std::function<int&(P&)>([](P& o) -> int& { return o.topo.max_paths; }), 1, 20,
+              "K: Topo-PRM candidates per replan");
     p.integer("stop_after_feasible", &P::stop_after_feasible, 0, 20,
               "optimize shortest first until this many are feasible (0: all, the paper)");
     p.number("safety_margin_m", &P::safety_margin_m, 0, 5, "m",
