@@ -14,7 +14,9 @@ nlohmann::json latencyJson(const std::vector<double>& latency_ms) {
 
 nlohmann::json toJson(const swarm::AgentStats& st) {
   nlohmann::json events = nlohmann::json::array();  // stamped delay-check failures, brakes, ...
-  for (const auto& e : st.events) events.push_back({{"t", e.t_s}, {"kind", e.kind}});
+  for (const auto& e : st.events) {
+    events.push_back({{"t", e.t_s}, {"kind", std::string(enumName(e.kind))}});
+  }
   nlohmann::json verdicts = nlohmann::json::object();  // candidates by typed verdict
   for (std::size_t v = 0; v < st.candidate_verdicts.size(); ++v) {
     verdicts[planner::toString(static_cast<planner::CandidateVerdict>(v))] =

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swarmplan/swarm/agent.h"
+#include "swarmplan/swarm/agent_stats.h"
 
 namespace swarmplan::setup {
 

@@ -187,8 +187,7 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   }
   if (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) {
     if (dc_conflict_) {
-      ++stats_.delay_check_failures;
-      stats_.events.push_back({now, "delay_check_failure"});
+      recordEvent(&stats_, now, AgentEventKind::kDelayCheckFailure);
       next_replan_s_ = std::min(next_replan_s_, now);
     } else {
       commit(now);
@@ -225,16 +224,14 @@ void Agent::adaptWindow() {
   if (phase_ != AgentPhase::kIdle && phase_ != AgentPhase::kDone) return;  // a plan keeps its own
   if (!options_.adaptive.enabled || !delay_check_.active()) return;
   delay_check_.setWindowS(latency_.windowS());
-  stats_.delta_dc_final_ms = delay_check_.windowS() * 1e3;
-  stats_.delta_dc_max_ms = std::max(stats_.delta_dc_max_ms, stats_.delta_dc_final_ms);
+  recordWindow(&stats_, delay_check_.windowS());
 }
 
 void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
   const double latency_s = now - msg.stamp_s;
   latency_.add(latency_s);  // a negative latency (clock offset) is counted and taken as 0
-  stats_.negative_latencies = static_cast<int>(latency_.negative());
-  stats_.latency_ms.push_back(std::max(0.0, latency_s) * 1e3);
-  if (delay_check_.active() && latency_s > delay_check_.windowS()) ++stats_.late_beyond_dc;
+  recordLatency(&stats_, latency_s, latency_.negative(),
+                delay_check_.active() && latency_s > delay_check_.windowS());
 }
 
 void Agent::requestReplan(TimeS now) {
@@ -328,9 +325,8 @@ void Agent::commitBrake(const UniformBspline& brake, TimeS now, double clearance
   phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
   next_replan_s_ = std::min(next_replan_s_, now);
   publish_brake_ = true;
-  ++stats_.emergency_stops;
   if (clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
-  stats_.events.push_back({now, "emergency_stop"});
+  recordEvent(&stats_, now, AgentEventKind::kEmergencyStop);
 }
 
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
@@ -515,24 +511,21 @@ void Agent::finishPlan(planner::PlanResult result) {
   const TimeS now = started.now;
   const double dt = committed_.knotSpan();
   const double compute_s = std::max(0.0, compute_time_(result));
-  ++stats_.replans;
-  stats_.compute_ms.push_back(compute_s * 1e3);
-  stats_.plan_cpu_ms += result.timing.cpu_ms;
+  recordPlanCall(&stats_, compute_s, result);
   next_replan_s_ = now + std::max(compute_s, options_.replan_period_s);
-  const auto verdicts = planner::verdictCounts(result);
-  for (std::size_t v = 0; v < verdicts.size(); ++v) stats_.candidate_verdicts[v] += verdicts[v];
   if (!result.ok()) {
-    countPlanFailure(planner::toString(result.status),
-                     std::string(planner::toString(result.status)) + ": " + result.reason);
+    recordPlanFailure(&stats_, planner::toString(result.status),
+                      std::string(planner::toString(result.status)) + ": " + result.reason);
     // Retry as soon as this computation would have ended.
     next_replan_s_ = now + std::max(compute_s, 0.5 * options_.replan_period_s);
   } else if (std::abs(result.trajectory.knotSpan() - dt) > 1e-9 ||
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
-    countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
+    recordPlanFailure(&stats_, "off knot grid",
+                      "planner returned a trajectory off the agent's knot grid");
   } else if (conflictsBeyondReach(result.trajectory, started.start, started.reach_m, started.far,
                                   options_.separation_m, peers_.rangeRule())) {
-    countPlanFailure("leaves reach into a far peer",
-                     "the trajectory left the planning neighbourhood into a far peer's path");
+    recordPlanFailure(&stats_, "leaves reach into a far peer",
+                      "the trajectory left the planning neighbourhood into a far peer's path");
   } else {
     if (result.waiting) ++stats_.waiting_plans;
     pending_ = result.trajectory;
@@ -541,12 +534,6 @@ void Agent::finishPlan(planner::PlanResult result) {
     phase_ = AgentPhase::kComputing;
   }
   last_plan_ = std::move(result);
-}
-
-void Agent::countPlanFailure(const std::string& reason_class, std::string text) {
-  ++stats_.plan_failures;
-  ++stats_.plan_failures_by_reason[reason_class];
-  stats_.last_failure = std::move(text);
 }
 
 std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
@@ -573,8 +560,7 @@ void Agent::aim(planner::PlanRequest* req, TimeS now) {
     if (const auto gw = askGiveWay(committed_.position(now), now)) {
       aside_ = gw->aim;
       aside_until_s_ = now + options_.give_way.hold_s;
-      ++stats_.give_ways;
-      stats_.events.push_back({now, "give_way"});
+      recordEvent(&stats_, now, AgentEventKind::kGiveWay);
     }
   }
   if (now < aside_until_s_) {

@@ -50,6 +50,8 @@
 #include <vector>
 
 #include "swarmplan/planner/plan_types.h"
+#include "swarmplan/swarm/agent_options.h"
+#include "swarmplan/swarm/agent_stats.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
@@ -58,90 +60,6 @@
 #include "swarmplan/traj/uniform_bspline.h"
 
 namespace swarmplan::swarm {
-
-struct AgentOptions {
-  int id = 0;
-  Vec3 goal = Vec3::Zero();
-  double radius_m = 0.2;
-  double v_max_mps = 2.0;
-  DelayCheckOptions delay_check;  ///< mode, failure rule, δ_DC and t_max (Alg. 2-3)
-  double replan_period_s = 0.25;  ///< time between the starts of two replans
-  double horizon_m = 7.0;         ///< local goal distance along the straight line to the goal
-  double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
-  double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
-  double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;      ///< required centre distance in conflict checks
-  double history_s = 1.0;         ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
-  /// With a delay check: brake when a peer's executed (committed or brake) trajectory comes
-  /// within the radii sum plus brake_margin_m of the committed one sooner than a replan started
-  /// now could take over (its point A) or the stop could come to rest, plus brake_reaction_s.
-  bool peer_brake = true;
-  double brake_margin_m = 0.05;
-  GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
-  std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
-  double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
-  std::uint64_t seed = 1;
-  PeerStoreOptions peers;         ///< what is accepted from the radio (message_check.h)
-  AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
-  /// Re-publish the committed trajectory when nothing was published as committed for this long
-  /// (not during a delay check), so a lost committed message is recovered; 0: never.
-  double republish_period_s = 0.0;
-  /// CPU time of the calling thread, seconds (sim::threadCpuSeconds); empty: not measured.
-  /// Statistics only (AgentStats::plan_cpu_ms, delay_check_cpu_ms): nothing decides on it, so a
-  /// fixed-compute run flies the same with and without it.
-  std::function<double()> cpu_clock;
-};
-
-/// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
-/// "emergency_stop" or "give_way".
-struct AgentEvent {
-  double t_s = 0.0;
-  const char* kind = "";
-};
-
-/// Counters for the run summary.
-struct AgentStats {
-  int replans = 0;        ///< plan calls
-  int plan_failures = 0;  ///< plan calls without a trajectory (status != success)
-  /// Successful plan calls whose trajectory is a waiting plan (L7: rests short of the local goal).
-  int waiting_plans = 0;
-  int late_plans = 0;            ///< plans that finished too late to reach A in time
-  int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
-  int commits = 0;
-  int published = 0;
-  int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
-  int emergency_stops = 0;  ///< brakes committed (for an obstacle or a peer)
-  int peer_brakes = 0;      ///< of which for a peer's executed trajectory (peer_brake)
-  /// Brakes whose best candidate still came closer than separation_m to a held peer trajectory.
-  int brakes_near_peer = 0;
-  int give_ways = 0;  ///< steps aside for a waiting peer (give_way.h)
-  /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
-  std::int64_t planned_peer_trajectories = 0;
-  std::vector<double> compute_ms;  ///< charged compute time of every plan call
-  std::string last_failure;        ///< reason of the last failed plan
-  /// Failed plan calls by class: a PlanStatus name, or the agent's own "off knot grid" and
-  /// "leaves reach into a far peer". Sums to plan_failures.
-  std::map<std::string, int> plan_failures_by_reason;
-  /// Topological candidates of every plan call by verdict (index: planner::CandidateVerdict).
-  std::array<int, planner::kVerdictCount> candidate_verdicts{};
-  /// Delay check failures, emergency stops and give-ways, in time order.
-  std::vector<AgentEvent> events;
-  /// Latency (receive time - stamp, ms, negative ones clamped to 0) of every plausible message.
-  std::vector<double> latency_ms;
-  int late_beyond_dc = 0;      ///< messages whose latency exceeded the δ_DC in use
-  int negative_latencies = 0;  ///< stamps ahead of the receive time (clock offset)
-  int republished = 0;         ///< periodic re-publications of the committed trajectory
-  int unchanged_received = 0;  ///< received re-publications of an unchanged committed trajectory
-  double delta_dc_configured_ms = 0.0;  ///< δ_DC configured (the floor of the adaptive one)
-  double delta_dc_final_ms = 0.0;       ///< δ_DC in use at the end
-  double delta_dc_max_ms = 0.0;         ///< largest δ_DC used
-  /// Measured with AgentOptions::cpu_clock (0 without one), whatever the compute model:
-  double plan_cpu_ms = 0.0;         ///< thread CPU of every plan call, summed
-  double delay_check_cpu_ms = 0.0;  ///< thread CPU of the delay check's tests (Alg. 3), summed
-  int delay_check_tests = 0;        ///< received trajectories tested against a pending one
-};
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
 
@@ -256,8 +174,6 @@ class Agent {
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
   void trimHistory(TimeS now);
-  /// A plan call without a trajectory to watch: counted in total and by class, text kept.
-  void countPlanFailure(const std::string& reason_class, std::string text);
   /// What this drone knows of its peers at `now` for giving way (peers with a known goal).
   [[nodiscard]] std::vector<PeerIntent> peerIntents(TimeS now) const;
   /// The give-way rule at `now` from `from` (aim() starts and counts the step aside).

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "swarmplan/analysis/states_csv.h"
+#include "swarmplan/common/agent_event_kind.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/map/map_json.h"
 #include "swarmplan/map/obstacle_field.h"
@@ -152,10 +154,19 @@ void addStateEvents(const std::vector<analysis::StateSample>& states,
   }
 }
 
+/// The timeline text of an agent event by its name (common/agent_event_kind.h); a kind this
+/// build does not know (a newer run's) is shown by its name.
 std::string eventText(const std::string& kind) {
-  if (kind == "delay_check_failure") return "delay check failed, new trajectory dropped";
-  if (kind == "emergency_stop") return "emergency stop (brake)";
-  if (kind == "give_way") return "gave way to a waiting peer";
+  const std::optional<AgentEventKind> k = parseEnum<AgentEventKind>(kind);
+  if (!k) return kind;
+  switch (*k) {
+    case AgentEventKind::kDelayCheckFailure:
+      return "delay check failed, new trajectory dropped";
+    case AgentEventKind::kEmergencyStop:
+      return "emergency stop (brake)";
+    case AgentEventKind::kGiveWay:
+      return "gave way to a waiting peer";
+  }
   return kind;
 }
 

@@ -16,10 +16,11 @@
 //   trajectories [per drone: [{t, kind: "new"|"committed", seq, t0, dt, points: [x,y,z,...]}]]
 //             t is the publication stamp; points sample the spline from max(stamp, start) to its
 //             end every dt (the last point is the end), time-ordered by t
-//   events    [{t, kind, agents: [i] or [i, j], text}] time-ordered; kinds:
-//             delay_check_failure, emergency_stop, detour (from summary.json's per-drone
-//             "events" when the run recorded them), collision, obstacle_collision (start of each
-//             contact, recomputed from states.csv with the drones' radii), closest_approach
+//   events    [{t, kind, agents: [i] or [i, j], text}] time-ordered; kinds: the agents' own
+//             (common/agent_event_kind.h: delay_check_failure, emergency_stop, give_way, from
+//             summary.json's per-drone "events" when the run recorded them), collision,
+//             obstacle_collision (start of each contact, recomputed from states.csv with the
+//             drones' radii), closest_approach
 #pragma once
 
 #include <nlohmann/json.hpp>
