@@ -8,6 +8,7 @@
 
 #include "agent_test_util.h"
 #include "swarmplan/swarm/agent.h"
+#include "swarmplan/swarm/brake.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
@@ -41,7 +42,8 @@ TEST(Brake, ChoosesTheStopClearOfAPeerCrossingWherePlainBrakeRests) {
   StraightPlanner planner;
   Agent agent = cruising(&planner, options(DelayMode::kCdd));
   const double now = 3.0;
-  const UniformBspline plain = agent.brakeTrajectory(now);
+  const UniformBspline plain =
+      brakeTrajectory(agent.committed(), now, agent.options().brake_decel_mps2);
   const Vec3 plain_rest = plain.position(plain.endTime());
   // A peer crosses the line of travel 0.1 m short of where the plain brake rests, 2 s from now.
   const UniformBspline peer = crossing(plain_rest.x() - 0.1, now);
@@ -77,7 +79,8 @@ TEST(Brake, WithoutPeersThePlainBrakeIsKept) {
   StraightPlanner planner;
   Agent agent = cruising(&planner, options(DelayMode::kCdd));
   const double now = 3.0;
-  const UniformBspline plain = agent.brakeTrajectory(now);
+  const UniformBspline plain =
+      brakeTrajectory(agent.committed(), now, agent.options().brake_decel_mps2);
   ASSERT_TRUE(agent.onTrajectoryUnsafe(now, now + 0.3));
   for (double t = now; t <= plain.endTime() + 0.5; t += 0.01) {
     EXPECT_LT((agent.committed().position(t) - plain.position(t)).norm(), 1e-12) << t;

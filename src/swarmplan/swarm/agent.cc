@@ -5,57 +5,10 @@
 #include <limits>
 
 #include "swarmplan/common/check.h"
-#include "swarmplan/common/polyline.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
 namespace {
-
-/// Length of b's path over [t0, t1], sampled every step_s.
-double pathLength(const traj::UniformBspline& b, double t0, double t1, double step_s = 0.02) {
-  double len = 0.0;
-  Vec3 prev = b.position(t0);
-  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / step_s)));
-  for (int k = 1; k <= n; ++k) {
-    const Vec3 p = b.position(std::min(t1, t0 + k * step_s));
-    len += (p - prev).norm();
-    prev = p;
-  }
-  return len;
-}
-
-/// Whether b may pass within r of c from t_from on (before its start and after its end b rests at
-/// its end points, which the first and last segment cover). Conservative and sample-free: each
-/// segment lies in the convex hull of its control points, so inside their bounding box.
-bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, double r) {
-  double u = 0.0;
-  const int first = b.locate(t_from, &u);
-  const Eigen::Matrix3Xd& q = b.controlPoints();
-  for (int s = first; s < b.numSegments(); ++s) {
-    const auto box = q.middleCols(s, b.degree() + 1);
-    const Vec3 lo = box.rowwise().minCoeff(), hi = box.rowwise().maxCoeff();
-    const Vec3 outside = (lo - c).cwiseMax(c - hi).cwiseMax(0.0);
-    if (outside.squaredNorm() < r * r) return true;
-  }
-  return false;
-}
-
-/// A ball holding the control points that shape b from t_from on (so b from then on): the centre
-/// of their bounding box and the largest distance from it.
-struct HullBall {
-  Vec3 centre;
-  double radius_m = 0.0;
-};
-HullBall hullBall(const traj::UniformBspline& b, double t_from) {
-  double u = 0.0;
-  const int first = b.locate(t_from, &u);
-  const auto q = b.controlPoints().rightCols(b.numControlPoints() - first);
-  HullBall ball{0.5 * (q.rowwise().minCoeff() + q.rowwise().maxCoeff()), 0.0};
-  for (Eigen::Index i = 0; i < q.cols(); ++i) {
-    ball.radius_m = std::max(ball.radius_m, (q.col(i) - ball.centre).norm());
-  }
-  return ball;
-}
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
 /// meet the far peers; one that leaves it is checked against them.
@@ -118,6 +71,8 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       planner_(planner),
       compute_time_(std::move(compute_time)),
       peers_(options_.id, withPeerRange(options_)),
+      brake_{options_.brake_decel_mps2, options_.brake_reaction_s, options_.separation_m,
+             options_.radius_m, options_.brake_margin_m},
       latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
@@ -242,133 +197,35 @@ void Agent::requestReplan(TimeS now) {
   if (phase_ == AgentPhase::kDone) phase_ = AgentPhase::kIdle;
 }
 
-UniformBspline Agent::brakeTrajectory(TimeS now, int later_knots, double decel_mps2) const {
-  const UniformBspline& c = committed_;
-  const double dt = c.knotSpan();
-  const double decel = decel_mps2 > 0.0 ? decel_mps2 : options_.brake_decel_mps2;
-  SP_CHECK(c.degree() == 3, "the brake assumes a cubic spline, not degree {}", c.degree());
-  // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them (and later_knots more), so
-  // the brake starts at knot j = m + 1 + later_knots and replaces q_j+3 on (q_j, q_j+1, q_j+2 fix
-  // position, velocity and acceleration at t_j).
-  const int m = std::max(0, static_cast<int>(std::floor((now - c.startTime()) / dt + 1e-9)));
-  const int j = m + 1 + std::max(0, later_knots);
-  std::vector<Vec3> old = c.controlPointVector();
-  // A trajectory at rest sooner: rest points up to q_j+2, so knot j + 1 is covered.
-  if (static_cast<int>(old.size()) < j + 3) old.resize(static_cast<std::size_t>(j + 3), old.back());
-  std::vector<Vec3> q(old.begin(), old.begin() + j + 3);
-  // The stop follows the old control polygon from q_j+2 on, so the new spline stays in the
-  // convex hulls of points on the old polygon, close to the path the drone's map found clear up
-  // to the unsafe point (a straight stop would leave it for space nobody checked). Past the
-  // polygon's end it rests.
-  const Path polygon(old.begin() + j + 2, old.end());
-  ArcLengthCursor along(polygon);
-  const double speed =
-      (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]).norm() / dt;
-  double arc_m = 0.0;
-  for (int k = 1;; ++k) {
-    // Control-point speed falls by a_brake · dt per knot span (deceleration within a_brake on
-    // the convex hull once the fixed points are passed).
-    const double s = std::max(0.0, speed - decel * dt * k);
-    arc_m += s * dt;
-    q.push_back(along.at(arc_m));
-    if (s <= 0.0) break;
-  }
-  q.push_back(q.back());  // the last three control points equal: at rest
-  q.push_back(q.back());
-  return UniformBspline(q, c.startTime(), dt, 3);
-}
-
-double Agent::peerClearance(const UniformBspline& b, TimeS now) const {
-  // Peers whose trajectories cannot come near b's hull from now on are skipped.
-  const HullBall hull = hullBall(b, now);
-  const double reach_m = hull.radius_m + options_.separation_m + 0.1;
-  double best = std::numeric_limits<double>::infinity();
-  for (const int id : peers_.peerIds()) {
-    for (const PeerEntry* e : peers_.entries(id)) {
-      if (!comesWithin(e->traj, hull.centre, now, reach_m)) continue;
-      const double t_to = std::max({b.endTime(), e->traj.endTime(), now});
-      best = std::min(best, traj::minDistance(b, e->traj, now, t_to));
-    }
-  }
-  return best;
-}
-
-UniformBspline Agent::chooseBrake(TimeS now, TimeS safe_until, double* clearance_m) const {
-  UniformBspline best = brakeTrajectory(now);
-  double best_d = peerClearance(best, now);
-  const double enough_m = options_.separation_m + 0.1;
-  if (best_d < enough_m) {
-    // Any stop whose path to rest is no longer than the committed trajectory's up to safe_until
-    // ends where the drone's map found the way clear (all of them follow the same polygon).
-    const double budget_m = pathLength(committed_, now, std::max(now, safe_until));
-    constexpr int kMaxLaterKnots = 20;
-    for (const double decel : {options_.brake_decel_mps2, 0.5 * options_.brake_decel_mps2}) {
-      for (int k = 0; k <= kMaxLaterKnots && best_d < enough_m; ++k) {
-        if (k == 0 && decel == options_.brake_decel_mps2) continue;  // the plain brake
-        UniformBspline c = brakeTrajectory(now, k, decel);
-        if (pathLength(c, now, c.restTime()) > budget_m) break;  // later starts only go further
-        const double d = peerClearance(c, now);
-        if (d > best_d + 1e-6) {
-          best = std::move(c);
-          best_d = d;
-        }
-      }
-    }
-  }
-  if (clearance_m != nullptr) *clearance_m = best_d;
-  return best;
-}
-
-void Agent::commitBrake(const UniformBspline& brake, TimeS now, double clearance_m) {
-  committed_ = brake;
+void Agent::commitBrake(const BrakeChoice& brake, TimeS now) {
+  committed_ = brake.trajectory;
   trimHistory(now);
   phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
   next_replan_s_ = std::min(next_replan_s_, now);
   publish_brake_ = true;
-  if (clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
+  if (brake.clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
   recordEvent(&stats_, now, AgentEventKind::kEmergencyStop);
 }
 
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   checkNoPlanInFlight("onTrajectoryUnsafe()");
   requestReplan(now);
-  const double rest_s = brakeTrajectory(now).restTime();
-  if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
-  if (committed_.restTime() <= rest_s + 1e-9) return false;         // already stopping as fast
-  double clearance_m = 0.0;
-  const UniformBspline brake = chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
-  commitBrake(brake, now, clearance_m);
+  const auto brake = brakeForUnsafe(committed_, peers_, now, t_unsafe, brake_);
+  if (!brake) return false;  // a replan has time, or the drone already stops as fast
+  commitBrake(*brake, now);
   return true;
 }
 
 void Agent::watchPeers(TimeS now) {
   next_peer_watch_s_ = now + kPeerWatchPeriodS;
-  // The first collision of the committed trajectory with an executed peer trajectory held;
-  // peers whose control-point boxes never come near the committed one's hull are skipped.
-  const HullBall hull = hullBall(committed_, now);
-  std::optional<TimeS> t_hit;
-  for (const int id : peers_.peerIds()) {
-    for (const PeerEntry* e : peers_.entries(id)) {
-      if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
-      const double collide_m = options_.radius_m + e->msg.radius_m + options_.brake_margin_m;
-      if (!comesWithin(e->traj, hull.centre, now, hull.radius_m + collide_m)) continue;
-      const auto t = traj::firstConflictTime(committed_, e->traj, now, collide_m);
-      if (t && (!t_hit || *t < *t_hit)) t_hit = t;
-    }
-  }
+  const std::optional<TimeS> t_hit = firstPeerCollision(committed_, peers_, now, brake_);
   if (!t_hit) {
     watch_peers_ = false;
     return;
   }
-  // Brake once neither a replan started now (it would take over at its point A) nor the stop
-  // itself (at rest by rest_s) can wait any longer.
-  const double rest_s = brakeTrajectory(now).restTime();
-  if (*t_hit - options_.brake_reaction_s > std::max(pointA(now), rest_s)) return;  // not yet
-  if (committed_.restTime() <= rest_s + 1e-9) return;  // already stopping as fast
-  double clearance_m = 0.0;
-  const UniformBspline brake = chooseBrake(now, committed_.restTime(), &clearance_m);
-  if (clearance_m <= peerClearance(committed_, now) + 1e-6) return;  // no better than flying on
-  commitBrake(brake, now, clearance_m);
+  const auto brake = brakeForPeer(committed_, peers_, now, *t_hit, pointA(now), brake_);
+  if (!brake) return;  // not yet, already stopping as fast, or no clearer than flying on
+  commitBrake(*brake, now);
   ++stats_.peer_brakes;
 }
 

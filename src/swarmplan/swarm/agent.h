@@ -52,6 +52,7 @@
 #include "swarmplan/planner/plan_types.h"
 #include "swarmplan/swarm/agent_options.h"
 #include "swarmplan/swarm/agent_stats.h"
+#include "swarmplan/swarm/brake.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
@@ -115,25 +116,13 @@ class Agent {
   void requestReplan(TimeS now);
 
   /// The drone's sensing says the committed trajectory is unsafe from t_unsafe on. Asks for a
-  /// replan and, if the brake (brakeTrajectory(now)) would not come to rest before t_unsafe -
-  /// brake_reaction_s, brakes: the brake becomes the committed trajectory, any pending plan is
-  /// dropped and the next step() publishes it. Returns true when it braked.
+  /// replan and, if the plain stop would not come to rest before t_unsafe - brake_reaction_s
+  /// (brakeForUnsafe, brake.h), brakes: the chosen stop becomes the committed trajectory, any
+  /// pending plan is dropped and the next step() publishes it. Returns true when it braked.
   bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
 
-  /// The committed trajectory unchanged up to the first knot after `now` plus `later_knots`, then
-  /// a stop along its control polygon, the control-point speed falling by decel_mps2 · dt per knot
-  /// span (default brake_decel_mps2), ending at rest. On the agent's knot grid.
-  [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now, int later_knots = 0,
-                                                     double decel_mps2 = 0.0) const;
-
-  /// The emergency stop at `now` when the committed trajectory is known safe only until
-  /// `safe_until` (obstacles): among brakeTrajectory(now, k, a) for later starts k and a in
-  /// {brake_decel, brake_decel / 2} whose path to rest is no longer than the committed one's
-  /// up to safe_until, the one with the largest clearance (capped at separation_m + 0.1 m) from
-  /// every peer trajectory held; the plain brakeTrajectory(now) when it is already clear or
-  /// nothing else fits. *clearance_m (optional) receives the chosen stop's clearance.
-  [[nodiscard]] traj::UniformBspline chooseBrake(TimeS now, TimeS safe_until,
-                                                 double* clearance_m = nullptr) const;
+  /// The brake parameters of this agent (from its options).
+  [[nodiscard]] const BrakeOptions& brakeOptions() const { return brake_; }
 
   /// The delay check this agent runs on its new trajectories (mode, window, danger set, rule).
   [[nodiscard]] const DelayCheck& delayCheck() const { return delay_check_; }
@@ -148,13 +137,10 @@ class Agent {
   /// verdict, without sampling). Counted and timed in stats_.
   void delayCheck(traj::TrajectoryMsg::Kind kind, const traj::UniformBspline& peer, TimeS now);
   /// Commits `brake` as an emergency stop at `now` (published as a `brake` by the next step).
-  /// Smallest distance from `b` to any held peer trajectory from `now` on (+inf: none near).
-  [[nodiscard]] double peerClearance(const traj::UniformBspline& b, TimeS now) const;
-  void commitBrake(const traj::UniformBspline& brake, TimeS now, double clearance_m);
+  void commitBrake(const BrakeChoice& brake, TimeS now);
   /// peer_brake: while the committed trajectory may collide with an executed peer trajectory
   /// held (checked after each such message and each commit, then every kPeerWatchPeriodS until
-  /// it does not), brake once neither a replan started now nor the stop can wait any longer and
-  /// the stop is clearer than flying on.
+  /// it does not), brake when brakeForPeer (brake.h) says so.
   void watchPeers(TimeS now);
   static constexpr double kPeerWatchPeriodS = 0.02;
   /// Latency of a plausible message: counted, fed to the latency monitor.
@@ -187,6 +173,7 @@ class Agent {
   planner::TrajectoryPlanner* planner_;
   ComputeTimeModel compute_time_;
   PeerStore peers_;
+  BrakeOptions brake_;
   traj::UniformBspline committed_;
   AgentPhase phase_ = AgentPhase::kIdle;
   TimeS next_replan_s_ = 0.0;
