@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "swarmplan/common/check.h"
 #include "swarmplan/traj/trajectory_distance.h"
@@ -30,35 +29,6 @@ bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, do
   return false;
 }
 
-/// The store's range rule from the agent's own limits (peer_store.h): on when peers re-publish
-/// their committed trajectories and a delay check fails only on a real conflict (the paper's
-/// "any publication fails" rule watches peers by their end points, not by what they reach).
-swarm::PeerStoreOptions withPeerRange(const AgentOptions& o) {
-  PeerStoreOptions p = o.peers;
-  PeerRangeOptions& r = p.range;
-  if (!r.enabled) return p;
-  if (o.republish_period_s <= 0.0 || o.delay_check.rule != DelayCheckRule::kConflict) {
-    r.enabled = false;
-    return p;
-  }
-  PeerReachInputs in;
-  in.v_max_mps = o.v_max_mps;
-  in.plan_reach_m = 2.0 * o.horizon_m;  // startPlan's reach_m, enforced in finishPlan
-  in.republish_period_s = o.republish_period_s;
-  in.max_window_s =
-      std::max(o.delay_check.window_s, o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
-  in.plan_budget_s = o.plan_budget_s;
-  in.knot_span_s = o.knot_span_s;
-  r.inputs = in;
-  if (r.reach_m <= 0.0) r.reach_m = peerReachM(in);  // > 0: set by the caller (tests)
-  // Conflicts are judged at separation_m, collisions at the radii sum plus brake_margin_m, the
-  // brake's clearance is enough at separation_m + 0.1: beyond all of them, with a margin.
-  if (r.margin_m <= 0.0) {
-    r.margin_m = std::max(o.separation_m, o.radius_m + o.brake_margin_m) + 0.2;
-  }
-  return p;
-}
-
 }  // namespace
 
 using traj::TrajectoryMsg;
@@ -70,16 +40,15 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       delay_check_(options_.delay_check, options_.v_max_mps, options_.separation_m),
       planner_(planner),
       compute_time_(std::move(compute_time)),
-      peers_(options_.id, withPeerRange(options_)),
-      brake_{options_.brake_decel_mps2, options_.brake_reaction_s, options_.separation_m,
-             options_.radius_m, options_.brake_margin_m},
+      peers_(options_.id, peerStoreOptions(options_)),
+      outbox_(outboxOptions(options_), t0),
+      brake_(swarm::brakeOptions(options_)),
       latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
   // Hover at the start: four equal control points are a spline at rest.
   committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
   next_replan_s_ = t0 + options_.start_delay_s;
-  last_committed_pub_s_ = t0;
   stats_.delta_dc_configured_ms = delay_check_.windowS() * 1e3;
   stats_.delta_dc_final_ms = stats_.delta_dc_max_ms = stats_.delta_dc_configured_ms;
 }
@@ -116,14 +85,9 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   if (watch_peers_ && options_.peer_brake && delay_check_.active() && now >= next_peer_watch_s_) {
     watchPeers(now);
   }
-  // The first step announces the hover at the start: a drone whose first replans fail is still
-  // known to its peers (else they would plan through it).
-  if (publish_brake_) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kBrake, now));
-    publish_brake_ = false;
-  } else if (stats_.published == 0) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
-  }
+  // A brake committed since the last step, or at the first step the hover at the start: a drone
+  // whose first replans fail is still known to its peers (else they would plan through it).
+  outbox_.publishOpening(committed_, now, &out);
 
   if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
     if (now + delay_check_.windowS() > point_a_s_ + 1e-9) {
@@ -132,10 +96,10 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
       phase_ = AgentPhase::kIdle;
     } else if (!delay_check_.active()) {  // one-step publication (EGO-Swarm-like)
       commit(now);
-      out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+      outbox_.publishCommitted(committed_, now, &out);
       phase_ = AgentPhase::kIdle;
     } else {
-      out.push_back(makeMsg(pending_, TrajectoryMsg::Kind::kNew, now));
+      outbox_.publishNew(pending_, now, &out);
       dc_end_s_ = now + delay_check_.windowS();
       phase_ = AgentPhase::kDelayCheck;
     }
@@ -148,7 +112,7 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
       commit(now);
     }
     // Alg. 3 line 11: publish the trajectory now executed, committed either way.
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+    outbox_.publishCommitted(committed_, now, &out);
     phase_ = AgentPhase::kIdle;
   }
   if (phase_ == AgentPhase::kIdle && committedToGoal() && !replan_requested_) {
@@ -163,13 +127,10 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
       next_replan_s_ = now;
     }
   }
-  // Loss recovery: the committed trajectory again, never while a `new` one is under check (a
-  // committed message replaces the peer's copy of the `new` one).
-  if (options_.republish_period_s > 0.0 && phase_ != AgentPhase::kDelayCheck &&
-      now - last_committed_pub_s_ >= options_.republish_period_s - 1e-9) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
-    ++stats_.republished;
-  }
+  // Loss recovery: the committed trajectory again, never while a `new` one is under check.
+  outbox_.republishIfDue(committed_, now, phase_ == AgentPhase::kDelayCheck, &out);
+  stats_.published = outbox_.published();
+  stats_.republished = outbox_.republished();
   adaptWindow();
   if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) start.plan = startPlan(now);
   return start;
@@ -199,10 +160,10 @@ void Agent::requestReplan(TimeS now) {
 
 void Agent::commitBrake(const BrakeChoice& brake, TimeS now) {
   committed_ = brake.trajectory;
-  trimHistory(now);
+  trimHistory(&committed_, now, options_.history_s);
   phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
   next_replan_s_ = std::min(next_replan_s_, now);
-  publish_brake_ = true;
+  outbox_.queueBrake();
   if (brake.clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
   recordEvent(&stats_, now, AgentEventKind::kEmergencyStop);
 }
@@ -290,19 +251,6 @@ void Agent::extendCommittedTo(TimeS t) {
   const Vec3 last = committed_.controlPoint(committed_.numControlPoints() - 1);
   for (int i = 0; i < extra; ++i) q.col(committed_.numControlPoints() + i) = last;
   committed_.setControlPoints(q);
-}
-
-void Agent::trimHistory(TimeS now) {
-  const double dt = committed_.knotSpan();
-  const int drop =
-      static_cast<int>(std::floor((now - options_.history_s - committed_.startTime()) / dt));
-  const int keep_min = committed_.degree() + 1;
-  const int n = committed_.numControlPoints();
-  const int k = std::clamp(drop, 0, n - keep_min);
-  if (k <= 0) return;
-  const Eigen::Matrix3Xd q = committed_.controlPoints().rightCols(n - k);
-  const double t0 = committed_.startTime() + k * dt;
-  committed_ = UniformBspline(q, t0, dt, committed_.degree());
 }
 
 Path Agent::committedWay(TimeS from) const {
@@ -393,22 +341,10 @@ void Agent::finishPlan(planner::PlanResult result) {
   last_plan_ = std::move(result);
 }
 
-std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
-  std::vector<PeerIntent> out;
-  for (const int id : peers_.peerIds()) {  // the stored entries, not copies of every spline
-    const auto goal = options_.peer_goals.find(id);
-    if (goal == options_.peer_goals.end()) continue;
-    for (const PeerEntry* e : peers_.entries(id)) {
-      out.push_back({id, e->traj.position(now), e->traj.position(e->traj.endTime()), goal->second});
-    }
-  }
-  return out;
-}
-
 std::optional<GiveWay> Agent::askGiveWay(const Vec3& from, TimeS now) const {
   const GiveWayQuery me{options_.id, from, options_.goal, options_.goal_tolerance_m,
                         committedRest()};
-  const std::vector<PeerIntent> peers = peerIntents(now);
+  const std::vector<PeerIntent> peers = peerIntents(peers_, options_.peer_goals, now);
   return giveWay(me, peers, options_.give_way);
 }
 
@@ -444,34 +380,9 @@ void Agent::commit(TimeS now) {
   q.leftCols(j) = committed_.controlPoints().leftCols(j);
   q.rightCols(pending_.numControlPoints()) = pending_.controlPoints();
   committed_ = UniformBspline(q, committed_.startTime(), dt, committed_.degree());
-  trimHistory(now);
+  trimHistory(&committed_, now, options_.history_s);
   ++stats_.commits;
   watch_peers_ = true;  // the new trajectory against the executed peer ones held
-}
-
-TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind kind, TimeS now) {
-  ++stats_.published;
-  if (kind != TrajectoryMsg::Kind::kNew) last_committed_pub_s_ = now;
-  // Receivers take start times within a window of their now (message_check.h): a committed
-  // trajectory not trimmed for long (kept after failed checks, or at the goal) goes out trimmed
-  // to history_s behind now. Its shape from then on is the same.
-  const double keep_from = now - options_.history_s - 1.0;
-  if (spline.startTime() < keep_from) {
-    // A committed trajectory ends at rest, so rest points appended to cover now do not change
-    // it; then the knots before keep_from are dropped.
-    const double dt = spline.knotSpan();
-    const int n = spline.numControlPoints();
-    const int extra = std::max(0, static_cast<int>(std::ceil((now - spline.endTime()) / dt)) + 1);
-    Eigen::Matrix3Xd q(3, n + extra);
-    q.leftCols(n) = spline.controlPoints();
-    for (int i = 0; i < extra; ++i) q.col(n + i) = spline.controlPoint(n - 1);
-    const int drop = std::clamp(static_cast<int>(std::floor((keep_from - spline.startTime()) / dt)),
-                                0, n + extra - spline.degree() - 1);
-    const UniformBspline trimmed(q.rightCols(n + extra - drop), spline.startTime() + drop * dt, dt,
-                                 spline.degree());
-    return TrajectoryMsg::fromBspline(trimmed, options_.id, ++seq_, kind, now, options_.radius_m);
-  }
-  return TrajectoryMsg::fromBspline(spline, options_.id, ++seq_, kind, now, options_.radius_m);
 }
 
 }  // namespace swarmplan::swarm

@@ -15,8 +15,8 @@
 // (onTrajectoryUnsafe), or a peer's executed trajectory is found to collide with it that soon
 // (peer_brake, with a delay check only), the agent drops any pending plan and commits a stop
 // along its path at once, without a delay check, published as a `brake`. The stop is chosen
-// among candidates (later starts, gentler decelerations) that still come to rest where the
-// committed trajectory is known safe, for the largest clearance from every peer trajectory it
+// (brake.h) among candidates (later starts, gentler decelerations) that still come to rest where
+// the committed trajectory is known safe, for the largest clearance from every peer trajectory it
 // holds. Receivers give a brake priority: it fails a pending trajectory it conflicts with
 // whatever the danger set, and a receiver that would collide with it too soon for a replan brakes
 // in turn.
@@ -34,19 +34,39 @@
 // a later step, when its computation time has elapsed), so step() == beginStep + runPlan +
 // finishPlan exactly.
 //
-//   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
-//   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
-//   delay check --conflict--> keep the committed trajectory, publish it again
+// States and transitions (AgentPhase; docs/design.md, "The Agent", draws the same), with the
+// file that owns each:
+//
+//   idle --now >= next replan: point A, aim, plan call--> computing            (agent.cc)
+//        \--the plan fails (status, off the knot grid, leaves its reach into a far peer)-->
+//            idle, retried after max(compute, period / 2) or the period       (agent.cc)
+//   computing --ready, too late to start at A--> idle (late plan)              (agent.cc)
+//   computing --ready, no delay check--> splice at A, publish `committed` --> idle
+//   computing --ready--> publish `new` --> delay check, for δ_DC               (outbox.cc)
+//   computing, delay check --a received trajectory fails the check--> conflict (delay_check.cc)
+//   delay check --δ_DC elapsed, no conflict--> splice at A, publish `committed` --> idle
+//   delay check --δ_DC elapsed, conflict--> keep the committed trajectory, publish it again,
+//        replan now --> idle
+//   idle --the committed trajectory rests at the goal, no replan asked--> done
+//   done --parked wake-up, every replan_period_s: the give-way rule finds a waiting peer this
+//        drone blocks--> idle, replan now                                      (give_way.cc)
+//   done --a received peer trajectory conflicts with the committed one, or requestReplan()-->
+//        idle, replan now
+//   any --brake: the drone's sensing (onTrajectoryUnsafe) or the peer watch (peer_brake) finds
+//        that the stop cannot wait--> commit the chosen stop, drop the pending plan, replan
+//        now, publish `brake` at the next step --> idle                        (brake.cc)
+//
+// Not phases: giving way is an aim (aim(): aside for give_way.hold_s from the plan that found
+// the waiting peer, then the rule is asked again; give_way.cc); the peer watch runs after each
+// received executed trajectory and each commit, then every 20 ms while a collision is possible;
+// the committed trajectory is republished when nothing went out as committed for
+// republish_period_s
+// (outbox.cc); counters and the event timeline are agent_stats.h. Options: agent_options.h.
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <functional>
-#include <map>
 #include <optional>
-#include <set>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "swarmplan/planner/plan_types.h"
@@ -56,6 +76,7 @@
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
+#include "swarmplan/swarm/outbox.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -154,14 +175,10 @@ class Agent {
   /// now + plan_budget_s + δ_DC (where a replan started now could take over at the earliest).
   [[nodiscard]] TimeS pointA(TimeS now) const;
   void checkNoPlanInFlight(const char* what) const;
+  /// Splices the pending trajectory onto the committed one at A.
   void commit(TimeS now);
-  traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,
-                              TimeS now);
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
-  void trimHistory(TimeS now);
-  /// What this drone knows of its peers at `now` for giving way (peers with a known goal).
-  [[nodiscard]] std::vector<PeerIntent> peerIntents(TimeS now) const;
   /// The give-way rule at `now` from `from` (aim() starts and counts the step aside).
   [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;
   /// Sets the aim of a plan from `from` at `now`: aside while giving way, else the route to the
@@ -173,6 +190,7 @@ class Agent {
   planner::TrajectoryPlanner* planner_;
   ComputeTimeModel compute_time_;
   PeerStore peers_;
+  Outbox outbox_;
   BrakeOptions brake_;
   traj::UniformBspline committed_;
   AgentPhase phase_ = AgentPhase::kIdle;
@@ -183,15 +201,12 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_brake_ = false;  // an emergency stop waits to be published
-  bool watch_peers_ = false;    // watchPeers() is due (a possible collision with a peer)
+  bool watch_peers_ = false;  // watchPeers() is due (a possible collision with a peer)
   TimeS next_peer_watch_s_ = 0.0;
   Vec3 aside_ = Vec3::Zero();        // aim while giving way
   TimeS aside_until_s_ = -1.0;       // giving way until then
   TimeS next_parked_check_s_ = 0.0;  // a parked drone asks the give-way rule then
-  std::uint64_t seq_ = 0;
   LatencyMonitor latency_;
-  TimeS last_committed_pub_s_ = 0.0;  // last publication of a `committed` message
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
   /// A plan started by beginStep() and not finished yet.

@@ -7,9 +7,11 @@
 #include <map>
 
 #include "swarmplan/common/types.h"
+#include "swarmplan/swarm/brake.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
+#include "swarmplan/swarm/outbox.h"
 #include "swarmplan/swarm/peer_store.h"
 
 namespace swarmplan::swarm {
@@ -48,5 +50,11 @@ struct AgentOptions {
   /// fixed-compute run flies the same with and without it.
   std::function<double()> cpu_clock;
 };
+
+/// What the Agent's pieces run with, from its options: the peer store (with the range rule set
+/// from the agent's own limits, or off where it does not hold), the outbox and the brake.
+[[nodiscard]] PeerStoreOptions peerStoreOptions(const AgentOptions& o);
+[[nodiscard]] OutboxOptions outboxOptions(const AgentOptions& o);
+[[nodiscard]] BrakeOptions brakeOptions(const AgentOptions& o);
 
 }  // namespace swarmplan::swarm

@@ -65,4 +65,17 @@ std::optional<GiveWay> giveWay(const GiveWayQuery& me, std::span<const PeerInten
   return best;
 }
 
+std::vector<PeerIntent> peerIntents(const PeerStore& peers, const std::map<int, Vec3>& goals,
+                                    TimeS now) {
+  std::vector<PeerIntent> out;
+  for (const int id : peers.peerIds()) {  // the stored entries, not copies of every spline
+    const auto goal = goals.find(id);
+    if (goal == goals.end()) continue;
+    for (const PeerEntry* e : peers.entries(id)) {
+      out.push_back({id, e->traj.position(now), e->traj.position(e->traj.endTime()), goal->second});
+    }
+  }
+  return out;
+}
+
 }  // namespace swarmplan::swarm

@@ -13,10 +13,13 @@
 // goals (AgentOptions::peer_goals, from the scenario every drone flies).
 #pragma once
 
+#include <map>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "swarmplan/common/types.h"
+#include "swarmplan/swarm/peer_store.h"
 
 namespace swarmplan::swarm {
 
@@ -63,5 +66,10 @@ struct GiveWay {
 [[nodiscard]] std::optional<GiveWay> giveWay(const GiveWayQuery& me,
                                              std::span<const PeerIntent> peers,
                                              const GiveWayOptions& options);
+
+/// What a drone knows of its peers at `now` for giving way: one intent per stored trajectory of
+/// every peer with a known goal (AgentOptions::peer_goals).
+[[nodiscard]] std::vector<PeerIntent> peerIntents(const PeerStore& peers,
+                                                  const std::map<int, Vec3>& goals, TimeS now);
 
 }  // namespace swarmplan::swarm
