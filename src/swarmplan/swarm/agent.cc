@@ -2,60 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "swarmplan/common/check.h"
-#include "swarmplan/common/polyline.h"
 #include "swarmplan/traj/trajectory_distance.h"
 
 namespace swarmplan::swarm {
 namespace {
-
-/// Length of b's path over [t0, t1], sampled every step_s.
-double pathLength(const traj::UniformBspline& b, double t0, double t1, double step_s = 0.02) {
-  double len = 0.0;
-  Vec3 prev = b.position(t0);
-  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / step_s)));
-  for (int k = 1; k <= n; ++k) {
-    const Vec3 p = b.position(std::min(t1, t0 + k * step_s));
-    len += (p - prev).norm();
-    prev = p;
-  }
-  return len;
-}
-
-/// Whether b may pass within r of c from t_from on (before its start and after its end b rests at
-/// its end points, which the first and last segment cover). Conservative and sample-free: each
-/// segment lies in the convex hull of its control points, so inside their bounding box.
-bool comesWithin(const traj::UniformBspline& b, const Vec3& c, double t_from, double r) {
-  double u = 0.0;
-  const int first = b.locate(t_from, &u);
-  const Eigen::Matrix3Xd& q = b.controlPoints();
-  for (int s = first; s < b.numSegments(); ++s) {
-    const auto box = q.middleCols(s, b.degree() + 1);
-    const Vec3 lo = box.rowwise().minCoeff(), hi = box.rowwise().maxCoeff();
-    const Vec3 outside = (lo - c).cwiseMax(c - hi).cwiseMax(0.0);
-    if (outside.squaredNorm() < r * r) return true;
-  }
-  return false;
-}
-
-/// A ball holding the control points that shape b from t_from on (so b from then on): the centre
-/// of their bounding box and the largest distance from it.
-struct HullBall {
-  Vec3 centre;
-  double radius_m = 0.0;
-};
-HullBall hullBall(const traj::UniformBspline& b, double t_from) {
-  double u = 0.0;
-  const int first = b.locate(t_from, &u);
-  const auto q = b.controlPoints().rightCols(b.numControlPoints() - first);
-  HullBall ball{0.5 * (q.rowwise().minCoeff() + q.rowwise().maxCoeff()), 0.0};
-  for (Eigen::Index i = 0; i < q.cols(); ++i) {
-    ball.radius_m = std::max(ball.radius_m, (q.col(i) - ball.centre).norm());
-  }
-  return ball;
-}
 
 /// A trajectory that stays within reach_m of its start (all control points: convex hull) cannot
 /// meet the far peers; one that leaves it is checked against them.
@@ -77,35 +29,6 @@ bool conflictsBeyondReach(const traj::UniformBspline& own, const Vec3& start, do
   return false;
 }
 
-/// The store's range rule from the agent's own limits (peer_store.h): on when peers re-publish
-/// their committed trajectories and a delay check fails only on a real conflict (the paper's
-/// "any publication fails" rule watches peers by their end points, not by what they reach).
-swarm::PeerStoreOptions withPeerRange(const AgentOptions& o) {
-  PeerStoreOptions p = o.peers;
-  PeerRangeOptions& r = p.range;
-  if (!r.enabled) return p;
-  if (o.republish_period_s <= 0.0 || o.delay_check.rule != DelayCheckRule::kConflict) {
-    r.enabled = false;
-    return p;
-  }
-  PeerReachInputs in;
-  in.v_max_mps = o.v_max_mps;
-  in.plan_reach_m = 2.0 * o.horizon_m;  // startPlan's reach_m, enforced in finishPlan
-  in.republish_period_s = o.republish_period_s;
-  in.max_window_s =
-      std::max(o.delay_check.window_s, o.adaptive.enabled ? o.adaptive.max_window_s : 0.0);
-  in.plan_budget_s = o.plan_budget_s;
-  in.knot_span_s = o.knot_span_s;
-  r.inputs = in;
-  if (r.reach_m <= 0.0) r.reach_m = peerReachM(in);  // > 0: set by the caller (tests)
-  // Conflicts are judged at separation_m, collisions at the radii sum plus brake_margin_m, the
-  // brake's clearance is enough at separation_m + 0.1: beyond all of them, with a margin.
-  if (r.margin_m <= 0.0) {
-    r.margin_m = std::max(o.separation_m, o.radius_m + o.brake_margin_m) + 0.2;
-  }
-  return p;
-}
-
 }  // namespace
 
 using traj::TrajectoryMsg;
@@ -117,14 +40,15 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       delay_check_(options_.delay_check, options_.v_max_mps, options_.separation_m),
       planner_(planner),
       compute_time_(std::move(compute_time)),
-      peers_(options_.id, withPeerRange(options_)),
+      peers_(options_.id, peerStoreOptions(options_)),
+      outbox_(outboxOptions(options_), t0),
+      brake_(swarm::brakeOptions(options_)),
       latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
   // Hover at the start: four equal control points are a spline at rest.
   committed_ = UniformBspline(std::vector<Vec3>(4, start), t0, options_.knot_span_s);
   next_replan_s_ = t0 + options_.start_delay_s;
-  last_committed_pub_s_ = t0;
   stats_.delta_dc_configured_ms = delay_check_.windowS() * 1e3;
   stats_.delta_dc_final_ms = stats_.delta_dc_max_ms = stats_.delta_dc_configured_ms;
 }
@@ -161,14 +85,9 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   if (watch_peers_ && options_.peer_brake && delay_check_.active() && now >= next_peer_watch_s_) {
     watchPeers(now);
   }
-  // The first step announces the hover at the start: a drone whose first replans fail is still
-  // known to its peers (else they would plan through it).
-  if (publish_brake_) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kBrake, now));
-    publish_brake_ = false;
-  } else if (stats_.published == 0) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
-  }
+  // A brake committed since the last step, or at the first step the hover at the start: a drone
+  // whose first replans fail is still known to its peers (else they would plan through it).
+  outbox_.publishOpening(committed_, now, &out);
 
   if (phase_ == AgentPhase::kComputing && now >= ready_s_) {
     if (now + delay_check_.windowS() > point_a_s_ + 1e-9) {
@@ -177,24 +96,23 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
       phase_ = AgentPhase::kIdle;
     } else if (!delay_check_.active()) {  // one-step publication (EGO-Swarm-like)
       commit(now);
-      out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+      outbox_.publishCommitted(committed_, now, &out);
       phase_ = AgentPhase::kIdle;
     } else {
-      out.push_back(makeMsg(pending_, TrajectoryMsg::Kind::kNew, now));
+      outbox_.publishNew(pending_, now, &out);
       dc_end_s_ = now + delay_check_.windowS();
       phase_ = AgentPhase::kDelayCheck;
     }
   }
   if (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) {
     if (dc_conflict_) {
-      ++stats_.delay_check_failures;
-      stats_.events.push_back({now, "delay_check_failure"});
+      recordEvent(&stats_, now, AgentEventKind::kDelayCheckFailure);
       next_replan_s_ = std::min(next_replan_s_, now);
     } else {
       commit(now);
     }
     // Alg. 3 line 11: publish the trajectory now executed, committed either way.
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
+    outbox_.publishCommitted(committed_, now, &out);
     phase_ = AgentPhase::kIdle;
   }
   if (phase_ == AgentPhase::kIdle && committedToGoal() && !replan_requested_) {
@@ -209,13 +127,10 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
       next_replan_s_ = now;
     }
   }
-  // Loss recovery: the committed trajectory again, never while a `new` one is under check (a
-  // committed message replaces the peer's copy of the `new` one).
-  if (options_.republish_period_s > 0.0 && phase_ != AgentPhase::kDelayCheck &&
-      now - last_committed_pub_s_ >= options_.republish_period_s - 1e-9) {
-    out.push_back(makeMsg(committed_, TrajectoryMsg::Kind::kCommitted, now));
-    ++stats_.republished;
-  }
+  // Loss recovery: the committed trajectory again, never while a `new` one is under check.
+  outbox_.republishIfDue(committed_, now, phase_ == AgentPhase::kDelayCheck, &out);
+  stats_.published = outbox_.published();
+  stats_.republished = outbox_.republished();
   adaptWindow();
   if (phase_ == AgentPhase::kIdle && now >= next_replan_s_) start.plan = startPlan(now);
   return start;
@@ -225,16 +140,14 @@ void Agent::adaptWindow() {
   if (phase_ != AgentPhase::kIdle && phase_ != AgentPhase::kDone) return;  // a plan keeps its own
   if (!options_.adaptive.enabled || !delay_check_.active()) return;
   delay_check_.setWindowS(latency_.windowS());
-  stats_.delta_dc_final_ms = delay_check_.windowS() * 1e3;
-  stats_.delta_dc_max_ms = std::max(stats_.delta_dc_max_ms, stats_.delta_dc_final_ms);
+  recordWindow(&stats_, delay_check_.windowS());
 }
 
 void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
   const double latency_s = now - msg.stamp_s;
   latency_.add(latency_s);  // a negative latency (clock offset) is counted and taken as 0
-  stats_.negative_latencies = static_cast<int>(latency_.negative());
-  stats_.latency_ms.push_back(std::max(0.0, latency_s) * 1e3);
-  if (delay_check_.active() && latency_s > delay_check_.windowS()) ++stats_.late_beyond_dc;
+  recordLatency(&stats_, latency_s, latency_.negative(),
+                delay_check_.active() && latency_s > delay_check_.windowS());
 }
 
 void Agent::requestReplan(TimeS now) {
@@ -245,134 +158,35 @@ void Agent::requestReplan(TimeS now) {
   if (phase_ == AgentPhase::kDone) phase_ = AgentPhase::kIdle;
 }
 
-UniformBspline Agent::brakeTrajectory(TimeS now, int later_knots, double decel_mps2) const {
-  const UniformBspline& c = committed_;
-  const double dt = c.knotSpan();
-  const double decel = decel_mps2 > 0.0 ? decel_mps2 : options_.brake_decel_mps2;
-  SP_CHECK(c.degree() == 3, "the brake assumes a cubic spline, not degree {}", c.degree());
-  // The segment [t_m, t_m+1] holding `now` uses q_m..q_m+3; keep them (and later_knots more), so
-  // the brake starts at knot j = m + 1 + later_knots and replaces q_j+3 on (q_j, q_j+1, q_j+2 fix
-  // position, velocity and acceleration at t_j).
-  const int m = std::max(0, static_cast<int>(std::floor((now - c.startTime()) / dt + 1e-9)));
-  const int j = m + 1 + std::max(0, later_knots);
-  std::vector<Vec3> old = c.controlPointVector();
-  // A trajectory at rest sooner: rest points up to q_j+2, so knot j + 1 is covered.
-  if (static_cast<int>(old.size()) < j + 3) old.resize(static_cast<std::size_t>(j + 3), old.back());
-  std::vector<Vec3> q(old.begin(), old.begin() + j + 3);
-  // The stop follows the old control polygon from q_j+2 on, so the new spline stays in the
-  // convex hulls of points on the old polygon, close to the path the drone's map found clear up
-  // to the unsafe point (a straight stop would leave it for space nobody checked). Past the
-  // polygon's end it rests.
-  const Path polygon(old.begin() + j + 2, old.end());
-  ArcLengthCursor along(polygon);
-  const double speed =
-      (q[static_cast<std::size_t>(j + 2)] - q[static_cast<std::size_t>(j + 1)]).norm() / dt;
-  double arc_m = 0.0;
-  for (int k = 1;; ++k) {
-    // Control-point speed falls by a_brake · dt per knot span (deceleration within a_brake on
-    // the convex hull once the fixed points are passed).
-    const double s = std::max(0.0, speed - decel * dt * k);
-    arc_m += s * dt;
-    q.push_back(along.at(arc_m));
-    if (s <= 0.0) break;
-  }
-  q.push_back(q.back());  // the last three control points equal: at rest
-  q.push_back(q.back());
-  return UniformBspline(q, c.startTime(), dt, 3);
-}
-
-double Agent::peerClearance(const UniformBspline& b, TimeS now) const {
-  // Peers whose trajectories cannot come near b's hull from now on are skipped.
-  const HullBall hull = hullBall(b, now);
-  const double reach_m = hull.radius_m + options_.separation_m + 0.1;
-  double best = std::numeric_limits<double>::infinity();
-  for (const int id : peers_.peerIds()) {
-    for (const PeerEntry* e : peers_.entries(id)) {
-      if (!comesWithin(e->traj, hull.centre, now, reach_m)) continue;
-      const double t_to = std::max({b.endTime(), e->traj.endTime(), now});
-      best = std::min(best, traj::minDistance(b, e->traj, now, t_to));
-    }
-  }
-  return best;
-}
-
-UniformBspline Agent::chooseBrake(TimeS now, TimeS safe_until, double* clearance_m) const {
-  UniformBspline best = brakeTrajectory(now);
-  double best_d = peerClearance(best, now);
-  const double enough_m = options_.separation_m + 0.1;
-  if (best_d < enough_m) {
-    // Any stop whose path to rest is no longer than the committed trajectory's up to safe_until
-    // ends where the drone's map found the way clear (all of them follow the same polygon).
-    const double budget_m = pathLength(committed_, now, std::max(now, safe_until));
-    constexpr int kMaxLaterKnots = 20;
-    for (const double decel : {options_.brake_decel_mps2, 0.5 * options_.brake_decel_mps2}) {
-      for (int k = 0; k <= kMaxLaterKnots && best_d < enough_m; ++k) {
-        if (k == 0 && decel == options_.brake_decel_mps2) continue;  // the plain brake
-        UniformBspline c = brakeTrajectory(now, k, decel);
-        if (pathLength(c, now, c.restTime()) > budget_m) break;  // later starts only go further
-        const double d = peerClearance(c, now);
-        if (d > best_d + 1e-6) {
-          best = std::move(c);
-          best_d = d;
-        }
-      }
-    }
-  }
-  if (clearance_m != nullptr) *clearance_m = best_d;
-  return best;
-}
-
-void Agent::commitBrake(const UniformBspline& brake, TimeS now, double clearance_m) {
-  committed_ = brake;
-  trimHistory(now);
+void Agent::commitBrake(const BrakeChoice& brake, TimeS now) {
+  committed_ = brake.trajectory;
+  trimHistory(&committed_, now, options_.history_s);
   phase_ = AgentPhase::kIdle;  // a pending plan started from the old trajectory: drop it
   next_replan_s_ = std::min(next_replan_s_, now);
-  publish_brake_ = true;
-  ++stats_.emergency_stops;
-  if (clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
-  stats_.events.push_back({now, "emergency_stop"});
+  outbox_.queueBrake();
+  if (brake.clearance_m < options_.separation_m) ++stats_.brakes_near_peer;
+  recordEvent(&stats_, now, AgentEventKind::kEmergencyStop);
 }
 
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   checkNoPlanInFlight("onTrajectoryUnsafe()");
   requestReplan(now);
-  const double rest_s = brakeTrajectory(now).restTime();
-  if (t_unsafe - options_.brake_reaction_s > rest_s) return false;  // a replan has time
-  if (committed_.restTime() <= rest_s + 1e-9) return false;         // already stopping as fast
-  double clearance_m = 0.0;
-  const UniformBspline brake = chooseBrake(now, t_unsafe - options_.brake_reaction_s, &clearance_m);
-  commitBrake(brake, now, clearance_m);
+  const auto brake = brakeForUnsafe(committed_, peers_, now, t_unsafe, brake_);
+  if (!brake) return false;  // a replan has time, or the drone already stops as fast
+  commitBrake(*brake, now);
   return true;
 }
 
 void Agent::watchPeers(TimeS now) {
   next_peer_watch_s_ = now + kPeerWatchPeriodS;
-  // The first collision of the committed trajectory with an executed peer trajectory held;
-  // peers whose control-point boxes never come near the committed one's hull are skipped.
-  const HullBall hull = hullBall(committed_, now);
-  std::optional<TimeS> t_hit;
-  for (const int id : peers_.peerIds()) {
-    for (const PeerEntry* e : peers_.entries(id)) {
-      if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
-      const double collide_m = options_.radius_m + e->msg.radius_m + options_.brake_margin_m;
-      if (!comesWithin(e->traj, hull.centre, now, hull.radius_m + collide_m)) continue;
-      const auto t = traj::firstConflictTime(committed_, e->traj, now, collide_m);
-      if (t && (!t_hit || *t < *t_hit)) t_hit = t;
-    }
-  }
+  const std::optional<TimeS> t_hit = firstPeerCollision(committed_, peers_, now, brake_);
   if (!t_hit) {
     watch_peers_ = false;
     return;
   }
-  // Brake once neither a replan started now (it would take over at its point A) nor the stop
-  // itself (at rest by rest_s) can wait any longer.
-  const double rest_s = brakeTrajectory(now).restTime();
-  if (*t_hit - options_.brake_reaction_s > std::max(pointA(now), rest_s)) return;  // not yet
-  if (committed_.restTime() <= rest_s + 1e-9) return;  // already stopping as fast
-  double clearance_m = 0.0;
-  const UniformBspline brake = chooseBrake(now, committed_.restTime(), &clearance_m);
-  if (clearance_m <= peerClearance(committed_, now) + 1e-6) return;  // no better than flying on
-  commitBrake(brake, now, clearance_m);
+  const auto brake = brakeForPeer(committed_, peers_, now, *t_hit, pointA(now), brake_);
+  if (!brake) return;  // not yet, already stopping as fast, or no clearer than flying on
+  commitBrake(*brake, now);
   ++stats_.peer_brakes;
 }
 
@@ -439,19 +253,6 @@ void Agent::extendCommittedTo(TimeS t) {
   committed_.setControlPoints(q);
 }
 
-void Agent::trimHistory(TimeS now) {
-  const double dt = committed_.knotSpan();
-  const int drop =
-      static_cast<int>(std::floor((now - options_.history_s - committed_.startTime()) / dt));
-  const int keep_min = committed_.degree() + 1;
-  const int n = committed_.numControlPoints();
-  const int k = std::clamp(drop, 0, n - keep_min);
-  if (k <= 0) return;
-  const Eigen::Matrix3Xd q = committed_.controlPoints().rightCols(n - k);
-  const double t0 = committed_.startTime() + k * dt;
-  committed_ = UniformBspline(q, t0, dt, committed_.degree());
-}
-
 Path Agent::committedWay(TimeS from) const {
   Path way;
   const double rest = std::max(from, committed_.restTime());
@@ -515,24 +316,21 @@ void Agent::finishPlan(planner::PlanResult result) {
   const TimeS now = started.now;
   const double dt = committed_.knotSpan();
   const double compute_s = std::max(0.0, compute_time_(result));
-  ++stats_.replans;
-  stats_.compute_ms.push_back(compute_s * 1e3);
-  stats_.plan_cpu_ms += result.timing.cpu_ms;
+  recordPlanCall(&stats_, compute_s, result);
   next_replan_s_ = now + std::max(compute_s, options_.replan_period_s);
-  const auto verdicts = planner::verdictCounts(result);
-  for (std::size_t v = 0; v < verdicts.size(); ++v) stats_.candidate_verdicts[v] += verdicts[v];
   if (!result.ok()) {
-    countPlanFailure(planner::toString(result.status),
-                     std::string(planner::toString(result.status)) + ": " + result.reason);
+    recordPlanFailure(&stats_, planner::toString(result.status),
+                      std::string(planner::toString(result.status)) + ": " + result.reason);
     // Retry as soon as this computation would have ended.
     next_replan_s_ = now + std::max(compute_s, 0.5 * options_.replan_period_s);
   } else if (std::abs(result.trajectory.knotSpan() - dt) > 1e-9 ||
              std::abs(result.trajectory.startTime() - point_a_s_) > 1e-9) {
-    countPlanFailure("off knot grid", "planner returned a trajectory off the agent's knot grid");
+    recordPlanFailure(&stats_, "off knot grid",
+                      "planner returned a trajectory off the agent's knot grid");
   } else if (conflictsBeyondReach(result.trajectory, started.start, started.reach_m, started.far,
                                   options_.separation_m, peers_.rangeRule())) {
-    countPlanFailure("leaves reach into a far peer",
-                     "the trajectory left the planning neighbourhood into a far peer's path");
+    recordPlanFailure(&stats_, "leaves reach into a far peer",
+                      "the trajectory left the planning neighbourhood into a far peer's path");
   } else {
     if (result.waiting) ++stats_.waiting_plans;
     pending_ = result.trajectory;
@@ -543,28 +341,10 @@ void Agent::finishPlan(planner::PlanResult result) {
   last_plan_ = std::move(result);
 }
 
-void Agent::countPlanFailure(const std::string& reason_class, std::string text) {
-  ++stats_.plan_failures;
-  ++stats_.plan_failures_by_reason[reason_class];
-  stats_.last_failure = std::move(text);
-}
-
-std::vector<PeerIntent> Agent::peerIntents(TimeS now) const {
-  std::vector<PeerIntent> out;
-  for (const int id : peers_.peerIds()) {  // the stored entries, not copies of every spline
-    const auto goal = options_.peer_goals.find(id);
-    if (goal == options_.peer_goals.end()) continue;
-    for (const PeerEntry* e : peers_.entries(id)) {
-      out.push_back({id, e->traj.position(now), e->traj.position(e->traj.endTime()), goal->second});
-    }
-  }
-  return out;
-}
-
 std::optional<GiveWay> Agent::askGiveWay(const Vec3& from, TimeS now) const {
   const GiveWayQuery me{options_.id, from, options_.goal, options_.goal_tolerance_m,
                         committedRest()};
-  const std::vector<PeerIntent> peers = peerIntents(now);
+  const std::vector<PeerIntent> peers = peerIntents(peers_, options_.peer_goals, now);
   return giveWay(me, peers, options_.give_way);
 }
 
@@ -573,8 +353,7 @@ void Agent::aim(planner::PlanRequest* req, TimeS now) {
     if (const auto gw = askGiveWay(committed_.position(now), now)) {
       aside_ = gw->aim;
       aside_until_s_ = now + options_.give_way.hold_s;
-      ++stats_.give_ways;
-      stats_.events.push_back({now, "give_way"});
+      recordEvent(&stats_, now, AgentEventKind::kGiveWay);
     }
   }
   if (now < aside_until_s_) {
@@ -601,34 +380,9 @@ void Agent::commit(TimeS now) {
   q.leftCols(j) = committed_.controlPoints().leftCols(j);
   q.rightCols(pending_.numControlPoints()) = pending_.controlPoints();
   committed_ = UniformBspline(q, committed_.startTime(), dt, committed_.degree());
-  trimHistory(now);
+  trimHistory(&committed_, now, options_.history_s);
   ++stats_.commits;
   watch_peers_ = true;  // the new trajectory against the executed peer ones held
-}
-
-TrajectoryMsg Agent::makeMsg(const UniformBspline& spline, TrajectoryMsg::Kind kind, TimeS now) {
-  ++stats_.published;
-  if (kind != TrajectoryMsg::Kind::kNew) last_committed_pub_s_ = now;
-  // Receivers take start times within a window of their now (message_check.h): a committed
-  // trajectory not trimmed for long (kept after failed checks, or at the goal) goes out trimmed
-  // to history_s behind now. Its shape from then on is the same.
-  const double keep_from = now - options_.history_s - 1.0;
-  if (spline.startTime() < keep_from) {
-    // A committed trajectory ends at rest, so rest points appended to cover now do not change
-    // it; then the knots before keep_from are dropped.
-    const double dt = spline.knotSpan();
-    const int n = spline.numControlPoints();
-    const int extra = std::max(0, static_cast<int>(std::ceil((now - spline.endTime()) / dt)) + 1);
-    Eigen::Matrix3Xd q(3, n + extra);
-    q.leftCols(n) = spline.controlPoints();
-    for (int i = 0; i < extra; ++i) q.col(n + i) = spline.controlPoint(n - 1);
-    const int drop = std::clamp(static_cast<int>(std::floor((keep_from - spline.startTime()) / dt)),
-                                0, n + extra - spline.degree() - 1);
-    const UniformBspline trimmed(q.rightCols(n + extra - drop), spline.startTime() + drop * dt, dt,
-                                 spline.degree());
-    return TrajectoryMsg::fromBspline(trimmed, options_.id, ++seq_, kind, now, options_.radius_m);
-  }
-  return TrajectoryMsg::fromBspline(spline, options_.id, ++seq_, kind, now, options_.radius_m);
 }
 
 }  // namespace swarmplan::swarm

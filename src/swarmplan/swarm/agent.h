@@ -15,8 +15,8 @@
 // (onTrajectoryUnsafe), or a peer's executed trajectory is found to collide with it that soon
 // (peer_brake, with a delay check only), the agent drops any pending plan and commits a stop
 // along its path at once, without a delay check, published as a `brake`. The stop is chosen
-// among candidates (later starts, gentler decelerations) that still come to rest where the
-// committed trajectory is known safe, for the largest clearance from every peer trajectory it
+// (brake.h) among candidates (later starts, gentler decelerations) that still come to rest where
+// the committed trajectory is known safe, for the largest clearance from every peer trajectory it
 // holds. Receivers give a brake priority: it fails a pending trajectory it conflicts with
 // whatever the danger set, and a receiver that would collide with it too soon for a replan brakes
 // in turn.
@@ -34,118 +34,54 @@
 // a later step, when its computation time has elapsed), so step() == beginStep + runPlan +
 // finishPlan exactly.
 //
-//   idle --plan ok--> computing --ready--> (none: commit) | publish `new` --> delay check
-//   delay check --δ_DC elapsed, no conflict--> commit, publish `committed`
-//   delay check --conflict--> keep the committed trajectory, publish it again
+// States and transitions (AgentPhase; docs/design.md, "The Agent", draws the same), with the
+// file that owns each:
+//
+//   idle --now >= next replan: point A, aim, plan call--> computing            (agent.cc)
+//        \--the plan fails (status, off the knot grid, leaves its reach into a far peer)-->
+//            idle, retried after max(compute, period / 2) or the period       (agent.cc)
+//   computing --ready, too late to start at A--> idle (late plan)              (agent.cc)
+//   computing --ready, no delay check--> splice at A, publish `committed` --> idle
+//   computing --ready--> publish `new` --> delay check, for δ_DC               (outbox.cc)
+//   computing, delay check --a received trajectory fails the check--> conflict (delay_check.cc)
+//   delay check --δ_DC elapsed, no conflict--> splice at A, publish `committed` --> idle
+//   delay check --δ_DC elapsed, conflict--> keep the committed trajectory, publish it again,
+//        replan now --> idle
+//   idle --the committed trajectory rests at the goal, no replan asked--> done
+//   done --parked wake-up, every replan_period_s: the give-way rule finds a waiting peer this
+//        drone blocks--> idle, replan now                                      (give_way.cc)
+//   done --a received peer trajectory conflicts with the committed one, or requestReplan()-->
+//        idle, replan now
+//   any --brake: the drone's sensing (onTrajectoryUnsafe) or the peer watch (peer_brake) finds
+//        that the stop cannot wait--> commit the chosen stop, drop the pending plan, replan
+//        now, publish `brake` at the next step --> idle                        (brake.cc)
+//
+// Not phases: giving way is an aim (aim(): aside for give_way.hold_s from the plan that found
+// the waiting peer, then the rule is asked again; give_way.cc); the peer watch runs after each
+// received executed trajectory and each commit, then every 20 ms while a collision is possible;
+// the committed trajectory is republished when nothing went out as committed for
+// republish_period_s
+// (outbox.cc); counters and the event timeline are agent_stats.h. Options: agent_options.h.
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <functional>
-#include <map>
 #include <optional>
-#include <set>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "swarmplan/planner/plan_types.h"
+#include "swarmplan/swarm/agent_options.h"
+#include "swarmplan/swarm/agent_stats.h"
+#include "swarmplan/swarm/brake.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
+#include "swarmplan/swarm/outbox.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
 
 namespace swarmplan::swarm {
-
-struct AgentOptions {
-  int id = 0;
-  Vec3 goal = Vec3::Zero();
-  double radius_m = 0.2;
-  double v_max_mps = 2.0;
-  DelayCheckOptions delay_check;  ///< mode, failure rule, δ_DC and t_max (Alg. 2-3)
-  double replan_period_s = 0.25;  ///< time between the starts of two replans
-  double horizon_m = 7.0;         ///< local goal distance along the straight line to the goal
-  double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
-  double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
-  double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;      ///< required centre distance in conflict checks
-  double history_s = 1.0;         ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
-  /// With a delay check: brake when a peer's executed (committed or brake) trajectory comes
-  /// within the radii sum plus brake_margin_m of the committed one sooner than a replan started
-  /// now could take over (its point A) or the stop could come to rest, plus brake_reaction_s.
-  bool peer_brake = true;
-  double brake_margin_m = 0.05;
-  GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
-  std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
-  double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
-  std::uint64_t seed = 1;
-  PeerStoreOptions peers;         ///< what is accepted from the radio (message_check.h)
-  AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
-  /// Re-publish the committed trajectory when nothing was published as committed for this long
-  /// (not during a delay check), so a lost committed message is recovered; 0: never.
-  double republish_period_s = 0.5;
-  /// CPU time of the calling thread, seconds (sim::threadCpuSeconds); empty: not measured.
-  /// Statistics only (AgentStats::plan_cpu_ms, delay_check_cpu_ms): nothing decides on it, so a
-  /// fixed-compute run flies the same with and without it.
-  std::function<double()> cpu_clock;
-};
-
-/// The agent section of a scenario (the mission's fields, the vehicle's and the delay check's
-/// come from their own sections).
-const ParamTable<AgentOptions>& agentParams();
-
-/// When a counted event happened (the replay's timeline): kind is "delay_check_failure",
-/// "emergency_stop" or "give_way".
-struct AgentEvent {
-  double t_s = 0.0;
-  const char* kind = "";
-};
-
-/// Counters for the run summary.
-struct AgentStats {
-  int replans = 0;        ///< plan calls
-  int plan_failures = 0;  ///< plan calls without a trajectory (status != success)
-  /// Successful plan calls whose trajectory is a waiting plan (L7: rests short of the local goal).
-  int waiting_plans = 0;
-  int late_plans = 0;            ///< plans that finished too late to reach A in time
-  int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
-  int commits = 0;
-  int published = 0;
-  int replan_requests = 0;  ///< requestReplan() calls (e.g. the drone's map changed)
-  int emergency_stops = 0;  ///< brakes committed (for an obstacle or a peer)
-  int peer_brakes = 0;      ///< of which for a peer's executed trajectory (peer_brake)
-  /// Brakes whose best candidate still came closer than separation_m to a held peer trajectory.
-  int brakes_near_peer = 0;
-  int give_ways = 0;  ///< steps aside for a waiting peer (give_way.h)
-  /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
-  std::int64_t planned_peer_trajectories = 0;
-  std::vector<double> compute_ms;  ///< charged compute time of every plan call
-  std::string last_failure;        ///< reason of the last failed plan
-  /// Failed plan calls by class: a PlanStatus name, or the agent's own "off knot grid" and
-  /// "leaves reach into a far peer". Sums to plan_failures.
-  std::map<std::string, int> plan_failures_by_reason;
-  /// Topological candidates of every plan call by verdict (index: planner::CandidateVerdict).
-  std::array<int, planner::kVerdictCount> candidate_verdicts{};
-  /// Delay check failures, emergency stops and give-ways, in time order.
-  std::vector<AgentEvent> events;
-  /// Latency (receive time - stamp, ms, negative ones clamped to 0) of every plausible message.
-  std::vector<double> latency_ms;
-  int late_beyond_dc = 0;      ///< messages whose latency exceeded the δ_DC in use
-  int negative_latencies = 0;  ///< stamps ahead of the receive time (clock offset)
-  int republished = 0;         ///< periodic re-publications of the committed trajectory
-  int unchanged_received = 0;  ///< received re-publications of an unchanged committed trajectory
-  double delta_dc_configured_ms = 0.0;  ///< δ_DC configured (the floor of the adaptive one)
-  double delta_dc_final_ms = 0.0;       ///< δ_DC in use at the end
-  double delta_dc_max_ms = 0.0;         ///< largest δ_DC used
-  /// Measured with AgentOptions::cpu_clock (0 without one), whatever the compute model:
-  double plan_cpu_ms = 0.0;         ///< thread CPU of every plan call, summed
-  double delay_check_cpu_ms = 0.0;  ///< thread CPU of the delay check's tests (Alg. 3), summed
-  int delay_check_tests = 0;        ///< received trajectories tested against a pending one
-};
 
 enum class AgentPhase { kIdle, kComputing, kDelayCheck, kDone };
 
@@ -201,25 +137,13 @@ class Agent {
   void requestReplan(TimeS now);
 
   /// The drone's sensing says the committed trajectory is unsafe from t_unsafe on. Asks for a
-  /// replan and, if the brake (brakeTrajectory(now)) would not come to rest before t_unsafe -
-  /// brake_reaction_s, brakes: the brake becomes the committed trajectory, any pending plan is
-  /// dropped and the next step() publishes it. Returns true when it braked.
+  /// replan and, if the plain stop would not come to rest before t_unsafe - brake_reaction_s
+  /// (brakeForUnsafe, brake.h), brakes: the chosen stop becomes the committed trajectory, any
+  /// pending plan is dropped and the next step() publishes it. Returns true when it braked.
   bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
 
-  /// The committed trajectory unchanged up to the first knot after `now` plus `later_knots`, then
-  /// a stop along its control polygon, the control-point speed falling by decel_mps2 · dt per knot
-  /// span (default brake_decel_mps2), ending at rest. On the agent's knot grid.
-  [[nodiscard]] traj::UniformBspline brakeTrajectory(TimeS now, int later_knots = 0,
-                                                     double decel_mps2 = 0.0) const;
-
-  /// The emergency stop at `now` when the committed trajectory is known safe only until
-  /// `safe_until` (obstacles): among brakeTrajectory(now, k, a) for later starts k and a in
-  /// {brake_decel, brake_decel / 2} whose path to rest is no longer than the committed one's
-  /// up to safe_until, the one with the largest clearance (capped at separation_m + 0.1 m) from
-  /// every peer trajectory held; the plain brakeTrajectory(now) when it is already clear or
-  /// nothing else fits. *clearance_m (optional) receives the chosen stop's clearance.
-  [[nodiscard]] traj::UniformBspline chooseBrake(TimeS now, TimeS safe_until,
-                                                 double* clearance_m = nullptr) const;
+  /// The brake parameters of this agent (from its options).
+  [[nodiscard]] const BrakeOptions& brakeOptions() const { return brake_; }
 
   /// The delay check this agent runs on its new trajectories (mode, window, danger set, rule).
   [[nodiscard]] const DelayCheck& delayCheck() const { return delay_check_; }
@@ -234,13 +158,10 @@ class Agent {
   /// verdict, without sampling). Counted and timed in stats_.
   void delayCheck(traj::TrajectoryMsg::Kind kind, const traj::UniformBspline& peer, TimeS now);
   /// Commits `brake` as an emergency stop at `now` (published as a `brake` by the next step).
-  /// Smallest distance from `b` to any held peer trajectory from `now` on (+inf: none near).
-  [[nodiscard]] double peerClearance(const traj::UniformBspline& b, TimeS now) const;
-  void commitBrake(const traj::UniformBspline& brake, TimeS now, double clearance_m);
+  void commitBrake(const BrakeChoice& brake, TimeS now);
   /// peer_brake: while the committed trajectory may collide with an executed peer trajectory
   /// held (checked after each such message and each commit, then every kPeerWatchPeriodS until
-  /// it does not), brake once neither a replan started now nor the stop can wait any longer and
-  /// the stop is clearer than flying on.
+  /// it does not), brake when brakeForPeer (brake.h) says so.
   void watchPeers(TimeS now);
   static constexpr double kPeerWatchPeriodS = 0.02;
   /// Latency of a plausible message: counted, fed to the latency monitor.
@@ -254,16 +175,10 @@ class Agent {
   /// now + plan_budget_s + δ_DC (where a replan started now could take over at the earliest).
   [[nodiscard]] TimeS pointA(TimeS now) const;
   void checkNoPlanInFlight(const char* what) const;
+  /// Splices the pending trajectory onto the committed one at A.
   void commit(TimeS now);
-  traj::TrajectoryMsg makeMsg(const traj::UniformBspline& spline, traj::TrajectoryMsg::Kind kind,
-                              TimeS now);
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
-  void trimHistory(TimeS now);
-  /// A plan call without a trajectory to watch: counted in total and by class, text kept.
-  void countPlanFailure(const std::string& reason_class, std::string text);
-  /// What this drone knows of its peers at `now` for giving way (peers with a known goal).
-  [[nodiscard]] std::vector<PeerIntent> peerIntents(TimeS now) const;
   /// The give-way rule at `now` from `from` (aim() starts and counts the step aside).
   [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;
   /// Sets the aim of a plan from `from` at `now`: aside while giving way, else the route to the
@@ -275,6 +190,8 @@ class Agent {
   planner::TrajectoryPlanner* planner_;
   ComputeTimeModel compute_time_;
   PeerStore peers_;
+  Outbox outbox_;
+  BrakeOptions brake_;
   traj::UniformBspline committed_;
   AgentPhase phase_ = AgentPhase::kIdle;
   TimeS next_replan_s_ = 0.0;
@@ -284,15 +201,12 @@ class Agent {
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
   bool replan_requested_ = false;
-  bool publish_brake_ = false;  // an emergency stop waits to be published
-  bool watch_peers_ = false;    // watchPeers() is due (a possible collision with a peer)
+  bool watch_peers_ = false;  // watchPeers() is due (a possible collision with a peer)
   TimeS next_peer_watch_s_ = 0.0;
   Vec3 aside_ = Vec3::Zero();        // aim while giving way
   TimeS aside_until_s_ = -1.0;       // giving way until then
   TimeS next_parked_check_s_ = 0.0;  // a parked drone asks the give-way rule then
-  std::uint64_t seq_ = 0;
   LatencyMonitor latency_;
-  TimeS last_committed_pub_s_ = 0.0;  // last publication of a `committed` message
   AgentStats stats_;
   std::optional<planner::PlanResult> last_plan_;
   /// A plan started by beginStep() and not finished yet.

@@ -1,6 +1,6 @@
 // The parameter tables of the swarm module's options (agent.h, delay_check.h,
 // latency_monitor.h, give_way.h).
-#include "swarmplan/swarm/agent.h"
+#include "swarmplan/swarm/agent_options.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
