@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 SCENARIO ?= configs/scenarios/paper_table1.yaml
 OUT ?= out
 
-.PHONY: all deps build run test test-asan fuzz bench format tidy clean
+.PHONY: all deps build run test test-asan fuzz bench results results-quick check-doc-links format tidy clean
 
 all: build
 
@@ -48,6 +48,23 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 
 bench: build
 	./$(BUILD)/swarmplan_bench --benchmark_min_time=0.2
+
+# docs/results.md from the committed benchmark directories results/*/ (scripts/results.sh: each
+# table stamped with the commit its runs recorded and the command that flies it again).
+results: build
+	./scripts/results.sh --out docs/results.md
+
+# The quick suite flown now (24 runs, measured compute; a fresh directory, so no run is reused)
+# and its table in the same format: $(BUILD)/results-quick.md. CI can run it (docs/benchmarks.md).
+QUICK_JOBS ?= 2
+results-quick: build
+	rm -rf $(BUILD)/results-quick
+	./$(BUILD)/swarmplan bench configs/bench/quick.yaml --out $(BUILD)/results-quick --jobs $(QUICK_JOBS)
+	./scripts/results.sh --title "Quick suite" --out $(BUILD)/results-quick.md $(BUILD)/results-quick
+
+# Every relative link in README.md and docs/**/*.md resolves to a file.
+check-doc-links:
+	./scripts/check-doc-links.sh
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')
