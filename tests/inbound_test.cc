@@ -410,7 +410,7 @@ TEST(InboundRecorder, StatesOnlyFromTheRosterAndPlausible) {
 TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
   if (testing::smallScale()) GTEST_SKIP() << "circle10 flights: full scale only";
   config::Scenario s = config::parseScenario(kJitteryCircle, "circle10_jitter60.yaml");
-  // The liveness mechanisms L5-L7 make these collisions rarer (none in seeds 1..12); off,
+  // The stages yield_rest_points, peer_detours and waiting make these collisions rarer (none in seeds 1..12); off,
   // the swarm flies as when the case was found.
   testing::useEarlyBackEnd(s);
   run::RunOptions o;

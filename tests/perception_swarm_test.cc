@@ -137,7 +137,7 @@ simulation: {time_limit_s: 10}
       std::string text = base;
       text.replace(text.find("BEHIND"), 6, b);
       config::Scenario s = config::parseScenario(text, "late_wall_follow.yaml");
-      // L5 (rest-point yielding) keeps the follower's plans from stopping where the leader's
+      // Rest-point yielding keeps the follower's plans from stopping where the leader's
       // brake stops, which alone avoids these collisions; off, the brake is what protects.
       // Without the preconditioner (off by default with perception): the leader, braked
       // against the full wall, then moves along it at its map clearance and grazes it in 2 of
@@ -171,7 +171,7 @@ simulation: {time_limit_s: 10}
 // One of the safety_perception flights that collided before the peer-safe brake (drone 1 braked
 // for a tree, drone 0 flew into it: 0.114 m apart): paper_table1, cdd, 100 ms, simulation seed
 // 36, forest seed 37, fixed compute. Now drone 0 brakes for drone 1's brake. The liveness
-// mechanisms L5-L7 and the smoothness preconditioner (added later) change this flight so that no
+// stages yield_rest_points, peer_detours, waiting and the smoothness preconditioner (added later) change this flight so that no
 // brake is needed; they are off here to fly the case that collided.
 TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
   config::Scenario s =

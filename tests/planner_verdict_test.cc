@@ -166,7 +166,7 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
 
 TEST(PeerDetour, AHeadOnPeerIsPassedBeside) {
   // The scene above: the only topological path is the line the peer flies head-on along, and
-  // with J_w off its optimization keeps the line. L6 adds paths beside the peer's position at the
+  // with J_w off its optimization keeps the line. peer_detours adds paths beside the peer's position at the
   // first conflict; one of them passes the CHECK.
   const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
   PlannerOptions o = sceneOptions();
@@ -308,7 +308,7 @@ TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {
   EXPECT_FALSE(r.candidates[static_cast<std::size_t>(r.chosen)].prunedByPeers());
 }
 
-// ---- The final goal pinned (L8) and the map bounds in the CHECK. ----
+// ---- The final goal pinned (pin_goal) and the map bounds in the CHECK. ----
 
 
 /// Open space; the drone flies its last 1.8 m to its final goal; a peer hovers 1.0 m above it,

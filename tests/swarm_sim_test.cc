@@ -168,7 +168,7 @@ TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
   // scale_10, forest seed 6, seed 7: drone 0 reaches a narrow way between a cylinder and a box.
   // Topo-PRM samples its roadmap anew each replan and finds that way only some of the time; when
   // it does not, the drone is sent round the cylinder, turns back, finds the short way again, and
-  // so on: without L9 it hovers there from 17 s to the time limit. With the committed way as a
+  // so on: without committed_way it hovers there from 17 s to the time limit. With the committed way as a
   // candidate every drone is home by 23 s. The case was found with every solve preconditioned
   // (precondition_on_retry off, as before it was added); with the default back end the same
   // flight gets home either way, so the case is flown with the old one, and once as shipped.

@@ -118,7 +118,7 @@ void writeTableMd(const std::string& path, const std::string& title,
          "median over runs of the per-run median (and p99) replan time as charged by the compute model; "
          "planning and DC CPU: measured thread CPU per run, summed over drones, of every plan call "
          "and of the delay check's tests. Replan success: % of all plan calls of the cell that "
-         "returned a trajectory (waiting: % that were waiting plans, L7). Obstacle-free and at-goal: "
+         "returned a trajectory (waiting: % that were waiting plans). Obstacle-free and at-goal: "
          "% of runs without an obstacle collision / with every drone at its goal. A drone that "
          "never reaches its goal counts with travel time = the simulated time limit.\n";
   std::string scenario;

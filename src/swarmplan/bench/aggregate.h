@@ -34,7 +34,7 @@ struct CellAggregate {
   double planning_cpu_s_mean = 0.0;      ///< measured planning CPU per run, summed over drones
   double delay_check_cpu_ms_mean = 0.0;  ///< measured delay-check CPU per run, summed over drones
   /// Plan calls of every run pooled: % that returned a trajectory, and % that were waiting plans
-  /// (L7); 0 when no run records its plan calls.
+  /// (source waiting); 0 when no run records its plan calls.
   double replan_success_pct = 0.0;
   double waiting_plan_pct = 0.0;
   Interval delay_check_failures;         ///< per run, summed over drones, t 95%

@@ -29,7 +29,7 @@ struct RunRecord {
   long delay_check_failures = 0;                     ///< sum over drones
   long replans = 0;                                  ///< sum over drones
   long plan_failures = 0;  ///< plan calls without a trajectory, sum over drones
-  long waiting_plans = 0;  ///< successful plan calls that were waiting plans (L7), sum over drones
+  long waiting_plans = 0;  ///< successful plan calls that were waiting plans (source waiting), sum over drones
   /// Measured thread CPU (whatever the compute model), summed over drones: every plan call, and
   /// the delay check's tests of received trajectories (Alg. 3).
   double planning_cpu_s = 0.0;

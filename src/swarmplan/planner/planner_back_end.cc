@@ -75,7 +75,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
   }
-  // Nothing feasible: the fallbacks L6 and L7 start from the first optimized candidate's earliest
+  // Nothing feasible: the sources peer_detours and waiting start from the first optimized candidate's earliest
   // peer conflict.
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
@@ -88,7 +88,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   const std::optional<PeerConflict> conflict =
       earliestPeerConflict(context(), first->trajectory, req);
   if (!conflict) return out;
-  // L6: pass the conflicting peer on either side, with what is left of the budget.
+  // Source peer_detours: pass the conflicting peer on either side, with what is left of the budget.
   if (detours) {
     for (Path& detour : peerDetours(context(), out[first_i].trajectory, *conflict, req)) {
       const int budget = remainingBudget(evaluations);
@@ -106,7 +106,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       if (ok) break;
     }
   }
-  // L7: still nothing feasible: come to rest along the first candidate's way, short of its
+  // Source waiting: still nothing feasible: come to rest along the first candidate's way, short of its
   // earliest peer conflict.
   if (feasible == 0 && waiting) {
     if (std::optional<Path> wait =
@@ -117,7 +117,7 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       const bool meets_peer = meetsPeer(*wait, stop);
       CandidateOutcome c = optimizeCandidate(std::move(*wait), stop, budget, meets_peer);
       c.waiting = true;
-      c.note = "waiting plan (L7): " + c.note;
+      c.note = "waiting plan: " + c.note;
       out.push_back(std::move(c));
     }
   }

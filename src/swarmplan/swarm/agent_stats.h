@@ -28,7 +28,7 @@ struct AgentEvent {
 struct AgentStats {
   int replans = 0;        ///< plan calls
   int plan_failures = 0;  ///< plan calls without a trajectory (status != success)
-  /// Successful plan calls whose trajectory is a waiting plan (L7: rests short of the local goal).
+  /// Successful plan calls whose trajectory is a waiting plan (source waiting: rests short of the local goal).
   int waiting_plans = 0;
   int late_plans = 0;            ///< plans that finished too late to reach A in time
   int delay_check_failures = 0;  ///< new trajectories dropped by the delay check
