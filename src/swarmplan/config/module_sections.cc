@@ -1,0 +1,115 @@
+// The modules' sections of a scenario, read through their parameter tables
+// (section_readers.h): planner (with the profile), and the delay_check section's table.
+#include <fmt/format.h>
+
+#include <array>
+#include <utility>
+
+#include "swarmplan/config/section_readers.h"
+
+namespace swarmplan::config {
+namespace sections {
+namespace {
+
+/// Keys of the planner section that the liveness pipeline replaced, and what to write instead.
+constexpr std::array<std::pair<const char*, const char*>, 10> kRemovedPlannerKeys{{
+    {"guide", "remove 'guide' from planner.aim to turn it off"},
+    {"give_way", "remove 'give_way' from planner.aim to turn it off"},
+    {"yield_rest_points", "remove 'yield_rest_points' from planner.aim to turn it off"},
+    {"pin_final_goal", "remove 'pin_goal' from planner.aim to turn it off"},
+    {"lazy_front_end", "remove 'straight' from planner.candidates to turn it off"},
+    {"keep_committed_way", "remove 'committed_way' from planner.candidates to turn it off"},
+    {"peer_detours", "remove 'peer_detours' from planner.candidates to turn it off"},
+    {"waiting_plans", "remove 'waiting' from planner.candidates to turn it off"},
+    {"limits_retry", "off is planner.solve with 'slower_if_infeasible' in place of each 'slower'"},
+    {"precondition_on_retry",
+     "off is planner.solve: [smooth, slower, slower] (every solve in J_s's metric)"},
+}};
+
+/// Keys that moved from the planner section to the section of the module they configure.
+constexpr std::array<std::pair<const char*, const char*>, 27> kMovedPlannerKeys{{
+    {"mode", "delay_check.mode"},
+    {"failure_rule", "delay_check.failure_rule"},
+    {"danger_set", "delay_check.danger_set"},
+    {"delta_dc_ms", "delay_check.delta_dc_ms"},
+    {"t_max_ms", "delay_check.t_max_ms"},
+    {"adaptive_delta_dc", "delay_check.adaptive"},
+    {"delta_dc_quantile", "delay_check.adaptive_quantile"},
+    {"delta_dc_margin_ms", "delay_check.adaptive_margin_ms"},
+    {"delta_dc_max_ms", "delay_check.adaptive_max_ms"},
+    {"republish_period_s", "agent.republish_period_s"},
+    {"horizon_m", "agent.horizon_m"},
+    {"replan_period_s", "agent.replan_period_s"},
+    {"give_way_lane_m", "agent.give_way_lane_m"},
+    {"give_way_aside_m", "agent.give_way_aside_m"},
+    {"give_way_hold_s", "agent.give_way_hold_s"},
+    {"peer_brake", "agent.peer_brake"},
+    {"polish_swarm_margin_m", "optimizer.polish_swarm_margin_m"},
+    {"smoothness_preconditioner_mu", "optimizer.smoothness_preconditioner_mu"},
+    {"optimizer_evaluations", "optimizer.max_evaluations"},
+    {"optimizer_relative_tolerance", "optimizer.relative_tolerance"},
+    {"lambda_smooth", "optimizer.lambda_smooth"},
+    {"lambda_obstacle", "optimizer.lambda_obstacle"},
+    {"lambda_feasibility", "optimizer.lambda_feasibility"},
+    {"lambda_swarm", "optimizer.lambda_swarm"},
+    {"lambda_terminal", "optimizer.lambda_terminal"},
+    {"obstacle_safe_distance_m", "optimizer.obstacle_safe_distance_m"},
+    {"swarm_relax", "optimizer.swarm_relax"},
+}};
+
+/// The defaults a profile gives before the planner, optimizer and agent sections are read.
+void applyProfile(Scenario& s) {
+  s.planner.pipeline = planner::pipelineOf(s.profile);
+  if (s.profile == planner::Profile::kPaper) {
+    s.planner.stop_after_feasible = 0;  // every candidate optimized, the lowest cost wins
+    s.planner.optimizer.cost.swarm_relax = false;  // J_w's constant C
+    s.agent.peer_brake = false;                    // the paper has no brake for peers
+  }
+}
+
+}  // namespace
+
+void readPlanner(YamlReader r, Scenario& s) {
+  for (const auto& [key, instead] : kRemovedPlannerKeys) {
+    if (r.has(key)) {
+      r.fail(key, fmt::format("this switch was replaced by the liveness pipeline: {} "
+                              "(docs/parameters.md)",
+                              instead));
+    }
+  }
+  for (const auto& [key, moved] : kMovedPlannerKeys) {
+    if (r.has(key)) {
+      r.fail(key, fmt::format("moved to {} (sections follow the modules: agent, delay_check, "
+                              "planner, optimizer; docs/parameters.md)",
+                              moved));
+    }
+  }
+  s.profile = r.getEnum("profile", s.profile);
+  applyProfile(s);
+  s.planner_seed = r.getSeed("seed", s.planner_seed);
+  readTable(r, planner::plannerParams(), s.planner);
+  if (const std::string e = planner::pipelineError(s.planner.pipeline); !e.empty()) {
+    r.fail(e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
+  }
+  r.finish();
+}
+
+}  // namespace sections
+
+const ParamTable<DelayCheckSpec>& delayCheckSpecParams() {
+  static const ParamTable<DelayCheckSpec> t = [] {
+    using D = DelayCheckSpec;
+    ParamTable<D> p;
+    p.include(swarm::delayCheckParams(), &D::check);
+    p.optionalNumber("delta_dc_ms", &D::delta_dc_ms, 0, 10000, "ms",
+                     "δ_DC, the window after publishing `new`; unset: the largest network delay "
+                     "(+ jitter) + 50 ms");
+    p.optionalNumber("t_max_ms", &D::t_max_ms, 0, 10000, "ms",
+                     "t_max of Alg. 2 (x_max = v_max t_max); unset: agent.horizon_m / v_max");
+    p.include(swarm::adaptiveDelayParams(), &D::adaptive);
+    return p;
+  }();
+  return t;
+}
+
+}  // namespace swarmplan::config

@@ -1,0 +1,269 @@
+// The world's sections of a scenario (section_readers.h).
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "swarmplan/config/section_readers.h"
+
+namespace swarmplan::config::sections {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxAgents = 1000;
+/// Every coordinate of the map (bounds, shapes) lies within +-100 km: a sane range that keeps
+/// every extent, distance and voxel index finite.
+constexpr double kCoordLimitM = 1e5;
+
+map::Obstacle readObstacle(const YAML::Node& n, const std::string& file, const std::string& path) {
+  YamlReader r(n, file, path);
+  const std::string type = r.getChoice("type", "", {"box", "cylinder"});
+  if (type == "box") {
+    map::Box b;
+    b.min = r.requireVec3("min", -kCoordLimitM, kCoordLimitM);
+    b.max = r.requireVec3("max", -kCoordLimitM, kCoordLimitM);
+    if (!((b.max.array() > b.min.array()).all())) {
+      r.fail("max", "must be greater than min on every axis");
+    }
+    r.finish();
+    return b;
+  }
+  map::Cylinder c;
+  c.center = r.requireVec2("center");
+  if (c.center.cwiseAbs().maxCoeff() > kCoordLimitM) {
+    r.fail("center", fmt::format("[{}, {}] is out of range (allowed: every entry in [{}, {}])",
+                                 c.center.x(), c.center.y(), -kCoordLimitM, kCoordLimitM));
+  }
+  c.radius_m = r.requireDouble("radius_m", 1e-3, kCoordLimitM);
+  c.z_min_m = r.requireDouble("z_min_m", -kCoordLimitM, kCoordLimitM);
+  c.z_max_m = r.requireDouble("z_max_m", -kCoordLimitM, kCoordLimitM);
+  if (c.z_max_m <= c.z_min_m) r.fail("z_max_m", "must be greater than z_min_m");
+  r.finish();
+  return c;
+}
+
+}  // namespace
+
+MapSpec readMap(YamlReader r) {
+  MapSpec m;
+  if (r.has("bounds")) {
+    YamlReader b = r.child("bounds");
+    m.bounds.min = b.requireVec3("min", -kCoordLimitM, kCoordLimitM);
+    m.bounds.max = b.requireVec3("max", -kCoordLimitM, kCoordLimitM);
+    if (!((m.bounds.max.array() > m.bounds.min.array()).all())) {
+      b.fail("max", "must be greater than min on every axis");
+    }
+    b.finish();
+  } else {
+    (void)r.child("bounds");
+    m.bounds.min = Vec3(-20, -15, 0);
+    m.bounds.max = Vec3(20, 15, 2);
+  }
+  m.resolution_m = r.getDouble("resolution_m", 0.2, 0.01, 5.0);
+  if (r.has("generator")) {
+    YamlReader g = r.child("generator");
+    (void)g.getChoice("type", "forest", {"forest"});
+    ForestGeneratorSpec spec;
+    spec.seed = g.getSeed("seed", 1);
+    auto& f = spec.forest;
+    f.num_boxes = g.getInt("num_boxes", f.num_boxes, 0, 100000);
+    f.num_cylinders = g.getInt("num_cylinders", f.num_cylinders, 0, 100000);
+    f.box_side_min_m = g.getDouble("box_side_min_m", f.box_side_min_m, 0.01, 100);
+    f.box_side_max_m = g.getDouble("box_side_max_m", f.box_side_max_m, 0.01, 100);
+    f.cylinder_radius_min_m =
+        g.getDouble("cylinder_radius_min_m", f.cylinder_radius_min_m, 0.01, 50);
+    f.cylinder_radius_max_m =
+        g.getDouble("cylinder_radius_max_m", f.cylinder_radius_max_m, 0.01, 50);
+    f.clear_radius_m = g.getDouble("clear_radius_m", f.clear_radius_m, 0.0, 100);
+    f.min_gap_m = g.getDouble("min_gap_m", f.min_gap_m, 0.0, 100);
+    f.max_attempts_per_obstacle =
+        g.getInt("max_attempts_per_obstacle", f.max_attempts_per_obstacle, 1, 10000000);
+    if (f.box_side_max_m < f.box_side_min_m) g.fail("box_side_max_m", "must be >= box_side_min_m");
+    if (f.cylinder_radius_max_m < f.cylinder_radius_min_m) {
+      g.fail("cylinder_radius_max_m", "must be >= cylinder_radius_min_m");
+    }
+    g.finish();
+    m.generator = spec;
+  } else {
+    (void)r.child("generator");
+  }
+  const YAML::Node obs = r.node("obstacles");
+  if (obs.IsDefined() && !obs.IsNull()) {
+    if (!obs.IsSequence())
+      failAt(r.file(), obs, r.keyPath("obstacles"), "expected a list of shapes");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      m.obstacles.push_back(
+          readObstacle(obs[i], r.file(), fmt::format("{}[{}]", r.keyPath("obstacles"), i)));
+    }
+  }
+  r.finish();
+  return m;
+}
+
+VehicleSpec readVehicle(YamlReader r) {
+  VehicleSpec v;
+  v.radius_m = r.getDouble("radius_m", v.radius_m, 0.01, 5.0);
+  v.v_max_mps = r.getDouble("v_max_mps", v.v_max_mps, 0.05, 50.0);
+  v.a_max_mps2 = r.getDouble("a_max_mps2", v.a_max_mps2, 0.05, 50.0);
+  v.mass_kg = r.getDouble("mass_kg", v.mass_kg, 0.01, 100.0);
+  if (r.has("inertia_kgm2")) {
+    v.inertia_kgm2 = r.requireVec3("inertia_kgm2");
+    if ((v.inertia_kgm2.array() <= 0.0).any()) r.fail("inertia_kgm2", "every entry must be > 0");
+  } else {
+    (void)r.node("inertia_kgm2");
+  }
+  r.finish();
+  return v;
+}
+
+std::vector<AgentSpec> readAgents(const YAML::Node& n, const std::string& file) {
+  std::vector<AgentSpec> agents;
+  if (!n.IsDefined() || n.IsNull()) return agents;
+  if (n.IsSequence()) {
+    if (n.size() > static_cast<std::size_t>(kMaxAgents)) {
+      failAt(file, n, "agents",
+             fmt::format("{} agents (allowed: at most {})", n.size(), kMaxAgents));
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      YamlReader a(n[i], file, fmt::format("agents[{}]", i));
+      AgentSpec spec;
+      spec.id = static_cast<int>(i);
+      spec.start = a.requireVec3("start");
+      spec.goal = a.requireVec3("goal");
+      a.finish();
+      agents.push_back(spec);
+    }
+    return agents;
+  }
+  YamlReader r(n, file, "agents");
+  YamlReader c = r.child("circle");
+  if (!r.has("circle"))
+    r.fail("circle", "expected a list of {start, goal} or a 'circle' formation");
+  const int count = c.getInt("count", 10, 1, kMaxAgents);
+  const double radius = c.requireDouble("radius_m", 0.1, 1e4);
+  const double z = c.getDouble("z_m", 1.0, -kInf, kInf);
+  const Vec2 center = c.has("center") ? c.requireVec2("center") : Vec2::Zero();
+  if (!c.has("center")) (void)c.node("center");
+  c.finish();
+  r.finish();
+  for (int i = 0; i < count; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / count;
+    AgentSpec spec;
+    spec.id = i;
+    spec.start = Vec3(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a), z);
+    spec.goal = Vec3(center.x() - radius * std::cos(a), center.y() - radius * std::sin(a), z);
+    agents.push_back(spec);
+  }
+  return agents;
+}
+
+NetworkSpec readNetwork(YamlReader r) {
+  NetworkSpec s;
+  s.delay_ms = r.getDouble("delay_ms", s.delay_ms, 0.0, 10000.0);
+  s.jitter_ms = r.getDouble("jitter_ms", s.jitter_ms, 0.0, 10000.0);
+  s.jitter = r.getEnum("jitter", s.jitter);
+  s.loss_probability = r.getDouble("loss_probability", s.loss_probability, 0.0, 0.99);
+  s.seed = r.getSeed("seed", s.seed);
+  s.range_m = r.getOptionalDouble("range_m", 0.1, 1e7);
+  r.finish();
+  return s;
+}
+
+bool readSwitch(YamlReader& r, const std::string& key, bool fallback) {
+  const std::string v = r.getChoice(key, fallback ? "on" : "off", {"on", "off", "true", "false"});
+  return v == "on" || v == "true";
+}
+
+SimulationSpec readSimulation(YamlReader r) {
+  SimulationSpec s;
+  s.time_limit_s = r.getDouble("time_limit_s", s.time_limit_s, 0.1, 36000.0);
+  s.goal_tolerance_m = r.getDouble("goal_tolerance_m", s.goal_tolerance_m, 0.01, 10.0);
+  s.control_rate_hz = r.getDouble("control_rate_hz", s.control_rate_hz, 100.0, 10000.0);
+  s.log_rate_hz = r.getDouble("log_rate_hz", s.log_rate_hz, 1.0, 1000.0);
+  s.compute_model = r.getEnum("compute_model", s.compute_model);
+  s.fixed_compute_ms = r.getDouble("fixed_compute_ms", s.fixed_compute_ms, 0.0, 10000.0);
+  s.seed = r.getSeed("seed", s.seed);
+  s.start_stagger_s = r.getDouble("start_stagger_s", s.start_stagger_s, 0.0, 60.0);
+  r.finish();
+  return s;
+}
+
+static perception::DepthCameraOptions readCamera(YamlReader r) {
+  perception::DepthCameraOptions c;
+  c.width_px = r.getInt("width_px", c.width_px, 4, 4096);
+  c.height_px = r.getInt("height_px", c.height_px, 4, 4096);
+  c.horizontal_fov_deg = r.getDouble("fov_deg", c.horizontal_fov_deg, 1.0, 170.0);
+  c.max_range_m = r.getDouble("range_m", c.max_range_m, 0.5, 100.0);
+  c.rate_hz = r.getDouble("rate_hz", c.rate_hz, 0.5, 200.0);
+  c.noise_stddev_m = r.getDouble("noise_stddev_m", c.noise_stddev_m, 0.0, 1.0);
+  c.noise_stddev_per_m = r.getDouble("noise_stddev_per_m", c.noise_stddev_per_m, 0.0, 0.5);
+  r.finish();
+  return c;
+}
+
+static perception::FusedMapOptions readFusion(YamlReader r) {
+  perception::FusedMapOptions f;
+  f.hit_log_odds = r.getDouble("hit_log_odds", f.hit_log_odds, 0.01, 10.0);
+  f.miss_log_odds = r.getDouble("miss_log_odds", f.miss_log_odds, -10.0, -0.01);
+  f.min_log_odds = r.getDouble("min_log_odds", f.min_log_odds, -50.0, -0.01);
+  f.max_log_odds = r.getDouble("max_log_odds", f.max_log_odds, 0.01, 50.0);
+  f.occupied_threshold_log_odds =
+      r.getDouble("occupied_threshold_log_odds", f.occupied_threshold_log_odds, 0.01, 50.0);
+  if (f.occupied_threshold_log_odds > f.max_log_odds) {
+    r.fail("occupied_threshold_log_odds",
+           fmt::format("{} is above max_log_odds = {} (allowed: (0, max_log_odds])",
+                       f.occupied_threshold_log_odds, f.max_log_odds));
+  }
+  if (f.min_log_odds > f.miss_log_odds) {
+    r.fail("min_log_odds", fmt::format("{} is above miss_log_odds = {} (allowed: <= miss_log_odds)",
+                                       f.min_log_odds, f.miss_log_odds));
+  }
+  if (f.max_log_odds < f.hit_log_odds) {
+    r.fail("max_log_odds", fmt::format("{} is below hit_log_odds = {} (allowed: >= hit_log_odds)",
+                                       f.max_log_odds, f.hit_log_odds));
+  }
+  f.hit_overrides_free = readSwitch(r, "hit_overrides_free", f.hit_overrides_free);
+  f.occupied_clear_radius_m =
+      r.getDouble("occupied_clear_radius_m", f.occupied_clear_radius_m, 0.0, 10.0);
+  f.unknown_policy = r.getEnum("unknown", f.unknown_policy);
+  f.pixel_stride = r.getInt("pixel_stride", f.pixel_stride, 1, 64);
+  f.esdf_margin_m = r.getDouble("esdf_margin_m", f.esdf_margin_m, 0.0, 20.0);
+  f.occluded_layer = readSwitch(r, "occluded_layer", f.occluded_layer);
+  r.finish();
+  return f;
+}
+
+PerceptionSpec readPerception(YamlReader& root) {
+  PerceptionSpec p;
+  const YAML::Node n = root.node("perception");
+  if (!n.IsDefined() || n.IsNull()) return p;
+  if (n.IsScalar()) {
+    const std::string v = n.Scalar();
+    if (v != "on" && v != "off" && v != "true" && v != "false") {
+      failAt(
+          root.file(), n, "perception",
+          fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with enabled, "
+                      "camera, fusion, initial_scan_frames, start_free_radius_m, max_yaw_rate_dps, "
+                      "yaw_lookahead_s, check_allowance_m, brake_decel_mps2)",
+                      v));
+    }
+    p.enabled = v == "on" || v == "true";
+    return p;
+  }
+  YamlReader r(n, root.file(), "perception");
+  p.enabled = readSwitch(r, "enabled", true);
+  p.camera = readCamera(r.child("camera"));
+  p.fusion = readFusion(r.child("fusion"));
+  p.initial_scan_frames = r.getInt("initial_scan_frames", p.initial_scan_frames, 1, 36);
+  p.start_free_radius_m = r.getDouble("start_free_radius_m", p.start_free_radius_m, 0.0, 5.0);
+  p.max_yaw_rate_dps = r.getDouble("max_yaw_rate_dps", p.max_yaw_rate_dps, 5.0, 2000.0);
+  p.yaw_lookahead_s = r.getDouble("yaw_lookahead_s", p.yaw_lookahead_s, 0.0, 5.0);
+  p.check_allowance_m = r.getOptionalDouble("check_allowance_m", 0.0, 1.0);
+  p.brake_decel_mps2 = r.getDouble("brake_decel_mps2", p.brake_decel_mps2, 0.5, 30.0);
+  r.finish();
+  return p;
+}
+
+}  // namespace swarmplan::config::sections
