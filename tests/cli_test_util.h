@@ -1,4 +1,5 @@
-// Runs the swarmplan executable from tests and captures its output and exit status.
+// Runs the swarmplan executable (apps tests) or a shell command from tests and captures the
+// output and exit status; files, temporary directories and source paths for every test.
 #pragma once
 
 #include <sys/wait.h>
@@ -28,9 +29,14 @@ inline CliResult runShell(const std::string& cmd) {
   return r;
 }
 
+#ifdef SWARMPLAN_CLI
+/// The swarmplan executable with `args`. Only the `apps` test group (tests/CMakeLists.txt)
+/// defines SWARMPLAN_CLI and builds after the CLI: a module's tests drive its library, not the
+/// program above it.
 inline CliResult runCli(const std::string& args) {
   return runShell(std::string(SWARMPLAN_CLI) + " " + args + " 2>&1");
 }
+#endif
 
 /// The whole file at `path` (empty when it cannot be read).
 inline std::string readAll(const std::string& path) {

@@ -177,20 +177,5 @@ TEST(ParallelSim, PerceptionSameRunForAnyThreadCount) {
   expectSameFlight(one, fly(s, 2, "par_perception"), 2);
 }
 
-TEST(ParallelSim, CliThreadsFlag) {
-  const std::string dir = testing::tempDir("par_cli");
-  const std::string scen = testing::sourcePath("configs/scenarios/paper_table1.yaml");
-  const auto r = testing::runCli("sim " + scen +
-                                 " --compute fixed --time-limit-s 1 --threads 2 "
-                                 "--no-states --out " +
-                                 dir + "/run");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("2 threads"), std::string::npos) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/run/summary.json"))["threads"], 2);
-  EXPECT_EQ(testing::runCli("sim " + scen + " --threads 0 --out " + dir + "/x").exit_code, 2);
-  const auto help = testing::runCli("bench --help");
-  EXPECT_NE(help.output.find("--threads"), std::string::npos) << help.output;
-}
-
 }  // namespace
 }  // namespace swarmplan

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "cli_test_util.h"
+#include "sim_scenes.h"
 #include "early_back_end.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/scenario_run.h"
@@ -56,24 +57,7 @@ TEST(PerceptionSwarm, UnseenPaperForestsCollisionFree) {
   }
 }
 
-// Two drones swapping sides through a row of pillars they cannot see from the start.
-const char* kPillars = R"(
-name: pillars
-map:
-  bounds: {min: [-9, -4, 0], max: [9, 4, 2]}
-  obstacles:
-    - {type: cylinder, center: [0, 0], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
-    - {type: cylinder, center: [0, 1.8], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
-    - {type: cylinder, center: [0, -1.8], radius_m: 0.4, z_min_m: 0, z_max_m: 2}
-    - {type: box, min: [3, -0.5, 0], max: [3.6, 0.5, 2]}
-    - {type: box, min: [-3.6, -0.5, 0], max: [-3, 0.5, 2]}
-agents:
-  - {start: [-8, 0.3, 1], goal: [8, 0.3, 1]}
-  - {start: [8, -0.3, 1], goal: [-8, -0.3, 1]}
-network: {delay_ms: 50}
-perception: {enabled: on, camera: {range_m: 4}}
-simulation: {time_limit_s: 40}
-)";
+using testing::kPillars;
 
 // A wall across the whole corridor that a short-sighted camera sees only ~1.5 m ahead, with the
 // drone at full speed: no replan can go around it or stop in time, so the drone must brake in
@@ -261,26 +245,6 @@ TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {
   const auto r = run::runSimulation(off, o);
   EXPECT_FALSE(r.summary["perception"]["enabled"].get<bool>());
   EXPECT_FALSE(r.summary["perception"].contains("frames"));
-}
-
-TEST(PerceptionSwarm, CliPerceptionOverride) {
-  const std::string dir = testing::tempDir("cli_perception");
-  const std::string scen = dir + "/pillars.yaml";
-  std::ofstream(scen) << kPillars;
-  const auto off =
-      testing::runCli("sim " + scen + " --perception off --no-states --out " + dir + "/off");
-  ASSERT_EQ(off.exit_code, 0) << off.output;
-  EXPECT_NE(off.output.find("perception off"), std::string::npos) << off.output;
-  std::ifstream in(dir + "/off/summary.json");
-  EXPECT_FALSE(nlohmann::json::parse(in)["perception"]["enabled"].get<bool>());
-  const auto on =
-      testing::runCli("sim " + scen + " --perception on --no-states --out " + dir + "/on");
-  ASSERT_EQ(on.exit_code, 0) << on.output;
-  EXPECT_NE(on.output.find("perception: "), std::string::npos) << on.output;
-  EXPECT_GT(std::filesystem::file_size(dir + "/on/perception_map.png"), 1000u);
-  EXPECT_FALSE(std::filesystem::exists(dir + "/off/perception_map.png"));
-  EXPECT_EQ(testing::runCli("sim " + scen + " --perception maybe --out " + dir + "/x").exit_code,
-            2);
 }
 
 }  // namespace

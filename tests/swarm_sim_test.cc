@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cli_test_util.h"
+#include "sim_scenes.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/run/run_summary.h"
@@ -19,6 +20,8 @@ config::Scenario load(const std::string& rel) {
   return config::loadScenario(testing::sourcePath(rel));
 }
 
+using testing::kHeadOn;
+
 run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms, std::uint64_t seed,
                     const std::string& out = "") {
   s.delay_check.check.mode = mode;
@@ -29,17 +32,6 @@ run::RunOutcome fly(config::Scenario s, swarm::DelayMode mode, double delay_ms, 
   o.out_dir = out;
   return run::runSimulation(s, o);
 }
-
-// Two drones head-on in free space, 100 ms delay.
-const char* kHeadOn = R"(
-name: head_on
-map: {bounds: {min: [-8, -4, 0], max: [8, 4, 2]}}
-agents:
-  - {start: [-6, 0, 1], goal: [6, 0, 1]}
-  - {start: [6, 0.3, 1], goal: [-6, 0.3, 1]}
-network: {delay_ms: 100}
-simulation: {time_limit_s: 30}
-)";
 
 TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
   const config::Scenario s = config::parseScenario(kHeadOn, "head_on.yaml");
@@ -298,22 +290,6 @@ TEST(SwarmSim, AgentStatsJsonHasEveryCounter) {
   EXPECT_DOUBLE_EQ(r.summary["cpu_ms"]["planning"].get<double>(), planning_ms);
   EXPECT_EQ(r.summary["cpu_ms"]["delay_check_tests"].get<long>(), tests);
   EXPECT_GT(tests, 0);
-}
-
-TEST(SwarmSim, CliSimWritesEveryOutputAndRejectsBadFlags) {
-  const std::string dir = testing::tempDir("cli_sim");
-  const std::string scen = dir + "/head_on.yaml";
-  std::ofstream(scen) << kHeadOn;
-  const auto r =
-      testing::runCli("sim " + scen + " --mode all --delay-ms 20 --seed 4 --out " + dir + "/run");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f :
-       {"summary.json", "states.csv", "trajectories.jsonl", "map.json", "flight.png"}) {
-    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
-  }
-  EXPECT_EQ(testing::runCli("sim " + scen + " --mode fast --out " + dir + "/x").exit_code, 2);
-  EXPECT_EQ(testing::runCli("sim " + scen + " --delay-ms -5 --out " + dir + "/x").exit_code, 2);
-  EXPECT_EQ(testing::runCli("sim --help").exit_code, 0);
 }
 
 }  // namespace
