@@ -111,7 +111,7 @@ set_target_properties(swarmplan_core PROPERTIES EXPORT_NAME core)
 foreach(m common map traj comm frontend optim planner swarm)
   target_link_libraries(swarmplan_core INTERFACE swarmplan_lib_${m})
 endforeach()
-# Everything, for the CLI, the tests and the benchmarks.
+# Everything, for the CLI, the apps tests and the benchmarks.
 add_library(swarmplan_all INTERFACE)
 foreach(m IN LISTS SWARMPLAN_MODULES)
   target_link_libraries(swarmplan_all INTERFACE swarmplan_lib_${m})
@@ -150,32 +150,10 @@ target_compile_definitions(swarmplan PRIVATE SWARMPLAN_VIEWER_DIR="${SWARMPLAN_V
                            SWARMPLAN_NODE_EXECUTABLE="${SWARMPLAN_NODE}")
 # --- end viewer ---
 
+# Tests: one executable per module, labelled by module (tests/CMakeLists.txt, which holds the
+# table of test files).
 enable_testing()
-find_package(GTest REQUIRED)
-include(GoogleTest)
-file(GLOB SWARMPLAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
-add_executable(swarmplan_tests ${SWARMPLAN_TEST_SOURCES})
-target_link_libraries(swarmplan_tests PRIVATE swarmplan_all GTest::gtest GTest::gtest_main)
-target_compile_definitions(swarmplan_tests PRIVATE SWARMPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           SWARMPLAN_CLI="$<TARGET_FILE:swarmplan>"
-                           SWARMPLAN_LAYERS_FILE="${SWARMPLAN_LAYERS_FILE}"
-                           SWARMPLAN_BUILD_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(swarmplan_tests swarmplan)
-gtest_discover_tests(swarmplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-# The viewer's tests (Node: headless Chromium via playwright-core, @mcap/core): each flies its own
-# short launch3 run with the CLI.
-add_test(NAME viewer.page COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/view_test.mjs
-         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_page)
-add_test(NAME viewer.export_mcap COMMAND ${SWARMPLAN_NODE} ${SWARMPLAN_VIEWER_DIR}/test/mcap_test.mjs
-         --cli $<TARGET_FILE:swarmplan> --work ${CMAKE_BINARY_DIR}/test_viewer_mcap)
-set_tests_properties(viewer.page viewer.export_mcap PROPERTIES TIMEOUT 120)
-
-# The installed package, built and used by an outside project (examples/embed) as a user would.
-add_test(NAME Install.EmbedExampleBuildsAndRuns
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DSANITIZE=${SWARMPLAN_SANITIZE}
-                 -P ${CMAKE_SOURCE_DIR}/cmake/test_embed.cmake)
-set_tests_properties(Install.EmbedExampleBuildsAndRuns PROPERTIES TIMEOUT 900)
+add_subdirectory(tests)
 
 if(SWARMPLAN_BENCH)
   find_package(benchmark REQUIRED)
