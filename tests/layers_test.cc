@@ -1,6 +1,8 @@
 // Enforced layers: every file of src/swarmplan/<module>/ includes only its own module and the
 // modules its library target may use (the DEPS of swarmplan_module in CMakeLists.txt, closed
 // transitively), and every module folder is a library target. See docs/design.md, section 1.
+// The tests too: each tests/*_test.cc includes only the layers of its test group's module (the
+// table of tests/CMakeLists.txt) and sits in the lowest group that can hold it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -86,6 +88,118 @@ TEST(Layers, NoCyclesAndRunDdsApart) {
   EXPECT_FALSE(closure(g, "run").count("dds"));
   EXPECT_TRUE(closure(g, "dds").count("setup"));
   EXPECT_TRUE(closure(g, "run").count("setup"));
+}
+
+/// The src/swarmplan/ folders that tests/`file` includes, directly or through the tests/*.h
+/// helpers it includes (transitively), each with the "tests/file:line" of one include.
+void testIncludes(const fs::path& dir, const std::string& file,
+                  std::map<std::string, std::string>& folders, std::set<std::string>& seen) {
+  if (!seen.insert(file).second) return;
+  static const std::regex module_re(R"re(^\s*#\s*include\s+"swarmplan/([a-z_]+)/)re");
+  static const std::regex helper_re(R"re(^\s*#\s*include\s+"([A-Za-z0-9_]+\.h)")re");
+  std::ifstream in(dir / file);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::smatch m;
+    if (std::regex_search(line, m, module_re)) {
+      folders.emplace(m[1].str(), "tests/" + file + ":" + std::to_string(n));
+    } else if (std::regex_search(line, m, helper_re) && fs::exists(dir / m[1].str())) {
+      testIncludes(dir, m[1].str(), folders, seen);
+    }
+  }
+}
+
+std::map<std::string, std::string> testIncludes(const std::string& file) {
+  std::map<std::string, std::string> folders;
+  std::set<std::string> seen;
+  testIncludes(fs::path(SWARMPLAN_SOURCE_DIR) / "tests", file, folders, seen);
+  return folders;
+}
+
+/// The modules a test group may include: its module's closure, every module for apps.
+std::set<std::string> groupLayers(const Graph& layers, const std::string& group) {
+  if (group != "apps") return closure(layers, group);
+  std::set<std::string> all;
+  for (const auto& [m, deps] : layers) all.insert(m);
+  return all;
+}
+
+/// The test groups, "group: file file ..." lines written by tests/CMakeLists.txt.
+Graph readTestGroups() {
+  const Graph groups = readLayers(SWARMPLAN_TEST_GROUPS_FILE);
+  EXPECT_FALSE(groups.empty()) << SWARMPLAN_TEST_GROUPS_FILE;
+  return groups;
+}
+
+// The tests obey the layers too: a test file (with its helpers) includes only folders of its
+// group's module closure, and every tests/*_test.cc is in exactly one group.
+TEST(Layers, TestIncludeDirections) {
+  const Graph layers = readLayers(SWARMPLAN_LAYERS_FILE);
+  const Graph groups = readTestGroups();
+  std::map<std::string, int> listed;
+  for (const auto& [group, files] : groups) {
+    if (group != "apps" && !layers.count(group)) {
+      ADD_FAILURE() << "test group '" << group << "' is neither a module nor apps";
+      continue;
+    }
+    const std::set<std::string> allowed = groupLayers(layers, group);
+    for (const auto& file : files) {
+      ++listed[file];
+      for (const auto& [folder, where] : testIncludes(file)) {
+        if (allowed.count(folder)) continue;
+        ADD_FAILURE() << where << ": the test group '" << group << "' includes '" << folder
+                      << "', which is not among its layers: move the file to the group of a "
+                         "module whose layers contain '"
+                      << folder << "' in tests/CMakeLists.txt, or split the file";
+      }
+    }
+  }
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(fs::path(SWARMPLAN_SOURCE_DIR) / "tests")) {
+    const std::string name = f.path().filename().string();
+    if (name.size() < 8 || name.substr(name.size() - 8) != "_test.cc") continue;
+    ++files;
+    EXPECT_EQ(listed[name], 1) << "tests/" << name << " must be in exactly one test group";
+  }
+  EXPECT_GT(files, 50);
+}
+
+// ... and sits in the lowest group that can hold it: no module below its group has every folder
+// it includes in its layers. apps tests are exempt when they run the CLI (testing::runCli or
+// SWARMPLAN_CLI), which no module's tests may.
+TEST(Layers, TestsSitInTheirLowestModule) {
+  const Graph layers = readLayers(SWARMPLAN_LAYERS_FILE);
+  const fs::path dir = fs::path(SWARMPLAN_SOURCE_DIR) / "tests";
+  for (const auto& [group, files] : readTestGroups()) {
+    if (group != "apps" && !layers.count(group)) continue;  // TestIncludeDirections reports it
+    for (const auto& file : files) {
+      if (group == "apps") {
+        std::ifstream in(dir / file);
+        std::stringstream text;
+        text << in.rdbuf();
+        const std::string t = text.str();
+        if (t.find("runCli") != std::string::npos || t.find("SWARMPLAN_CLI") != std::string::npos) {
+          continue;
+        }
+      }
+      const auto needed = testIncludes(file);
+      std::string lowest;
+      std::size_t lowest_size = 0;
+      for (const auto& m : groupLayers(layers, group)) {
+        if (m == group) continue;
+        const std::set<std::string> c = closure(layers, m);
+        const bool holds = std::all_of(needed.begin(), needed.end(),
+                                       [&](const auto& f) { return c.count(f.first) > 0; });
+        if (holds && (lowest.empty() || c.size() < lowest_size)) {
+          lowest = m;
+          lowest_size = c.size();
+        }
+      }
+      EXPECT_TRUE(lowest.empty()) << "tests/" << file << " is in the test group '" << group
+                                  << "' but includes only folders of '" << lowest
+                                  << "': move it there in tests/CMakeLists.txt";
+    }
+  }
 }
 
 }  // namespace
