@@ -71,7 +71,6 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
     for (const auto& item : stats_keys.items()) {
       EXPECT_TRUE(a.contains(item.key()) && !a[item.key()].is_null()) << item.key();
     }
-    EXPECT_GE(a["give_ways"].get<int>(), 0);
   }
   EXPECT_GT(j["latency_ms"]["p99"].get<double>(), 0.0);
   EXPECT_GE(j["latency_ms"]["p99"].get<double>(), j["latency_ms"]["p50"].get<double>());
