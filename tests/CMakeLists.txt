@@ -76,14 +76,15 @@ swarmplan_test(MODULE optim SOURCES optim_cost_test.cc optimizer_test.cc
                smoothness_preconditioner_test.cc)
 swarmplan_test(MODULE analysis SOURCES flight_metrics_test.cc)
 swarmplan_test(MODULE viz SOURCES replay_data_test.cc)
-swarmplan_test(MODULE planner SOURCES planner_verdict_test.cc)
-swarmplan_test(MODULE swarm SOURCES agent_test.cc brake_test.cc delay_check_test.cc
-               inbound_test.cc)
+swarmplan_test(MODULE planner SOURCES planner_stages_test.cc planner_verdict_test.cc)
+swarmplan_test(MODULE swarm SOURCES agent_test.cc brake_free_test.cc brake_test.cc
+               delay_check_test.cc inbound_test.cc outbox_test.cc)
 swarmplan_test(MODULE sim SOURCES peers_in_range_test.cc quadrotor_test.cc)
 swarmplan_test(MODULE perception SOURCES perception_depth_camera_test.cc
                perception_fused_map_test.cc)
-swarmplan_test(MODULE config SOURCES scenario_loader_test.cc)
-swarmplan_test(MODULE setup SOURCES liveness_test.cc perception_drone_test.cc)
+swarmplan_test(MODULE config SOURCES planner_pipeline_test.cc scenario_loader_test.cc)
+swarmplan_test(MODULE setup SOURCES agent_stats_test.cc liveness_test.cc parameters_test.cc
+               perception_drone_test.cc)
 swarmplan_test(MODULE runtime SOURCES runtime_child_test.cc runtime_parts_test.cc)
 swarmplan_test(MODULE run SOURCES inbound_sim_test.cc parallel_sim_test.cc
                perception_swarm_test.cc planner_forest_test.cc sim_windows_test.cc
