@@ -3,6 +3,8 @@
 // default reads back as itself, and --set goes through the same rows.
 #include <gtest/gtest.h>
 
+#include "scenario_text.h"
+
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,13 +16,7 @@
 namespace swarmplan::config {
 namespace {
 
-const std::string kTwo = R"(
-map:
-  bounds: {min: [0, 0, 0], max: [10, 10, 2]}
-agents:
-  - {start: [1, 1, 1], goal: [9, 9, 1]}
-  - {start: [1, 9, 1], goal: [9, 1, 1]}
-)";
+const std::string& kTwo = testing::kTwoDrones;
 
 TEST(Parameters, ReferenceIsCurrent) {
   std::ifstream in(std::string(SWARMPLAN_SOURCE_DIR) + "/docs/parameters.md");

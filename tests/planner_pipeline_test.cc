@@ -3,6 +3,8 @@
 // optimizer whose answers are known.
 #include <gtest/gtest.h>
 
+#include "scenario_text.h"
+
 #include <string>
 #include <vector>
 
@@ -207,13 +209,7 @@ TEST(SolveSchedule, APathTooShortToOptimizeEndsTheSchedule) {
 namespace swarmplan::config {
 namespace {
 
-const std::string kTwo = R"(
-map:
-  bounds: {min: [0, 0, 0], max: [10, 10, 2]}
-agents:
-  - {start: [1, 1, 1], goal: [9, 9, 1]}
-  - {start: [1, 9, 1], goal: [9, 1, 1]}
-)";
+const std::string& kTwo = testing::kTwoDrones;
 
 std::string errorOf(const std::string& yaml) {
   try {

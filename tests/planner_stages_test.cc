@@ -2,6 +2,8 @@
 // each on its own constructed scene: what it returns, and when it returns nothing.
 #include <gtest/gtest.h>
 
+#include "planner_test_util.h"
+
 #include <cmath>
 
 #include "frontend_test_util.h"
@@ -15,18 +17,7 @@ namespace {
 using frontend::testing::box;
 using frontend::testing::TestWorld;
 
-/// A peer from `from` to `to` in `duration_s` from t = 0, at rest at its ends.
-traj::PeerTrajectory movingPeer(const Vec3& from, const Vec3& to, double duration_s) {
-  traj::PathFitOptions fit;
-  fit.nominal_speed_mps = (to - from).norm() / duration_s;
-  fit.knot_span_s = 0.15;
-  traj::KinematicState s;
-  s.pos_m = from;
-  traj::PeerTrajectory p;
-  p.traj = traj::pathToBspline({from, to}, s, 0.0, fit);
-  p.agent_id = 1;
-  return p;
-}
+using testing::movingPeer;
 
 traj::UniformBspline ownLine(const Vec3& from, const Vec3& to, double speed) {
   traj::PathFitOptions fit;

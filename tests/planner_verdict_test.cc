@@ -2,6 +2,8 @@
 // counts, and the verdicts Planner::plan gives in small scenes (CHECK against a peer, Algorithm 1).
 #include <gtest/gtest.h>
 
+#include "planner_test_util.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -101,18 +103,7 @@ TEST(PlanVerdict, CountsByClass) {
 
 using frontend::testing::TestWorld;
 
-/// A peer flying from `from` to `to` in `duration_s`, from t = 0, at rest at its ends.
-traj::PeerTrajectory movingPeer(const Vec3& from, const Vec3& to, double duration_s) {
-  traj::PathFitOptions fit;
-  fit.nominal_speed_mps = (to - from).norm() / duration_s;
-  fit.knot_span_s = 0.15;
-  traj::KinematicState s;
-  s.pos_m = from;
-  traj::PeerTrajectory p;
-  p.traj = traj::pathToBspline({from, to}, s, 0.0, fit);
-  p.agent_id = 1;
-  return p;
-}
+using testing::movingPeer;
 
 PlannerOptions sceneOptions() {
   PlannerOptions o;
@@ -137,7 +128,7 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_swarm = 0.0;
   o.pipeline.remove(CandidateSource::kPeerDetours);  // would find the way round (PeerDetour)
-  o.pipeline.remove(CandidateSource::kWaiting);  // would stop short of the peer (WaitingPlan)
+  o.pipeline.remove(CandidateSource::kWaiting);      // would stop short of the peer (WaitingPlan)
   Planner planner(o, &w.inflated, &w.field);
   PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(6, 0, 1));
   req.peers.push_back(movingPeer(Vec3(6, 0, 1), Vec3(0, 0, 1), 4.0));
@@ -166,8 +157,8 @@ TEST(PlanVerdict, CheckAgainstAPeerGivesPeerVerdictAndCollidesWithPeer) {
 
 TEST(PeerDetour, AHeadOnPeerIsPassedBeside) {
   // The scene above: the only topological path is the line the peer flies head-on along, and
-  // with J_w off its optimization keeps the line. peer_detours adds paths beside the peer's position at the
-  // first conflict; one of them passes the CHECK.
+  // with J_w off its optimization keeps the line. peer_detours adds paths beside the peer's
+  // position at the first conflict; one of them passes the CHECK.
   const TestWorld w({Vec3(-2, -4, 0), Vec3(10, 4, 2)}, 0.2, {});
   PlannerOptions o = sceneOptions();
   o.optimizer.cost.lambda_swarm = 0.0;
@@ -310,7 +301,6 @@ TEST(PlanVerdict, AlgorithmOnePrunesTheSideAPeerBlocks) {
 
 // ---- The final goal pinned (pin_goal) and the map bounds in the CHECK. ----
 
-
 /// Open space; the drone flies its last 1.8 m to its final goal; a peer hovers 1.0 m above it,
 /// drifting 2 cm (not at rest for the whole plan, so J_w keeps its full C there: 1.0 m against
 /// an ellipsoidal distance of 0.5 m). The CHECK (0.5 m, Euclidean) allows the goal.
@@ -322,7 +312,6 @@ struct PeerAboveTheGoal {
     req.peers.push_back(movingPeer(Vec3(4.02, 0, 2), Vec3(4, 0, 2), 1.0));
   }
 };
-
 
 TEST(PinnedGoal, APeerNearTheGoalDoesNotHoldTheEndShortOfIt) {
   const PeerAboveTheGoal scene;

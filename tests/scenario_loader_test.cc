@@ -2,18 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "scenario_text.h"
+
 #include <string>
 
 namespace swarmplan::config {
 namespace {
 
-const std::string kMinimal = R"(
-map:
-  bounds: {min: [0, 0, 0], max: [10, 10, 2]}
-agents:
-  - {start: [1, 1, 1], goal: [9, 9, 1]}
-  - {start: [1, 9, 1], goal: [9, 1, 1]}
-)";
+const std::string& kMinimal = testing::kTwoDrones;
 
 /// Expects parseScenario to throw a ConfigError whose message contains every fragment.
 void expectError(const std::string& yaml, std::initializer_list<std::string> fragments) {
