@@ -18,6 +18,31 @@ using testing::kHeadOn;
 using testing::kPillars;
 using testing::readAll;
 
+TEST(CliParams, SetChangesTheRunAndABadSettingExitsTwoBeforeWriting) {
+  const std::string dir = testing::tempDir("cli_set");
+  const std::string scen = testing::sourcePath("configs/scenarios/paper_table1.yaml");
+  // Without the straight candidate, Topo-PRM runs on every replan: the summary records the
+  // same drones, flown through the set key.
+  const auto ok = testing::runCli("sim " + scen +
+                                  " --compute fixed --time-limit-s 1 --no-states --set "
+                                  "planner.candidates=[topo] --set delay_check.mode=all --out " +
+                                  dir + "/run");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/run/summary.json"))["mode"], "all");
+  const auto bad =
+      testing::runCli("sim " + scen + " --set planner.candidates=[teleport] --out " + dir + "/bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("'teleport' is not allowed"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad"));
+  const auto unknown = testing::runCli("sim " + scen + " --set agent.speed=3 --out " + dir + "/u");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("no parameter agent.speed"), std::string::npos) << unknown.output;
+  // `params --markdown` is the committed reference.
+  const auto md = testing::runCli("params --markdown");
+  ASSERT_EQ(md.exit_code, 0);
+  EXPECT_EQ(md.output, readAll(testing::sourcePath("docs/parameters.md")));
+}
+
 TEST(ParallelSim, CliThreadsFlag) {
   const std::string dir = testing::tempDir("par_cli");
   const std::string scen = testing::sourcePath("configs/scenarios/paper_table1.yaml");
