@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <string_view>
+
 #include "swarmplan/config/param_reader.h"
 #include "swarmplan/optim/bspline_optimizer.h"
 #include "swarmplan/planner/planner_options.h"
@@ -71,6 +73,29 @@ bool setRow(const ParamTable<T>& table, T& out, const std::string& key, const YA
   return true;
 }
 
+/// The sections read through tables, in the order the reference lists them: f(name, intro,
+/// table, the struct the section fills in `s`). The one list the reference, the YAML fragment and
+/// --set share.
+template <typename F>
+void forEachSection(Scenario& s, F&& f) {
+  f("planner",
+    "Where a plan aims, where its candidates come from and how each is solved "
+    "(`planner/pipeline.h`), with the front end's and the CHECK's settings.",
+    planner::plannerParams(), s.planner);
+  f("optimizer",
+    "The back end's solve (eq. 5-7, NLopt L-BFGS); the vehicle's limits and radius come from "
+    "`vehicle`.",
+    optim::optimizerParams(), s.planner.optimizer);
+  f("agent",
+    "One drone's planning loop (`swarm/agent.h`): replanning, re-publication, the peer brake, "
+    "giving way.",
+    swarm::agentParams(), s.agent);
+  f("delay_check",
+    "Algorithms 2-3: which peers are watched, what fails a pending trajectory, the window "
+    "δ_DC.",
+    delayCheckSpecParams(), s.delay_check);
+}
+
 }  // namespace
 
 std::string parametersMarkdown() {
@@ -81,52 +106,39 @@ std::string parametersMarkdown() {
       "`Parameters.ReferenceIsCurrent` fails when this file is stale. Every key can also be set "
       "for one run with `swarmplan sim SCENARIO --set section.key=value`.\n\n"
       "The sections `map`, `vehicle`, `agents`, `network`, `simulation` and `perception` are "
-      "described in [scenarios.md](scenarios.md).\n\n";
-  const Scenario defaults;
-  out +=
-      "## planner\n\nWhere a plan aims, where its candidates come from and how each is "
-      "solved (`planner/pipeline.h`), with the front end's and the CHECK's settings.\n\n";
-  out += kHeader;
-  out += fmt::format(
-      "| `profile` | `{}` | default, paper | | the pipeline and defaults the planner, "
-      "optimizer and agent keys start from: paper = aim [], candidates [topo], solve [plain], "
-      "stop_after_feasible 0, swarm_relax off, peer_brake off |\n",
-      enumName(defaults.profile));
-  out += fmt::format(
-      "| `seed` | `{}` | 0 .. 2^64-1 | | front-end sampling seed, combined per drone with its "
-      "id and simulation.seed |\n",
-      defaults.planner_seed);
-  appendTable(out, planner::plannerParams(), defaults.planner);
-  out +=
-      "\n## optimizer\n\nThe back end's solve (eq. 5-7, NLopt L-BFGS); the vehicle's limits "
-      "and radius come from `vehicle`.\n\n";
-  out += kHeader;
-  appendTable(out, optim::optimizerParams(), defaults.planner.optimizer);
-  out +=
-      "\n## agent\n\nOne drone's planning loop (`swarm/agent.h`): replanning, "
-      "re-publication, the peer brake, giving way.\n\n";
-  out += kHeader;
-  appendTable(out, swarm::agentParams(), defaults.agent);
-  out +=
-      "\n## delay_check\n\nAlgorithms 2-3: which peers are watched, what fails a pending "
-      "trajectory, the window δ_DC.\n\n";
-  out += kHeader;
-  appendTable(out, delayCheckSpecParams(), defaults.delay_check);
-  return out;
+      "described in [scenarios.md](scenarios.md).";
+  Scenario defaults;
+  forEachSection(
+      defaults, [&](const char* name, const char* intro, const auto& table, const auto& values) {
+        out += fmt::format("\n\n## {}\n\n{}\n\n{}", name, intro, kHeader);
+        if (std::string_view(name) == "planner") {
+          out += fmt::format(
+              "| `profile` | `{}` | default, paper | | the pipeline and defaults the planner, "
+              "optimizer and agent keys start from: paper = aim [], candidates [topo], solve "
+              "[plain], stop_after_feasible 0, swarm_relax off, peer_brake off |\n",
+              enumName(defaults.profile));
+          out += fmt::format(
+              "| `seed` | `{}` | 0 .. 2^64-1 | | front-end sampling seed, combined per drone with "
+              "its id and simulation.seed |\n",
+              defaults.planner_seed);
+        }
+        appendTable(out, table, values);
+        out.pop_back();  // the sections are joined by blank lines
+      });
+  return out + "\n";
 }
 
 std::string parametersYaml() {
-  const Scenario d;
+  Scenario d;
   std::string out = "# swarmplan scenario parameters with their defaults (docs/parameters.md)\n";
-  out += fmt::format("planner:\n  profile: {}  # default, paper\n  seed: {}\n", enumName(d.profile),
-                     d.planner_seed);
-  appendYaml(out, planner::plannerParams(), d.planner);
-  out += "optimizer:\n";
-  appendYaml(out, optim::optimizerParams(), d.planner.optimizer);
-  out += "agent:\n";
-  appendYaml(out, swarm::agentParams(), d.agent);
-  out += "delay_check:\n";
-  appendYaml(out, delayCheckSpecParams(), d.delay_check);
+  forEachSection(d, [&](const char* name, const char*, const auto& table, const auto& values) {
+    out += fmt::format("{}:\n", name);
+    if (std::string_view(name) == "planner") {
+      out += fmt::format("  profile: {}  # default, paper\n  seed: {}\n", enumName(d.profile),
+                         d.planner_seed);
+    }
+    appendYaml(out, table, values);
+  });
   return out;
 }
 
@@ -147,20 +159,16 @@ void applySetting(Scenario& s, const std::string& assignment) {
     throw ConfigError(fmt::format("--set {}: the value is not YAML ({})", assignment, e.what()));
   }
   bool found = false;
-  if (section == "planner") {
-    found = setRow(planner::plannerParams(), s.planner, key, value, section);
-    if (found) {
-      if (const std::string e = planner::pipelineError(s.planner.pipeline); !e.empty()) {
-        throw ConfigError(fmt::format("--set {}: {}", assignment, e));
-      }
+  forEachSection(s, [&](const char* name, const char*, const auto& table, auto& values) {
+    if (section == name) found = setRow(table, values, key, value, section);
+  });
+  if (found && section == "planner") {
+    if (const std::string e = planner::pipelineError(s.planner.pipeline); !e.empty()) {
+      throw ConfigError(fmt::format("--set {}: {}", assignment, e));
     }
-  } else if (section == "optimizer") {
-    found = setRow(optim::optimizerParams(), s.planner.optimizer, key, value, section);
-    if (found && key == "smoothness_preconditioner_mu") s.preconditioner_given = true;
-  } else if (section == "agent") {
-    found = setRow(swarm::agentParams(), s.agent, key, value, section);
-  } else if (section == "delay_check") {
-    found = setRow(delayCheckSpecParams(), s.delay_check, key, value, section);
+  }
+  if (found && section == "optimizer" && key == "smoothness_preconditioner_mu") {
+    s.preconditioner_given = true;
   }
   if (!found) {
     throw ConfigError(fmt::format(

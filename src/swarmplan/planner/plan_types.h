@@ -37,8 +37,8 @@ struct PlanRequest {
   /// local_goal; local_goal stays the fallback when no route exists.
   std::optional<Vec3> goal;
   double horizon_m = 7.0;
-  /// Where the drone's committed trajectory comes to rest, when it has one: a waiting plan (source waiting)
-  /// must stop nearer the goal than this by PlannerOptions::waiting_min_gain_m.
+  /// Where the drone's committed trajectory comes to rest, when it has one: a waiting plan (source
+  /// waiting) must stop nearer the goal than this by PlannerOptions::waiting_min_gain_m.
   std::optional<Vec3> committed_rest;
   /// The committed trajectory from start_time_s to where it comes to rest, sampled (empty: no
   /// committed way); the planner may keep it as a candidate (PlannerOptions::keep_committed_way).
@@ -71,7 +71,8 @@ struct CandidateOutcome {
   std::string note;   ///< optimizer status / why it was rejected, with the numbers
   double optimize_ms = 0.0;
   int evaluations = 0;  ///< optimizer evaluations, summed over the slower retries
-  /// A waiting candidate (source waiting): it comes to rest short of the local goal, before a peer conflict.
+  /// A waiting candidate (source waiting): it comes to rest short of the local goal, before a peer
+  /// conflict.
   bool waiting = false;
   traj::UniformBspline trajectory;
   /// Within v_max/a_max (+5%) and clearances after optimization.
@@ -102,8 +103,8 @@ struct PlanResult {
   int chosen = -1;  ///< index into candidates
   bool used_astar = false;
   int topo_paths = 0;
-  /// The chosen trajectory is a waiting plan (source waiting): it stops short of the local goal, before the
-  /// earliest conflict of the best way there.
+  /// The chosen trajectory is a waiting plan (source waiting): it stops short of the local goal,
+  /// before the earliest conflict of the best way there.
   bool waiting = false;
   PlanTiming timing;
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }

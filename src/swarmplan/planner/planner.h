@@ -119,9 +119,10 @@ class Planner final : public TrajectoryPlanner {
   /// meets_peer: the caller's Algorithm 1 verdict (the schedule's kAuto metric).
   CandidateOutcome optimizeCandidate(Path path, const PlanRequest& request, int evaluation_budget,
                                      bool meets_peer) const;
-  /// One solve of the schedule: the path's initial spline at `speed_mps`, minimized in metric mu.
+  /// One solve of the schedule: the path's initial spline at `speed_mps`, minimized with
+  /// `options` (its smoothness_preconditioner_mu is the attempt's metric).
   [[nodiscard]] SolveAttempt solveOnce(const Path& path, const PlanRequest& request,
-                                       const optim::OptimizerOptions& options, double mu,
+                                       const optim::OptimizerOptions& options,
                                        double speed_mps) const;
   /// CHECK of an optimized trajectory: limits, obstacle clearance, peer distance (first failure
   /// wins).

@@ -75,8 +75,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     if (c.feasible()) ++feasible;
     out.push_back(std::move(c));
   }
-  // Nothing feasible: the sources peer_detours and waiting start from the first optimized candidate's earliest
-  // peer conflict.
+  // Nothing feasible: the sources peer_detours and waiting start from the first optimized
+  // candidate's earliest peer conflict.
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
   });
@@ -106,8 +106,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
       if (ok) break;
     }
   }
-  // Source waiting: still nothing feasible: come to rest along the first candidate's way, short of its
-  // earliest peer conflict.
+  // Source waiting: still nothing feasible: come to rest along the first candidate's way, short of
+  // its earliest peer conflict.
   if (feasible == 0 && waiting) {
     if (std::optional<Path> wait =
             waitingPath(context(), out[first_i].trajectory, *conflict, req)) {
@@ -149,7 +149,11 @@ CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
   optim::OptimizerOptions oo = options_.optimizer;
   oo.end_fixed = pinsGoal(options_, req);
   SolveCallbacks callbacks{
-      .solve = [&](double mu, double speed) { return solveOnce(path, req, oo, mu, speed); },
+      .solve =
+          [&](double mu, double speed) {
+            oo.smoothness_preconditioner_mu = mu;
+            return solveOnce(path, req, oo, speed);
+          },
       .within_limits = [&](const traj::UniformBspline& t) { return limitsCheck(t).ok; },
       .check = [&](const traj::UniformBspline& t) { return check(t, req); }};
   CandidateOutcome c = runSolveSchedule(schedule, callbacks);
@@ -159,8 +163,7 @@ CandidateOutcome Planner::optimizeCandidate(Path path, const PlanRequest& req,
 }
 
 SolveAttempt Planner::solveOnce(const Path& path, const PlanRequest& req,
-                                const optim::OptimizerOptions& options, double mu,
-                                double speed_mps) const {
+                                const optim::OptimizerOptions& options, double speed_mps) const {
   SolveAttempt a;
   traj::PathFitOptions fit;
   fit.nominal_speed_mps = speed_mps;
@@ -171,9 +174,7 @@ SolveAttempt Planner::solveOnce(const Path& path, const PlanRequest& req,
     a.too_short = true;
     return a;
   }
-  optim::OptimizerOptions oo = options;
-  oo.smoothness_preconditioner_mu = mu;
-  optim::BsplineOptimizer optimizer(oo);
+  optim::BsplineOptimizer optimizer(options);
   // Minimizes J = λs·J_s + λc·J_c + λd·J_d + λw·J_w (eq. 5), J_w against the peers (eq. 6-7).
   optim::OptimizeResult r = optimizer.optimize(initial, field_, req.peers, req.local_goal);
   a.usable = r.usable();

@@ -3,17 +3,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <span>
 
 namespace swarmplan::planner {
 namespace {
 
 /// One group (a solve step and its retime steps) run to its CHECK.
 CandidateOutcome runGroup(const SolveSchedule& s, const SolveCallbacks& cb, double mu,
-                          const SolveStep* retimes, std::size_t n_retimes, int budget) {
+                          std::span<const SolveStep> retimes, int budget) {
   CandidateOutcome c;
   c.verdict = CandidateVerdict::kPathTooShort;  // until the optimizer runs
   double speed = s.nominal_speed_mps;
-  for (std::size_t attempt = 0; attempt <= n_retimes; ++attempt) {
+  for (std::size_t attempt = 0; attempt <= retimes.size(); ++attempt) {
     if (attempt > 0 && c.evaluations >= budget) {
       c.note += "; no slower retry: evaluation budget of the replan spent";
       break;
@@ -28,7 +29,7 @@ CandidateOutcome runGroup(const SolveSchedule& s, const SolveCallbacks& cb, doub
     c.trajectory = std::move(a.trajectory);
     c.evaluations += a.evaluations;
     c.note = std::move(a.note);
-    if (attempt == n_retimes) break;
+    if (attempt == retimes.size()) break;
     // Too fast for the next retime step: infeasible, or (kSlower) usable but over the CHECK's
     // limits; the limits test runs only when it decides.
     const bool on_limits = retimes[attempt] == SolveStep::kSlower;
@@ -68,12 +69,11 @@ CandidateOutcome runSolveSchedule(const SolveSchedule& s, const SolveCallbacks& 
     const SolveStep solve = s.steps[i];
     std::size_t end = i + 1;
     while (end < s.steps.size() && isRetime(s.steps[end])) ++end;
-    const SolveStep* retimes = s.steps.data() + i + 1;
-    const std::size_t n_retimes = end - i - 1;
+    const std::span<const SolveStep> retimes(s.steps.data() + i + 1, end - i - 1);
     i = end;
     const double mu = stepMu(solve, s.mu, s.meets_peer);
     if (mus_run.empty()) {
-      c = runGroup(s, cb, mu, retimes, n_retimes, s.evaluation_budget);
+      c = runGroup(s, cb, mu, retimes, s.evaluation_budget);
       mus_run.push_back(mu);
       continue;
     }
@@ -84,8 +84,7 @@ CandidateOutcome runSolveSchedule(const SolveSchedule& s, const SolveCallbacks& 
         std::find(mus_run.begin(), mus_run.end(), mu) != mus_run.end()) {
       continue;
     }
-    CandidateOutcome again =
-        runGroup(s, cb, mu, retimes, n_retimes, s.evaluation_budget - c.evaluations);
+    CandidateOutcome again = runGroup(s, cb, mu, retimes, s.evaluation_budget - c.evaluations);
     mus_run.push_back(mu);
     again.evaluations += c.evaluations;
     again.note =

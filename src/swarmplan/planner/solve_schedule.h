@@ -38,10 +38,11 @@ struct CheckVerdict {
   std::string note;  ///< "; CHECK: ..." on a failure, empty otherwise
 };
 
+/// One candidate's schedule; the planner fills every field from its options (planner_options.h).
 struct SolveSchedule {
-  std::vector<SolveStep> steps;
-  double retime_factor = 0.75;     ///< speed factor of each retime step
-  double nominal_speed_mps = 1.7;  ///< the speed of each group's solve
+  std::vector<SolveStep> steps;    ///< PlannerOptions::pipeline.solve
+  double retime_factor = 0.0;      ///< speed factor of each retime step
+  double nominal_speed_mps = 0.0;  ///< the speed of each group's solve
   double mu = 0.0;                 ///< J_s's metric (0: every metric is plain)
   bool meets_peer = false;         ///< Algorithm 1's verdict on the candidate (kAuto)
   int evaluation_budget = 0;       ///< evaluations the candidate may spend (INT_MAX: no bound)

@@ -19,7 +19,7 @@ namespace swarmplan::swarm {
 struct AgentOptions {
   int id = 0;
   Vec3 goal = Vec3::Zero();
-  double radius_m = 0.2;
+  double radius_m = OutboxOptions{}.radius_m;
   double v_max_mps = 2.0;
   DelayCheckOptions delay_check;  ///< mode, failure rule, δ_DC and t_max (Alg. 2-3)
   double replan_period_s = 0.25;  ///< time between the starts of two replans
@@ -27,15 +27,18 @@ struct AgentOptions {
   double knot_span_s = 0.15;      ///< dt of every trajectory this agent makes (planner must match)
   double plan_budget_s = 0.05;    ///< planning time reserved when choosing point A
   double goal_tolerance_m = 0.3;
-  double separation_m = 0.5;      ///< required centre distance in conflict checks
-  double history_s = 1.0;         ///< committed trajectory kept behind the current time
-  double brake_decel_mps2 = 4.0;  ///< deceleration of an emergency stop
-  double brake_reaction_s = 0.1;  ///< brake when the unsafe time is within the stop time plus this
+  double separation_m =
+      BrakeOptions{}.separation_m;  ///< required centre distance in conflict checks
+  double history_s =
+      OutboxOptions{}.history_s;  ///< committed trajectory kept behind the current time
+  double brake_decel_mps2 = BrakeOptions{}.decel_mps2;  ///< deceleration of an emergency stop
+  double brake_reaction_s =
+      BrakeOptions{}.reaction_s;  ///< brake when the unsafe time is within the stop time plus this
   /// With a delay check: brake when a peer's executed (committed or brake) trajectory comes
   /// within the radii sum plus brake_margin_m of the committed one sooner than a replan started
   /// now could take over (its point A) or the stop could come to rest, plus brake_reaction_s.
   bool peer_brake = true;
-  double brake_margin_m = 0.05;
+  double brake_margin_m = BrakeOptions{}.margin_m;
   GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
   std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
   double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
@@ -44,7 +47,7 @@ struct AgentOptions {
   AdaptiveDelayOptions adaptive;  ///< latency-aware δ_DC (latency_monitor.h)
   /// Re-publish the committed trajectory when nothing was published as committed for this long
   /// (not during a delay check), so a lost committed message is recovered; 0: never.
-  double republish_period_s = 0.5;
+  double republish_period_s = OutboxOptions{}.republish_period_s;
   /// CPU time of the calling thread, seconds (sim::threadCpuSeconds); empty: not measured.
   /// Statistics only (AgentStats::plan_cpu_ms, delay_check_cpu_ms): nothing decides on it, so a
   /// fixed-compute run flies the same with and without it.

@@ -19,7 +19,7 @@ struct OutboxOptions {
   int id = 0;                       ///< the sender (AgentOptions::id)
   double radius_m = 0.2;            ///< sent with every message
   double history_s = 1.0;           ///< trajectory kept behind now (AgentOptions::history_s)
-  double republish_period_s = 0.0;  ///< AgentOptions::republish_period_s; 0: never
+  double republish_period_s = 0.5;  ///< AgentOptions::republish_period_s; 0: never
 };
 
 class Outbox {
