@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 SCENARIO ?= configs/scenarios/paper_table1.yaml
 OUT ?= out
 
-.PHONY: all deps build run test test-asan fuzz bench results results-quick check-doc-links format tidy clean
+.PHONY: all deps build run test test-asan fuzz bench results results-quick golden golden-update check-doc-links format tidy clean
 
 all: build
 
@@ -61,6 +61,14 @@ results-quick: build
 	rm -rf $(BUILD)/results-quick
 	./$(BUILD)/swarmplan bench configs/bench/quick.yaml --out $(BUILD)/results-quick --jobs $(QUICK_JOBS)
 	./scripts/results.sh --title "Quick suite" --out $(BUILD)/results-quick.md $(BUILD)/results-quick
+
+# The golden set: seed-pinned regression flights (configs/bench/golden.yaml) flown afresh and
+# compared with configs/bench/golden.csv; golden-update rewrites it on purpose (review the diff).
+golden: build
+	./scripts/golden.sh check
+
+golden-update: build
+	./scripts/golden.sh update
 
 # Every relative link in README.md and docs/**/*.md resolves to a file.
 check-doc-links:

@@ -70,8 +70,7 @@ void printReport(const bench::ReportFiles& f) {
 
 int runBench(const BenchArgs& a) {
   const bench::Suite suite = bench::loadSuite(a.suite);
-  std::vector<config::Scenario> scenarios;
-  for (const auto& file : suite.scenario_files) scenarios.push_back(config::loadScenario(file));
+  const std::vector<config::Scenario> scenarios = bench::loadScenarios(suite);
   const std::string out = a.out.empty() ? "out/bench/" + safePathComponent(suite.name) : a.out;
   const std::vector<bench::RunSpec> runs = bench::expandGrid(suite, scenarios, out, a.trials);
   makeOutputDir(out);
@@ -88,15 +87,20 @@ int runBench(const BenchArgs& a) {
   writeFileAtomically(suite_copy, text);
   makeOutputDir((fs::path(out) / "scenarios").string());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    std::string copy = readFile(suite.entries[i].file);
+    for (const std::string& setting : suite.entries[i].set) {
+      copy += fmt::format("\n# suite entry setting, applied after loading: {}", setting);
+    }
     writeFileAtomically(
         (fs::path(out) / "scenarios" / (safePathComponent(scenarios[i].name) + ".yaml")).string(),
-        readFile(suite.scenario_files[i]));
+        copy);
   }
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const int threads = a.threads > 0 ? a.threads : bench::defaultRunThreads(jobs);
   nlohmann::json info = runInfo("bench", a.suite);
   info["suite"] = suite.name;
-  info["scenario_files"] = suite.scenario_files;
+  info["scenario_files"] = nlohmann::json::array();
+  for (const auto& e : suite.entries) info["scenario_files"].push_back(e.file);
   info["trials"] = a.trials > 0 ? a.trials : suite.trials;
   info["jobs"] = jobs;
   info["threads_per_run"] = threads;
@@ -105,14 +109,13 @@ int runBench(const BenchArgs& a) {
 
   if (!a.quiet) {
     const bool own_axes =
-        std::any_of(suite.scenario_modes.begin(), suite.scenario_modes.end(),
-                    [](const auto& m) { return !m.empty(); }) ||
-        std::any_of(suite.scenario_trials.begin(), suite.scenario_trials.end(),
-                    [](const auto& t) { return t.has_value(); });
+        std::any_of(suite.entries.begin(), suite.entries.end(), [](const bench::SuiteEntry& e) {
+          return !e.modes.empty() || !e.delays_ms.empty() || e.trials.has_value();
+        });
     const std::string perception =
         suite.perception.empty() ? "" : fmt::format(" x {} perception", suite.perception.size());
     const std::string grid =
-        own_axes ? fmt::format("{} scenarios (some with their own modes or trials) x {} delays{}",
+        own_axes ? fmt::format("{} scenarios (some with their own modes, delays or trials) x {} delays{}",
                                scenarios.size(), suite.delays_ms.size(), perception)
                  : fmt::format("{} scenarios x {} modes x {} delays{} x {} trials",
                                scenarios.size(), suite.modes.size(), suite.delays_ms.size(),

@@ -95,7 +95,7 @@ TEST(BenchSuite, GridSeedsAndDirectories) {
                                  "modes: [none, cdd]\ndelays_ms: [0, 50]\ndelta_dc_ms: [75, 125]\n"
                                  "trials: 3\n",
                              "suite_x.yaml");
-  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0])};
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.entries[0].file)};
   const auto runs = expandGrid(s, sc, "/tmp/b", 0);
   ASSERT_EQ(runs.size(), 12u);
   const RunSpec& r = runs[3 * 2 + 2];  // delay 50, mode none, trial 2
@@ -117,7 +117,7 @@ TEST(BenchSuite, PerceptionAxis) {
                                  "perception: [off, on]\ntrials: 2\n",
                              "suite_x.yaml");
   EXPECT_EQ(s.perception, (std::vector<bool>{false, true}));
-  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0])};
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.entries[0].file)};
   const auto runs = expandGrid(s, sc, "/tmp/b", 0);
   ASSERT_EQ(runs.size(), 4u);
   EXPECT_FALSE(*runs[1].perception);
@@ -149,11 +149,11 @@ TEST(BenchSuite, ScenarioEntryWithPerception) {
   const Suite s = parseSuite("scenarios: [" + file + ", {file: " + file +
                                  ", perception: on}]\nmodes: [cdd]\ndelays_ms: [50]\ntrials: 1\n",
                              "suite_x.yaml");
-  ASSERT_EQ(s.scenario_files.size(), 2u);
-  EXPECT_FALSE(s.scenario_perception[0].has_value());
-  EXPECT_TRUE(*s.scenario_perception[1]);
-  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0]),
-                                            config::loadScenario(s.scenario_files[1])};
+  ASSERT_EQ(s.entries.size(), 2u);
+  EXPECT_FALSE(s.entries[0].perception.has_value());
+  EXPECT_TRUE(*s.entries[1].perception);
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.entries[0].file),
+                                            config::loadScenario(s.entries[1].file)};
   const auto runs = expandGrid(s, sc, "/tmp/b", 0);
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_FALSE(runs[0].overrides.perception.has_value());
@@ -181,8 +181,8 @@ TEST(BenchSuite, ScenarioEntryWithModesAndTrials) {
                                  ", modes: [all], trials: 2}]\nmodes: [none, cdd]\n"
                                  "delays_ms: [50, 100]\ntrials: 3\n",
                              "suite_x.yaml");
-  const std::vector<config::Scenario> sc = {config::loadScenario(s.scenario_files[0]),
-                                            config::loadScenario(s.scenario_files[1])};
+  const std::vector<config::Scenario> sc = {config::loadScenario(s.entries[0].file),
+                                            config::loadScenario(s.entries[1].file)};
   const auto runs = expandGrid(s, sc, "/tmp/b", 0);
   // table1: 2 delays x 2 modes x 3 trials; circle10: 2 delays x 1 mode x 2 trials.
   ASSERT_EQ(runs.size(), 12u + 4u);
@@ -206,14 +206,58 @@ TEST(BenchSuite, ScenarioEntryWithModesAndTrials) {
   EXPECT_NE(e.find("trials"), std::string::npos) << e;
 }
 
+TEST(BenchSuite, PinnedEntriesHaveTheirOwnNameSeedsDelaysAndSettings) {
+  // The golden set's shape: one file twice, under two names, with a stage removed in one.
+  const std::string file = sourcePath("configs/scenarios/scale_10.yaml");
+  const Suite s = parseSuite(
+      "scenarios:\n"
+      "  - {file: " + file + ", name: kept, seed: 7, map_seed: 6, delays_ms: [50]}\n"
+      "  - {file: " + file + ", name: lost, seed: 7, map_seed: 6, delays_ms: [50],\n"
+      "     set: ['planner.candidates=[straight, topo, peer_detours, waiting]']}\n"
+      "modes: [cdd]\ndelays_ms: [100, 200]\ntrials: 2\nvary_map_seed: false\n",
+      "golden_x.yaml");
+  ASSERT_EQ(s.entries.size(), 2u);
+  const std::vector<config::Scenario> sc = loadScenarios(s);
+  EXPECT_EQ(sc[0].name, "kept");
+  EXPECT_EQ(sc[1].name, "lost");
+  EXPECT_TRUE(sc[0].planner.pipeline.has(planner::CandidateSource::kCommittedWay));
+  EXPECT_FALSE(sc[1].planner.pipeline.has(planner::CandidateSource::kCommittedWay));
+  const auto runs = expandGrid(s, sc, "/tmp/b", 0);
+  ASSERT_EQ(runs.size(), 4u);  // 2 entries x their 1 delay x 1 mode x 2 trials
+  EXPECT_EQ(*runs[0].overrides.seed, 7u);
+  EXPECT_EQ(*runs[1].overrides.seed, 8u);
+  EXPECT_EQ(*runs[1].overrides.map_seed, 6u);  // vary_map_seed false: the pinned forest
+  EXPECT_DOUBLE_EQ(*runs[0].overrides.delay_ms, 50.0);
+  EXPECT_EQ(runs[2].run_dir, "/tmp/b/runs/lost/cdd/delay_50ms/trial_0");
+
+  // Unnamed, the same file twice is still refused; a bad setting names its entry.
+  std::string e = errorOf("scenarios: [" + file + ", {file: " + file + ", seed: 3}]\n"
+                          "modes: [cdd]\ndelays_ms: [50]\n");
+  EXPECT_NE(e.find("scenarios[1]"), std::string::npos) << e;
+  const Suite bad = parseSuite("scenarios: [{file: " + file +
+                                   ", set: ['planner.candidates=[warp]']}]\nmodes: [cdd]\n"
+                                   "delays_ms: [50]\n",
+                               "golden_bad.yaml");
+  try {
+    (void)loadScenarios(bad);
+    ADD_FAILURE() << "a bad setting loaded";
+  } catch (const config::ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("golden_bad.yaml: scenarios[0].set[0]"),
+              std::string::npos)
+        << err.what();
+  }
+  e = errorOf("scenarios: [{file: " + file + ", delays_ms: [50]}]\nmodes: [cdd]\n"
+              "delays_ms: [50]\ndelta_dc_ms: [100]\n");
+  EXPECT_NE(e.find("scenarios[0].delays_ms"), std::string::npos) << e;
+}
+
 TEST(BenchSuite, EveryShippedSuiteLoadsAndExpands) {
   int suites = 0;
   for (const auto& f : std::filesystem::directory_iterator(sourcePath("configs/bench"))) {
     if (f.path().extension() != ".yaml") continue;
     SCOPED_TRACE(f.path().string());
     const Suite s = loadSuite(f.path().string());
-    std::vector<config::Scenario> sc;
-    for (const auto& file : s.scenario_files) sc.push_back(config::loadScenario(file));
+    const std::vector<config::Scenario> sc = loadScenarios(s);
     EXPECT_FALSE(expandGrid(s, sc, "/tmp/b", 0).empty());
     ++suites;
   }

@@ -1,5 +1,6 @@
 // The swarm under communication delay: Delay Check keeps drones apart where the EGO-Swarm-like
 // mode does not, zero collisions over seeded runs, and the summary agrees with its states.csv.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -44,22 +45,6 @@ TEST(SwarmSim, HeadOnDelayCheckKeepsMargin) {
   }
 }
 
-TEST(SwarmSim, NoDelayCheckLosesTheGuaranteeInASeededCase) {
-  // 20 drones on an 8 m circle at 300 ms (RMADER's largest delay): without the delay check
-  // (EGO-Swarm-like) drones act on stale plans and two of them collide (0.08 m); with it
-  // (δ_DC 350 ms) none do (0.73 m). (circle10 collided here until the smoothness
-  // preconditioner; its swarm now keeps J_w's margin even on stale plans.)
-  config::Scenario s = load("configs/scenarios/live_circle20.yaml");
-  s.simulation.time_limit_s = 20.0;  // the crossing at the centre happens within 12 s
-  const auto none = fly(s, swarm::DelayMode::kNone, 300.0, 1);
-  const auto cdd = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
-  EXPECT_FALSE(none.result.metrics.collisionFree())
-      << "min distance " << none.result.metrics.min_inter_agent_distance_m;
-  EXPECT_TRUE(cdd.result.metrics.collisionFree());
-  EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m,
-            none.result.metrics.min_inter_agent_distance_m);
-}
-
 TEST(SwarmSim, CddZeroCollisionsOnPaperForests) {
   config::Scenario s = load("configs/scenarios/paper_table1.yaml");
   const int runs = testing::scaled(20, 2);
@@ -97,6 +82,36 @@ int expectEveryDroneHome(const run::RunOutcome& r) {
   return give_ways;
 }
 
+/// Drones evenly spaced on a circle of radius 4 m, each flying to the antipodal point, all
+/// planning in step (no start stagger), at 300 ms one-way delay.
+config::Scenario inStep(int drones) {
+  return config::parseScenario(fmt::format(R"(
+name: in_step_{}
+map:
+  bounds: {{min: [-6, -6, 0], max: [6, 6, 2]}}
+  resolution_m: 0.2
+vehicle: {{radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}}
+agents:
+  circle: {{count: {}, radius_m: 4.0, z_m: 1.0, center: [0, 0]}}
+simulation: {{time_limit_s: 30, compute_model: fixed, start_stagger_s: 0}}
+)",
+                                           drones, drones),
+                               "in_step.yaml");
+}
+
+TEST(SwarmSim, WithoutTheDelayCheckThreeDronesInStepCollide) {
+  // Three drones meet at the centre; each plans against the others' plans of 300 ms ago. Without
+  // the delay check (EGO-Swarm-like) they act on those stale plans and collide; with it none do.
+  // (The seeded 20-drone case in which this was first seen is in the golden set.)
+  const config::Scenario s = inStep(3);
+  const auto none = fly(s, swarm::DelayMode::kNone, 300.0, 1);
+  const auto cdd = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
+  EXPECT_FALSE(none.result.metrics.collisionFree())
+      << "min distance " << none.result.metrics.min_inter_agent_distance_m;
+  expectEveryDroneHome(cdd);
+  EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m, 2 * s.vehicle.radius_m + 0.05);
+}
+
 TEST(SwarmSim, CircleCrowdUnjams) {
   // circle10 without delay: all ten drones meet at the centre at once.
   config::Scenario s = load("configs/scenarios/circle10.yaml");
@@ -127,68 +142,34 @@ TEST(SwarmSim, NarrowGapSwapEveryDroneArrives) {
   }
 }
 
-TEST(SwarmSim, MazeNeedsTheGuide) {
-  // The straight line to the goal leads into the maze's walls: with the guide every drone gets
-  // through, without it the drones that must wind through the maze never arrive.
-  config::Scenario s = load("configs/scenarios/live_maze.yaml");
-  s.agents.resize(2);  // the two that cross from the west hall to the east hall
-  s.simulation.time_limit_s = 60.0;
-  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 1));
-  if (testing::smallScale()) return;
+TEST(SwarmSim, AWallWithAFarGapNeedsTheGuide) {
+  // A 14 m wall across the way, its one 1.2 m gap 6 m to the side. The local goal straight ahead
+  // lies behind the wall, and the bounded local front end (Topo-PRM near the line, A* within its
+  // expansion budget) finds no way there: without the guide the drone stays in front of the wall.
+  // Along the guide's route every local goal is reachable, and the drone flies through the gap.
+  // (The maze in which this was first seen is in the liveness suite.)
+  config::Scenario s = config::parseScenario(R"(
+name: wall_with_a_far_gap
+map:
+  bounds: {min: [-1, -8, 0], max: [11, 8, 2]}
+  resolution_m: 0.1
+  obstacles:
+    - {type: box, min: [5, -8, 0], max: [5.4, 6, 2]}
+    - {type: box, min: [5, 7.2, 0], max: [5.4, 8, 2]}
+vehicle: {radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}
+agents:
+  - {start: [0, 0, 1], goal: [10, 0, 1]}
+simulation: {time_limit_s: 14}
+)",
+                                             "wall_with_a_far_gap.yaml");
+  // A failing A* costs its whole budget every replan; a smaller one keeps the lost half quick.
+  s.planner.astar.max_expansions = 10000;
+  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 0.0, 1));
   s.planner.pipeline.remove(planner::AimRule::kGuide);
-  s.simulation.time_limit_s = 15.0;
-  const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 1);
+  const auto lost = fly(s, swarm::DelayMode::kCdd, 0.0, 1);
   EXPECT_TRUE(lost.result.metrics.collisionFree());
   EXPECT_FALSE(lost.result.metrics.allReachedGoal());
-}
-
-/// Every solve in J_s's metric, as before the plain solve came first.
-const std::vector<planner::SolveStep> kEverySolveSmooth{
-    planner::SolveStep::kSmooth, planner::SolveStep::kSlower, planner::SolveStep::kSlower};
-
-/// A scale scene with its forest drawn from `map_seed`, flown for at most time_limit_s.
-config::Scenario forest(const std::string& rel, std::uint64_t map_seed, double time_limit_s) {
-  config::Scenario s = load(rel);
-  run::RunOverrides o;
-  o.map_seed = map_seed;
-  run::applyOverrides(s, o);
-  s.simulation.time_limit_s = time_limit_s;
-  return s;
-}
-
-TEST(SwarmSim, KeepingTheCommittedWayEndsATopologyLivelock) {
-  // scale_10, forest seed 6, seed 7: drone 0 reaches a narrow way between a cylinder and a box.
-  // Topo-PRM samples its roadmap anew each replan and finds that way only some of the time; when
-  // it does not, the drone is sent round the cylinder, turns back, finds the short way again, and
-  // so on: without committed_way it hovers there from 17 s to the time limit. With the committed way as a
-  // candidate every drone is home by 23 s. The case was found with every solve preconditioned
-  // (precondition_on_retry off, as before it was added); with the default back end the same
-  // flight gets home either way, so the case is flown with the old one, and once as shipped.
-  config::Scenario s = forest("configs/scenarios/scale_10.yaml", 6, 35.0);
-  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 7));
-  s.planner.pipeline.solve = kEverySolveSmooth;
-  const auto kept = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
-  expectEveryDroneHome(kept);
-  EXPECT_TRUE(kept.result.metrics.collisionFree());
-  if (testing::smallScale()) return;
-  s.planner.pipeline.remove(planner::CandidateSource::kCommittedWay);
-  const auto lost = fly(s, swarm::DelayMode::kCdd, 50.0, 7);
-  EXPECT_FALSE(lost.result.metrics.allReachedGoal());
-}
-
-TEST(SwarmSim, PlainSolveFirstEndsTheCreepBeforeNarrowWays) {
-  // scale_32, forest seed 5, seed 4, cdd, 50 ms: with every solve preconditioned a drone's
-  // converged plans dwell before a narrow way between two boxes (J_c pays per control point
-  // inside it), each replan starts from such a plan, and the drone creeps and stalls short of
-  // its goal for the rest of the flight (1 to 7 of 40 forest runs per cell at d475928). Solving
-  // plainly first, in J_s's metric only when that fails, every drone is home.
-  if (testing::smallScale()) GTEST_SKIP() << "32-drone flights: full scale only";
-  config::Scenario s = forest("configs/scenarios/scale_32.yaml", 5, 40.0);
-  expectEveryDroneHome(fly(s, swarm::DelayMode::kCdd, 50.0, 4));
-  s.planner.pipeline.solve = kEverySolveSmooth;
-  const auto creep = fly(s, swarm::DelayMode::kCdd, 50.0, 4);
-  EXPECT_TRUE(creep.result.metrics.collisionFree());
-  EXPECT_FALSE(creep.result.metrics.allReachedGoal());
+  EXPECT_LT(lost.summary["agents"][0]["path_length_m"].get<double>(), 8.0);
 }
 
 TEST(SwarmSim, FixedComputeIsDeterministic) {

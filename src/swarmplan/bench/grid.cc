@@ -33,6 +33,13 @@ void requireMapMemory(const config::Scenario& sc, const std::vector<std::optiona
   if (on) config::requirePerceptionMapMemory(sc);
 }
 
+/// Entry i of the suite; a default entry where the suite has fewer entries than scenarios (a
+/// suite built in code).
+const SuiteEntry& entryOf(const Suite& suite, std::size_t i) {
+  static const SuiteEntry kNone;
+  return i < suite.entries.size() ? suite.entries[i] : kNone;
+}
+
 }  // namespace
 
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
@@ -40,8 +47,7 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
   std::set<std::pair<std::string, int>> names;  // name, entry perception (-1 unset, 0 off, 1 on)
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const config::Scenario& s = scenarios[i];
-    const std::optional<bool> entry =
-        i < suite.scenario_perception.size() ? suite.scenario_perception[i] : std::nullopt;
+    const std::optional<bool> entry = entryOf(suite, i).perception;
     const int entry_key = entry.has_value() ? (entry.value() ? 1 : 0) : -1;
     if (!names.insert({safePathComponent(s.name), entry_key}).second) {
       throw config::ConfigError(
@@ -49,32 +55,34 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
                       suite.source_file, safePathComponent(s.name)));
     }
   }
-  // Trials and modes of entry si: its own, else the suite's; --trials replaces the suite's count
-  // and caps an entry's.
+  // Trials, modes and delays of entry si: its own, else the suite's; --trials replaces the
+  // suite's count and caps an entry's.
   const auto trialsOf = [&](std::size_t si) {
-    const std::optional<int> entry =
-        si < suite.scenario_trials.size() ? suite.scenario_trials[si] : std::nullopt;
+    const std::optional<int> entry = entryOf(suite, si).trials;
     if (entry) return trials > 0 ? std::min(*entry, trials) : *entry;
     return trials > 0 ? trials : suite.trials;
   };
   const auto modesOf = [&](std::size_t si) -> const std::vector<swarm::DelayMode>& {
-    return si < suite.scenario_modes.size() && !suite.scenario_modes[si].empty()
-               ? suite.scenario_modes[si]
-               : suite.modes;
+    const std::vector<swarm::DelayMode>& own = entryOf(suite, si).modes;
+    return own.empty() ? suite.modes : own;
+  };
+  const auto delaysOf = [&](std::size_t si) -> const std::vector<double>& {
+    const std::vector<double>& own = entryOf(suite, si).delays_ms;
+    return own.empty() ? suite.delays_ms : own;
   };
   // No perception axis: one pass that keeps the scenario's own setting (or its entry's).
   std::vector<std::optional<bool>> axis;
   for (const bool p : suite.perception) axis.emplace_back(p);
   double total = 0.0;
   for (std::size_t si = 0; si < scenarios.size(); ++si) {
-    total += static_cast<double>(suite.delays_ms.size()) * modesOf(si).size() *
+    total += static_cast<double>(delaysOf(si).size()) * modesOf(si).size() *
              std::max<std::size_t>(1, axis.size()) * trialsOf(si);
   }
   if (total > kMaxGridRuns) {
     throw config::ConfigError(fmt::format(
-        "{}: the grid has {:.0f} runs ({} scenarios x {} delays x their modes x {} perception x "
-        "their trials) (allowed: at most {} runs; split the suite or lower trials)",
-        suite.source_file, total, scenarios.size(), suite.delays_ms.size(),
+        "{}: the grid has {:.0f} runs ({} scenarios x their delays x their modes x {} perception "
+        "x their trials) (allowed: at most {} runs; split the suite or lower trials)",
+        suite.source_file, total, scenarios.size(),
         std::max<std::size_t>(1, axis.size()), kMaxGridRuns));
   }
   std::vector<RunSpec> runs;
@@ -82,12 +90,11 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
     const config::Scenario& sc = scenarios[si];
     const int n = trialsOf(si);
     std::vector<std::optional<bool>> perception = axis;
-    if (perception.empty()) {
-      perception.push_back(si < suite.scenario_perception.size() ? suite.scenario_perception[si]
-                                                                 : std::nullopt);
-    }
+    const SuiteEntry& entry = entryOf(suite, si);
+    if (perception.empty()) perception.push_back(entry.perception);
     requireMapMemory(sc, perception);
-    for (std::size_t di = 0; di < suite.delays_ms.size(); ++di) {
+    const std::vector<double>& delays = delaysOf(si);
+    for (std::size_t di = 0; di < delays.size(); ++di) {
       for (const swarm::DelayMode mode : modesOf(si)) {
         for (const std::optional<bool> per : perception) {
           for (int t = 0; t < n; ++t) {
@@ -95,16 +102,20 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
             r.scenario_index = si;
             r.scenario = sc.name;
             r.mode = mode;
-            r.delay_ms = suite.delays_ms[di];
+            r.delay_ms = delays[di];
             r.trial = t;
             r.perception = per;
             r.overrides.perception = per;
             r.overrides.mode = mode;
-            r.overrides.delay_ms = suite.delays_ms[di];
+            r.overrides.delay_ms = delays[di];
+            // The suite's delta_dc_ms is parallel to its delays (an entry with its own delays
+            // cannot have one: the loader refuses it).
             if (!suite.delta_dc_ms.empty()) r.overrides.delta_dc_ms = suite.delta_dc_ms[di];
-            r.overrides.seed = static_cast<std::uint64_t>(t);
-            if (suite.vary_map_seed && sc.map.generator) {
-              r.overrides.map_seed = sc.map.generator->seed + static_cast<std::uint64_t>(t);
+            const auto step = static_cast<std::uint64_t>(t);
+            r.overrides.seed = entry.seed.value_or(0) + step;
+            if (sc.map.generator && (entry.map_seed || suite.vary_map_seed)) {
+              r.overrides.map_seed = entry.map_seed.value_or(sc.map.generator->seed) +
+                                     (suite.vary_map_seed ? step : 0);
             }
             r.overrides.compute = suite.compute;
             r.overrides.time_limit_s = suite.time_limit_s;

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/parameters.h"
+#include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/config/yaml_reader.h"
 
 namespace swarmplan::bench {
@@ -78,8 +80,6 @@ std::string resolveScenario(const std::string& rel, const std::string& suite_fil
                      rel, beside.string()));
 }
 
-/// The same scenario file twice with the same perception setting is refused (its runs would
-/// collide); with `{file, perception}` entries of different settings it is one scenario, two ways.
 /// A list of delay modes under `key` (each once); `prefix` leads the key's path in messages.
 std::vector<swarm::DelayMode> readModes(YamlReader& r, const std::string& key,
                                         const std::string& source, const std::string& prefix) {
@@ -102,16 +102,65 @@ std::vector<swarm::DelayMode> readModes(YamlReader& r, const std::string& key,
   return out;
 }
 
+/// A list of one-way delays in ms (each once); `prefix` leads the key's path in messages.
+std::vector<double> readDelays(const YAML::Node& delays, const std::string& source,
+                               const std::string& prefix) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    const std::string path = fmt::format("{}delays_ms[{}]", prefix, i);
+    const double d = numberAt(delays[i], source, path, 0, 10000);
+    if (std::find(out.begin(), out.end(), d) != out.end()) {
+      failAt(source, delays[i], path, fmt::format("{} ms twice (allowed: each delay once)", d));
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+/// `{file, name, perception, modes, delays_ms, trials, seed, map_seed, set}`.
+SuiteEntry readEntry(const YAML::Node& n, const std::string& source, const std::string& path) {
+  YamlReader e(n, source, path);
+  SuiteEntry entry;
+  const YAML::Node file = e.node("file");
+  if (!file.IsDefined() || file.IsNull()) e.fail("file", "required scenario file is missing");
+  entry.file = resolveScenario(scalarAt(file, source, path + ".file"), source, file, path + ".file");
+  if (e.has("name")) {
+    entry.name = scalarAt(e.node("name"), source, path + ".name");
+    if (entry.name->empty()) e.fail("name", "must not be empty");
+  }
+  if (e.has("perception")) entry.perception = e.getChoice("perception", "off", {"on", "off"}) == "on";
+  if (e.has("modes")) entry.modes = readModes(e, "modes", source, path + ".");
+  if (e.has("delays_ms")) {
+    entry.delays_ms = readDelays(requireList(e, "delays_ms", "one-way delays in ms"), source,
+                                 path + ".");
+  }
+  if (e.has("trials")) entry.trials = e.getInt("trials", 1, 1, 100000);
+  if (e.has("seed")) entry.seed = e.getSeed("seed", 0);
+  if (e.has("map_seed")) entry.map_seed = e.getSeed("map_seed", 0);
+  if (e.has("set")) {
+    const YAML::Node set = requireList(e, "set", "section.key=value settings");
+    for (std::size_t j = 0; j < set.size(); ++j) {
+      entry.set.push_back(scalarAt(set[j], source, fmt::format("{}.set[{}]", path, j)));
+    }
+  }
+  e.finish();
+  return entry;
+}
+
+/// The same scenario file twice with the same perception setting and name is refused (its runs would
+/// collide); with `{file, perception}` entries of different settings it is one scenario, two ways.
 void refuseRepeatedScenarios(const Suite& s, const YAML::Node& scen) {
-  for (std::size_t j = 1; j < s.scenario_files.size(); ++j) {
+  for (std::size_t j = 1; j < s.entries.size(); ++j) {
     for (std::size_t i = 0; i < j; ++i) {
+      const SuiteEntry& a = s.entries[i];
+      const SuiteEntry& b = s.entries[j];
       std::error_code ec;
-      const bool same = s.scenario_files[i] == s.scenario_files[j] ||
-                        fs::equivalent(s.scenario_files[i], s.scenario_files[j], ec);
-      if (same && s.scenario_perception[i] == s.scenario_perception[j]) {
+      const bool same = a.file == b.file || fs::equivalent(a.file, b.file, ec);
+      if (same && a.perception == b.perception && a.name == b.name) {
         failAt(s.source_file, scen[j], fmt::format("scenarios[{}]", j),
-               fmt::format("'{}' is already scenarios[{}] (allowed: each scenario once)",
-                           s.scenario_files[j], i));
+               fmt::format("'{}' is already scenarios[{}] (allowed: each scenario once, or "
+                           "again under its own name:)",
+                           b.file, i));
       }
     }
   }
@@ -138,40 +187,18 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   const YAML::Node scen = requireList(r, "scenarios", "scenario files");
   for (std::size_t i = 0; i < scen.size(); ++i) {
     const std::string path = fmt::format("scenarios[{}]", i);
-    if (scen[i].IsMap()) {  // {file: X, perception: on|off}
-      YamlReader e(scen[i], source, path);
-      const YAML::Node file = e.node("file");
-      if (!file.IsDefined() || file.IsNull()) e.fail("file", "required scenario file is missing");
-      s.scenario_files.push_back(
-          resolveScenario(scalarAt(file, source, path + ".file"), source, file, path + ".file"));
-      std::optional<bool> per;
-      if (e.has("perception")) per = e.getChoice("perception", "off", {"on", "off"}) == "on";
-      s.scenario_perception.push_back(per);
-      std::vector<swarm::DelayMode> entry_modes;
-      if (e.has("modes")) entry_modes = readModes(e, "modes", source, path + ".");
-      s.scenario_modes.push_back(std::move(entry_modes));
-      s.scenario_trials.push_back(e.has("trials") ? std::optional<int>(e.getInt("trials", 1, 1, 100000))
-                                                  : std::nullopt);
-      e.finish();
+    if (scen[i].IsMap()) {
+      s.entries.push_back(readEntry(scen[i], source, path));
       continue;
     }
-    s.scenario_files.push_back(
-        resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path));
-    s.scenario_perception.emplace_back();
-    s.scenario_modes.emplace_back();
-    s.scenario_trials.emplace_back();
+    SuiteEntry entry;
+    entry.file = resolveScenario(scalarAt(scen[i], source, path), source, scen[i], path);
+    s.entries.push_back(std::move(entry));
   }
   refuseRepeatedScenarios(s, scen);
   s.modes = readModes(r, "modes", source, "");
   const YAML::Node delays = requireList(r, "delays_ms", "one-way delays in ms");
-  for (std::size_t i = 0; i < delays.size(); ++i) {
-    const std::string path = fmt::format("delays_ms[{}]", i);
-    const double d = numberAt(delays[i], source, path, 0, 10000);
-    if (std::find(s.delays_ms.begin(), s.delays_ms.end(), d) != s.delays_ms.end()) {
-      failAt(source, delays[i], path, fmt::format("{} ms twice (allowed: each delay once)", d));
-    }
-    s.delays_ms.push_back(d);
-  }
+  s.delays_ms = readDelays(delays, source, "");
   const YAML::Node dc = r.node("delta_dc_ms");
   if (dc.IsDefined() && !dc.IsNull()) {
     if (!dc.IsSequence()) r.fail("delta_dc_ms", "expected a list parallel to delays_ms");
@@ -182,6 +209,12 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
     for (std::size_t i = 0; i < dc.size(); ++i) {
       s.delta_dc_ms.push_back(
           numberAt(dc[i], source, fmt::format("delta_dc_ms[{}]", i), 0, 100000));
+    }
+  }
+  for (std::size_t i = 0; i < s.entries.size() && !s.delta_dc_ms.empty(); ++i) {
+    if (!s.entries[i].delays_ms.empty()) {
+      failAt(source, scen[i], fmt::format("scenarios[{}].delays_ms", i),
+             "cannot be combined with the suite's delta_dc_ms (parallel to the suite's delays)");
     }
   }
   const YAML::Node per = r.node("perception");
@@ -199,8 +232,8 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
       if (!seen.insert(v).second) failAt(source, per[i], path, fmt::format("'{}' twice", v));
       s.perception.push_back(v == "on");
     }
-    for (std::size_t i = 0; i < s.scenario_perception.size(); ++i) {
-      if (s.scenario_perception[i]) {
+    for (std::size_t i = 0; i < s.entries.size(); ++i) {
+      if (s.entries[i].perception) {
         failAt(source, scen[i], fmt::format("scenarios[{}].perception", i),
                "cannot be combined with the suite's perception axis (drop one of them)");
       }
@@ -222,6 +255,27 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
   s.write_states = r.getEnum("write_states", s.write_states);
   r.finish();
   return s;
+}
+
+config::Scenario loadEntryScenario(const Suite& suite, std::size_t i) {
+  const SuiteEntry& entry = suite.entries.at(i);
+  config::Scenario sc = config::loadScenario(entry.file);
+  for (std::size_t j = 0; j < entry.set.size(); ++j) {
+    try {
+      config::applySetting(sc, entry.set[j]);
+    } catch (const config::ConfigError& e) {
+      throw config::ConfigError(
+          fmt::format("{}: scenarios[{}].set[{}]: {}", suite.source_file, i, j, e.what()));
+    }
+  }
+  if (entry.name) sc.name = *entry.name;
+  return sc;
+}
+
+std::vector<config::Scenario> loadScenarios(const Suite& suite) {
+  std::vector<config::Scenario> out;
+  for (std::size_t i = 0; i < suite.entries.size(); ++i) out.push_back(loadEntryScenario(suite, i));
+  return out;
 }
 
 Suite loadSuite(const std::string& path) {
