@@ -4,15 +4,12 @@
 // recovery on their own are in inbound_test.cc).
 #include <gtest/gtest.h>
 
-#include <optional>
 
-#include "early_back_end.h"
 #include "sim_scenes.h"
 #include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/run/scenario_run.h"
 #include "swarmplan/setup/drone_options.h"
-#include "test_scale.h"
 
 namespace swarmplan {
 namespace {
@@ -47,32 +44,34 @@ TEST(InboundConfig, KeysAndRoster) {
   EXPECT_THROW(config::parseScenario(bad, "c.yaml"), config::ConfigError);
 }
 
-TEST(InboundSim, AdaptiveDelayCheckAvoidsTheJitterCollision) {
-  if (testing::smallScale()) GTEST_SKIP() << "circle10 flights: full scale only";
-  config::Scenario s = config::parseScenario(kJitteryCircle, "circle10_jitter60.yaml");
-  // The stages yield_rest_points, peer_detours and waiting make these collisions rarer (none in seeds 1..12); off,
-  // the swarm flies as when the case was found.
-  testing::useEarlyBackEnd(s);
-  run::RunOptions o;
-  // The fixed δ_DC (100 ms against latencies up to 140 ms) collides in some seeds (1 in 8 at
-  // 3ab3d25, 2 in 6 at the helper's branch): find the first, then fly it with the adaptive one.
-  std::optional<run::RunOutcome> fixed;
-  for (std::uint64_t seed = 1; seed <= 12 && !fixed; ++seed) {
-    s.simulation.seed = seed;
-    s.delay_check.adaptive.enabled = false;
-    run::RunOutcome r = run::runSimulation(s, o);
-    if (!r.result.metrics.collisionFree()) fixed = std::move(r);
-  }
-  ASSERT_TRUE(fixed.has_value()) << "no seed in 1..12 collides with the fixed check";
-  SCOPED_TRACE(::testing::Message() << "seed " << s.simulation.seed);
-  EXPECT_GT(fixed->summary["inbound"]["late_beyond_dc"].get<int>(), 0);
+TEST(InboundSim, TheAdaptiveWindowChecksMessagesLaterThanTheConfiguredOne) {
+  // Three drones in step, 80 ms delay + uniform jitter up to 60 ms, δ_DC configured at 100 ms:
+  // messages arrive up to 140 ms after they were sent. With the fixed window those later than
+  // 100 ms reach a drone after its check has ended and are never checked (late_beyond_dc);
+  // the adaptive window grows past the latency it measures, so only the first messages, before
+  // it has learnt, escape. (What an unchecked message can cost in a crowd is measured by the
+  // safety_jitter suite, circle10 under jitter with both windows.)
+  config::Scenario s = config::parseScenario(testing::inStepCircle(3), "in_step_jitter.yaml");
+  s.network.delay_ms = 80.0;
+  s.network.jitter_ms = 60.0;
+  s.network.jitter = config::JitterKind::kUniform;
+  s.delay_check.delta_dc_ms = 100.0;
+  s.delay_check.adaptive.enabled = false;
+  const run::RunOutcome fixed = run::runSimulation(s, run::RunOptions{});
   s.delay_check.adaptive.enabled = true;
-  const run::RunOutcome adaptive = run::runSimulation(s, o);
-  EXPECT_TRUE(adaptive.result.metrics.collisionFree());
-  // Late only while it learns (the first messages, e.g. every drone's hover at t = 0).
-  EXPECT_LT(100 * adaptive.summary["inbound"]["late_beyond_dc"].get<int>(),
-            fixed->summary["inbound"]["late_beyond_dc"].get<int>());
+  const run::RunOutcome adaptive = run::runSimulation(s, run::RunOptions{});
+  const int late_fixed = fixed.summary["inbound"]["late_beyond_dc"].get<int>();
+  const int late_adaptive = adaptive.summary["inbound"]["late_beyond_dc"].get<int>();
+  SCOPED_TRACE(::testing::Message() << "late beyond δ_DC: fixed " << late_fixed << ", adaptive "
+                                    << late_adaptive);
+  EXPECT_GT(late_fixed, 20);
+  EXPECT_LT(10 * late_adaptive, late_fixed);
+  EXPECT_DOUBLE_EQ(fixed.summary["inbound"]["delta_dc_ms"]["max"].get<double>(), 100.0);
   EXPECT_GT(adaptive.summary["inbound"]["delta_dc_ms"]["max"].get<double>(), 140.0);
+  for (const auto* r : {&fixed, &adaptive}) {
+    EXPECT_TRUE(r->result.metrics.collisionFree());
+    EXPECT_TRUE(r->result.metrics.allReachedGoal());
+  }
 }
 
 }  // namespace

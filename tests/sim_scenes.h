@@ -3,7 +3,28 @@
 // cli_sim_test.cc; inbound_sim_test.cc with inbound_recorder_test.cc).
 #pragma once
 
+#include <fmt/format.h>
+
+#include <string>
+
 namespace swarmplan::testing {
+
+// `drones` evenly spaced on a circle of radius 4 m, each flying to the antipodal point, all
+// planning in step (no start stagger), fixed compute, 300 ms one-way delay.
+inline std::string inStepCircle(int drones) {
+  return fmt::format(R"(
+name: in_step_{}
+map:
+  bounds: {{min: [-6, -6, 0], max: [6, 6, 2]}}
+  resolution_m: 0.2
+vehicle: {{radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}}
+agents:
+  circle: {{count: {}, radius_m: 4.0, z_m: 1.0, center: [0, 0]}}
+network: {{delay_ms: 300}}
+simulation: {{time_limit_s: 30, compute_model: fixed, start_stagger_s: 0}}
+)",
+                     drones, drones);
+}
 
 // Two drones head-on in free space, 100 ms delay.
 inline constexpr const char* kHeadOn = R"(

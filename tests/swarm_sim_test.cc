@@ -1,6 +1,5 @@
 // The swarm under communication delay: Delay Check keeps drones apart where the EGO-Swarm-like
 // mode does not, zero collisions over seeded runs, and the summary agrees with its states.csv.
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -82,21 +81,8 @@ int expectEveryDroneHome(const run::RunOutcome& r) {
   return give_ways;
 }
 
-/// Drones evenly spaced on a circle of radius 4 m, each flying to the antipodal point, all
-/// planning in step (no start stagger), at 300 ms one-way delay.
 config::Scenario inStep(int drones) {
-  return config::parseScenario(fmt::format(R"(
-name: in_step_{}
-map:
-  bounds: {{min: [-6, -6, 0], max: [6, 6, 2]}}
-  resolution_m: 0.2
-vehicle: {{radius_m: 0.2, v_max_mps: 2.0, a_max_mps2: 2.0}}
-agents:
-  circle: {{count: {}, radius_m: 4.0, z_m: 1.0, center: [0, 0]}}
-simulation: {{time_limit_s: 30, compute_model: fixed, start_stagger_s: 0}}
-)",
-                                           drones, drones),
-                               "in_step.yaml");
+  return config::parseScenario(testing::inStepCircle(drones), "in_step.yaml");
 }
 
 TEST(SwarmSim, WithoutTheDelayCheckThreeDronesInStepCollide) {
@@ -110,6 +96,20 @@ TEST(SwarmSim, WithoutTheDelayCheckThreeDronesInStepCollide) {
       << "min distance " << none.result.metrics.min_inter_agent_distance_m;
   expectEveryDroneHome(cdd);
   EXPECT_GT(cdd.result.metrics.min_inter_agent_distance_m, 2 * s.vehicle.radius_m + 0.05);
+}
+
+TEST(SwarmSim, TwoDronesInStepDoNotFailEachOthersChecksForEver) {
+  // Head-on, planning in step at 300 ms: each receives the other's new trajectory inside its
+  // own window, so both checks fail, every time, if both replan at once (they never left their
+  // starts). After such a failure each waits a seeded random time (check_backoff.h): the
+  // publications drift apart, one check passes, and the other drone plans around that trajectory.
+  const config::Scenario s = inStep(2);
+  const auto r = fly(s, swarm::DelayMode::kCdd, 300.0, 1);
+  expectEveryDroneHome(r);
+  EXPECT_GT(r.result.metrics.min_inter_agent_distance_m, 2 * s.vehicle.radius_m + 0.05);
+  int failures = 0;
+  for (const auto& a : r.summary["agents"]) failures += a["delay_check_failures"].get<int>();
+  EXPECT_GE(failures, 2);  // the case happened: both failed at least once
 }
 
 TEST(SwarmSim, CircleCrowdUnjams) {

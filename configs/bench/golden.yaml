@@ -7,13 +7,14 @@
 # which they were found.
 name: golden
 scenarios:
-  # scale_10, forest 6, seed 7: Topo-PRM finds the narrow way between a cylinder and a box only
-  # in some replans; with every solve in J_s's metric (as when the case was found) and without
-  # the committed way, drone 0 hovers there from 17 s to the time limit.
-  - {file: ../scenarios/scale_10.yaml, name: committed_way_shipped, map_seed: 6, seed: 7}
-  - {file: ../scenarios/scale_10.yaml, name: committed_way_smooth, map_seed: 6, seed: 7,
+  # scale_10, forest 20, seed 19: with every solve in J_s's metric (as when the committed way was
+  # added) and without it, drone 4 stops short of its goal from 17 s to the time limit; with the
+  # committed way every drone is home. (Found by flying forests 1-24 that way: 1 of 24 stalled.
+  # The first case, forest 6 seed 7, stopped showing it when the delay check's backoff came.)
+  - {file: ../scenarios/scale_10.yaml, name: committed_way_shipped, map_seed: 20, seed: 19}
+  - {file: ../scenarios/scale_10.yaml, name: committed_way_smooth, map_seed: 20, seed: 19,
      set: ['planner.solve=[smooth, slower, slower]']}
-  - {file: ../scenarios/scale_10.yaml, name: committed_way_off, map_seed: 6, seed: 7,
+  - {file: ../scenarios/scale_10.yaml, name: committed_way_off, map_seed: 20, seed: 19,
      set: ['planner.solve=[smooth, slower, slower]',
            'planner.candidates=[straight, topo, peer_detours, waiting]']}
   # scale_32, forest 5, seed 4: with every solve preconditioned, converged plans dwell before a

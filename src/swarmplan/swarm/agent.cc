@@ -43,6 +43,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       peers_(options_.id, peerStoreOptions(options_)),
       outbox_(outboxOptions(options_), t0),
       brake_(swarm::brakeOptions(options_)),
+      backoff_(options_.seed),
       latency_(options_.adaptive, options_.delay_check.window_s) {
   SP_CHECK(planner_ != nullptr, "agent {} has no planner", options_.id);
   SP_CHECK(options_.knot_span_s > 0.0, "knot span {} must be > 0", options_.knot_span_s);
@@ -107,8 +108,10 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   if (phase_ == AgentPhase::kDelayCheck && now >= dc_end_s_) {
     if (dc_conflict_) {
       recordEvent(&stats_, now, AgentEventKind::kDelayCheckFailure);
-      next_replan_s_ = std::min(next_replan_s_, now);
+      // At once, or after a wait that moves two drones failing each other's checks apart.
+      next_replan_s_ = now + backoff_.afterFailure(dc_conflict_new_, delay_check_.windowS());
     } else {
+      backoff_.onPass();
       commit(now);
     }
     // Alg. 3 line 11: publish the trajectory now executed, committed either way.
@@ -207,7 +210,10 @@ void Agent::delayCheck(TrajectoryMsg::Kind kind, const UniformBspline& peer, Tim
     }
     return delay_check_.fails(pending_, peer, now);
   };
-  if (!clear_of_pending && failsCheck()) dc_conflict_ = true;
+  if (!clear_of_pending && failsCheck()) {
+    dc_conflict_ = true;
+    if (kind == TrajectoryMsg::Kind::kNew) dc_conflict_new_ = true;
+  }
   ++stats_.delay_check_tests;
   if (options_.cpu_clock) stats_.delay_check_cpu_ms += (options_.cpu_clock() - t0) * 1e3;
 }
@@ -335,7 +341,7 @@ void Agent::finishPlan(planner::PlanResult result) {
     if (result.waiting) ++stats_.waiting_plans;
     pending_ = result.trajectory;
     ready_s_ = now + compute_s;
-    dc_conflict_ = false;
+    dc_conflict_ = dc_conflict_new_ = false;
     phase_ = AgentPhase::kComputing;
   }
   last_plan_ = std::move(result);

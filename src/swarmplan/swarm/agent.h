@@ -73,6 +73,7 @@
 #include "swarmplan/swarm/agent_options.h"
 #include "swarmplan/swarm/agent_stats.h"
 #include "swarmplan/swarm/brake.h"
+#include "swarmplan/swarm/check_backoff.h"
 #include "swarmplan/swarm/delay_check.h"
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
@@ -200,6 +201,8 @@ class Agent {
   TimeS point_a_s_ = 0.0;  // start time of the pending trajectory
   traj::UniformBspline pending_;
   bool dc_conflict_ = false;
+  bool dc_conflict_new_ = false;  // ... with a peer's new trajectory (check_backoff.h)
+  CheckBackoff backoff_;
   bool replan_requested_ = false;
   bool watch_peers_ = false;  // watchPeers() is due (a possible collision with a peer)
   TimeS next_peer_watch_s_ = 0.0;
