@@ -198,7 +198,7 @@ TEST(BadInput, BenchGridIsCapped) {
     FAIL() << "a 3-million-run grid was accepted";
   } catch (const config::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "suite.yaml: the grid has 3000000 runs (1 scenarios x 10 delays x their modes x 1 "
+              "suite.yaml: the grid has 3000000 runs (1 scenarios x their delays x their modes x 1 "
               "perception x their trials) (allowed: at most 100000 runs; split the suite or "
               "lower trials)");
   }

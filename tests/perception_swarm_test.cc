@@ -110,10 +110,12 @@ agents:
 perception: {enabled: on, camera: {range_m: 1.5}}
 simulation: {time_limit_s: 10}
 )";
+  // The sanitizer build flies one configuration that collides without the peer brake (80 ms,
+  // follower at -1.2 m: 0.28 m apart; also 100 ms at -1.5 m, at 321b54f).
   const std::vector<double> delays =
       testing::smallScale() ? std::vector<double>{80} : std::vector<double>{50, 80, 100};
   const std::vector<std::string> behind = testing::smallScale()
-                                              ? std::vector<std::string>{"-1.0"}
+                                              ? std::vector<std::string>{"-1.2"}
                                               : std::vector<std::string>{"-1.0", "-1.2", "-1.5"};
   int unprotected_collisions = 0;
   for (const double delay : delays) {
@@ -149,74 +151,7 @@ simulation: {time_limit_s: 10}
       }
     }
   }
-  if (!testing::smallScale()) EXPECT_GE(unprotected_collisions, 1);
-}
-
-// One of the safety_perception flights that collided before the peer-safe brake (drone 1 braked
-// for a tree, drone 0 flew into it: 0.114 m apart): paper_table1, cdd, 100 ms, simulation seed
-// 36, forest seed 37, fixed compute. Now drone 0 brakes for drone 1's brake. The liveness
-// stages yield_rest_points, peer_detours, waiting and the smoothness preconditioner (added later) change this flight so that no
-// brake is needed; they are off here to fly the case that collided.
-TEST(PerceptionSwarm, SeededTable1BrakeCollisionIsGone) {
-  config::Scenario s =
-      config::loadScenario(testing::sourcePath("configs/scenarios/paper_table1.yaml"));
-  testing::useEarlyBackEnd(s);
-  s.perception.fusion.occluded_layer = false;
-  s.map.generator->seed = 37;
-  s.world = config::buildWorld(s);
-  s.perception.enabled = true;
-  s.delay_check.check.mode = swarm::DelayMode::kCdd;
-  s.network.delay_ms = 100.0;
-  s.simulation.seed = 36;
-  s.simulation.compute_model = config::ComputeModel::kFixed;
-  const auto r = run::runSimulation(s, run::RunOptions{});
-  EXPECT_TRUE(r.result.metrics.collisionFree())
-      << "min distance " << r.result.metrics.min_inter_agent_distance_m;
-  EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
-  EXPECT_TRUE(r.result.metrics.allReachedGoal());
-  int peer_brakes = 0;
-  for (const auto& a : r.summary["agents"]) peer_brakes += a["peer_brakes"].get<int>();
-  EXPECT_GE(peer_brakes, 1);
-}
-
-// live_gap_lossy with perception, simulation seed 1: drone 2 crosses the gap near its lower edge,
-// where the thin wall's far voxel layer was never seen. With unknown space free that layer is
-// free in its map, the wall is half as thick there, and without the occluded-layer prior the
-// drone grazed the corner (true clearance 0.182 m against its 0.2 m radius); with it the hidden
-// layer is occupied until seen (0.255 m). If the side without the prior stops grazing, the case
-// no longer attacks the mechanism: find another.
-TEST(PerceptionSwarm, TheHiddenFarSideOfAThinWallIsNotFlownThrough) {
-  config::Scenario s =
-      config::loadScenario(testing::sourcePath("configs/scenarios/live_gap_lossy.yaml"));
-  s.perception.enabled = true;
-  s.simulation.seed = 1;
-  s.simulation.compute_model = config::ComputeModel::kFixed;
-  double clearance[2] = {0.0, 0.0};
-  for (const bool prior : {false, true}) {
-    s.perception.fusion.occluded_layer = prior;
-    const auto r = run::runSimulation(s, run::RunOptions{});
-    double least = 1e9;
-    for (const auto& a : r.summary["agents"]) {
-      least = std::min(least, a["min_obstacle_clearance_m"].get<double>());
-    }
-    clearance[prior ? 1 : 0] = least;
-    SCOPED_TRACE(::testing::Message() << "prior " << prior << ", least clearance " << least);
-    EXPECT_TRUE(r.result.metrics.collisionFree());
-    EXPECT_TRUE(r.result.metrics.allReachedGoal());
-    if (prior) {
-      EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
-      int occluded = 0;
-      for (const auto& a : r.summary["perception"]["agents"]) {
-        occluded += a["occluded_voxels"].get<int>();
-        // The prior is right about the voxels it occupies (inside an obstacle) nearly always.
-        EXPECT_GE(a["occluded_true_occupied_voxels"].get<double>(),
-                  0.9 * a["occluded_voxels"].get<double>());
-      }
-      EXPECT_GT(occluded, 0);
-    }
-  }
-  EXPECT_LT(clearance[0], s.vehicle.radius_m);  // without the prior: the graze
-  EXPECT_GE(clearance[1], s.vehicle.radius_m + 0.04);
+  EXPECT_GE(unprotected_collisions, 1);
 }
 
 TEST(PerceptionSwarm, SummaryReportsFramesAndPerceptionOff) {

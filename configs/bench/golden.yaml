@@ -28,6 +28,32 @@ scenarios:
   - {file: ../scenarios/live_circle20.yaml, name: delay_check_cdd, seed: 1, delays_ms: [300]}
   - {file: ../scenarios/live_circle20.yaml, name: delay_check_none, seed: 1, delays_ms: [300],
      modes: [none]}
+  # Table I's world seen by each drone's own camera (as before the occluded-layer prior), the
+  # early back end (aim [give_way, guide, pin_goal], candidates [straight, topo], plain solve, no
+  # polish margin, no preconditioner), cdd at 100 ms, forest 47, seed 46: drone 1 brakes for a
+  # tree, and without the peer brake drone 2 flies into it (0.159 m); with it drone 2 brakes for
+  # drone 1's brake (0.514 m). (Found by flying forests 31-70 without the peer brake at 321b54f:
+  # 1 of 40 collided. The first case, forest 37 seed 36, needed no brake once the backoff came.)
+  - {file: ../scenarios/golden/table1_seen_no_prior.yaml, name: peer_brake_on, map_seed: 47,
+     seed: 46, delays_ms: [100], set: ['planner.aim=[give_way, guide, pin_goal]',
+     'planner.candidates=[straight, topo]',
+     'planner.solve=[plain, slower_if_infeasible, slower_if_infeasible]',
+     'optimizer.polish_swarm_margin_m=0', 'optimizer.smoothness_preconditioner_mu=0']}
+  - {file: ../scenarios/golden/table1_seen_no_prior.yaml, name: peer_brake_off, map_seed: 47,
+     seed: 46, delays_ms: [100], set: ['planner.aim=[give_way, guide, pin_goal]',
+     'planner.candidates=[straight, topo]',
+     'planner.solve=[plain, slower_if_infeasible, slower_if_infeasible]',
+     'optimizer.polish_swarm_margin_m=0', 'optimizer.smoothness_preconditioner_mu=0',
+     'agent.peer_brake=off']}
+  # live_gap_lossy seen by each drone's own camera, seed 4 (200 ms + jitter, 30 % loss): a drone
+  # crosses the gap where the thin wall's far voxel layer was never seen; without the
+  # occluded-layer prior that layer is free in its map and the drone grazes the corner (0.197 m
+  # true clearance against its 0.2 m radius), with it 0.313 m. (Seeds 1-8 flown both ways at
+  # 321b54f: only seed 4 grazed. The first case, seed 1, stopped grazing once the backoff came.)
+  - {file: ../scenarios/golden/gap_lossy_seen.yaml, name: occluded_layer_on, seed: 4,
+     delays_ms: [200]}
+  - {file: ../scenarios/golden/gap_lossy_seen_no_prior.yaml, name: occluded_layer_off, seed: 4,
+     delays_ms: [200]}
 modes: [cdd]
 delays_ms: [50]
 trials: 1
