@@ -65,6 +65,12 @@ struct NetworkSpec {
   /// sent; unset: every drone. docs/design.md, "10 to 1000 drones", gives the smallest range
   /// that keeps the planning safe.
   std::optional<double> range_m;
+  /// Clocks that disagree (network.clock_offset_ms, simulator only): each drone's time base is
+  /// true time plus its offset, for every stamp it writes and every time it reads. A number X:
+  /// each offset drawn uniformly in [-X, X] ms (seeded by network.seed and simulation.seed); a
+  /// list: one offset per drone, ms. Both unset: every clock agrees.
+  std::optional<double> clock_offset_bound_ms;
+  std::vector<double> clock_offsets_ms;
 };
 
 using swarm::DelayCheckRule;

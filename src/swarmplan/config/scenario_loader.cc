@@ -161,6 +161,11 @@ Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& 
     s.preconditioner_given =
         opt.IsDefined() && opt.IsMap() && opt["smoothness_preconditioner_mu"].IsDefined();
   }
+  if (!s.network.clock_offsets_ms.empty() && s.network.clock_offsets_ms.size() != s.agents.size()) {
+    r.fail("network", fmt::format("clock_offset_ms lists {} offsets for {} drones (allowed: one "
+                                  "per drone, or one number X for offsets drawn in [-X, X])",
+                                  s.network.clock_offsets_ms.size(), s.agents.size()));
+  }
   if (s.perception.camera.rate_hz > s.simulation.control_rate_hz) {
     throw ConfigError(fmt::format(
         "{}: perception.camera.rate_hz: {} Hz is above simulation.control_rate_hz = {} Hz "

@@ -167,6 +167,28 @@ NetworkSpec readNetwork(YamlReader r) {
   s.loss_probability = r.getDouble("loss_probability", s.loss_probability, 0.0, 0.99);
   s.seed = r.getSeed("seed", s.seed);
   s.range_m = r.getOptionalDouble("range_m", 0.1, 1e7);
+  constexpr double kMaxOffsetMs = 1e7;  // about 2.8 h
+  const YAML::Node offsets = r.node("clock_offset_ms");
+  if (offsets.IsSequence()) {
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      const std::string path = fmt::format("{}[{}]", r.keyPath("clock_offset_ms"), i);
+      double v = 0.0;
+      try {
+        if (!offsets[i].IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+        v = offsets[i].as<double>();
+      } catch (const YAML::Exception&) {
+        failAt(r.file(), offsets[i], path, "expected a number of ms");
+      }
+      if (!(v >= -kMaxOffsetMs && v <= kMaxOffsetMs)) {
+        failAt(r.file(), offsets[i], path,
+               fmt::format("{} is out of range (allowed: [{}, {}] ms)", v, -kMaxOffsetMs,
+                           kMaxOffsetMs));
+      }
+      s.clock_offsets_ms.push_back(v);
+    }
+  } else {
+    s.clock_offset_bound_ms = r.getOptionalDouble("clock_offset_ms", 0.0, kMaxOffsetMs);
+  }
   r.finish();
   return s;
 }

@@ -114,8 +114,9 @@ swarm::ComputeTimeModel computeTimeModel(const config::Scenario& s) {
 /// Drone `spec.id`: its planner (into `rs`) and its Agent, vehicle and (perception on) sensor.
 sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec& spec,
                              const RunOptions& options, const swarm::ComputeTimeModel& compute,
-                             RunSetup& rs) {
+                             double clock_offset_s, RunSetup& rs) {
   sim::SwarmMember m;
+  m.clock_offset_s = clock_offset_s;
   // Perception off: every planner shares the ground truth. On: each plans on its own map.
   const map::OccupancyGrid* inflated = rs.maps.inflated.get();
   const map::DistanceField* field = rs.maps.esdf.get();
@@ -146,7 +147,7 @@ sim::SwarmMember buildMember(const config::Scenario& s, const config::AgentSpec&
       std::make_unique<planner::RecordingPlanner>(rs.planners.back().get(), requests, nullptr));
   swarm::AgentOptions agent_options = setup::agentOptions(s, spec.id);
   agent_options.cpu_clock = sim::threadCpuSeconds;  // statistics only: the same flight
-  m.agent = std::make_unique<swarm::Agent>(std::move(agent_options), spec.start, 0.0,
+  m.agent = std::make_unique<swarm::Agent>(std::move(agent_options), spec.start, clock_offset_s,
                                            rs.recorders.back().get(), compute);
   m.vehicle.mass_kg = s.vehicle.mass_kg;
   m.vehicle.inertia_kgm2 = s.vehicle.inertia_kgm2;
@@ -182,7 +183,11 @@ RunSetup buildRunSetup(const config::Scenario& s, const RunOptions& options) {
       std::make_unique<std::vector<std::vector<planner::PlanRequest>>>(s.agents.size());
   const swarm::ComputeTimeModel compute = computeTimeModel(s);
   std::vector<sim::SwarmMember> members;
-  for (const auto& spec : s.agents) members.push_back(buildMember(s, spec, options, compute, rs));
+  const std::vector<double> offsets = setup::clockOffsetsS(s);
+  for (const auto& spec : s.agents) {
+    members.push_back(buildMember(s, spec, options, compute,
+                                  offsets[static_cast<std::size_t>(spec.id)], rs));
+  }
   rs.world = std::make_unique<sim::SwarmWorld>(worldOptions(s, options), networkOptions(s),
                                                std::move(members), &s.world.obstacles);
   return rs;
@@ -276,6 +281,7 @@ nlohmann::json collectSummary(const config::Scenario& s, const RunSetup& rs, con
     dc_cpu_ms += st.delay_check_cpu_ms;
     dc_tests += st.delay_check_tests;
     summary["agents"][i].update(agentCounters(*members[i].agent, f.result, i));
+    summary["agents"][i]["clock_offset_ms"] = members[i].clock_offset_s * 1e3;
   }
   addRunHeader(summary, s, config::toString(s.simulation.compute_model), compute_ms);
   // Measured thread CPU whatever the compute model (compute_ms is what the model charged).

@@ -65,4 +65,18 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   return a;
 }
 
+std::vector<double> clockOffsetsS(const config::Scenario& s) {
+  std::vector<double> out(s.agents.size(), 0.0);
+  if (!s.network.clock_offsets_ms.empty()) {
+    for (std::size_t i = 0; i < out.size() && i < s.network.clock_offsets_ms.size(); ++i) {
+      out[i] = s.network.clock_offsets_ms[i] * 1e-3;
+    }
+  } else if (s.network.clock_offset_bound_ms && *s.network.clock_offset_bound_ms > 0.0) {
+    Rng rng(s.network.seed ^ (s.simulation.seed * 0xC10CC10CULL) ^ 0x0FF5E7ULL);
+    const double x = *s.network.clock_offset_bound_ms * 1e-3;
+    for (double& o : out) o = rng.uniform(-x, x);
+  }
+  return out;
+}
+
 }  // namespace swarmplan::setup

@@ -20,4 +20,8 @@ swarm::MessageCheckOptions messageCheckOptions(const config::Scenario& s);
 /// (delay_parameters.h), replanning, plan budget from the compute model, seed.
 swarm::AgentOptions agentOptions(const config::Scenario& s, int id);
 
+/// Each drone's clock offset, s (network.clock_offset_ms): the list as given, or drawn uniformly
+/// in [-X, X] from network.seed and simulation.seed, or all 0.
+std::vector<double> clockOffsetsS(const config::Scenario& s);
+
 }  // namespace swarmplan::setup

@@ -86,8 +86,9 @@ void RunLoop::sense(double t) {
     OnboardSensor* sensor = members_[i].sensor.get();
     sensor->sense(t, vehicles_[i].state());
     ++frames_[i];
-    if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
-      members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+    const double now = local(i, t);
+    if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), now)) {
+      members_[i].agent->onTrajectoryUnsafe(now, *unsafe);
     }
   });
 }
@@ -99,8 +100,9 @@ void RunLoop::senseOne(std::size_t i, double t) {
   }
   sensor->sense(t, vehicles_[i].state());
   ++frames_[i];
-  if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), t)) {
-    members_[i].agent->onTrajectoryUnsafe(t, *unsafe);
+  const double now = local(i, t);
+  if (const auto unsafe = sensor->firstUnsafeTime(members_[i].agent->committed(), now)) {
+    members_[i].agent->onTrajectoryUnsafe(now, *unsafe);
   }
 }
 
@@ -132,13 +134,13 @@ void RunLoop::forDrones(std::size_t busy, const Body& body) {
 void RunLoop::stepDelayed(double t) {
   for (std::size_t i = 0; i < n_; ++i) due_[i] = network_.popDueFor(static_cast<int>(i), t);
   const std::size_t busy = schedule([&](std::size_t i) {
-    return members_[i].agent->mayPlanAt(t) ? 2 : (due_[i].empty() ? 0 : 1);
+    return members_[i].agent->mayPlanAt(local(i, t)) ? 2 : (due_[i].empty() ? 0 : 1);
   });
   forDrones(busy, [&](std::size_t i) {
     inboxes_[i].clear();
     for (const auto& d : due_[i]) inboxes_[i].push_back(*d.payload);
     due_[i].clear();
-    outboxes_[i] = members_[i].agent->step(t, inboxes_[i]);
+    outboxes_[i] = members_[i].agent->step(local(i, t), inboxes_[i]);
     fly(i, t);
   });
   for (std::size_t i = 0; i < n_; ++i) {
@@ -151,7 +153,7 @@ void RunLoop::stepZeroDelay(double t) {
   for (std::size_t i = 0; i < n_; ++i) {
     inboxes_[i].clear();
     for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inboxes_[i].push_back(*d.payload);
-    swarm::Agent::StepStart start = members_[i].agent->beginStep(t, inboxes_[i]);
+    swarm::Agent::StepStart start = members_[i].agent->beginStep(local(i, t), inboxes_[i]);
     publish(i, t, start.publish);
     plans_[i] = std::move(start.plan);
   }
@@ -171,10 +173,11 @@ void RunLoop::stepZeroDelay(double t) {
 
 void RunLoop::fly(std::size_t i, double t) {
   const traj::UniformBspline& committed = members_[i].agent->committed();
-  FlatReference ref = flatReference(committed, t, headings_[i].yaw());
+  const double now = local(i, t);  // the vehicle follows the trajectory on the drone's clock
+  FlatReference ref = flatReference(committed, now, headings_[i].yaw());
   if (members_[i].heading) {
     ref.yaw_rate =
-        headings_[i].rateTowards(committed.velocity(t + members_[i].heading->lookahead_s));
+        headings_[i].rateTowards(committed.velocity(now + members_[i].heading->lookahead_s));
     headings_[i].advance(ref.yaw_rate, h_);
   }
   jerk_integral_[i] += ref.jerk.squaredNorm() * h_;

@@ -106,6 +106,10 @@ class RunLoop {
 
   /// Drone i's vehicle tracks its committed trajectory for one period from t.
   void fly(std::size_t i, double t);
+  /// Drone i's clock at true time t (SwarmMember::clock_offset_s).
+  [[nodiscard]] double local(std::size_t i, double t) const {
+    return t + members_[i].clock_offset_s;
+  }
   void measureClearance(std::size_t i);
   /// Drone i's messages of its step at t into the network (calling thread, drone order).
   void publish(std::size_t i, double t, std::vector<traj::TrajectoryMsg>& msgs);

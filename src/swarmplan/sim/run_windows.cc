@@ -33,7 +33,7 @@ void RunLoop::advance(std::size_t i, std::int64_t to) {
     std::vector<traj::TrajectoryMsg>& inbox = inboxes_[i];
     inbox.clear();
     for (auto& d : network_.popDueFor(static_cast<int>(i), t)) inbox.push_back(*d.payload);
-    wout_[slot(p)][i] = members_[i].agent->step(t, inbox);
+    wout_[slot(p)][i] = members_[i].agent->step(local(i, t), inbox);
     fly(i, t);
     record(i, slot(p) + 1);
     at_[i] = p + 1;

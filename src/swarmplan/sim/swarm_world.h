@@ -86,6 +86,9 @@ struct SwarmMember {
   std::optional<HeadingOptions> heading;
   /// Set: sensed at sensor->periodS() from the drone's simulated state (e.g. its own map).
   std::unique_ptr<OnboardSensor> sensor;
+  /// The drone's clock reads true time plus this, s: the agent runs, stamps and reads in its own
+  /// time base, and the vehicle tracks the committed trajectory at that time.
+  double clock_offset_s = 0.0;
 };
 
 /// Receives what a run produces, as it happens.
