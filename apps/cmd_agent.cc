@@ -81,7 +81,9 @@ int runAgent(const AgentArgs& a) {
   j["git_commit"] = gitCommit();
   if (!a.out.empty()) writeFileAtomically(a.out, j.dump(2) + "\n");
   if (!a.quiet) fmt::print("{}\n", j.dump(2));
-  return 0;
+  // Short of the goal is no success: timeout, blocked and stopped each have their own code
+  // (runtime/drone_outcome.h).
+  return j["exit_code"].get<int>();
 }
 
 }  // namespace
@@ -94,7 +96,9 @@ Command addAgentCommand(CLI::App& app) {
       "(SE(3) controller + quadrotor dynamics) at the control rate, planning on its own thread, "
       "trajectories and states over Cyclone DDS (topics rt/swarmplan/*). Start one per drone "
       "(in any order, on one or several hosts), or use 'swarmplan launch'. Ends at the goal (after "
-      "a linger), on timeout or on SIGINT/SIGTERM, and prints its counters as JSON");
+      "a linger), on timeout or on SIGINT/SIGTERM, and prints its counters as JSON. Exit status: 0 "
+      "at its goal, 3 timeout, 4 blocked by a peer, 128+N stopped by signal N short of its goal, "
+      "1 error, 2 bad input");
   cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
   cmd->add_option("--id", a->id, "Drone id: index into the scenario's agents")
       ->required()

@@ -15,11 +15,13 @@
 
 #include "commands.h"
 #include "dds_config.h"
+#include "launch_recover.h"
 #include "launch_summary.h"
 #include "output_dir.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
+#include "swarmplan/config/input_limits.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
@@ -49,6 +51,7 @@ struct LaunchArgs {
   std::optional<double> delay_ms;
   std::optional<double> jitter_ms;
   std::string security;  ///< credentials directory (swarmplan security init), empty: off
+  std::string recover;   ///< --recover DIR: complete a killed launch's run directory
   bool quiet = false;
 };
 
@@ -64,14 +67,20 @@ struct LaunchSetup {
   double timeout_s = 0.0;
 };
 
+/// The command's overrides applied to `s`.
+void applyLaunchOverrides(config::Scenario& s, const std::string& mode,
+                          std::optional<double> delay_ms, std::optional<double> jitter_ms) {
+  run::RunOverrides ov;
+  if (!mode.empty()) ov.mode = run::parseDelayMode(mode);
+  ov.delay_ms = delay_ms;
+  ov.jitter_ms = jitter_ms;
+  run::applyOverrides(s, ov);
+}
+
 LaunchSetup prepareLaunch(const LaunchArgs& a) {
   LaunchSetup l;
   l.scenario = config::loadScenario(a.scenario);
-  run::RunOverrides ov;
-  if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
-  ov.delay_ms = a.delay_ms;
-  ov.jitter_ms = a.jitter_ms;
-  run::applyOverrides(l.scenario, ov);
+  applyLaunchOverrides(l.scenario, a.mode, a.delay_ms, a.jitter_ms);
   dds::requireDdsSupport(l.scenario);
   const int n = static_cast<int>(l.scenario.agents.size());
   if (a.kill_agent && *a.kill_agent >= n) {
@@ -118,6 +127,9 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
   if (!a.security.empty()) {
     args.insert(args.end(), {"--security", std::filesystem::absolute(a.security).string()});
+  }
+  if (const auto cap = config::inputLimits().max_bytes; cap != config::InputLimits{}.max_bytes) {
+    args.insert(args.end(), {"--max-input-mb", num(static_cast<double>(cap) / (1 << 20))});
   }
   return args;
 }
@@ -231,22 +243,16 @@ std::vector<AgentProcessReport> reapAgents(const std::string& out,
   return reports;
 }
 
-bool allSucceeded(const std::vector<AgentProcessReport>& reports) {
-  return std::all_of(reports.begin(), reports.end(), [](const AgentProcessReport& r) {
-    return r.killed_by_launcher || (r.exit && r.exit->exit_code == 0);
-  });
-}
-
 // --- Stage 4: writeLaunchRun ---
 
 /// The recorded states on the common grid (>= 100 Hz, the log rate), from the launch epoch to
 /// the last state heard or, for a drone that died, to the end of its last committed trajectory.
 std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
-                                                  const dds::SwarmRecorder& recorder,
-                                                  const dds::RecorderCounts& counts,
+                                                  const RecordedFlight& flight,
                                                   const std::vector<AgentProcessReport>& reports,
                                                   double wall_time_s) {
-  runtime::StateResampler states = recorder.states();
+  const dds::RecorderCounts& counts = flight.counts;
+  runtime::StateResampler states = flight.states;
   double end_s = states.lastStampS(0.0);
   for (const auto& r : reports) {
     if (!r.continued_on_committed) continue;
@@ -279,17 +285,17 @@ std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
 }
 
 /// What the launcher measured itself, for the summary.
-LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
-                            const dds::SwarmRecorder& recorder, const dds::RecorderCounts& counts,
+LaunchFigures launchFigures(int domain, const FlightRecord& r, const RecordedFlight& flight,
                             const std::vector<analysis::StateSample>& grid) {
+  const dds::RecorderCounts& counts = flight.counts;
   LaunchFigures f;
   f.wall_time_s = r.wall_time_s;
   f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
-  const auto lat = recorder.trajectoryLatency();
+  const auto lat = flight.trajectory_latency;
   f.latency_p50_ms = lat.p50_s * 1e3;
   f.latency_p99_ms = lat.p99_s * 1e3;
   f.latency_count = lat.count;
-  const auto slat = recorder.stateLatency();
+  const auto slat = flight.state_latency;
   f.state_latency_p50_ms = slat.p50_s * 1e3;
   f.state_latency_p99_ms = slat.p99_s * 1e3;
   f.states_recorded = counts.states;
@@ -298,7 +304,7 @@ LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
   f.rejected = counts.rejected;
   f.recorder_rejected_by_reason = counts.rejected_by_reason;
   f.stopped_by = r.stopped_by;
-  f.domain = a.domain;
+  f.domain = domain;
   return f;
 }
 
@@ -320,26 +326,82 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       out);
 }
 
-/// states.csv, map.json, flight.png and, last, summary.json (launchSummary): the summary only
-/// exists when everything it describes was written.
-void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
-                    dds::SwarmRecorder& recorder, const std::vector<AgentProcessReport>& reports) {
-  const dds::RecorderCounts counts = recorder.counts();
-  const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s);
+/// states.csv, trajectories.jsonl (commit_trajectories), map.json, flight.png and, last,
+/// summary.json (launchSummary): the summary only exists when everything it describes was
+/// written. partial_reason: why the recording is incomplete ("" for a launch that finished);
+/// summary.json then says partial: true and why. Returns the summary.
+nlohmann::json writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
+                              const RecordedFlight& flight,
+                              const std::vector<AgentProcessReport>& reports,
+                              const std::function<void()>& commit_trajectories,
+                              const std::string& partial_reason) {
+  const auto grid = resampleStates(s, flight, reports, r.wall_time_s);
   const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
-  recorder.commitTrajectories();
+  commit_trajectories();
   writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
-  const nlohmann::json j =
-      launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid));
+  nlohmann::json j = launchSummary(a.out, s, reports, launchFigures(a.domain, r, flight, grid));
+  j["partial"] = !partial_reason.empty();
+  if (!partial_reason.empty()) j["partial_reason"] = partial_reason;
   run::drawFlight(s, paths, a.out + "/flight.png",
                   fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
                               s.name, swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
                               j["collision_free"].get<bool>() ? "yes" : "NO"));
   writeJson(a.out, "summary.json", j);
   if (!a.quiet) printLaunchResult(a.out, j, r.wall_time_s);
+  // Finalized: the write-ahead log is no longer needed (launch.json stays: what was flown).
+  std::error_code ec;
+  std::filesystem::remove(std::filesystem::path(a.out) / kRecordingLog, ec);
+  return j;
+}
+
+/// Prints the drones that did not make it; the launch's exit status: 0 when every drone reached
+/// its goal and no process died, else 1.
+int launchExit(const nlohmann::json& j) {
+  for (const auto& d : j["agents_short_of_goal"]) {
+    fmt::print(stderr, "drone {} did not reach its goal: {}\n", d["id"].get<int>(),
+               d["outcome"].get<std::string>());
+  }
+  return j["all_agents_succeeded"].get<bool>() ? 0 : 1;
+}
+
+/// --recover DIR: completes the run directory of a launch that died (SIGKILL, OOM, power) from
+/// DIR/launch.json, DIR/recording.log and the agents' JSON; summary.json says partial: true.
+int recoverLaunch(const LaunchArgs& args) {
+  const std::string& dir = args.recover;
+  const LaunchManifest m = readLaunchManifest(dir);
+  if (std::filesystem::exists(dir + "/summary.json") &&
+      !std::filesystem::exists(std::filesystem::path(dir) / kRecordingLog)) {
+    throw UsageError(fmt::format("{}: the launch finished (summary.json is written): nothing to "
+                                 "recover",
+                                 dir));
+  }
+  config::Scenario s = config::parseScenario(m.scenario_text, m.scenario_file);
+  applyLaunchOverrides(s, m.mode, m.delay_ms, m.jitter_ms);
+  const RecoveredFlight rec = recoverFlight(dir, s);
+  const std::vector<AgentProcessReport> reports = recoveredReports(dir, s, rec.flight.counts);
+  LaunchArgs a = args;
+  a.out = dir;
+  a.domain = m.domain;
+  FlightRecord r;
+  r.killed.assign(s.agents.size(), false);
+  r.stopped_by = "launcher died";
+  r.wall_time_s = rec.last_stamp_s;
+  const auto commit = [&] {
+    AtomicFile file(dir + "/trajectories.jsonl");
+    for (const auto& line : rec.trajectory_lines) file.stream() << line << '\n';
+    file.commit();
+  };
+  const std::string reason = fmt::format(
+      "the launcher ended before finalizing the run; recovered by 'swarmplan launch --recover' "
+      "from {} ({} lines, {} unreadable) and the agents' JSON: the recording ends at t = {:.2f} s",
+      kRecordingLog, rec.log_lines, rec.bad_lines, rec.last_stamp_s);
+  if (!a.quiet) fmt::print("recover: {}: {}\n", dir, reason);
+  return launchExit(writeLaunchRun(a, s, r, rec.flight, reports, commit, reason));
 }
 
 int runLaunch(const LaunchArgs& a) {
+  if (!a.recover.empty()) return recoverLaunch(a);
+  if (a.scenario.empty()) throw UsageError("launch: a scenario file (or --recover DIR) is required");
   const LaunchSetup l = prepareLaunch(a);
   const config::Scenario& s = l.scenario;
   makeOutputDir(a.out);
@@ -347,6 +409,9 @@ int runLaunch(const LaunchArgs& a) {
   runtime::installStopHandlers();
 
   const double epoch = dds::wallClockS();
+  writeLaunchManifest(a.out, {std::filesystem::absolute(a.scenario).string(),
+                              config::readInputFile(a.scenario, "scenario"), a.mode, a.delay_ms,
+                              a.jitter_ms, a.domain, epoch, l.timeout_s});
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
   if (!a.quiet) {
     fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
@@ -365,13 +430,15 @@ int runLaunch(const LaunchArgs& a) {
   popt.config = l.dds_config;
   if (!a.security.empty()) popt.security = {a.security, dds::kRecorderIdentity};
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock,
-                              setup::messageCheckOptions(s));  // roster and plausibility
+                              setup::messageCheckOptions(s),  // roster and plausibility
+                              a.out + "/" + kRecordingLog);
   recorder.start();
   const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
-  writeLaunchRun(a, s, r, recorder, reports);
+  const nlohmann::json j = writeLaunchRun(a, s, r, recordedFlight(recorder), reports,
+                                          [&] { recorder.commitTrajectories(); }, "");
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
-  return allSucceeded(reports) ? 0 : 1;
+  return launchExit(j);
 }
 
 }  // namespace
@@ -383,8 +450,15 @@ Command addLaunchCommand(CLI::App& app) {
       "Fly a scenario's swarm in real time with one 'swarmplan agent' process per drone over "
       "Cyclone DDS, recording the flight. Writes the same DIR/summary.json, states.csv, "
       "trajectories.jsonl, map.json and flight.png as 'swarmplan sim' (plus agents/: each "
-      "drone's counters and log). Ctrl-C stops every drone and still writes what was recorded");
-  cmd->add_option("scenario", a->scenario, "Scenario YAML file")->required();
+      "drone's counters and log). Ctrl-C stops every drone and still writes what was recorded; a "
+      "killed launcher leaves DIR/recording.log for --recover. Exit status: 0 every drone at its "
+      "goal, 1 a drone short of its goal or a process that died, 2 bad input, 128+N stopped by "
+      "signal N");
+  cmd->add_option("scenario", a->scenario, "Scenario YAML file");
+  cmd->add_option("--recover", a->recover,
+                  "Complete the run directory DIR of a launch that was killed before it finished, "
+                  "from DIR/launch.json, DIR/recording.log and the agents' JSON (summary.json "
+                  "says partial: true and why); flies nothing");
   cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
   cmd->add_option("--timeout-s", a->timeout_s,
                   "Wall seconds before the drones are stopped (default: time_limit_s + 20)")

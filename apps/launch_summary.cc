@@ -5,6 +5,7 @@
 
 #include "swarmplan/common/stats.h"
 #include "swarmplan/common/version.h"
+#include "swarmplan/runtime/drone_outcome.h"
 #include "swarmplan/run/run_summary.h"
 #include "swarmplan/setup/agent_stats_json.h"
 
@@ -26,6 +27,7 @@ struct Totals {
   std::vector<double> compute_ms, cpu_s, cpu_per_s, p50s, p99s;
   int peers_lost = 0;
   nlohmann::json died = nlohmann::json::array();
+  nlohmann::json short_of_goal = nlohmann::json::array();
 };
 
 /// Drone a's counters and process figures into its summary entry `j`, and into the totals.
@@ -49,7 +51,14 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   }
   if (c.is_object() && c.contains("peers_lost")) t.peers_lost += c["peers_lost"].get<int>();
   j["killed_by_launcher"] = a.killed_by_launcher;
-  if (a.exit && a.exit->term_signal != 0) t.died.push_back(a.id);
+  const AgentVerdict v = agentVerdict(a);
+  j["outcome"] = v.outcome;
+  // At the goal by the states AND by the drone's own account: a drone that died is never there,
+  // however its last committed trajectory ends.
+  const bool reached = j.value("reached_goal", false) && v.reached_goal;
+  j["reached_goal"] = reached;
+  if (v.died) t.died.push_back(a.id);
+  if (!reached) t.short_of_goal.push_back({{"id", a.id}, {"outcome", v.outcome}});
   j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
   if (!a.exit) {
     j["process_exit"] = nullptr;
@@ -109,6 +118,30 @@ nlohmann::json inboundTotals(const std::vector<AgentProcessReport>& agents) {
 
 }  // namespace
 
+AgentVerdict agentVerdict(const AgentProcessReport& a) {
+  AgentVerdict v;
+  const nlohmann::json& c = a.counters;
+  if (a.exit) {
+    v.outcome = runtime::describeAgentExit(a.exit->exit_code, a.exit->term_signal);
+    v.reached_goal = a.exit->term_signal == 0 && a.exit->exit_code == runtime::kExitReachedGoal;
+    const int code = a.exit->exit_code;
+    const bool flight_outcome = code == runtime::kExitReachedGoal ||
+                                code == runtime::kExitTimeout || code == runtime::kExitBlocked ||
+                                code > runtime::kExitSignalBase;
+    v.died = a.exit->term_signal != 0 || !flight_outcome;
+  } else if (c.is_object() && c.contains("outcome") && c["outcome"].is_string()) {
+    // Recovered run: the launcher never reaped the process; the drone's own JSON says how it
+    // ended (it wrote it, so it did not die).
+    v.outcome = c["outcome"].get<std::string>() + " (the agent's JSON; its exit status is unknown)";
+    v.reached_goal = c.value("reached_goal", false) == true && c["outcome"] == "reached_goal";
+  } else {
+    v.outcome = "unknown: no exit status and no agent JSON (died with the launcher?)";
+    v.died = true;
+  }
+  if (a.killed_by_launcher) v.outcome += " (killed by the launcher: --kill-agent)";
+  return v;
+}
+
 nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
                              const std::vector<AgentProcessReport>& agents,
                              const LaunchFigures& f) {
@@ -136,7 +169,12 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
                       {"total", mean(t.cpu_s) * static_cast<double>(t.cpu_s.size())},
                       {"mean_per_agent_per_wall_s", mean(t.cpu_per_s)}};
   summary["peers_lost"] = t.peers_lost;  // sum over the drones of the peers each noticed lost
-  summary["agents_died"] = t.died;       // processes ended by a signal (killed, crashed)
+  // Processes that ended by a signal (killed, crashed) or failed (an error exit, credentials),
+  // and every drone that is not at its goal, with how it ended.
+  summary["agents_died"] = t.died;
+  summary["agents_short_of_goal"] = t.short_of_goal;
+  summary["all_reached_goal"] = t.short_of_goal.empty();
+  summary["all_agents_succeeded"] = t.short_of_goal.empty() && t.died.empty();
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},
                          {"trajectories", f.trajectories_recorded},

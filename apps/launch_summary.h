@@ -37,7 +37,19 @@ struct LaunchFigures {
   int domain = 0;
 };
 
-/// Reads run_dir/states.csv and map.json (recomputeFromStates) and merges the rest in.
+/// How one drone ended, for the summary: its outcome in words (runtime::describeAgentExit, or
+/// the agent's own JSON when the process was never reaped), whether it is at its goal by its own
+/// account, and whether it died (a signal, an error exit, or no trace at all).
+struct AgentVerdict {
+  std::string outcome;
+  bool reached_goal = false;
+  bool died = false;
+};
+[[nodiscard]] AgentVerdict agentVerdict(const AgentProcessReport& a);
+
+/// Reads run_dir/states.csv and map.json (recomputeFromStates) and merges the rest in. A drone
+/// is reached_goal only when its states reached the goal and it says so itself (exit 0);
+/// all_reached_goal, agents_died, agents_short_of_goal and all_agents_succeeded follow.
 nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario& s,
                              const std::vector<AgentProcessReport>& agents,
                              const LaunchFigures& figures);

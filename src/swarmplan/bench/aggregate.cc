@@ -95,8 +95,51 @@ std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records) {
   return cells;
 }
 
+namespace {
+
+constexpr std::size_t kMaxListedRuns = 100;  // per list; the rest are counted
+
+/// The lists of runs that failed and of runs with a problem, after the tables.
+void writeRunLists(std::ostream& out, const std::vector<RunRecord>& records,
+                   const std::vector<FailedRun>& failed) {
+  if (!failed.empty()) {
+    out << fmt::format(
+        "\n## Failed runs\n\n{} run(s) have no result and are in no row above:\n\n",
+        failed.size());
+    for (std::size_t i = 0; i < failed.size() && i < kMaxListedRuns; ++i) {
+      out << fmt::format("- `{}`: {}\n", failed[i].run_dir, failed[i].reason);
+    }
+    if (failed.size() > kMaxListedRuns) {
+      out << fmt::format("- ... and {} more\n", failed.size() - kMaxListedRuns);
+    }
+  }
+  std::vector<std::string> bad;
+  for (const auto& r : records) {
+    std::string what;
+    const auto add = [&what](bool good, const char* flag) {
+      if (!good) what += (what.empty() ? "" : ", ") + std::string(flag);
+    };
+    add(r.collision_free, "collision");
+    add(r.obstacle_collision_free, "obstacle collision");
+    add(r.all_reached_goal, "not every drone at its goal");
+    if (!what.empty()) bad.push_back(fmt::format("- `{}`: {}\n", r.run_dir, what));
+  }
+  if (bad.empty()) return;
+  out << fmt::format(
+      "\n## Runs with a collision or a drone short of its goal\n\n{} of {} runs:\n\n",
+      bad.size(), records.size());
+  for (std::size_t i = 0; i < bad.size() && i < kMaxListedRuns; ++i) out << bad[i];
+  if (bad.size() > kMaxListedRuns) {
+    out << fmt::format("- ... and {} more (results.csv has every run)\n",
+                       bad.size() - kMaxListedRuns);
+  }
+}
+
+}  // namespace
+
 void writeTableMd(const std::string& path, const std::string& title,
-                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records) {
+                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records,
+                  const std::vector<FailedRun>& failed) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
   std::set<std::string> commits, models;
@@ -112,6 +155,10 @@ void writeTableMd(const std::string& path, const std::string& title,
   out << fmt::format("# {}\n\n", title);
   out << fmt::format("{} runs; git commit(s): {}; compute model(s): {}.\n\n", records.size(),
                      join(commits), join(models));
+  if (!failed.empty()) {
+    out << fmt::format("**{} more run(s) failed and are in no row below** (listed at the end).\n\n",
+                       failed.size());
+  }
   out << "Collision-free: runs with no two drones closer than the sum of their radii at any "
          "sampled instant, % with a 95% Wilson interval. Stops and travel time: mean over runs of "
          "the per-run mean over drones, ± half-width of the 95% Student-t interval. Compute: "
@@ -145,6 +192,7 @@ void writeTableMd(const std::string& path, const std::string& title,
         c.replan_success_pct, c.waiting_plan_pct, c.real_time_factor_mean,
         c.peak_rss_mb_max ? fmt::format("{:.0f}", *c.peak_rss_mb_max) : "-");
   }
+  writeRunLists(out, records, failed);
   file.commit();
 }
 

@@ -46,8 +46,11 @@ struct CellAggregate {
 std::vector<CellAggregate> aggregate(const std::vector<RunRecord>& records);
 
 /// Writes table.md: one table per scenario, rows per (delay, mode, perception); `title` heads the
-/// file. Throws std::runtime_error when the file cannot be written.
+/// file; then the runs that failed (no result, `failed`) and the runs with a collision, an
+/// obstacle collision or a drone short of its goal, each by its run directory. Throws
+/// std::runtime_error when the file cannot be written.
 void writeTableMd(const std::string& path, const std::string& title,
-                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records);
+                  const std::vector<CellAggregate>& cells, const std::vector<RunRecord>& records,
+                  const std::vector<FailedRun>& failed = {});
 
 }  // namespace swarmplan::bench

@@ -24,7 +24,7 @@ ReportFiles writeReport(const std::string& out_dir, const std::string& title) {
   f.results_csv = (fs::path(out_dir) / "results.csv").string();
   f.table_md = (fs::path(out_dir) / "table.md").string();
   writeResultsCsv(f.results_csv, records);
-  writeTableMd(f.table_md, title, cells, records);
+  writeTableMd(f.table_md, title, cells, records, collectFailedRuns(out_dir));
   f.plots = writePlots((fs::path(out_dir) / "plots").string(), cells);
   return f;
 }

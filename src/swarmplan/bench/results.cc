@@ -118,6 +118,30 @@ std::vector<RunRecord> collectRuns(const std::string& out_dir) {
   return records;
 }
 
+std::vector<FailedRun> collectFailedRuns(const std::string& out_dir) {
+  std::vector<FailedRun> failed;
+  const fs::path root(out_dir);
+  const fs::path runs = root / "runs";
+  if (!fs::exists(runs)) return failed;
+  for (const auto& e : fs::recursive_directory_iterator(runs)) {
+    if (!e.is_directory()) continue;
+    bool leaf = true;
+    for (const auto& c : fs::directory_iterator(e.path())) leaf = leaf && !c.is_directory();
+    if (!leaf || fs::exists(e.path() / "summary.json")) continue;
+    FailedRun f;
+    f.run_dir = fs::relative(e.path(), root).string();
+    std::ifstream in(e.path() / "error.txt");
+    std::getline(in, f.reason);
+    if (f.reason.empty()) {
+      f.reason = "no summary.json and no error.txt: the worker died or the run was interrupted";
+    }
+    failed.push_back(std::move(f));
+  }
+  std::sort(failed.begin(), failed.end(),
+            [](const FailedRun& a, const FailedRun& b) { return a.run_dir < b.run_dir; });
+  return failed;
+}
+
 void writeResultsCsv(const std::string& path, const std::vector<RunRecord>& records) {
   AtomicFile file(path);
   std::ostream& out = file.stream();

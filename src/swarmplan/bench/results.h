@@ -49,6 +49,16 @@ struct RunRecord {
 /// sorted by scenario, delay, mode (none, all, cdd, then others), perception (off, on) and trial.
 std::vector<RunRecord> collectRuns(const std::string& out_dir);
 
+/// A run directory without a result: the worker failed (error.txt) or died, or the run was
+/// interrupted. Not in any aggregate; table.md lists it.
+struct FailedRun {
+  std::string run_dir;  ///< relative to DIR
+  std::string reason;   ///< error.txt's first line, or why there is none
+};
+
+/// Every leaf directory of DIR/runs/ without a summary.json, sorted by path.
+std::vector<FailedRun> collectFailedRuns(const std::string& out_dir);
+
 /// Order of modes in tables and plots: none, all, cdd, then alphabetical.
 int modeRank(const std::string& mode);
 

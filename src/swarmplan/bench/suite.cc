@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <new>
 #include <set>
-#include <sstream>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/input_limits.h"
 #include "swarmplan/config/yaml_reader.h"
 
 namespace swarmplan::bench {
@@ -225,11 +225,11 @@ Suite parseSuite(const std::string& yaml_text, const std::string& source) {
 }
 
 Suite loadSuite(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config::ConfigError(fmt::format("{}: cannot open the suite file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseSuite(ss.str(), path);
+  try {
+    return parseSuite(config::readInputFile(path, "suite"), path);
+  } catch (const std::bad_alloc&) {
+    config::failOutOfMemory(path, "suite");
+  }
 }
 
 }  // namespace swarmplan::bench

@@ -6,12 +6,12 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
+#include <new>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/input_limits.h"
 #include "swarmplan/config/section_readers.h"
 #include "swarmplan/config/yaml_reader.h"
 #include "swarmplan/map/forest_generator.h"
@@ -180,11 +180,11 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source) 
 }
 
 Scenario loadScenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open the scenario file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseScenario(ss.str(), path);
+  try {
+    return parseScenario(readInputFile(path, "scenario"), path);
+  } catch (const std::bad_alloc&) {
+    failOutOfMemory(path, "scenario");
+  }
 }
 
 }  // namespace swarmplan::config

@@ -6,7 +6,9 @@
 #include <limits>
 #include <numbers>
 
+#include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/config/section_readers.h"
+#include "swarmplan/sim/quadrotor_dynamics.h"
 
 namespace swarmplan::config::sections {
 namespace {
@@ -103,14 +105,37 @@ MapSpec readMap(YamlReader r) {
 }
 
 VehicleSpec readVehicle(YamlReader r) {
+  // The simulated vehicle (sim::VehicleParams) has a fixed thrust and moment envelope: the mass
+  // must leave it able to hover and to accelerate by a_max in any direction, and the inertia
+  // must be one a rigid body can have and the attitude loop can turn within its moment limits.
+  const sim::VehicleParams body;
   VehicleSpec v;
   v.radius_m = r.getDouble("radius_m", v.radius_m, 0.01, 5.0);
   v.v_max_mps = r.getDouble("v_max_mps", v.v_max_mps, 0.05, 50.0);
   v.a_max_mps2 = r.getDouble("a_max_mps2", v.a_max_mps2, 0.05, 50.0);
-  v.mass_kg = r.getDouble("mass_kg", v.mass_kg, 0.01, 100.0);
+  v.mass_kg = r.getDouble("mass_kg", v.mass_kg, kMinMassKg, kMaxMassKg);
+  const double thrust_accel = body.max_thrust_n / v.mass_kg - body.gravity_mps2;
+  if (v.a_max_mps2 > thrust_accel) {
+    r.fail(r.has("a_max_mps2") ? "a_max_mps2" : "mass_kg",
+           fmt::format("a_max_mps2 = {} m/s^2 with mass_kg = {} kg needs {:.2f} N of thrust upward, "
+                       "the vehicle has {} N (allowed: a_max_mps2 <= max thrust / mass_kg - g = "
+                       "{:.2f} m/s^2)",
+                       v.a_max_mps2, v.mass_kg, v.mass_kg * (v.a_max_mps2 + body.gravity_mps2),
+                       body.max_thrust_n, thrust_accel));
+  }
   if (r.has("inertia_kgm2")) {
-    v.inertia_kgm2 = r.requireVec3("inertia_kgm2");
-    if ((v.inertia_kgm2.array() <= 0.0).any()) r.fail("inertia_kgm2", "every entry must be > 0");
+    v.inertia_kgm2 = r.requireVec3("inertia_kgm2", kMinInertiaKgm2, kMaxInertiaKgm2);
+    const Vec3& j = v.inertia_kgm2;
+    for (int a = 0; a < 3; ++a) {
+      const double other = j[(a + 1) % 3] + j[(a + 2) % 3];
+      if (j[a] > other * (1.0 + 1e-9)) {
+        r.fail("inertia_kgm2",
+               fmt::format("[{}, {}, {}]: entry {} is larger than the sum of the other two, which "
+                           "no rigid body has (allowed: each principal moment <= the sum of the "
+                           "other two)",
+                           j.x(), j.y(), j.z(), a));
+      }
+    }
   } else {
     (void)r.node("inertia_kgm2");
   }

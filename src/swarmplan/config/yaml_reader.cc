@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/input_limits.h"
 
 namespace swarmplan::config {
 namespace {
@@ -67,7 +68,13 @@ std::string childPath(const std::string& path, const std::string& key) {
 
 /// Every mapping under `n` has each key once.
 void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::string& path,
-                     int depth) {
+                     int depth, std::uint64_t& visited) {
+  if (++visited > inputLimits().max_nodes) {
+    failAt(file, n, path.empty() ? "(top level)" : path,
+           fmt::format("expands to more than {} YAML nodes (allowed: at most {}; aliases of "
+                       "aliases?)",
+                       inputLimits().max_nodes, inputLimits().max_nodes));
+  }
   if (depth > kMaxDepth) {
     failAt(file, n, path.empty() ? "(top level)" : path,
            fmt::format("nested deeper than {} levels (allowed: at most {}; a recursive alias?)",
@@ -75,7 +82,7 @@ void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::st
   }
   if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) {
-      checkUniqueKeys(n[i], file, fmt::format("{}[{}]", path, i), depth + 1);
+      checkUniqueKeys(n[i], file, fmt::format("{}[{}]", path, i), depth + 1, visited);
     }
     return;
   }
@@ -92,30 +99,61 @@ void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::st
             line, childPath(path, key), it->second));
       }
     }
-    checkUniqueKeys(kv.second, file, childPath(path, key), depth + 1);
+    checkUniqueKeys(kv.second, file, childPath(path, key), depth + 1, visited);
   }
 }
 
-/// Records where each document starts and ignores everything else (loadYamlDocument counts the
-/// documents with it).
+/// Records where each document starts, and counts the nodes and the nesting depth of the text as
+/// the parser reports them (no node is allocated): more than inputLimits().max_nodes nodes, or
+/// lists and mappings nested deeper than max_depth, end the parse with "FILE:LINE:COLUMN: ...".
+/// loadYamlDocument counts the documents with it.
 class DocumentStarts : public YAML::EventHandler {
  public:
-  explicit DocumentStarts(std::vector<YAML::Mark>* starts) : starts_(starts) {}
+  DocumentStarts(std::vector<YAML::Mark>* starts, const std::string& source)
+      : starts_(starts), source_(source), limits_(inputLimits()) {}
   void OnDocumentStart(const YAML::Mark& mark) override { starts_->push_back(mark); }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    open(m);
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    open(m);
+  }
+  void OnMapEnd() override { --depth_; }
 
  private:
+  void node(const YAML::Mark& m) {
+    if (++nodes_ > limits_.max_nodes) {
+      throw ConfigError(fmt::format(
+          "{}:{}:{}: more than {} YAML nodes (allowed: at most {} scalars, lists and mappings "
+          "in one file)",
+          source_, m.line + 1, m.column + 1, limits_.max_nodes, limits_.max_nodes));
+    }
+  }
+  void open(const YAML::Mark& m) {
+    node(m);
+    if (++depth_ > limits_.max_depth) {
+      throw ConfigError(fmt::format(
+          "{}:{}:{}: nested deeper than {} levels (allowed: at most {} levels of lists and "
+          "mappings)",
+          source_, m.line + 1, m.column + 1, limits_.max_depth, limits_.max_depth));
+    }
+  }
+
   std::vector<YAML::Mark>* starts_;
+  const std::string& source_;
+  const InputLimits& limits_;
+  std::uint64_t nodes_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
@@ -131,7 +169,7 @@ YAML::Node loadYamlDocument(const std::string& text, const std::string& source) 
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    DocumentStarts handler(&starts);
+    DocumentStarts handler(&starts, source);
     while (starts.size() < 3 && parser.HandleNextDocument(handler)) {
       // A document that starts where the one before it started consumed nothing: the parser is
       // stuck on that token and would report it as a null document for ever.
@@ -163,7 +201,8 @@ YAML::Node loadYamlDocument(const std::string& text, const std::string& source) 
   } catch (const YAML::Exception& e) {  // not expected: the same text parsed above
     throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
   }
-  checkUniqueKeys(doc, source, "", 0);
+  std::uint64_t visited = 0;
+  checkUniqueKeys(doc, source, "", 0, visited);
   return doc;
 }
 
@@ -213,12 +252,30 @@ void YamlReader::fail(const std::string& key, const std::string& message) const 
 }
 
 bool YamlReader::has(const std::string& key) const {
-  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+  if (!node_.IsMap() || !node_[key].IsDefined()) return false;
+  refuseNull(key);
+  return true;
+}
+
+void YamlReader::refuseNull(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (!n.IsNull()) return;
+  // The key's own line: an empty value's mark is where the next token starts.
+  for (const auto& kv : node_) {
+    if (kv.first.IsScalar() && kv.first.Scalar() == key) {
+      throw ConfigError(fmt::format(
+          "{}:{}: {}: is null, it has no value (allowed: a value, or leave the key out for its "
+          "default)",
+          file_, kv.first.Mark().line + 1, keyPath(key)));
+    }
+  }
+  fail(key, "is null, it has no value (allowed: a value, or leave the key out for its default)");
 }
 
 YAML::Node YamlReader::node(const std::string& key) {
   read_.insert(key);
   if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  if (node_[key].IsDefined()) refuseNull(key);
   return node_[key];
 }
 

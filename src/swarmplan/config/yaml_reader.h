@@ -21,10 +21,12 @@ class YamlReader {
   /// `node` must be a mapping (or null, meaning empty); `path` is its key path ("" at the root).
   YamlReader(const YAML::Node& node, std::string file, std::string path);
 
+  /// The key is present. A key present with no value (`key:`, `key: null`, `key: ~`) is an error
+  /// naming it: a null never silently means "the default".
   [[nodiscard]] bool has(const std::string& key) const;
   /// Child mapping reader (throws if present and not a mapping). Absent -> empty reader.
   [[nodiscard]] YamlReader child(const std::string& key);
-  /// The raw node of a key (marks it read); an undefined node when absent.
+  /// The raw node of a key (marks it read); an undefined node when absent; a null one fails.
   [[nodiscard]] YAML::Node node(const std::string& key);
 
   double getDouble(const std::string& key, double fallback, double lo, double hi);
@@ -75,6 +77,7 @@ class YamlReader {
 
  private:
   [[nodiscard]] int lineOf(const std::string& key) const;
+  void refuseNull(const std::string& key) const;
   double toDouble(const YAML::Node& n, const std::string& key) const;
 
   YAML::Node node_;
@@ -86,7 +89,9 @@ class YamlReader {
 /// Parses YAML text that must hold one document (an empty text is a null node). Throws ConfigError
 /// "FILE:LINE: ..." for a syntax error (also a ',' where no value can start, on which yaml-cpp
 /// 0.7's LoadAll would loop for ever), a second document ("---"), a mapping that has a key twice
-/// (yaml-cpp would silently keep the first) or nesting deeper than 64 levels.
+/// (yaml-cpp would silently keep the first) or nesting deeper than 64 levels; "FILE:LINE:COLUMN: ..."
+/// for more nodes or deeper nesting than inputLimits() allows (input_limits.h), found by an
+/// event-only pass before any node is built.
 [[nodiscard]] YAML::Node loadYamlDocument(const std::string& text, const std::string& source);
 
 /// Throws ConfigError "FILE:LINE: KEY: ..." unless `value` is valid UTF-8 without control

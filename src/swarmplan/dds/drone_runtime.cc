@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/drone_control.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/runtime/drone_outcome.h"
 #include "swarmplan/runtime/peer_liveness.h"
 #include "swarmplan/runtime/stop_signal.h"
 #include "swarmplan/setup/agent_stats_json.h"
@@ -161,8 +163,11 @@ std::vector<traj::TrajectoryMsg> waitForPeers(PeerWatch& peers, double wait_s, R
 
 /// What flyLoop ends with.
 struct FlightEnd {
-  std::string reason = "running";  ///< reached_goal, timeout or "signal N"
-  double reached_s = -1.0;         ///< runtime time it came to rest at the goal; < 0: not there
+  /// reached_goal, timeout, "signal N" or blocked (runtime/drone_outcome.h; the detection of a
+  /// blocking peer sets blocked and says by whom and for how long in `detail`)
+  std::string reason = "running";
+  std::string detail;       ///< why, in words, when short of the goal
+  double reached_s = -1.0;  ///< runtime time it came to rest at the goal; < 0: not there
   std::vector<double> publish_lag_ms;
   std::uint64_t published = 0;
 };
@@ -234,6 +239,11 @@ FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
     const double now = clock();
     if (auto stop = stopReason(now, start_s, o.timeout_s)) {
       f.reason = *stop;
+      if (f.reason == "timeout") {
+        f.detail = fmt::format("not at its goal after --timeout-s {:g} s", o.timeout_s);
+      } else if (f.reached_s < 0.0) {
+        f.detail = fmt::format("stopped by {} short of its goal", f.reason);
+      }
       break;
     }
     planningStep(agent, peers, inbox, now, clock, f);
@@ -249,6 +259,15 @@ FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
 }
 
 // --- Stage 4: finishCounters ---
+
+/// The outcome of a flight that ended with `f`: at rest at the goal counts however the loop
+/// ended (a stop while lingering there), anything else is short of the goal.
+runtime::DroneOutcome outcomeOf(const FlightEnd& f) {
+  if (f.reason == "reached_goal" || f.reached_s >= 0.0) return runtime::DroneOutcome::kReachedGoal;
+  if (f.reason == "timeout") return runtime::DroneOutcome::kTimeout;
+  if (f.reason == "blocked") return runtime::DroneOutcome::kBlocked;
+  return runtime::DroneOutcome::kStopped;
+}
 
 nlohmann::json latencyJson(const LatencySummary& l) {
   return {
@@ -286,8 +305,15 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   const auto& tc = d.transport.counters();
   nlohmann::json j = setup::toJson(agent.stats());
   j["id"] = o.id;
+  const runtime::DroneOutcome outcome = outcomeOf(f);
   j["exit_reason"] = f.reason;
-  j["reached_goal"] = f.reason == "reached_goal";
+  j["outcome"] = runtime::toString(outcome);
+  j["exit_detail"] = f.detail;
+  // A stop without a signal (the launcher was gone before the agent watched it) counts as the
+  // SIGTERM the launcher's death would have sent.
+  j["exit_code"] =
+      runtime::exitCode(outcome, runtime::stopSignal() != 0 ? runtime::stopSignal() : SIGTERM);
+  j["reached_goal"] = outcome == runtime::DroneOutcome::kReachedGoal;
   j["start_s"] = times.start_s;
   j["flight_start_s"] = times.flight_start_s;
   j["reached_s"] = f.reached_s >= 0.0 ? nlohmann::json(f.reached_s) : nlohmann::json(nullptr);
@@ -359,7 +385,8 @@ nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o)
                      });
   const FlightEnd f = flyLoop(agent, peers, std::move(early), shared, o, times.start_s);
   const ControlResult control_result = control.finish(f.reason != "reached_goal");
-  log(fmt::format("exit: {}", f.reason));
+  log(f.detail.empty() ? fmt::format("exit: {}", f.reason)
+                       : fmt::format("exit: {}: {}", f.reason, f.detail));
   return finishCounters(o, agent, *d, peers, f, control_result, shared, times);
 }
 

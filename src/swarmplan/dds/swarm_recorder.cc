@@ -18,7 +18,47 @@ DdsTransportOptions listenerOptions() {
 
 constexpr int kNoOwnId = -1;  // the recorder is no drone
 
+nlohmann::json latencyJson(const LatencySummary& l) {
+  return {{"count", l.count}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
+}
+
+void latencyFrom(const nlohmann::json& j, LatencySummary* l) {
+  if (!j.is_object()) return;
+  l->count = j.value("count", std::uint64_t{0});
+  l->p50_s = j.value("p50_s", 0.0);
+  l->p99_s = j.value("p99_s", 0.0);
+  l->max_s = j.value("max_s", 0.0);
+}
+
 }  // namespace
+
+nlohmann::json toJson(const RecorderCounts& c, const LatencySummary& states,
+                      const LatencySummary& trajectories) {
+  return {{"states", c.states},
+          {"states_ignored", c.states_ignored},
+          {"trajectories", c.trajectories},
+          {"rejected", c.rejected},
+          {"rejected_by_reason", c.rejected_by_reason},
+          {"state_latency", latencyJson(states)},
+          {"trajectory_latency", latencyJson(trajectories)}};
+}
+
+void fromJson(const nlohmann::json& j, RecorderCounts* c, LatencySummary* states,
+              LatencySummary* trajectories) {
+  if (!j.is_object()) return;
+  try {
+    c->states = j.value("states", std::uint64_t{0});
+    c->states_ignored = j.value("states_ignored", std::uint64_t{0});
+    c->trajectories = j.value("trajectories", std::uint64_t{0});
+    c->rejected = j.value("rejected", std::uint64_t{0});
+    if (j.contains("rejected_by_reason") && j["rejected_by_reason"].is_object()) {
+      c->rejected_by_reason = j["rejected_by_reason"].get<std::map<std::string, int>>();
+    }
+    latencyFrom(j.value("state_latency", nlohmann::json()), states);
+    latencyFrom(j.value("trajectory_latency", nlohmann::json()), trajectories);
+  } catch (const nlohmann::json::exception&) {  // a damaged line: keep what was read
+  }
+}
 
 swarm::MessageVerdict plausibleState(const DroneStateMsg& st, double now,
                                      const swarm::MessageCheckOptions& c) {
@@ -48,13 +88,14 @@ swarm::MessageVerdict plausibleState(const DroneStateMsg& st, double now,
 
 SwarmRecorder::SwarmRecorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
                              const std::string& trajectories_jsonl, std::function<double()> clock,
-                             swarm::MessageCheckOptions check)
+                             swarm::MessageCheckOptions check, const std::string& recording_log)
     : clock_(std::move(clock)),
       check_(std::move(check)),
       participant_(participant),
       transport_(participant_, listenerOptions()),
       resampler_(std::move(starts)) {
   if (!trajectories_jsonl.empty()) trajs_ = std::make_unique<AtomicFile>(trajectories_jsonl);
+  if (!recording_log.empty()) log_ = std::make_unique<runtime::RecordingLogWriter>(recording_log);
 }
 
 SwarmRecorder::~SwarmRecorder() { stop(); }
@@ -66,6 +107,28 @@ void SwarmRecorder::start() {
 void SwarmRecorder::stop() {
   quit_.store(true);
   if (thread_.joinable()) thread_.join();
+  if (log_) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    log_->counters(toJson(counts_, state_latency_, traj_latency_));
+    log_->flush();
+  }
+}
+
+void SwarmRecorder::logAccepted(const std::vector<DroneStateMsg>& states,
+                                const std::vector<traj::TrajectoryMsg>& msgs, double now) {
+  for (const DroneStateMsg& s : states) {
+    log_->state({s.agent_id, s.stamp_s, s.position_m, s.velocity_mps, static_cast<int>(s.status)});
+  }
+  for (const auto& m : msgs) log_->trajectory(traj::toJson(m));
+  if (now >= next_counters_s_) {
+    log_->counters(toJson(counts_, state_latency_, traj_latency_));
+    next_counters_s_ = now + 1.0;
+  }
+  log_->flushIfDue(now);
+  if (!log_->error().empty() && !log_error_reported_) {
+    log_error_reported_ = true;
+    fmt::print(stderr, "error: {}\n", log_->error());
+  }
 }
 
 void SwarmRecorder::commitTrajectories() {
@@ -113,6 +176,7 @@ void SwarmRecorder::loop() {
       if (trajs_ && trajs_error_.empty()) writeTrajectory(m);
     }
     std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<DroneStateMsg> accepted;  // into the recording log
     for (const DroneStateMsg& s : states) {
       const swarm::MessageVerdict v = plausibleState(s, now, check_);
       if (v != swarm::MessageVerdict::kAccepted) {
@@ -122,6 +186,7 @@ void SwarmRecorder::loop() {
       }
       if (resampler_.add(s.agent_id, s.stamp_s, s.position_m, s.velocity_mps)) {
         ++counts_.states;
+        if (log_) accepted.push_back(s);
       } else {
         ++counts_.states_ignored;
       }
@@ -130,6 +195,7 @@ void SwarmRecorder::loop() {
       }
     }
     counts_.trajectories += msgs.size();
+    if (log_) logAccepted(accepted, msgs, now);
     for (auto& m : msgs) {
       if (m.isCommitted()) {
         auto it = counts_.last_committed.find(m.agent_id);

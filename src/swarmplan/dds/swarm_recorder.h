@@ -5,7 +5,9 @@
 // trajectory must pass swarm::checkMessage and the per-sender order (message_check.h), a state
 // plausibleState (roster id, map bounds plus margin, speed, stamp window); the rest is counted by
 // reason and ignored, so a spoofed DroneState or trajectory from outside the roster, or an
-// implausible one, cannot falsify launch's summary.
+// implausible one, cannot falsify launch's summary. With a recording log (runtime/recording_log.h)
+// every accepted state and trajectory is also appended there as it arrives (flushed every 0.2 s,
+// with the counters every second), so a launcher that dies leaves the flight on disk.
 #pragma once
 
 #include <atomic>
@@ -20,6 +22,7 @@
 #include "swarmplan/common/atomic_file.h"
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/participant.h"
+#include "swarmplan/runtime/recording_log.h"
 #include "swarmplan/runtime/state_resampler.h"
 #include "swarmplan/swarm/message_check.h"
 
@@ -36,6 +39,13 @@ struct RecorderCounts {
   std::map<std::string, int> rejected_by_reason;
 };
 
+/// The counters as the recording log keeps them (and recordedCounts reads them back).
+nlohmann::json toJson(const RecorderCounts& c, const LatencySummary& states,
+                      const LatencySummary& trajectories);
+/// Counters and latencies from toJson's form; missing fields stay zero.
+void fromJson(const nlohmann::json& j, RecorderCounts* c, LatencySummary* states,
+              LatencySummary* trajectories);
+
 /// A received DroneState against the roster, the bounds (plus margin), v_max times the
 /// tolerance and the stamp window of `check`. Pure.
 swarm::MessageVerdict plausibleState(const DroneStateMsg& state, double now,
@@ -45,13 +55,14 @@ class SwarmRecorder {
  public:
   /// clock: the runtime time of the run (the drones' stamps use the same base). check: what is
   /// accepted (setup::messageCheckOptions of the scenario; the default accepts any id).
+  /// recording_log: the write-ahead log's path ("": none); throws IoError when it cannot be made.
   SwarmRecorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
                 const std::string& trajectories_jsonl, std::function<double()> clock,
-                swarm::MessageCheckOptions check = {});
+                swarm::MessageCheckOptions check = {}, const std::string& recording_log = {});
   ~SwarmRecorder();  ///< stops the thread
 
   void start();
-  void stop();
+  void stop();  ///< joins the thread; the recording log then holds everything (flushed)
   /// stop(), then moves trajectories.jsonl into place; throws IoError when a write failed (the
   /// failure was also printed when it happened). Without it the file is not left behind.
   void commitTrajectories();
@@ -65,6 +76,10 @@ class SwarmRecorder {
  private:
   void loop();
   void writeTrajectory(const traj::TrajectoryMsg& m);
+  /// Appends the accepted states and trajectories (and, once a second, the counters) to the
+  /// recording log; flushes when due.
+  void logAccepted(const std::vector<DroneStateMsg>& states,
+                   const std::vector<traj::TrajectoryMsg>& msgs, double now);
   /// Messages that pass the checks (and the per-sender order); the rest counted.
   std::vector<traj::TrajectoryMsg> admit(std::vector<traj::TrajectoryMsg> msgs, double now);
 
@@ -74,6 +89,9 @@ class SwarmRecorder {
   Participant participant_;
   DdsTransport transport_;
   std::unique_ptr<AtomicFile> trajs_;  ///< trajectories.jsonl, written by the thread
+  std::unique_ptr<runtime::RecordingLogWriter> log_;  ///< written by the thread
+  double next_counters_s_ = 0.0;
+  bool log_error_reported_ = false;
   std::string trajs_error_;            ///< the first write error, by the thread
   mutable std::mutex mutex_;
   runtime::StateResampler resampler_;
