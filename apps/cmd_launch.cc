@@ -386,6 +386,13 @@ int recoverLaunch(const LaunchArgs& args) {
   r.killed.assign(s.agents.size(), false);
   r.stopped_by = "launcher died";
   r.wall_time_s = rec.last_stamp_s;
+  // The dead launcher's temporaries (its unfinished trajectories.jsonl): the log has it all.
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".trajectories.jsonl.tmp.") || name.starts_with(".states.csv.tmp.")) {
+      std::filesystem::remove(e.path());
+    }
+  }
   const auto commit = [&] {
     AtomicFile file(dir + "/trajectories.jsonl");
     for (const auto& line : rec.trajectory_lines) file.stream() << line << '\n';
