@@ -82,7 +82,7 @@ swarmplan_test(MODULE swarm SOURCES agent_test.cc brake_free_test.cc brake_test.
 swarmplan_test(MODULE sim SOURCES peers_in_range_test.cc quadrotor_test.cc)
 swarmplan_test(MODULE perception SOURCES perception_depth_camera_test.cc
                perception_fused_map_test.cc)
-swarmplan_test(MODULE config SOURCES planner_pipeline_test.cc scenario_loader_test.cc)
+swarmplan_test(MODULE config SOURCES input_limits_test.cc planner_pipeline_test.cc scenario_loader_test.cc)
 swarmplan_test(MODULE setup SOURCES agent_stats_test.cc liveness_test.cc parameters_test.cc
                perception_drone_test.cc)
 swarmplan_test(MODULE runtime SOURCES runtime_child_test.cc runtime_parts_test.cc)
