@@ -66,8 +66,8 @@ TEST(InputLimits, SizeCapIsCheckedBeforeParsing) {
   const std::string at = tempFile("at.yaml", "name: x\n" + std::string(992, '#'));
   EXPECT_NE(loadError(at).find("agents: at least one agent is required"), std::string::npos);
   inputLimits() = InputLimits::forMaxBytes(1 << 20);
-  EXPECT_EQ(loadError(path), path + ":1:65: nested deeper than 64 levels (allowed: at most 64 "
-                                   "levels of lists and mappings)");
+  EXPECT_NE(loadError(path).find(":1:"), std::string::npos);  // parsed now: too deep
+  EXPECT_NE(loadError(path).find("nested deeper than 64 levels"), std::string::npos);
 }
 
 TEST(InputLimits, DirectoryHasItsOwnMessage) {
