@@ -85,7 +85,7 @@ swarmplan_test(MODULE perception SOURCES perception_depth_camera_test.cc
 swarmplan_test(MODULE config SOURCES input_limits_test.cc planner_pipeline_test.cc scenario_loader_test.cc)
 swarmplan_test(MODULE setup SOURCES agent_stats_test.cc liveness_test.cc parameters_test.cc
                perception_drone_test.cc)
-swarmplan_test(MODULE runtime SOURCES runtime_child_test.cc runtime_parts_test.cc)
+swarmplan_test(MODULE runtime SOURCES recording_log_test.cc runtime_child_test.cc runtime_parts_test.cc)
 swarmplan_test(MODULE run SOURCES inbound_sim_test.cc parallel_sim_test.cc
                perception_swarm_test.cc planner_forest_test.cc sim_windows_test.cc
                swarm_sim_test.cc)
