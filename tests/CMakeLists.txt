@@ -90,7 +90,7 @@ swarmplan_test(MODULE run SOURCES inbound_sim_test.cc parallel_sim_test.cc
                perception_swarm_test.cc planner_forest_test.cc sim_windows_test.cc
                swarm_sim_test.cc)
 swarmplan_test(MODULE bench SOURCES bench_confidence_test.cc bench_plots_test.cc
-               bench_suite_test.cc enum_names_test.cc)
+               bench_report_test.cc bench_suite_test.cc enum_names_test.cc)
 swarmplan_test(MODULE dds SOURCES dds_codec_test.cc dds_process_test.cc dds_transport_test.cc
                inbound_recorder_test.cc)
 swarmplan_test(MODULE apps SOURCES bad_input_test.cc bench_cli_test.cc cli_map_test.cc
