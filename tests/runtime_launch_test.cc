@@ -110,11 +110,23 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   const std::string out = tempDir("launch3_kill");
   const int domain = useLoopbackDomain();
   const CliResult r = runCli(launchArgs(out, domain) + " --kill-agent 1 --kill-after-s 2.5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // A drone died: the launch is no success, and the dead drone is never at its goal (however
+  // its last committed trajectory ends).
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("drone 1 did not reach its goal: killed by signal 9"), std::string::npos)
+      << r.output;
   const nlohmann::json j = readJson(out + "/summary.json");
   ASSERT_EQ(j["agents"].size(), 3u);
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>());
   EXPECT_NE(j["agents"][1]["process_exit"].get<std::string>().find("signal 9"), std::string::npos);
+  EXPECT_FALSE(j["agents"][1]["reached_goal"].get<bool>());
+  EXPECT_FALSE(j["all_reached_goal"].get<bool>());
+  EXPECT_FALSE(j["all_agents_succeeded"].get<bool>());
+  EXPECT_EQ(j["agents_died"], nlohmann::json::array({1}));
+  ASSERT_GE(j["agents_short_of_goal"].size(), 1u);
+  EXPECT_EQ(j["agents_short_of_goal"][0]["id"], 1);
+  EXPECT_FALSE(j["partial"].get<bool>());
+  EXPECT_FALSE(std::filesystem::exists(out + "/recording.log")) << "finalized: the log is gone";
   // After its death the killed drone is recorded flying its last committed trajectory (what the
   // others keep as an obstacle): nobody came closer to it, or to each other, than the radii.
   EXPECT_EQ(j["agents"][1]["states_after_death"], "last committed trajectory");
@@ -209,18 +221,93 @@ TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
   prctl(PR_SET_CHILD_SUBREAPER, 0);
   ASSERT_TRUE(all_ended) << "agents still flying " << took << " s after the launcher died";
   std::cout << "the agents ended " << took << " s after the launcher died\n";
+  // Each ended through its normal path: 0 when stopped at rest at its goal (lingering), 143
+  // (stopped by SIGTERM) short of it, as its own JSON says.
+  std::map<int, int> codes;  // exit code -> agents
   for (const auto& [pid, status] : exits) {
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-        << "agent " << pid << " did not end cleanly: status " << status;
+    EXPECT_TRUE(WIFEXITED(status)) << "agent " << pid << " did not end cleanly: status " << status;
+    if (WIFEXITED(status)) ++codes[WEXITSTATUS(status)];
   }
+  std::map<int, int> reported;
   for (int i = 0; i < 3; ++i) {
     const std::string f = fmt::format("{}/agents/agent_{}.json", out, i);
     ASSERT_TRUE(std::filesystem::exists(f)) << f;
     const nlohmann::json j = readJson(f);
     EXPECT_EQ(j["exit_reason"], "signal 15") << j.dump(2);
+    const int code = j["exit_code"].get<int>();
+    EXPECT_TRUE(code == 0 || code == 143) << j.dump(2);
+    EXPECT_EQ(j["reached_goal"].get<bool>(), code == 0);
+    ++reported[code];
   }
+  EXPECT_EQ(codes, reported);
   EXPECT_FALSE(std::filesystem::exists(out + "/summary.json")) << "the launcher never finished";
   EXPECT_FALSE(std::filesystem::exists(out + "/states.csv"));
+
+  // Nothing is lost: the write-ahead log completes the run directory, marked partial.
+  ASSERT_TRUE(std::filesystem::exists(out + "/recording.log"));
+  ASSERT_TRUE(std::filesystem::exists(out + "/launch.json"));
+  const CliResult rec = runCli("launch --recover " + out + " --quiet");
+  EXPECT_EQ(rec.exit_code, reported[0] == 3 ? 0 : 1) << rec.output;
+  const nlohmann::json j = readJson(out + "/summary.json");
+  EXPECT_TRUE(j["partial"].get<bool>());
+  EXPECT_NE(j["partial_reason"].get<std::string>().find("recovered by 'swarmplan launch --recover'"),
+            std::string::npos);
+  EXPECT_EQ(j["stopped_by"], "launcher died");
+  EXPECT_EQ(j["agents_died"], nlohmann::json::array());  // each wrote its JSON: none died
+  EXPECT_EQ(j["agents_short_of_goal"].size(), static_cast<std::size_t>(reported[143]));
+  // The recording reaches the kill (>= 4 s of flight) and is the same format as any launch.
+  const auto states = analysis::readStatesCsv(out + "/states.csv");
+  ASSERT_FALSE(states.empty());
+  EXPECT_GT(states.back().t_s, 3.0);
+  EXPECT_GT(j["recorder"]["trajectories"].get<int>(), 3);
+  EXPECT_FALSE(readAll(out + "/trajectories.jsonl").empty());
+  for (const auto& e : std::filesystem::directory_iterator(out)) {
+    EXPECT_NE(e.path().filename().string().rfind(".trajectories.jsonl.tmp", 0), 0u)
+        << "the dead launcher's temporary is left: " << e.path();
+  }
+  const CliResult view = runCli("view " + out);
+  EXPECT_EQ(view.exit_code, 0) << view.output;
+  const CliResult again = runCli("launch --recover " + out);
+  EXPECT_EQ(again.exit_code, 2) << again.output;
+  EXPECT_NE(again.output.find("nothing to recover"), std::string::npos) << again.output;
+}
+
+TEST(RuntimeLaunch, DronesShortOfTheirGoalFailTheLaunch) {
+  // 3 s are not enough for the ~7 s crossing: every agent times out (exit 3) and says so, and
+  // the launch exits 1 with every drone listed.
+  const std::string out = tempDir("launch3_timeout");
+  const int domain = useLoopbackDomain();
+  const CliResult r = runCli(fmt::format(
+      "launch {} --out {} --domain {} --dds-config {} --timeout-s 3 --linger-s 0.5 --quiet",
+      sourcePath("configs/scenarios/launch3.yaml"), out, domain,
+      sourcePath("configs/dds/loopback.xml")));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json j = readJson(out + "/summary.json");
+  EXPECT_FALSE(j["all_reached_goal"].get<bool>());
+  EXPECT_EQ(j["agents_short_of_goal"].size(), 3u) << j.dump(2);
+  for (const auto& a : j["agents"]) {
+    EXPECT_EQ(a["outcome"], "timeout") << a.dump(2);
+    EXPECT_EQ(a["process_exit"], "exit code 3");
+    EXPECT_FALSE(a["reached_goal"].get<bool>());
+  }
+  EXPECT_NE(r.output.find("drone 0 did not reach its goal: timeout"), std::string::npos)
+      << r.output;
+}
+
+TEST(RuntimeCli, RecoverRefusesWhatIsNoKilledLaunch) {
+  const std::string dir = tempDir("recover_empty");
+  CliResult r = runCli("launch --recover " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no launch.json: not the run directory of a swarmplan launch"),
+            std::string::npos)
+      << r.output;
+  r = runCli("launch --recover " + dir + "/nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no such run directory"), std::string::npos) << r.output;
+  r = runCli("launch");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("a scenario file (or --recover DIR) is required"), std::string::npos)
+      << r.output;
 }
 
 TEST(RuntimeCli, PerceptionIsRefused) {
