@@ -348,5 +348,59 @@ TEST(BadInput, BenchNameCannotLeaveTheOutputDirectory) {
   EXPECT_TRUE(fs::exists(dir + "/a/b/out/scenarios/_._.._escaped.yaml"));
 }
 
+TEST(BadInput, BoundedInputThroughTheCli) {
+  const std::string dir = tempDir("bad_input_bounded");
+  // A directory as the scenario, and as the suite.
+  CliResult r = runCli("sim " + dir + " --out " + dir + "/o1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir + ": is a directory (expected a scenario YAML file)"),
+            std::string::npos)
+      << r.output;
+  r = runCli("bench " + dir + " --out " + dir + "/o2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(": is a directory (expected a suite YAML file)"), std::string::npos)
+      << r.output;
+  // 9 MiB of comments: over the 8 MiB cap before parsing; --max-input-mb, before or after the
+  // subcommand, raises it (and the file is then refused for what it says).
+  writeText(dir + "/padded.yaml", std::string(9 << 20, '#') + "\n" + kBounds + kAgents);
+  r = runCli("sim " + dir + "/padded.yaml --out " + dir + "/o3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bytes is over the input size cap of 8388608 bytes"), std::string::npos)
+      << r.output;
+  for (const std::string cmd : {"--max-input-mb 16 map " + dir + "/padded.yaml --out " + dir + "/o4",
+                                "map " + dir + "/padded.yaml --out " + dir + "/o5 --max-input-mb 16"}) {
+    r = runCli(cmd);
+    EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
+  }
+  EXPECT_EQ(runCli("sim " + dir + "/padded.yaml --max-input-mb 0").exit_code, 2);
+  // A null value names its key; deep nesting its line and column; a huge list the node cap.
+  writeText(dir + "/null.yaml", kBounds + kAgents + "simulation:\n  time_limit_s: null\n");
+  r = runCli("sim " + dir + "/null.yaml --out " + dir + "/o6");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("null.yaml:6: simulation.time_limit_s: is null"), std::string::npos)
+      << r.output;
+  writeText(dir + "/deep.yaml", "a: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
+  r = runCli("sim " + dir + "/deep.yaml --out " + dir + "/o7");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("deep.yaml:1:67: nested deeper than 64 levels"), std::string::npos)
+      << r.output;
+  std::string list = "x: [";
+  for (int i = 0; i < 300000; ++i) list += "1,";
+  writeText(dir + "/many.yaml", list + "1]\n");
+  r = runCli("sim " + dir + "/many.yaml --out " + dir + "/o8");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("more than 209715 YAML nodes"), std::string::npos) << r.output;
+  // An inertia no rigid body has, and one the attitude loop cannot turn: refused, no internal
+  // check reached, nothing written.
+  for (const std::string j : {"[1e300, 1e300, 1e300]", "[0.001, 0.001, 0.5]", "[1, 1, 1]"}) {
+    writeText(dir + "/inertia.yaml", kBounds + kAgents + "vehicle: {inertia_kgm2: " + j + "}\n");
+    r = runCli("sim " + dir + "/inertia.yaml --out " + dir + "/o9");
+    EXPECT_EQ(r.exit_code, 2) << j << "\n" << r.output;
+    EXPECT_NE(r.output.find("vehicle.inertia_kgm2"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("check '"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/o9"));
+  }
+}
+
 }  // namespace
 }  // namespace swarmplan::testing
