@@ -16,6 +16,7 @@ endfunction()
 
 swarmplan_fuzz_target(scenario_loader LIBS swarmplan_lib_config)
 swarmplan_fuzz_target(bench_suite LIBS swarmplan_lib_bench)
+swarmplan_fuzz_target(input_file LIBS swarmplan_lib_config)
 # The decoder without the rest of the DDS layer: message_codec.cc, drone_state_msg.cc and the
 # idlc-generated types.
 swarmplan_fuzz_target(trajectory_decoder SOURCES ${CMAKE_SOURCE_DIR}/src/swarmplan/dds/message_codec.cc

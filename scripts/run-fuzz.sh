@@ -7,7 +7,7 @@ set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build-fuzz}"
 seconds="${2:-40}"
-targets=(scenario_loader bench_suite trajectory_decoder)
+targets=(scenario_loader bench_suite input_file trajectory_decoder)
 artifacts="$build/fuzz-artifacts"
 mkdir -p "$artifacts"
 passed=0

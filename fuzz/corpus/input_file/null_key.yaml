@@ -1,0 +1,3 @@
+name: n
+vehicle:
+  radius_m: ~
