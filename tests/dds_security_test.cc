@@ -201,5 +201,29 @@ TEST(DdsSecurity, InsiderCannotPublishAsAnotherDrone) {
   EXPECT_GT(senderRejections(out), 0) << readText(out + "/agents/agent_0.json");
 }
 
+TEST(DdsSecurity, DroneThatCannotStartFailsTheLaunch) {
+  // Drone 0's key is garbage (its files exist, so the launch starts): its agent exits 1 at
+  // start, the others fly. That drone died, is not at its goal, and the launch exits 1.
+  const std::string creds = tempDir(fmt::format("security_broken_{}", getpid()));
+  fs::copy(credentials(), creds, fs::copy_options::recursive);
+  std::ofstream(creds + "/drone_0/key.pem", std::ios::trunc) << "not a key\n";
+  const std::string out = tempDir("security_broken_launch");
+  const int domain = useLoopbackDomain();
+  const CliResult r = runCli(fmt::format(
+      "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
+      "--linger-s 0.5 --quiet --security {}",
+      sourcePath("configs/scenarios/launch3.yaml"), out, domain,
+      sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400), creds));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("drone 0 did not reach its goal: error (exit 1)"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_EQ(j["agents_died"], nlohmann::json::array({0})) << j.dump(2);
+  EXPECT_FALSE(j["agents"][0]["reached_goal"].get<bool>());
+  EXPECT_EQ(j["agents"][0]["outcome"], "error (exit 1)");
+  EXPECT_FALSE(j["all_reached_goal"].get<bool>());
+  EXPECT_FALSE(j["all_agents_succeeded"].get<bool>());
+}
+
 }  // namespace
 }  // namespace swarmplan::testing
