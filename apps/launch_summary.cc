@@ -56,6 +56,9 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   // At the goal by the states AND by the drone's own account: a drone that died is never there,
   // however its last committed trajectory ends.
   const bool reached = j.value("reached_goal", false) && v.reached_goal;
+  // Not there: its travel time is the whole recording, as for any drone that never arrives
+  // (not the instant its continuation reached the goal).
+  if (!reached && j.value("reached_goal", false)) j["travel_time_s"] = f.recorded_s;
   j["reached_goal"] = reached;
   if (v.died) t.died.push_back(a.id);
   if (!reached) t.short_of_goal.push_back({{"id", a.id}, {"outcome", v.outcome}});
@@ -174,6 +177,9 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["agents_died"] = t.died;
   summary["agents_short_of_goal"] = t.short_of_goal;
   summary["all_reached_goal"] = t.short_of_goal.empty();
+  std::vector<double> travel;
+  for (const auto& a : summary["agents"]) travel.push_back(a.value("travel_time_s", 0.0));
+  summary["mean_travel_time_s"] = mean(travel);
   summary["all_agents_succeeded"] = t.short_of_goal.empty() && t.died.empty();
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},

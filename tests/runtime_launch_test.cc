@@ -120,6 +120,8 @@ TEST(RuntimeLaunch, KilledDroneLeavesTheOthersSafe) {
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>());
   EXPECT_NE(j["agents"][1]["process_exit"].get<std::string>().find("signal 9"), std::string::npos);
   EXPECT_FALSE(j["agents"][1]["reached_goal"].get<bool>());
+  // Not credited with its continuation's arrival either: it took the whole recording.
+  EXPECT_DOUBLE_EQ(j["agents"][1]["travel_time_s"].get<double>(), j["sim_time_s"].get<double>());
   EXPECT_FALSE(j["all_reached_goal"].get<bool>());
   EXPECT_FALSE(j["all_agents_succeeded"].get<bool>());
   EXPECT_EQ(j["agents_died"], nlohmann::json::array({1}));
