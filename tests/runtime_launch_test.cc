@@ -269,6 +269,8 @@ TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
   }
   const CliResult view = runCli("view " + out);
   EXPECT_EQ(view.exit_code, 0) << view.output;
+  EXPECT_NE(readAll(out + "/view.html").find("\"partial\":true"), std::string::npos)
+      << "the replay does not say the recording is partial";
   const CliResult again = runCli("launch --recover " + out);
   EXPECT_EQ(again.exit_code, 2) << again.output;
   EXPECT_NE(again.output.find("nothing to recover"), std::string::npos) << again.output;

@@ -91,6 +91,10 @@ export function buildUi(parent, data, handlers) {
   side.appendChild(el('h2', {}, `${r.scenario || 'run'}`));
   side.appendChild(el('div', {}, `mode ${r.mode || '?'}, delay ${r.delay_ms} ms, ${r.num_agents} drones, ` +
     `${data.obstacles.length} obstacles, t = ${t0.toFixed(2)} .. ${t1.toFixed(2)} s`));
+  if (r.partial) {
+    side.appendChild(el('div', { id: 'sp-partial', style: 'color:#b00' },
+      `partial recording: ${r.partial_reason || 'the run did not finish'}`));
+  }
   const drone = el('div', { id: 'sp-drone' });
   side.appendChild(el('h2', {}, 'Drone'));
   side.appendChild(drone);

@@ -231,7 +231,10 @@ nlohmann::json loadReplayData(const std::string& run_dir, const ReplayOptions& o
                  {"num_agents", n},
                  {"t_start", round3(states.front().t_s)},
                  {"t_end", round3(states.back().t_s)},
-                 {"state_step_s", options.state_step_s}};
+                 {"state_step_s", options.state_step_s},
+                 // A run that `launch --recover` completed after its launcher died.
+                 {"partial", field("partial", false)},
+                 {"partial_reason", field("partial_reason", std::string())}};
   data["bounds"] = {{"min", vec(world.bounds.min)}, {"max", vec(world.bounds.max)}};
   data["obstacles"] = map::toJson(world)["obstacles"];
 
