@@ -85,8 +85,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (depth > limits.max_depth) std::abort();
   } catch (const swarmplan::config::ConfigError& e) {
+    // The size-cap messages are "PATH: N bytes is over the input size cap ..." and "PATH: more
+    // than N bytes: over the input size cap ..." (no line: nothing was parsed); the input's own
+    // text can appear in other messages, after "PATH:LINE:".
     const std::string msg = e.what();
-    const bool cap_message = msg.find("over the input size cap") != std::string::npos;
+    const std::string head = path() + ": ";
+    const std::string rest = msg.rfind(head, 0) == 0 ? msg.substr(head.size()) : std::string();
+    const bool cap_message =
+        (rest.rfind("more than ", 0) == 0 || (!rest.empty() && rest[0] >= '0' && rest[0] <= '9')) &&
+        rest.find(" over the input size cap") != std::string::npos;
     if ((body > limits.max_bytes) != cap_message) std::abort();  // the cap, and only the cap
   }
   return 0;

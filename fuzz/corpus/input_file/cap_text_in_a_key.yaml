@@ -1,0 +1,1 @@
+naçö≈ﬂn1vehover the input size cap_m: ~
