@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_test_util.h"
 #include "swarmplan/bench/results.h"
 
 namespace swarmplan::bench {
@@ -38,8 +39,7 @@ void writeSummary(const fs::path& dir, bool all_reached, bool collision_free) {
 }
 
 fs::path freshBench(const std::string& name) {
-  const fs::path root = fs::temp_directory_path() / ("swarmplan_bench_report_" + name);
-  fs::remove_all(root);
+  const fs::path root = swarmplan::testing::tempDir("bench_report_" + name);
   return root;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -46,9 +47,13 @@ inline std::string readAll(const std::string& path) {
   return ss.str();
 }
 
-/// A fresh, empty temporary directory for one test.
+/// A fresh, empty temporary directory for one test, named after the checkout it was built from
+/// (several worktrees' test runs on one machine share /tmp: without it one run's tempDir
+/// emptied another's directory mid-launch, "rename: No such file or directory").
 inline std::string tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("swarmplan_test_" + name);
+  const std::size_t tree = std::hash<std::string>{}(SWARMPLAN_SOURCE_DIR) % 1000000;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("swarmplan_test_" + std::to_string(tree) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

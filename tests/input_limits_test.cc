@@ -13,6 +13,7 @@
 #include <fstream>
 #include <string>
 
+#include "cli_test_util.h"
 #include "scenario_text.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "test_scale.h"
@@ -29,7 +30,8 @@ struct LimitsGuard {
 };
 
 std::string tempFile(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("swarmplan_limits_" + name);
+  static const std::string dir = swarmplan::testing::tempDir("input_limits");
+  const fs::path p = fs::path(dir) / name;
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
 }

@@ -9,13 +9,15 @@
 #include <fstream>
 #include <string>
 
+#include "cli_test_util.h"
 #include "swarmplan/runtime/drone_outcome.h"
 
 namespace swarmplan::runtime {
 namespace {
 
 std::string logPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("swarmplan_reclog_" + name)).string();
+  static const std::string dir = swarmplan::testing::tempDir("recording_log");
+  return dir + "/" + name;
 }
 
 TEST(RecordingLog, RoundTripsStatesTrajectoriesAndTheLastCounters) {
