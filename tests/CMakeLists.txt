@@ -82,15 +82,15 @@ swarmplan_test(MODULE swarm SOURCES agent_test.cc brake_free_test.cc brake_test.
 swarmplan_test(MODULE sim SOURCES peers_in_range_test.cc quadrotor_test.cc)
 swarmplan_test(MODULE perception SOURCES perception_depth_camera_test.cc
                perception_fused_map_test.cc)
-swarmplan_test(MODULE config SOURCES planner_pipeline_test.cc scenario_loader_test.cc)
+swarmplan_test(MODULE config SOURCES input_limits_test.cc planner_pipeline_test.cc scenario_loader_test.cc)
 swarmplan_test(MODULE setup SOURCES agent_stats_test.cc liveness_test.cc parameters_test.cc
                perception_drone_test.cc)
-swarmplan_test(MODULE runtime SOURCES runtime_child_test.cc runtime_parts_test.cc)
+swarmplan_test(MODULE runtime SOURCES recording_log_test.cc runtime_child_test.cc runtime_parts_test.cc)
 swarmplan_test(MODULE run SOURCES clock_offset_test.cc inbound_sim_test.cc parallel_sim_test.cc
                perception_swarm_test.cc planner_forest_test.cc sim_windows_test.cc
                swarm_sim_test.cc)
 swarmplan_test(MODULE bench SOURCES bench_confidence_test.cc bench_plots_test.cc
-               bench_suite_test.cc enum_names_test.cc)
+               bench_report_test.cc bench_suite_test.cc enum_names_test.cc)
 swarmplan_test(MODULE dds SOURCES dds_codec_test.cc dds_process_test.cc dds_transport_test.cc
                inbound_recorder_test.cc)
 swarmplan_test(MODULE apps SOURCES bad_input_test.cc bench_cli_test.cc cli_map_test.cc

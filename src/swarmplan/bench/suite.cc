@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <new>
 #include <set>
-#include <sstream>
 
 #include "swarmplan/common/safe_path.h"
+#include "swarmplan/config/input_limits.h"
 #include "swarmplan/config/parameters.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/config/yaml_reader.h"
@@ -279,11 +279,11 @@ std::vector<config::Scenario> loadScenarios(const Suite& suite) {
 }
 
 Suite loadSuite(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config::ConfigError(fmt::format("{}: cannot open the suite file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseSuite(ss.str(), path);
+  try {
+    return parseSuite(config::readInputFile(path, "suite"), path);
+  } catch (const std::bad_alloc&) {
+    config::failOutOfMemory(path, "suite");
+  }
 }
 
 }  // namespace swarmplan::bench

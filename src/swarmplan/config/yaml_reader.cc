@@ -1,14 +1,12 @@
 #include "swarmplan/config/yaml_reader.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
-#include <string_view>
 #include <vector>
 
 #include "swarmplan/common/safe_path.h"
@@ -39,133 +37,7 @@ std::string rangeText(double lo, double hi) {
   return fmt::format("in [{}, {}]", lo, hi);
 }
 
-constexpr int kMaxDepth = 64;
-
-/// Line (1-based) of the "---" that starts the second document, 0 if none is found.
-int secondDocumentLine(const std::string& text) {
-  int line = 0;
-  bool content_seen = false;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', pos), text.size());
-    const std::string_view l(text.data() + pos, end - pos);
-    ++line;
-    const bool marker = l.starts_with("---") && (l.size() == 3 || l[3] == ' ' || l[3] == '\r');
-    if (marker && content_seen) return line;
-    const std::size_t first = l.find_first_not_of(" \t\r");
-    if (marker || (first != std::string_view::npos && l[first] != '#' && !l.starts_with("%"))) {
-      content_seen = true;
-    }
-    pos = end + 1;
-  }
-  return 0;
-}
-
-std::string childPath(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-/// Every mapping under `n` has each key once.
-void checkUniqueKeys(const YAML::Node& n, const std::string& file, const std::string& path,
-                     int depth) {
-  if (depth > kMaxDepth) {
-    failAt(file, n, path.empty() ? "(top level)" : path,
-           fmt::format("nested deeper than {} levels (allowed: at most {}; a recursive alias?)",
-                       kMaxDepth, kMaxDepth));
-  }
-  if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      checkUniqueKeys(n[i], file, fmt::format("{}[{}]", path, i), depth + 1);
-    }
-    return;
-  }
-  if (!n.IsMap()) return;
-  std::map<std::string, int> seen;  // key -> line of its first occurrence
-  for (const auto& kv : n) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
-    const int line = kv.first.Mark().line + 1;
-    if (kv.first.IsScalar()) {
-      const auto [it, fresh] = seen.emplace(key, line);
-      if (!fresh) {
-        throw ConfigError(fmt::format(
-            "{}:{}: {}: duplicate key (first at line {}; allowed: each key once per mapping)", file,
-            line, childPath(path, key), it->second));
-      }
-    }
-    checkUniqueKeys(kv.second, file, childPath(path, key), depth + 1);
-  }
-}
-
-/// Records where each document starts and ignores everything else (loadYamlDocument counts the
-/// documents with it).
-class DocumentStarts : public YAML::EventHandler {
- public:
-  explicit DocumentStarts(std::vector<YAML::Mark>* starts) : starts_(starts) {}
-  void OnDocumentStart(const YAML::Mark& mark) override { starts_->push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-
- private:
-  std::vector<YAML::Mark>* starts_;
-};
-
 }  // namespace
-
-YAML::Node loadYamlDocument(const std::string& text, const std::string& source) {
-  // Not YAML::LoadAll: yaml-cpp 0.7 (Debian 12) loops there for ever, a null document per turn
-  // and memory without bound, when a document stops at a token that no node can start with (a
-  // ',', ']' or '}' outside a flow collection, e.g. "a: [1]\n, b"): HandleNextDocument then
-  // returns true without consuming anything (fixed upstream in yaml-cpp PR #1319). So the
-  // documents are counted by a parser of our own, at most three calls, and the first one is
-  // loaded by YAML::Load (one call).
-  std::vector<YAML::Mark> starts;  // where each document the parser reported starts
-  try {
-    std::istringstream in(text);
-    YAML::Parser parser(in);
-    DocumentStarts handler(&starts);
-    while (starts.size() < 3 && parser.HandleNextDocument(handler)) {
-      // A document that starts where the one before it started consumed nothing: the parser is
-      // stuck on that token and would report it as a null document for ever.
-      const std::size_t n = starts.size();
-      if (n >= 2 && starts[n - 1].pos == starts[n - 2].pos) {
-        const YAML::Mark& m = starts[n - 1];
-        const std::size_t pos = static_cast<std::size_t>(std::max(0, m.pos));
-        const std::string what =
-            pos < text.size() ? fmt::format("'{}'", text.substr(pos, 1)) : "end of input";
-        throw ConfigError(fmt::format(
-            "{}:{}: YAML syntax error: unexpected {} at column {} (no value starts with it here)",
-            source, m.line + 1, what, m.column + 1));
-      }
-    }
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
-  }
-  if (starts.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (starts.size() > 1) {
-    int line = secondDocumentLine(text);
-    if (line == 0) line = starts[1].line + 1;
-    throw ConfigError(
-        fmt::format("{}:{}: a second YAML document starts here (allowed: one document per file)",
-                    source, line));
-  }
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {  // not expected: the same text parsed above
-    throw ConfigError(fmt::format("{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.msg));
-  }
-  checkUniqueKeys(doc, source, "", 0);
-  return doc;
-}
 
 void requirePrintableUtf8(const std::string& value, const std::string& file, const YAML::Node& node,
                           const std::string& key) {
@@ -213,12 +85,30 @@ void YamlReader::fail(const std::string& key, const std::string& message) const 
 }
 
 bool YamlReader::has(const std::string& key) const {
-  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+  if (!node_.IsMap() || !node_[key].IsDefined()) return false;
+  refuseNull(key);
+  return true;
+}
+
+void YamlReader::refuseNull(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (!n.IsNull()) return;
+  // The key's own line: an empty value's mark is where the next token starts.
+  for (const auto& kv : node_) {
+    if (kv.first.IsScalar() && kv.first.Scalar() == key) {
+      throw ConfigError(fmt::format(
+          "{}:{}: {}: is null, it has no value (allowed: a value, or leave the key out for its "
+          "default)",
+          file_, kv.first.Mark().line + 1, keyPath(key)));
+    }
+  }
+  fail(key, "is null, it has no value (allowed: a value, or leave the key out for its default)");
 }
 
 YAML::Node YamlReader::node(const std::string& key) {
   read_.insert(key);
   if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  if (node_[key].IsDefined()) refuseNull(key);
   return node_[key];
 }
 
