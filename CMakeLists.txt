@@ -96,9 +96,22 @@ swarmplan_module(bench DEPS run config swarm viz)
 # benchmarks link it, so no other module depends on DDS.
 idlc_generate(TARGET swarmplan_dds_idl BASE_DIR ${CMAKE_SOURCE_DIR}
               FILES ${CMAKE_SOURCE_DIR}/idl/swarmplan_msgs.idl)  # -> build/idl/swarmplan_msgs.h
+# PX4's uXRCE-DDS types (px4_msgs::msg::dds_::*_) from PX4's own message definitions (msg/px4/,
+# copied from the PX4 SITL kit) by scripts/px4_msg_to_idl.py -> build/idl/px4_msgs.h (docs/px4.md).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB SWARMPLAN_PX4_MSGS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/msg/px4/*.msg)
+set(SWARMPLAN_PX4_IDL ${CMAKE_BINARY_DIR}/generated/idl/px4_msgs.idl)
+add_custom_command(OUTPUT ${SWARMPLAN_PX4_IDL}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/generated/idl
+                   COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/px4_msg_to_idl.py
+                           ${SWARMPLAN_PX4_IDL} ${SWARMPLAN_PX4_MSGS}
+                   DEPENDS ${SWARMPLAN_PX4_MSGS} ${CMAKE_SOURCE_DIR}/scripts/px4_msg_to_idl.py
+                   COMMENT "PX4 message definitions -> px4_msgs.idl")
+idlc_generate(TARGET swarmplan_px4_idl BASE_DIR ${CMAKE_BINARY_DIR}/generated
+              FILES ${SWARMPLAN_PX4_IDL})  # -> build/idl/px4_msgs.h
 swarmplan_module(dds DEPS setup runtime comm config traj LIBS CycloneDDS::ddsc)
 target_include_directories(swarmplan_lib_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
-target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl)
+target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl swarmplan_px4_idl)
 
 if(SWARMPLAN_FUZZ)
   include(cmake/fuzz.cmake)
@@ -121,6 +134,7 @@ file(GLOB SWARMPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc)
 add_executable(swarmplan ${SWARMPLAN_APP_SOURCES})
 target_compile_options(swarmplan PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(swarmplan PRIVATE swarmplan_all CLI11::CLI11)
+target_compile_definitions(swarmplan PRIVATE SWARMPLAN_SOURCE_TREE="${CMAKE_SOURCE_DIR}")  # the PX4 kit
 
 # --- viewer (swarmplan view / export) ---
 # viewer/build.mjs bundles viewer/src with three.js (npm packages pinned in viewer/package-lock.json,

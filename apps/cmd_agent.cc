@@ -39,6 +39,13 @@ struct AgentArgs {
   std::optional<int> parent_pid;
   std::string security;  ///< credentials directory (swarmplan security init), empty: off
   bool quiet = false;
+  std::string vehicle = "simulated";  ///< simulated | px4
+  int px4_instance = 0;
+  std::string px4_namespace;
+  double px4_tracking_bound_m = 0.5;
+  double px4_setpoint_rate_hz = 50.0;
+  double px4_hold_margin_m = 0.5;
+  double px4_connect_timeout_s = 60.0;
 };
 
 /// Flies drone a.id of the scenario (dds::runDrone) and prints / writes its counters.
@@ -73,6 +80,19 @@ int runAgent(const AgentArgs& a) {
   o.peer_timeout_s = a.peer_timeout_s;
   o.wait_peers_s = a.wait_peers_s;
   o.verbose = !a.quiet;
+  if (a.vehicle == "px4") {
+    if (!a.security.empty()) {
+      throw UsageError("--security with --vehicle px4: PX4's DDS bridge is not secured");
+    }
+    dds::Px4ControlSpec px4;
+    px4.instance = a.px4_instance;
+    px4.ns = a.px4_namespace;
+    px4.tracking_bound_m = a.px4_tracking_bound_m;
+    px4.setpoint_rate_hz = a.px4_setpoint_rate_hz;
+    px4.sequence.connect_timeout_s = a.px4_connect_timeout_s;
+    o.px4 = px4;
+    o.px4_hold_margin_m = a.px4_hold_margin_m;
+  }
   nlohmann::json j = dds::runDrone(s, o);
   j["scenario"] = s.name;
   j["scenario_file"] = s.source_file;
@@ -81,6 +101,10 @@ int runAgent(const AgentArgs& a) {
   j["git_commit"] = gitCommit();
   if (!a.out.empty()) writeFileAtomically(a.out, j.dump(2) + "\n");
   if (!a.quiet) fmt::print("{}\n", j.dump(2));
+  if (j.value("exit_reason", "") == "vehicle_failed") {
+    fmt::print(stderr, "agent {}: {}\n", a.id, j["vehicle_error"].get<std::string>());
+    return 3;
+  }
   return 0;
 }
 
@@ -148,6 +172,35 @@ Command addAgentCommand(CLI::App& app) {
                   "directory ('swarmplan security init'); unauthenticated participants are not "
                   "heard and messages of another identity claiming a drone's id are rejected");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  cmd->add_option("--vehicle", a->vehicle,
+                  "simulated: the SE(3) controller + quadrotor model in this process; px4: a PX4 "
+                  "autopilot over its uXRCE-DDS bridge, offboard (docs/px4.md). A PX4 failure "
+                  "(not found, arming or mode refused, odometry lost, failsafe) exits 3")
+      ->check(CLI::IsMember({"simulated", "px4"}))
+      ->capture_default_str();
+  cmd->add_option("--px4-instance", a->px4_instance,
+                  "PX4 instance: topics rt/px4_N/fmu/... (rt/fmu/... for 0), MAV_SYS_ID N + 1")
+      ->check(FiniteRange(0, 254))
+      ->capture_default_str();
+  cmd->add_option("--px4-namespace", a->px4_namespace,
+                  "PX4's topic namespace (its PX4_UXRCE_DDS_NS) instead of the instance's");
+  cmd->add_option("--px4-tracking-bound-m", a->px4_tracking_bound_m,
+                  "Tracking error the safety margin allows: added to the drone's radius; a larger "
+                  "error brakes the drone and tells its peers")
+      ->check(FiniteRange(0.0, 5.0))
+      ->capture_default_str();
+  cmd->add_option("--px4-setpoint-rate-hz", a->px4_setpoint_rate_hz,
+                  "offboard_control_mode + trajectory_setpoint rate")
+      ->check(FiniteRange(50.0, 250.0))
+      ->capture_default_str();
+  cmd->add_option("--px4-hold-margin-m", a->px4_hold_margin_m,
+                  "Added to the radius of a lost PX4 peer held where it was last heard")
+      ->check(FiniteRange(0.0, 5.0))
+      ->capture_default_str();
+  cmd->add_option("--px4-connect-timeout-s", a->px4_connect_timeout_s,
+                  "PX4 not found when no odometry arrived by then")
+      ->check(FiniteRange(1.0, 600.0))
+      ->capture_default_str();
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
     return runAgent(*a);

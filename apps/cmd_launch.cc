@@ -17,12 +17,14 @@
 #include "dds_config.h"
 #include "launch_summary.h"
 #include "output_dir.h"
+#include "px4_sitl.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/px4_recorder.h"
 #include "swarmplan/dds/security.h"
 #include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/map/map_json.h"
@@ -50,7 +52,14 @@ struct LaunchArgs {
   std::optional<double> jitter_ms;
   std::string security;  ///< credentials directory (swarmplan security init), empty: off
   bool quiet = false;
+  std::string vehicle = "simulated";  ///< simulated | px4 (docs/px4.md)
+  std::string px4_kit;
+  std::vector<std::string> px4_params;  ///< NAME=VALUE for every PX4 instance
+  double px4_tracking_bound_m = 0.5;
 };
+
+constexpr double kPx4StartupS = 90.0;
+constexpr double kPx4LandingS = 60.0;  // after SIGTERM an agent lands its PX4 first  // PX4 start, EKF alignment, arming, climb (docs/px4.md)
 
 constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
 
@@ -62,6 +71,7 @@ struct LaunchSetup {
   config::Scenario scenario;
   std::string dds_config;  ///< resolved XML file, empty: Cyclone's default
   double timeout_s = 0.0;
+  std::string px4_kit;  ///< --vehicle px4: the kit found
 };
 
 LaunchSetup prepareLaunch(const LaunchArgs& a) {
@@ -84,6 +94,11 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
     (void)dds::securityProperties(a.security, dds::kRecorderIdentity);
   }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
+  if (a.vehicle == "px4") {
+    if (!a.security.empty()) throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
+    l.px4_kit = findPx4Kit(a.px4_kit);  // before anything starts: no kit, a clear message
+    if (!a.timeout_s) l.timeout_s += kPx4StartupS;
+  }
   return l;
 }
 
@@ -118,6 +133,11 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
   if (!a.security.empty()) {
     args.insert(args.end(), {"--security", std::filesystem::absolute(a.security).string()});
+  }
+  if (a.vehicle == "px4") {  // all ready at their starts before anyone flies
+    args.insert(args.end(), {"--vehicle", "px4", "--px4-instance", std::to_string(i),
+                             "--px4-tracking-bound-m", num(a.px4_tracking_bound_m),
+                             "--wait-peers-s", num(kPx4StartupS)});
   }
   return args;
 }
@@ -176,7 +196,7 @@ FlightRecord record(const LaunchArgs& a, double timeout_s,
                                               : std::string("timeout");
       if (!a.quiet) fmt::print("  {}: stopping the drones (SIGTERM)\n", r.stopped_by);
       for (auto& c : children) c.signal(SIGTERM);
-      kill_all_at = now + kGraceS;
+      kill_all_at = now + (a.vehicle == "px4" ? kPx4LandingS : kGraceS);
     }
     if (kill_all_at >= 0.0 && now > kill_all_at) {
       for (auto& c : children) c.signal(SIGKILL);
@@ -245,11 +265,12 @@ std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
                                                   const dds::SwarmRecorder& recorder,
                                                   const dds::RecorderCounts& counts,
                                                   const std::vector<AgentProcessReport>& reports,
-                                                  double wall_time_s) {
-  runtime::StateResampler states = recorder.states();
+                                                  double wall_time_s,
+                                                  const dds::Px4Recorder* px4) {
+  runtime::StateResampler states = px4 ? px4->flight(px4LandStarts(reports)) : recorder.states();
   double end_s = states.lastStampS(0.0);
   for (const auto& r : reports) {
-    if (!r.continued_on_committed) continue;
+    if (px4 || !r.continued_on_committed) continue;  // PX4: its odometry goes on
     const traj::UniformBspline committed = counts.last_committed.at(r.id).toBspline();
     states.setContinuation(r.id, committed);
     end_s = std::max(end_s, std::min(wall_time_s, committed.endTime()));
@@ -299,6 +320,7 @@ LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
   f.recorder_rejected_by_reason = counts.rejected_by_reason;
   f.stopped_by = r.stopped_by;
   f.domain = a.domain;
+  f.px4 = a.vehicle == "px4";
   return f;
 }
 
@@ -314,6 +336,10 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
       j["cpu_s"]["mean_per_agent"].get<double>(),
       100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
+  if (j.contains("tracking_error_m")) {
+    fmt::print("  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)\n",
+               j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>());
+  }
   fmt::print(
       "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
       "{0}/flight.png {0}/agents/\n",
@@ -323,9 +349,10 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
 /// states.csv, map.json, flight.png and, last, summary.json (launchSummary): the summary only
 /// exists when everything it describes was written.
 void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
-                    dds::SwarmRecorder& recorder, const std::vector<AgentProcessReport>& reports) {
+                    dds::SwarmRecorder& recorder, const std::vector<AgentProcessReport>& reports,
+                    const dds::Px4Recorder* px4) {
   const dds::RecorderCounts counts = recorder.counts();
-  const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s);
+  const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s, px4);
   const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
   recorder.commitTrajectories();
   writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
@@ -357,6 +384,12 @@ int runLaunch(const LaunchArgs& a) {
   // The agents first, then the recorder's participant: a child forked after a DDS entity exists
   // would share its sockets. The agents load the scenario, build their maps and wait for each
   // other (--wait-peers-s) before flying, so the recorder is listening long before they move.
+  std::vector<runtime::ChildProcess> px4_children;  // the XRCE agent and one PX4 per drone
+  if (!l.px4_kit.empty()) {
+    px4_children = startPx4Sitl({l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain,
+                                 8888 + a.domain, a.px4_params});
+    if (!a.quiet) fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", s.agents.size(), l.px4_kit, a.out);
+  }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
   for (const auto& spec : s.agents) starts.push_back(spec.start);
@@ -367,9 +400,16 @@ int runLaunch(const LaunchArgs& a) {
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock,
                               setup::messageCheckOptions(s));  // roster and plausibility
   recorder.start();
+  std::unique_ptr<dds::Px4Recorder> px4;
+  if (!l.px4_kit.empty()) {
+    px4 = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{a.domain, "", {}}, starts, clock);
+    px4->start();
+  }
   const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
+  if (px4) px4->stop();
+  stopProcesses(px4_children, kGraceS);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
-  writeLaunchRun(a, s, r, recorder, reports);
+  writeLaunchRun(a, s, r, recorder, reports, px4.get());
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return allSucceeded(reports) ? 0 : 1;
 }
@@ -419,6 +459,20 @@ Command addLaunchCommand(CLI::App& app) {
                   "'recorder', with the credentials in this directory ('swarmplan security "
                   "init')");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
+  cmd->add_option("--vehicle", a->vehicle,
+                  "simulated, or px4: one PX4 SITL instance (SIH) per drone and the Micro "
+                  "XRCE-DDS Agent from the PX4 kit, each agent flying its PX4 offboard; states.csv "
+                  "from PX4's odometry (docs/px4.md)")
+      ->check(CLI::IsMember({"simulated", "px4"}))
+      ->capture_default_str();
+  cmd->add_option("--px4-kit", a->px4_kit,
+                  "PX4 SITL kit directory (default: $SWARMPLAN_PX4_KIT, else ../shared/px4-sitl)");
+  cmd->add_option("--px4-param", a->px4_params,
+                  "NAME=VALUE: a PX4 parameter for every instance (repeatable)");
+  cmd->add_option("--px4-tracking-bound-m", a->px4_tracking_bound_m,
+                  "Tracking error each drone's radius is widened by (swarmplan agent)")
+      ->check(FiniteRange(0.0, 5.0))
+      ->capture_default_str();
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
     return runLaunch(*a);

@@ -36,7 +36,8 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
        {"messages_rejected", "messages_rejected_by_transport", "messages_rejected_by_reason",
         "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
         "latency_ms", "state_latency_ms", "rejected_messages_by_reason", "publish_lag_ms",
-        "max_control_lag_ms", "flight_start_s", "reached_s"}) {
+        "max_control_lag_ms", "flight_start_s", "reached_s", "vehicle", "tracking_error_m",
+        "tracking_brakes", "vehicle_error", "land_start_s"}) {
     j[key] = orNull(c, key);
   }
   j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
@@ -50,7 +51,9 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   if (c.is_object() && c.contains("peers_lost")) t.peers_lost += c["peers_lost"].get<int>();
   j["killed_by_launcher"] = a.killed_by_launcher;
   if (a.exit && a.exit->term_signal != 0) t.died.push_back(a.id);
-  j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
+  j["states_after_death"] = a.continued_on_committed ? "last committed trajectory"
+                            : f.px4                  ? "PX4 odometry"
+                                                     : "none";
   if (!a.exit) {
     j["process_exit"] = nullptr;
     j["cpu_s"] = nullptr;
@@ -144,6 +147,16 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
                          {"rejected_by_reason", f.recorder_rejected_by_reason}};
   summary["inbound"] = inboundTotals(agents);
   summary["stopped_by"] = f.stopped_by;
+  if (f.px4) {  // the worst drone's tracking error (each drone's is in agents[i])
+    double max = 0.0, p99 = 0.0;
+    for (const auto& a : summary["agents"]) {
+      if (!a.contains("tracking_error_m") || !a["tracking_error_m"].is_object()) continue;
+      max = std::max(max, a["tracking_error_m"]["max"].get<double>());
+      p99 = std::max(p99, a["tracking_error_m"]["p99"].get<double>());
+    }
+    summary["vehicle"] = "px4";
+    summary["tracking_error_m"] = {{"max", max}, {"p99", p99}, {"note", "worst drone"}};
+  }
   summary["dds_domain"] = f.domain;
   return summary;
 }

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  python3  # scripts/px4_msg_to_idl.py (PX4's .msg definitions -> IDL at build time)
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
@@ -12,6 +13,8 @@ packages=(
   clang libclang-rt-14-dev  # make fuzz: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
   openssl  # swarmplan security init (DDS Security credentials); Cyclone's plugins: libddsc0debian
   chromium
+  # The PX4 SITL kit's Micro XRCE-DDS Agent (swarmplan launch --vehicle px4, docs/px4.md)
+  libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libspdlog1.10 libfmt9 libtinyxml2-9
 )
 # Node.js + npm for the viewer (swarmplan view/export, viewer/): Debian's, unless a node is there.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -65,8 +65,12 @@ ControlResult runControl(const ControlSpec& c, StateWriter& writer, ControlShare
   }
   const Status last = shared.failed.load() ? Status::kStopped : Status::kDone;
   if (writer.write(stateMsg(c.id, vehicle, last))) shared.states_published.fetch_add(1);
-  return {vehicle.jerkIntegral(), vehicle.maxTrackingError(), vehicle.maxLagS(),
-          vehicle.position()};
+  ControlResult r;
+  r.jerk_integral = vehicle.jerkIntegral();
+  r.max_tracking_error = vehicle.maxTrackingError();
+  r.max_lag_s = vehicle.maxLagS();
+  r.final_position = vehicle.position();
+  return r;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "swarmplan/dds/clock.h"
@@ -46,6 +47,12 @@ struct ControlShared {
   std::atomic<double> at_goal_since{-1.0};  // runtime time the vehicle came to rest at the goal
   std::atomic<std::uint64_t> states_published{0};
   std::atomic<std::uint64_t> state_write_failures{0};
+  // A vehicle that must get ready first (PX4: connect, arm, climb to the start).
+  std::atomic<bool> vehicle_ready{true};      // at the start, tracking the reference
+  std::atomic<bool> vehicle_failed{false};    // vehicle_error says why (guarded by mutex)
+  std::atomic<bool> tracking_exceeded{false};  // set by control, cleared by planning
+  std::string vehicle_error;                   // guarded by mutex
+  Vec3 ready_position = Vec3::Zero();          // guarded by mutex: measured when ready
 };
 
 /// What the control thread is given (read only).
@@ -66,6 +73,9 @@ struct ControlSpec {
 struct ControlResult {
   double jerk_integral = 0.0;
   double max_tracking_error = 0.0;
+  double p99_tracking_error = 0.0;
+  std::size_t tracking_samples = 0;
+  double land_start_s = -1.0;  ///< PX4: runtime time the landing began (< 0: none)
   double max_lag_s = 0.0;
   Vec3 final_position = Vec3::Zero();
 };

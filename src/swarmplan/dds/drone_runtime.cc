@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -14,7 +15,9 @@
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/dds_transport.h"
 #include "swarmplan/dds/drone_control.h"
+#include "swarmplan/dds/peer_watch.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/runtime/lost_peer_hold.h"
 #include "swarmplan/runtime/peer_liveness.h"
 #include "swarmplan/runtime/stop_signal.h"
 #include "swarmplan/setup/agent_stats_json.h"
@@ -34,16 +37,6 @@ double cpuSecondsSelf() {
   return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
          static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
 }
-
-/// Progress lines on stderr, "[agent I t=T] ...", unless quiet.
-struct DroneLog {
-  int id = 0;
-  bool verbose = true;
-  RuntimeClock clock;
-  void operator()(const std::string& line) const {
-    if (verbose) fmt::print(stderr, "[agent {} t={:.2f}] {}\n", id, clock(), line);
-  }
-};
 
 // --- Stage 1: setupDrone ---
 
@@ -120,28 +113,6 @@ ControlSpec controlSpec(const config::Scenario& s, const DroneRuntimeOptions& o,
 
 // --- Stage 2: waitForPeers ---
 
-/// Peer liveness from the state topic; logs a peer that went silent.
-struct PeerWatch {
-  DdsTransport& transport;
-  runtime::PeerLiveness liveness;
-  int drones = 0;
-  double timeout_s = 1.0;
-  DroneLog log;
-
-  void poll(double now) {
-    for (const DroneStateMsg& st : transport.pollStates(now)) {
-      if (st.agent_id >= drones) continue;  // not a drone of this scenario (a tool)
-      liveness.onState(st.agent_id, now, st.status == Status::kDone);
-    }
-    for (int lost : liveness.update(now)) {
-      log(
-          fmt::format("peer {} lost: no state for {:.1f} s; keeping its last committed "
-                      "trajectory as an obstacle",
-                      lost, timeout_s));
-    }
-  }
-};
-
 /// Start-up: waits (bounded) until every other drone's state was heard, so that the first plans
 /// already see the others (a late joiner still gets their committed trajectories later).
 /// Returns the trajectories received while waiting.
@@ -165,6 +136,8 @@ struct FlightEnd {
   double reached_s = -1.0;         ///< runtime time it came to rest at the goal; < 0: not there
   std::vector<double> publish_lag_ms;
   std::uint64_t published = 0;
+  int tracking_brakes = 0;  ///< brakes for a tracking error above the bound (PX4)
+  double next_tracking_brake_s = 0.0;
 };
 
 /// Why the drone must stop now (signal, timeout), if it must.
@@ -200,8 +173,13 @@ class ReferenceHandover {
 /// and publishes what it publishes, stamped when handed to DDS.
 void planningStep(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg>& inbox,
                   double now, RuntimeClock clock, FlightEnd& f) {
-  for (auto& m : peers.transport.poll(now)) inbox.push_back(std::move(m));
+  for (auto& m : peers.transport.poll(now)) {
+    if (peers.px4) peers.holds.onTrajectory(m);
+    inbox.push_back(std::move(m));
+  }
   peers.poll(now);
+  for (auto& m : peers.held) inbox.push_back(std::move(m));
+  peers.held.clear();
   std::vector<traj::TrajectoryMsg> out = agent.step(now, inbox);
   inbox.clear();
   for (auto& msg : out) {
@@ -236,10 +214,21 @@ FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
       f.reason = *stop;
       break;
     }
+    if (shared.vehicle_failed.load()) {
+      f.reason = "vehicle_failed";
+      break;
+    }
+    if (shared.tracking_exceeded.exchange(false) && now >= f.next_tracking_brake_s) {
+      f.next_tracking_brake_s = now + 1.0;  // at most one a second
+      ++f.tracking_brakes;
+      const bool braked = agent.onTrajectoryUnsafe(now, now);
+      peers.log(fmt::format("tracking error above the bound {:.2f} m: {}", o.px4->tracking_bound_m,
+                            braked ? "braking (peers are told)" : "replanning"));
+    }
     planningStep(agent, peers, inbox, now, clock, f);
     handover.update(agent, shared);
     shared.agent_done.store(agent.phase() == swarm::AgentPhase::kDone);
-    if (lingeredAtGoal(shared, now, o.linger_s, peers.log, f)) {
+    if (lingeredAtGoal(shared, now, o.linger_s, peers.log, f) && (!o.px4 || peers.settled())) {
       f.reason = "reached_goal";
       break;
     }
@@ -316,6 +305,19 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   j["messages_published"] = f.published;
   j["jerk_integral_m2ps5"] = control.jerk_integral;
   j["max_tracking_error_m"] = control.max_tracking_error;
+  j["vehicle"] = o.px4 ? "px4" : "simulated";
+  if (o.px4) {
+    j["tracking_error_m"] = {{"max", control.max_tracking_error},
+                             {"p99", control.p99_tracking_error},
+                             {"samples", control.tracking_samples},
+                             {"bound", o.px4->tracking_bound_m}};
+    j["tracking_brakes"] = f.tracking_brakes;
+    j["land_start_s"] = control.land_start_s;
+    j["px4_instance"] = o.px4->instance;
+    std::lock_guard<std::mutex> lock(const_cast<ControlShared&>(shared).mutex);
+    j["vehicle_error"] = shared.vehicle_failed.load() ? nlohmann::json(shared.vehicle_error)
+                                                      : nlohmann::json(nullptr);
+  }
   j["max_control_lag_ms"] = control.max_lag_s * 1e3;
   j["injected_delay_ms"] = d.transport_options.delay.fixed_s * 1e3;
   j["injected_jitter_ms"] = d.transport_options.delay.jitter_s * 1e3;
@@ -332,33 +334,60 @@ void requireDdsSupport(const config::Scenario& s) {
   }
 }
 
-nlohmann::json runDrone(const config::Scenario& s, const DroneRuntimeOptions& o) {
+nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOptions& o) {
   const RuntimeClock clock{o.epoch_s};
   DroneTimes times;
   times.start_s = clock();
   times.cpu_start_s = cpuSecondsSelf();
   const DroneLog log{o.id, o.verbose, clock};
+  config::Scenario s = scenario;  // PX4: the tracking bound widens the drone everywhere
+  if (o.px4) s.vehicle.radius_m += o.px4->tracking_bound_m;
   const std::unique_ptr<DroneSetup> d = setupDrone(s, o, log);
   const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
 
   ControlShared shared;
   shared.reference = std::make_shared<const traj::UniformBspline>(
       std::vector<Vec3>(4, spec.start), times.start_s, d->agent_options.knot_span_s);
-  ControlThread control(controlSpec(s, o, times.start_s), d->state_writer, shared);
-
+  std::optional<ControlThread> simulated;
+  std::optional<Px4ControlThread> px4;
+  if (o.px4) {
+    px4.emplace(controlSpec(s, o, times.start_s), *o.px4, d->participant, d->state_writer, shared);
+  } else {
+    simulated.emplace(controlSpec(s, o, times.start_s), d->state_writer, shared);
+  }
   const int n = static_cast<int>(s.agents.size());
-  PeerWatch peers{d->transport, runtime::PeerLiveness(o.peer_timeout_s), n, o.peer_timeout_s, log};
+  PeerWatch peers{d->transport, runtime::PeerLiveness(o.peer_timeout_s),
+                  n,           o.peer_timeout_s,
+                  log,         o.px4.has_value(),
+                  runtime::LostPeerHolds(o.px4_hold_margin_m), {}, {}};
+  Vec3 start = spec.start;
+  if (o.px4) {
+    log(fmt::format("PX4 instance {}: connecting, arming, climbing to the start", o.px4->instance));
+    if (const auto stop = waitForVehicle(shared, o.px4_ready_timeout_s, clock)) {
+      const ControlResult r = px4->finish(true);
+      log(fmt::format("exit: {}", *stop));
+      return {{"id", o.id},         {"vehicle", "px4"},  {"exit_reason", "vehicle_failed"},
+              {"reached_goal", false}, {"vehicle_error", *stop},
+              {"final_position", {r.final_position.x(), r.final_position.y(), r.final_position.z()}},
+              {"cpu_s", cpuSecondsSelf() - times.cpu_start_s}};
+    }
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    start = shared.ready_position;  // where PX4 holds it: the Agent's first point A
+    log(fmt::format("PX4 at the start ({:.2f} m off), waiting for the others",
+                    (start - spec.start).norm()));
+  }
   std::vector<traj::TrajectoryMsg> early = waitForPeers(peers, o.wait_peers_s, clock);
   times.flight_start_s = clock();
   log(fmt::format("flying: {} of {} peers heard after {:.2f} s", peers.liveness.knownPeers(), n - 1,
                   times.flight_start_s - times.start_s));
 
-  swarm::Agent agent(d->agent_options, spec.start, times.flight_start_s, &d->planner,
+  swarm::Agent agent(d->agent_options, start, times.flight_start_s, &d->planner,
                      [](const planner::PlanResult& r) {
                        return r.timing.total_ms * 1e-3;  // measured wall time of the plan call
                      });
   const FlightEnd f = flyLoop(agent, peers, std::move(early), shared, o, times.start_s);
-  const ControlResult control_result = control.finish(f.reason != "reached_goal");
+  const bool failed = f.reason != "reached_goal";
+  const ControlResult control_result = px4 ? px4->finish(failed) : simulated->finish(failed);
   log(fmt::format("exit: {}", f.reason));
   return finishCounters(o, agent, *d, peers, f, control_result, shared, times);
 }

@@ -21,10 +21,12 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/dds/participant.h"
+#include "swarmplan/dds/px4_control.h"
 
 namespace swarmplan::dds {
 
@@ -40,6 +42,13 @@ struct DroneRuntimeOptions {
   double plan_budget_s = 0.1;      ///< planning time reserved when choosing point A (Alg. 3)
   double at_rest_speed_mps = 0.1;  ///< "at rest" at the goal below this speed
   bool verbose = true;             ///< progress and peer-lost lines on stderr
+  /// Fly a PX4 autopilot over uXRCE-DDS instead of the simulated vehicle (docs/px4.md): the
+  /// drone's radius is widened by px4->tracking_bound_m for planning and what it broadcasts,
+  /// it waits for the vehicle to hold at its start, lands once every peer it heard finished,
+  /// and a lost peer is held where it was last heard (runtime/lost_peer_hold.h).
+  std::optional<Px4ControlSpec> px4;
+  double px4_hold_margin_m = 0.5;  ///< added to a lost PX4 peer's radius (its hold's drift)
+  double px4_ready_timeout_s = 120.0;  ///< PX4 found, armed and at the start by then
 };
 
 /// Throws config::ConfigError for what the DDS runtime cannot fly as configured: a scenario with

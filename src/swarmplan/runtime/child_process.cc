@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -23,8 +24,32 @@ std::string ChildExit::describe() const {
   return fmt::format("exit code {}", exit_code);
 }
 
+namespace {
+
+/// This process's environment with `extra` (NAME=VALUE) set on top.
+std::vector<std::string> environmentWith(const std::vector<std::string>& extra) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    const bool replaced = std::any_of(extra.begin(), extra.end(), [&](const std::string& x) {
+      return x.compare(0, name.size() + 1, name + "=") == 0;
+    });
+    if (!replaced) env.push_back(entry);
+  }
+  env.insert(env.end(), extra.begin(), extra.end());
+  return env;
+}
+
+}  // namespace
+
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
-                           const std::string& log_file, int parent_death_signal) {
+                           const std::string& log_file, int parent_death_signal,
+                           const std::string& working_dir, const std::vector<std::string>& env) {
+  std::vector<std::string> env_s = environmentWith(env);
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
   std::vector<std::string> argv_s;
   argv_s.push_back(program);
   argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -63,7 +88,8 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
     if (::close_range(3, ~0U, 0) != 0) {
       for (int fd = 3; fd < 4096; ++fd) ::close(fd);
     }
-    ::execv(program.c_str(), argv.data());
+    if (!working_dir.empty() && ::chdir(working_dir.c_str()) != 0) _exit(126);
+    ::execve(program.c_str(), argv.data(), envp.data());
     _exit(127);
   }
   if (log_fd >= 0) ::close(log_fd);

@@ -32,8 +32,11 @@ class ChildProcess {
   /// that signal when this process dies (PR_SET_PDEATHSIG, set before exec; a parent that died
   /// before it was set is noticed by getppid and the child exits 125 without running `program`).
   /// Throws std::runtime_error when fork fails.
+  /// working_dir: the child's (chdir before exec), empty: this process's; env: NAME=VALUE
+  /// entries set on top of this process's environment.
   ChildProcess(const std::string& program, const std::vector<std::string>& args,
-               const std::string& log_file = {}, int parent_death_signal = 0);
+               const std::string& log_file = {}, int parent_death_signal = 0,
+               const std::string& working_dir = {}, const std::vector<std::string>& env = {});
   ChildProcess(ChildProcess&&) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;
   ChildProcess(const ChildProcess&) = delete;

@@ -1,0 +1,108 @@
+#include "swarmplan/dds/px4_recorder.h"
+
+#include <chrono>
+
+#include "idl/px4_msgs.h"
+#include "swarmplan/dds/message_codec.h"
+#include "swarmplan/dds/qos.h"
+#include "swarmplan/dds/reader.h"
+#include "swarmplan/dds/swarm_topics.h"
+#include "swarmplan/dds/topic.h"
+#include "swarmplan/runtime/px4_frame.h"
+
+namespace swarmplan::dds {
+
+struct Px4Recorder::Impl {
+  std::vector<std::unique_ptr<Topic>> topics;
+  std::vector<std::unique_ptr<Reader>> odometry;
+  std::unique_ptr<Topic> state_topic;
+  std::unique_ptr<Reader> states;
+};
+
+Px4Recorder::Px4Recorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
+                         std::function<double()> clock)
+    : starts_(std::move(starts)),
+      clock_(std::move(clock)),
+      participant_(participant),
+      impl_(std::make_unique<Impl>()),
+      odometry_(starts_.size()),
+      frames_(starts_.size()),
+      first_flying_s_(starts_.size(), -1.0) {
+  const Qos qos = Qos().bestEffort().keepLast(32).volatileDurability();
+  for (std::size_t i = 0; i < starts_.size(); ++i) {
+    impl_->topics.push_back(std::make_unique<Topic>(
+        participant_, px4_msgs_msg_dds__VehicleOdometry__desc,
+        px4TopicPrefix(static_cast<int>(i)) + "out/vehicle_odometry", qos));
+    impl_->odometry.push_back(std::make_unique<Reader>(participant_, *impl_->topics.back(), qos));
+  }
+  impl_->state_topic = std::make_unique<Topic>(participant_, swarmplan_msgs_msg_dds__DroneState__desc,
+                                               kStateTopic, stateQos());
+  impl_->states = std::make_unique<Reader>(participant_, *impl_->state_topic,
+                                           Qos(stateQos()).keepLast(1));
+}
+
+Px4Recorder::~Px4Recorder() { stop(); }
+
+void Px4Recorder::start() {
+  thread_ = std::thread([this] { run(); });
+}
+
+void Px4Recorder::stop() {
+  quit_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void Px4Recorder::run() {
+  while (!quit_.load()) {
+    const double now = clock_();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (std::size_t i = 0; i < starts_.size(); ++i) {
+        impl_->odometry[i]->takeEach<px4_msgs_msg_dds__VehicleOdometry_>(
+            [&](const px4_msgs_msg_dds__VehicleOdometry_& m, const dds_sample_info_t&) {
+              const runtime::Px4Odometry o = decodeOdometry(m, now);
+              if (!frames_[i]) {  // as the agent places it (px4_control.cc): on the ground
+                frames_[i] = runtime::Px4LocalFrame::under(starts_[i], 0.0, o.position_ned);
+              }
+              const runtime::Px4LocalFrame& frame = *frames_[i];
+              odometry_[i].push_back(
+                  {now, frame.toWorld(o.position_ned), runtime::nedToEnu(o.velocity_ned)});
+            });
+      }
+      impl_->states->takeEach<DroneStateSample>([&](const DroneStateSample& m,
+                                                    const dds_sample_info_t&) {
+        DroneStateMsg st;
+        if (decode(m, DecodeLimits{}, &st) ||
+            st.agent_id >= static_cast<int>(starts_.size())) {
+          return;
+        }
+        double& first = first_flying_s_[static_cast<std::size_t>(st.agent_id)];
+        if (first < 0.0 && st.status == DroneStateMsg::Status::kFlying) first = now;
+      });
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+runtime::StateResampler Px4Recorder::flight(const std::vector<double>& land_start_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  runtime::StateResampler r(starts_);
+  for (std::size_t i = 0; i < starts_.size(); ++i) {
+    const double from = first_flying_s_[i];
+    if (from < 0.0) continue;
+    const double to = i < land_start_s.size() && land_start_s[i] >= 0.0 ? land_start_s[i] : 1e300;
+    for (const Sample& s : odometry_[i]) {
+      if (s.t_s >= from && s.t_s <= to) r.add(static_cast<int>(i), s.t_s, s.p, s.v);
+    }
+  }
+  return r;
+}
+
+std::vector<std::size_t> Px4Recorder::samples() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::size_t> n;
+  for (const auto& o : odometry_) n.push_back(o.size());
+  return n;
+}
+
+}  // namespace swarmplan::dds
