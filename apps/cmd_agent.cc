@@ -42,10 +42,11 @@ struct AgentArgs {
   std::string vehicle = "simulated";  ///< simulated | px4
   int px4_instance = 0;
   std::string px4_namespace;
-  double px4_tracking_bound_m = 0.5;
+  double px4_tracking_bound_m = 0.6;
   double px4_setpoint_rate_hz = 50.0;
   double px4_hold_margin_m = 0.5;
   double px4_connect_timeout_s = 60.0;
+  double px4_setpoint_lead_s = 0.0;
 };
 
 /// Flies drone a.id of the scenario (dds::runDrone) and prints / writes its counters.
@@ -89,6 +90,7 @@ int runAgent(const AgentArgs& a) {
     px4.ns = a.px4_namespace;
     px4.tracking_bound_m = a.px4_tracking_bound_m;
     px4.setpoint_rate_hz = a.px4_setpoint_rate_hz;
+    px4.setpoint_lead_s = a.px4_setpoint_lead_s;
     px4.sequence.connect_timeout_s = a.px4_connect_timeout_s;
     o.px4 = px4;
     o.px4_hold_margin_m = a.px4_hold_margin_m;
@@ -192,6 +194,10 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("--px4-setpoint-rate-hz", a->px4_setpoint_rate_hz,
                   "offboard_control_mode + trajectory_setpoint rate")
       ->check(FiniteRange(50.0, 250.0))
+      ->capture_default_str();
+  cmd->add_option("--px4-setpoint-lead-s", a->px4_setpoint_lead_s,
+                  "Send the committed trajectory this far ahead of now (PX4's tracking lag)")
+      ->check(FiniteRange(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--px4-hold-margin-m", a->px4_hold_margin_m,
                   "Added to the radius of a lost PX4 peer held where it was last heard")

@@ -55,7 +55,7 @@ struct LaunchArgs {
   std::string vehicle = "simulated";  ///< simulated | px4 (docs/px4.md)
   std::string px4_kit;
   std::vector<std::string> px4_params;  ///< NAME=VALUE for every PX4 instance
-  double px4_tracking_bound_m = 0.5;
+  double px4_tracking_bound_m = 0.6;
 };
 
 constexpr double kPx4StartupS = 90.0;

@@ -20,7 +20,7 @@ set_property(GLOBAL PROPERTY SWARMPLAN_TEST_FILES "")
 set_property(GLOBAL PROPERTY SWARMPLAN_TEST_ERRORS "")
 
 function(swarmplan_test)
-  cmake_parse_arguments(T "" "MODULE" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "MODULE;LABEL" "SOURCES" ${ARGN})
   if(T_UNPARSED_ARGUMENTS OR NOT T_MODULE OR NOT T_SOURCES)
     message(FATAL_ERROR "usage: swarmplan_test(MODULE <module or apps> SOURCES <x_test.cc> ...)")
   endif()
@@ -41,7 +41,16 @@ function(swarmplan_test)
     set_property(GLOBAL APPEND PROPERTY SWARMPLAN_TEST_FILES ${src})
   endforeach()
 
+  # LABEL: a second executable of the group whose tests also carry this label and run one at a
+  # time (px4: real-time PX4 SITL flights, `ctest -L px4`).
   set(t swarmplan_tests_${T_MODULE})
+  set(labels ${T_MODULE})
+  set(serial FALSE)
+  if(T_LABEL)
+    set(t swarmplan_tests_${T_MODULE}_${T_LABEL})
+    list(APPEND labels ${T_LABEL})
+    set(serial TRUE)
+  endif()
   list(TRANSFORM T_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE paths)
   add_executable(${t} ${paths})
   if(T_MODULE STREQUAL "apps")
@@ -57,7 +66,7 @@ function(swarmplan_test)
                              SWARMPLAN_LAYERS_FILE="${SWARMPLAN_LAYERS_FILE}"
                              SWARMPLAN_TEST_GROUPS_FILE="${SWARMPLAN_TEST_GROUPS_FILE}")
   gtest_discover_tests(${t} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${T_MODULE} TIMEOUT 600)
+                       PROPERTIES LABELS "${labels}" TIMEOUT 600 RUN_SERIAL ${serial})
   string(REPLACE ";" " " files_text "${T_SOURCES}")
   file(APPEND ${SWARMPLAN_TEST_GROUPS_FILE} "${T_MODULE}: ${files_text}\n")
 endfunction()
@@ -85,7 +94,7 @@ swarmplan_test(MODULE perception SOURCES perception_depth_camera_test.cc
 swarmplan_test(MODULE config SOURCES planner_pipeline_test.cc scenario_loader_test.cc)
 swarmplan_test(MODULE setup SOURCES agent_stats_test.cc liveness_test.cc parameters_test.cc
                perception_drone_test.cc)
-swarmplan_test(MODULE runtime SOURCES runtime_child_test.cc runtime_parts_test.cc)
+swarmplan_test(MODULE runtime SOURCES px4_offboard_test.cc runtime_child_test.cc runtime_parts_test.cc)
 swarmplan_test(MODULE run SOURCES inbound_sim_test.cc parallel_sim_test.cc
                perception_swarm_test.cc planner_forest_test.cc sim_windows_test.cc
                swarm_sim_test.cc)
@@ -96,6 +105,7 @@ swarmplan_test(MODULE dds SOURCES dds_codec_test.cc dds_process_test.cc dds_tran
 swarmplan_test(MODULE apps SOURCES bad_input_test.cc bench_cli_test.cc cli_map_test.cc
                cli_numbers_test.cc cli_sim_test.cc dds_security_test.cc output_files_test.cc
                runtime_launch_test.cc)
+swarmplan_test(MODULE apps LABEL px4 SOURCES px4_sitl_test.cc)
 
 file(GLOB SWARMPLAN_TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

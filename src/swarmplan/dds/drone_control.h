@@ -51,6 +51,7 @@ struct ControlShared {
   std::atomic<bool> vehicle_ready{true};      // at the start, tracking the reference
   std::atomic<bool> vehicle_failed{false};    // vehicle_error says why (guarded by mutex)
   std::atomic<bool> tracking_exceeded{false};  // set by control, cleared by planning
+  std::atomic<double> tracking_error_m{0.0};   // the error that set it
   std::string vehicle_error;                   // guarded by mutex
   Vec3 ready_position = Vec3::Zero();          // guarded by mutex: measured when ready
 };

@@ -219,10 +219,11 @@ FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
       break;
     }
     if (shared.tracking_exceeded.exchange(false) && now >= f.next_tracking_brake_s) {
-      f.next_tracking_brake_s = now + 1.0;  // at most one a second
+      f.next_tracking_brake_s = now + 2.0;  // at most one per 2 s
       ++f.tracking_brakes;
       const bool braked = agent.onTrajectoryUnsafe(now, now);
-      peers.log(fmt::format("tracking error above the bound {:.2f} m: {}", o.px4->tracking_bound_m,
+      peers.log(fmt::format("tracking error {:.2f} m above the bound {:.2f} m: {}",
+                            shared.tracking_error_m.load(), o.px4->tracking_bound_m,
                             braked ? "braking (peers are told)" : "replanning"));
     }
     planningStep(agent, peers, inbox, now, clock, f);
@@ -359,7 +360,7 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
   PeerWatch peers{d->transport, runtime::PeerLiveness(o.peer_timeout_s),
                   n,           o.peer_timeout_s,
                   log,         o.px4.has_value(),
-                  runtime::LostPeerHolds(o.px4_hold_margin_m), {}, {}};
+                  runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.radius_m), {}, {}};
   Vec3 start = spec.start;
   if (o.px4) {
     log(fmt::format("PX4 instance {}: connecting, arming, climbing to the start", o.px4->instance));

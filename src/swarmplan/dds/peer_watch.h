@@ -36,7 +36,7 @@ struct PeerWatch {
   double timeout_s = 1.0;
   DroneLog log;
   bool px4 = false;
-  runtime::LostPeerHolds holds{0.0};
+  runtime::LostPeerHolds holds{0.0, 0.0};
   std::vector<traj::TrajectoryMsg> held;  // stops of lost peers for the Agent's next step
   std::map<int, DroneStateMsg::Status> last_status;
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
+#include <numbers>
 #include <memory>
 
 #include "swarmplan/dds/px4_link.h"
@@ -31,11 +33,13 @@ struct Px4Loop {
   runtime::Px4Sequence sequence;
   runtime::TrackingError tracking;
   double jerk_integral = 0.0;
-  double yaw_enu = 0.0;
+  double yaw_enu = std::numbers::pi / 2.0;  // north, as PX4 starts (see streamSetpoint)
   bool have_state = false;
   Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
   double next_state_s = 0.0;
   bool landing = false;
+  bool frame_placed = false;
+  Px4Phase last_phase = Px4Phase::kConnecting;
   double quit_s = 0.0;
   double last_tick_s = -1.0;
 
@@ -67,10 +71,6 @@ struct Px4Loop {
   void takeInputs(double now) {
     const Px4Inputs in = link.poll(now);
     for (const auto& o : in.odometry) {
-      if (!have_state) {  // the vehicle stands under its start: place the frame there
-        frame = runtime::Px4LocalFrame::under(c.start, px4.ground_z, o.position_ned);
-        sequence.setStart(frame.toLocal(c.start));
-      }
       sequence.onOdometry(o);
       position = frame.toWorld(o.position_ned);
       velocity = runtime::nedToEnu(o.velocity_ned);
@@ -92,10 +92,16 @@ struct Px4Loop {
       std::lock_guard<std::mutex> lock(shared.mutex);
       ref = shared.reference;
     }
-    link.sendSetpoint(runtime::sampleSetpoint(*ref, now, frame, &yaw_enu));
+    // The trajectory has no yaw: the heading is held (yaw_speed_mps infinite) so that no turn
+    // of the vehicle disturbs its tracking.
+    link.sendSetpoint(runtime::sampleSetpoint(*ref, now + px4.setpoint_lead_s, frame, &yaw_enu,
+                                              std::numeric_limits<double>::infinity()));
     const double error = (position - ref->position(now)).norm();
     tracking.add(error);
-    if (error > px4.tracking_bound_m) shared.tracking_exceeded.store(true);
+    if (error > px4.tracking_bound_m) {
+      shared.tracking_error_m.store(error);
+      shared.tracking_exceeded.store(true);
+    }
     if (last_tick_s >= 0.0) jerk_integral += ref->jerk(now).squaredNorm() * (now - last_tick_s);
   }
 
@@ -120,7 +126,7 @@ struct Px4Loop {
   bool atRestAtGoal() const {
     return sequence.phase() == Px4Phase::kTracking &&
            (position - c.goal).norm() <= c.goal_tolerance_m &&
-           velocity.norm() < c.at_rest_speed_mps && shared.agent_done.load();
+           velocity.norm() < px4.at_rest_speed_mps && shared.agent_done.load();
   }
 
   /// One tick; false once the loop is over (quit and landed, or the landing timed out).
@@ -132,6 +138,18 @@ struct Px4Loop {
       sequence.land(now);
     }
     for (const auto& cmd : sequence.step(now)) link.sendCommand(cmd);
+    if (sequence.phase() != last_phase) {  // into the agent's log
+      last_phase = sequence.phase();
+      fmt::print(stderr, "[px4 {} t={:.2f}] {}{}\n", px4.instance, now, runtime::toString(last_phase),
+                 sequence.failed() ? ": " + sequence.error() : std::string());
+    }
+    if (sequence.phase() == Px4Phase::kClimbing && !frame_placed) {
+      // Armed on the ground under its start: the local frame is placed there (and the start,
+      // in it, is where the climb goes).
+      frame = runtime::Px4LocalFrame::under(c.start, px4.ground_z, sequence.groundNed());
+      sequence.setStart(frame.toLocal(c.start));
+      frame_placed = true;
+    }
     noteReadiness();
     if (sequence.streaming()) streamSetpoint(now);
     const bool at_goal = atRestAtGoal();

@@ -21,7 +21,11 @@ struct Px4ControlSpec {
   int instance = 0;           ///< PX4 instance: topics rt/px4_N/fmu/..., MAV_SYS_ID N + 1
   std::string ns;             ///< topic namespace override (PX4_UXRCE_DDS_NS), "" = by instance
   double setpoint_rate_hz = 50.0;
-  double tracking_bound_m = 0.5;  ///< the error the safety margin allows (docs/px4.md)
+  double tracking_bound_m = 0.6;  ///< the error the safety margin allows (docs/px4.md)
+  /// The setpoint is the committed trajectory this far ahead of now (PX4's position loop lags
+  /// its setpoint; the error is measured against the trajectory at now).
+  double setpoint_lead_s = 0.0;
+  double at_rest_speed_mps = 0.25;  ///< "at rest" at the goal (PX4's hover is not still)
   double ground_z = 0.0;          ///< the vehicle's local frame origin lies at (start.x, start.y, ground_z)
   runtime::Px4SequenceOptions sequence;
 };

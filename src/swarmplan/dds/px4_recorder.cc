@@ -61,12 +61,7 @@ void Px4Recorder::run() {
         impl_->odometry[i]->takeEach<px4_msgs_msg_dds__VehicleOdometry_>(
             [&](const px4_msgs_msg_dds__VehicleOdometry_& m, const dds_sample_info_t&) {
               const runtime::Px4Odometry o = decodeOdometry(m, now);
-              if (!frames_[i]) {  // as the agent places it (px4_control.cc): on the ground
-                frames_[i] = runtime::Px4LocalFrame::under(starts_[i], 0.0, o.position_ned);
-              }
-              const runtime::Px4LocalFrame& frame = *frames_[i];
-              odometry_[i].push_back(
-                  {now, frame.toWorld(o.position_ned), runtime::nedToEnu(o.velocity_ned)});
+              odometry_[i].push_back({now, o.position_ned, o.velocity_ned});
             });
       }
       impl_->states->takeEach<DroneStateSample>([&](const DroneStateSample& m,
@@ -76,8 +71,15 @@ void Px4Recorder::run() {
             st.agent_id >= static_cast<int>(starts_.size())) {
           return;
         }
-        double& first = first_flying_s_[static_cast<std::size_t>(st.agent_id)];
-        if (first < 0.0 && st.status == DroneStateMsg::Status::kFlying) first = now;
+        const auto i = static_cast<std::size_t>(st.agent_id);
+        if (first_flying_s_[i] >= 0.0 || st.status != DroneStateMsg::Status::kFlying ||
+            odometry_[i].empty()) {
+          return;
+        }
+        // The agent's first `flying` state: it holds at its start, its position in its own
+        // frame (px4_control.cc); this odometry beside it places the frame here the same way.
+        first_flying_s_[i] = now;
+        frames_[i] = runtime::Px4LocalFrame{st.position_m - runtime::nedToEnu(odometry_[i].back().p)};
       });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -92,7 +94,9 @@ runtime::StateResampler Px4Recorder::flight(const std::vector<double>& land_star
     if (from < 0.0) continue;
     const double to = i < land_start_s.size() && land_start_s[i] >= 0.0 ? land_start_s[i] : 1e300;
     for (const Sample& s : odometry_[i]) {
-      if (s.t_s >= from && s.t_s <= to) r.add(static_cast<int>(i), s.t_s, s.p, s.v);
+      if (s.t_s >= from && s.t_s <= to) {
+        r.add(static_cast<int>(i), s.t_s, frames_[i]->toWorld(s.p), runtime::nedToEnu(s.v));
+      }
     }
   }
   return r;

@@ -3,7 +3,8 @@
 // stamped on receipt with the launcher's clock, and the swarm's DroneState statuses to know when
 // each drone was in the swarm's flight (from its first `flying` state on). On its own thread.
 // states.csv of a PX4 run comes from here: collisions and clearance are PX4's positions, also
-// for a drone whose agent died (PX4 holds it).
+// for a drone whose agent died (PX4 holds it). Each vehicle's local frame is placed by its
+// agent's first `flying` state and the odometry beside it.
 #pragma once
 
 #include <atomic>
@@ -39,7 +40,7 @@ class Px4Recorder {
   [[nodiscard]] std::vector<std::size_t> samples() const;
 
  private:
-  struct Sample {
+  struct Sample {  // as PX4 sent it: local NED
     double t_s;
     Vec3 p, v;
   };

@@ -12,9 +12,7 @@ void LostPeerHolds::onState(int peer, const Vec3& position) { peers_[peer].posit
 
 std::optional<traj::TrajectoryMsg> LostPeerHolds::holdFor(int peer, double now_s) const {
   const auto it = peers_.find(peer);
-  if (it == peers_.end() || !it->second.position || it->second.radius_m <= 0.0) {
-    return std::nullopt;
-  }
+  if (it == peers_.end() || !it->second.position) return std::nullopt;
   traj::TrajectoryMsg m;
   m.agent_id = peer;
   m.seq = it->second.seq + 1;
@@ -24,7 +22,7 @@ std::optional<traj::TrajectoryMsg> LostPeerHolds::holdFor(int peer, double now_s
   m.start_time_s = now_s - 0.5;  // a committed spline starts a little behind now
   m.degree = 3;
   m.control_points.assign(8, *it->second.position);
-  m.radius_m = it->second.radius_m + margin_m_;
+  m.radius_m = (it->second.radius_m > 0.0 ? it->second.radius_m : default_radius_m_) + margin_m_;
   return m;
 }
 

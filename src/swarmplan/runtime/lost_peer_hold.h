@@ -18,14 +18,17 @@ namespace swarmplan::runtime {
 
 class LostPeerHolds {
  public:
-  explicit LostPeerHolds(double hold_margin_m) : margin_m_(hold_margin_m) {}
+  /// default_radius_m: of a peer lost before any trajectory of it was heard (e.g. its PX4
+  /// failed on the way to its start).
+  LostPeerHolds(double hold_margin_m, double default_radius_m)
+      : margin_m_(hold_margin_m), default_radius_m_(default_radius_m) {}
 
   /// A peer's trajectory message as received (its sequence number and radius).
   void onTrajectory(const traj::TrajectoryMsg& m);
   /// A peer's state as received.
   void onState(int peer, const Vec3& position);
-  /// The stop of `peer` at its last heard position, from now_s on; nothing when neither a state
-  /// nor a trajectory of it was heard.
+  /// The stop of `peer` at its last heard position, from now_s on; nothing when no state of it
+  /// was heard.
   [[nodiscard]] std::optional<traj::TrajectoryMsg> holdFor(int peer, double now_s) const;
 
  private:
@@ -35,6 +38,7 @@ class LostPeerHolds {
     std::optional<Vec3> position;
   };
   double margin_m_;
+  double default_radius_m_;
   std::map<int, Peer> peers_;
 };
 

@@ -206,6 +206,7 @@ std::vector<Px4Command> Px4Sequence::step(double now_s) {
         pending_.reset();
         armed_ = true;
         climb_from_s_ = now_s;
+        ground_ned_ = odometry_->position_ned;
         enter(Px4Phase::kClimbing, now_s);
       }
       break;

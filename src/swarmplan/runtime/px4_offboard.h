@@ -84,8 +84,8 @@ struct Px4SequenceOptions {
   int command_attempts = 5;          ///< sends of one command before giving up
   double odometry_timeout_s = 0.5;   ///< odometry silence that counts as lost
   double climb_rate_mps = 0.8;       ///< the take-off setpoint rises this fast
-  double at_start_tolerance_m = 0.15;
-  double at_start_speed_mps = 0.2;
+  double at_start_tolerance_m = 0.3;
+  double at_start_speed_mps = 0.3;
   double climb_timeout_s = 30.0;
   double land_timeout_s = 40.0;
 };
@@ -115,6 +115,9 @@ class Px4Sequence {
   [[nodiscard]] Vec3 climbSetpointNed(double now_s) const;
   [[nodiscard]] const std::optional<Px4Odometry>& odometry() const { return odometry_; }
   [[nodiscard]] bool armed() const { return armed_; }
+  /// Where the vehicle stood (its odometry, local NED) when PX4 accepted the arming: the ground
+  /// under its start, with the estimator aligned (earlier odometry may still move).
+  [[nodiscard]] const Vec3& groundNed() const { return ground_ned_; }
   /// Landing or landed after failing: where it stands (true once disarmed on the ground).
   [[nodiscard]] bool finished() const;
 

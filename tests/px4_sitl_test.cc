@@ -1,0 +1,141 @@
+// Flights on real PX4 autopilots (PX4 SITL with SIH physics and the Micro XRCE-DDS Agent from
+// the kit, docs/px4.md): `swarmplan launch --vehicle px4`, states.csv from PX4's odometry (the
+// recorder decodes every PX4 vehicle_odometry sample), each drone's tracking error measured.
+// Real time: ctest -L px4 runs them one at a time. Skipped (with the reason) without the kit.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+#include "dds_test_util.h"
+
+namespace swarmplan::testing {
+namespace {
+
+std::string kitOrEmpty() {
+  const char* env = std::getenv("SWARMPLAN_PX4_KIT");
+  const std::string kit =
+      env != nullptr && *env != '\0' ? env : sourcePath("../shared/px4-sitl");
+  return std::filesystem::exists(kit + "/bin/px4") ? kit : std::string();
+}
+
+#define REQUIRE_PX4_KIT(kit)                                                                  \
+  const std::string kit = kitOrEmpty();                                                       \
+  if (kit.empty()) {                                                                          \
+    GTEST_SKIP() << "no PX4 SITL kit at $SWARMPLAN_PX4_KIT or ../shared/px4-sitl: see "       \
+                    "docs/px4.md, 'Getting PX4 SITL'";                                        \
+  }
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json();
+}
+
+CliResult launchPx4(const std::string& kit, const std::string& scenario, const std::string& out,
+                    const std::string& extra = "") {
+  const int domain = useLoopbackDomain();
+  return runCli(fmt::format("launch {} --vehicle px4 --px4-kit {} --out {} --domain {} "
+                            "--dds-config {} --linger-s 0.5 --quiet {}",
+                            sourcePath(scenario), kit, out, domain,
+                            sourcePath("configs/dds/loopback.xml"), extra));
+}
+
+void expectTracked(const nlohmann::json& j) {
+  ASSERT_TRUE(j.contains("tracking_error_m")) << j.dump(2);
+  for (const auto& a : j["agents"]) {
+    if (a["killed_by_launcher"].get<bool>()) continue;
+    EXPECT_EQ(a["vehicle"], "px4");
+    ASSERT_TRUE(a["tracking_error_m"].is_object()) << a.dump(2);
+    EXPECT_GT(a["tracking_error_m"]["samples"].get<int>(), 100);
+    EXPECT_GT(a["tracking_error_m"]["max"].get<double>(), 0.0);  // PX4 is not perfect
+    EXPECT_LE(a["tracking_error_m"]["p99"].get<double>(), a["tracking_error_m"]["max"].get<double>());
+  }
+}
+
+TEST(Px4Sitl, Launch3AllHomeCollisionFreeWithTrackingError) {
+  REQUIRE_PX4_KIT(kit);
+  const std::string out = tempDir("px4_launch3");
+  const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = readJson(out + "/summary.json");
+  EXPECT_EQ(j["vehicle"], "px4");
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(j["obstacle_collision_free"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
+  expectTracked(j);
+  for (int i = 0; i < 3; ++i) {  // each PX4 ran in its own working directory
+    EXPECT_TRUE(std::filesystem::exists(fmt::format("{}/px4/px4_{}/px4.log", out, i)));
+  }
+}
+
+TEST(Px4Sitl, CircleOfSixAt100msDelay) {
+  REQUIRE_PX4_KIT(kit);
+  const std::string out = tempDir("px4_circle6");
+  const CliResult r = launchPx4(kit, "configs/scenarios/px4_circle6.yaml", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = readJson(out + "/summary.json");
+  EXPECT_EQ(j["delay_ms"], 100.0) << j.dump(2);
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
+  expectTracked(j);
+}
+
+TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
+  REQUIRE_PX4_KIT(kit);
+  const std::string out = tempDir("px4_kill");
+  // Drone 1 flies straight through the middle; its agent dies a few seconds into the flight.
+  const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
+                                "--kill-agent 1 --kill-after-s 32");
+  const nlohmann::json j = readJson(out + "/summary.json");
+  ASSERT_FALSE(j.is_null()) << r.output;
+  EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(j["agents"][1]["states_after_death"], "PX4 odometry");
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);  // from PX4's positions
+  EXPECT_GE(j["peers_lost"].get<int>(), 1) << j.dump(2);
+  for (int i : {0, 2}) {
+    EXPECT_TRUE(j["agents"][i]["reached_goal"].get<bool>()) << i << " " << j.dump(2);
+  }
+}
+
+TEST(Px4Sitl, ArmingRefusedGivesAClearError) {
+  REQUIRE_PX4_KIT(kit);
+  const std::string out = tempDir("px4_arm_refused");
+  const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
+                                "--px4-param COM_ARMABLE=0 --timeout-s 100");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  const nlohmann::json a = readJson(out + "/agents/agent_0.json");
+  ASSERT_TRUE(a.contains("vehicle_error")) << a.dump(2);
+  EXPECT_NE(a["vehicle_error"].get<std::string>().find("arming refused by PX4"), std::string::npos)
+      << a.dump(2);
+  EXPECT_NE(r.output.find("agent 0 failed: exit code 3"), std::string::npos) << r.output;
+}
+
+TEST(Px4Sitl, WithoutTheKitLaunchSaysHowToBuildIt) {
+  const std::string out = tempDir("px4_nokit");
+  const CliResult r = runCli(fmt::format("launch {} --vehicle px4 --px4-kit {}/nowhere --out {}",
+                                         sourcePath("configs/scenarios/launch3.yaml"), out, out));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("make px4_sitl sihsim_quadx"), std::string::npos) << r.output;
+}
+
+TEST(Px4Msgs, TheVendoredDefinitionsAreTheKits) {
+  REQUIRE_PX4_KIT(kit);
+  for (const auto& e : std::filesystem::directory_iterator(sourcePath("msg/px4"))) {
+    if (e.path().extension() != ".msg") continue;
+    std::string theirs = kit + "/msg/versioned/" + e.path().filename().string();
+    if (!std::filesystem::exists(theirs)) theirs = kit + "/msg/" + e.path().filename().string();
+    std::ifstream a(e.path()), b(theirs);
+    ASSERT_TRUE(b.good()) << theirs;
+    const std::string mine((std::istreambuf_iterator<char>(a)), {});
+    const std::string kits((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(mine, kits) << e.path() << " differs from " << theirs;
+  }
+}
+
+}  // namespace
+}  // namespace swarmplan::testing
