@@ -37,7 +37,7 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
         "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
         "latency_ms", "state_latency_ms", "rejected_messages_by_reason", "publish_lag_ms",
         "max_control_lag_ms", "flight_start_s", "reached_s", "vehicle", "tracking_error_m",
-        "tracking_brakes", "vehicle_error", "land_start_s"}) {
+        "tracking_brakes", "vehicle_error", "land_start_s", "tracking_lag_ms", "command_ack_ms"}) {
     j[key] = orNull(c, key);
   }
   j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_state_msg.h"
@@ -77,6 +78,8 @@ struct ControlResult {
   double p99_tracking_error = 0.0;
   std::size_t tracking_samples = 0;
   double land_start_s = -1.0;  ///< PX4: runtime time the landing began (< 0: none)
+  double tracking_lag_s = -1.0;            ///< PX4: runtime::TrackingLag (< 0: not measured)
+  std::vector<double> ack_round_trips_s;  ///< PX4: vehicle_command -> ack
   double max_lag_s = 0.0;
   Vec3 final_position = Vec3::Zero();
 };

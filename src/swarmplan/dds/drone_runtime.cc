@@ -314,6 +314,10 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
                              {"bound", o.px4->tracking_bound_m}};
     j["tracking_brakes"] = f.tracking_brakes;
     j["land_start_s"] = control.land_start_s;
+    j["tracking_lag_ms"] = control.tracking_lag_s < 0.0 ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(control.tracking_lag_s * 1e3);
+    j["command_ack_ms"] = {{"median", median(control.ack_round_trips_s) * 1e3},
+                           {"count", control.ack_round_trips_s.size()}};
     j["px4_instance"] = o.px4->instance;
     std::lock_guard<std::mutex> lock(const_cast<ControlShared&>(shared).mutex);
     j["vehicle_error"] = shared.vehicle_failed.load() ? nlohmann::json(shared.vehicle_error)

@@ -32,6 +32,7 @@ struct Px4Loop {
   runtime::Px4LocalFrame frame;
   runtime::Px4Sequence sequence;
   runtime::TrackingError tracking;
+  runtime::TrackingLag lag;
   double jerk_integral = 0.0;
   double yaw_enu = std::numbers::pi / 2.0;  // north, as PX4 starts (see streamSetpoint)
   bool have_state = false;
@@ -98,6 +99,7 @@ struct Px4Loop {
                                               std::numeric_limits<double>::infinity()));
     const double error = (position - ref->position(now)).norm();
     tracking.add(error);
+    lag.add(now, position, ref);
     if (error > px4.tracking_bound_m) {
       shared.tracking_error_m.store(error);
       shared.tracking_exceeded.store(true);
@@ -172,7 +174,7 @@ ControlResult runPx4Control(const ControlSpec& c, const Px4ControlSpec& px4, Px4
                             StateWriter& writer, ControlShared& shared) {
   const runtime::Px4LocalFrame frame = runtime::Px4LocalFrame::under(c.start, px4.ground_z);
   Px4Loop loop{c,     px4,  link, writer, shared, frame,
-               runtime::Px4Sequence(px4.sequence, frame.toLocal(c.start), c.clock()), {}};
+               runtime::Px4Sequence(px4.sequence, frame.toLocal(c.start), c.clock()), {}, {}};
   const double period = 1.0 / std::max(px4.setpoint_rate_hz, 1.0);
   double next = c.clock();
   while (loop.tick(c.clock())) {
@@ -190,6 +192,8 @@ ControlResult runPx4Control(const ControlSpec& c, const Px4ControlSpec& px4, Px4
   r.tracking_samples = loop.tracking.count();
   r.final_position = loop.position;
   r.land_start_s = loop.landing ? loop.quit_s : -1.0;
+  r.tracking_lag_s = loop.lag.estimateS();
+  r.ack_round_trips_s = loop.sequence.ackRoundTripsS();
   return r;
 }
 

@@ -44,6 +44,29 @@ Px4Setpoint holdSetpoint(const Vec3& position, const Px4LocalFrame& frame, doubl
   return s;
 }
 
+void TrackingLag::add(double t_s, const Vec3& x, std::shared_ptr<const traj::UniformBspline> ref) {
+  samples_.push_back({t_s, x, std::move(ref)});
+}
+
+double TrackingLag::estimateS(double max_lag_s, double min_speed_mps) const {
+  double best_tau = -1.0, best = 1e300;
+  for (double tau = 0.0; tau <= max_lag_s + 1e-9; tau += 0.01) {
+    double sum = 0.0;
+    int n = 0;
+    for (const Sample& s : samples_) {
+      if (s.ref->velocity(s.t_s).norm() < min_speed_mps) continue;
+      sum += (s.x - s.ref->position(s.t_s - tau)).norm();
+      ++n;
+    }
+    if (n < 50) return -1.0;
+    if (sum / n < best) {
+      best = sum / n;
+      best_tau = tau;
+    }
+  }
+  return best_tau;
+}
+
 double TrackingError::max() const {
   return samples_.empty() ? 0.0 : *std::max_element(samples_.begin(), samples_.end());
 }

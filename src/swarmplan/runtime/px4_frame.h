@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "swarmplan/common/types.h"
@@ -48,6 +49,24 @@ Px4Setpoint sampleSetpoint(const traj::UniformBspline& reference, TimeS t,
 
 /// A hold at `position` (ENU world): zero velocity and acceleration, yaw_enu.
 Px4Setpoint holdSetpoint(const Vec3& position, const Px4LocalFrame& frame, double yaw_enu);
+
+/// The lag of the flown path behind the commanded one: the shift tau (0..max_lag_s, 10 ms steps)
+/// that minimizes the mean ||x(t) - x_ref(t - tau)|| over the samples where the reference moves
+/// faster than min_speed_mps. The end-to-end setpoint -> odometry delay (bridge, PX4's control,
+/// the vehicle, the odometry back). Negative when too few moving samples.
+class TrackingLag {
+ public:
+  void add(double t_s, const Vec3& x, std::shared_ptr<const traj::UniformBspline> ref);
+  [[nodiscard]] double estimateS(double max_lag_s = 0.8, double min_speed_mps = 0.5) const;
+
+ private:
+  struct Sample {
+    double t_s;
+    Vec3 x;
+    std::shared_ptr<const traj::UniformBspline> ref;
+  };
+  std::vector<Sample> samples_;
+};
 
 /// Tracking error samples ||x - x_ref|| and their summary.
 class TrackingError {

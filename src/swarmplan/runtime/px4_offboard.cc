@@ -72,6 +72,7 @@ void Px4Sequence::onAck(const Px4Ack& a, double now_s) {
   if (!pending_ || a.command != pending_->command || acked_result_) return;
   if (a.result == px4::kResultAccepted) {
     acked_result_ = a.result;
+    ack_rtts_s_.push_back(now_s - sent_s_);
   } else if (a.result == px4::kResultTemporarilyRejected) {
     last_result_ = a.result;
     sent_s_ = std::min(sent_s_, now_s - o_.ack_timeout_s + 0.5);  // again in 0.5 s

@@ -115,6 +115,8 @@ class Px4Sequence {
   [[nodiscard]] Vec3 climbSetpointNed(double now_s) const;
   [[nodiscard]] const std::optional<Px4Odometry>& odometry() const { return odometry_; }
   [[nodiscard]] bool armed() const { return armed_; }
+  /// Command -> ack round trips (s) of the accepted commands, through the bridge both ways.
+  [[nodiscard]] const std::vector<double>& ackRoundTripsS() const { return ack_rtts_s_; }
   /// Where the vehicle stood (its odometry, local NED) when PX4 accepted the arming: the ground
   /// under its start, with the estimator aligned (earlier odometry may still move).
   [[nodiscard]] const Vec3& groundNed() const { return ground_ned_; }
@@ -144,7 +146,8 @@ class Px4Sequence {
   int attempts_ = 0;
   double sent_s_ = -1e9;
   std::optional<std::uint8_t> acked_result_;
-  std::optional<std::uint8_t> last_result_;  // the last non-final answer
+  std::optional<std::uint8_t> last_result_;
+  std::vector<double> ack_rtts_s_;  // the last non-final answer
 };
 
 }  // namespace swarmplan::runtime
