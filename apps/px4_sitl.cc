@@ -5,9 +5,9 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <thread>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "swarmplan/common/check.h"
 
@@ -125,7 +125,9 @@ std::vector<runtime::ChildProcess> startPx4Sitl(const Px4SitlOptions& o) {
                         (base / "xrce_agent.log").string(), SIGTERM, base.string(),
                         std::vector<std::string>{"LD_LIBRARY_PATH=" + (kit / "lib").string()});
   std::vector<std::string> env = {
-      "PX4_SIM_MODEL=sihsim_quadx", "PX4_SIMULATOR=sihsim", "PX4_PARAM_UXRCE_DDS_PTCFG=1",
+      "PX4_SIM_MODEL=sihsim_quadx",
+      "PX4_SIMULATOR=sihsim",
+      "PX4_PARAM_UXRCE_DDS_PTCFG=1",
       fmt::format("ROS_DOMAIN_ID={}", o.domain),  // rcS sets UXRCE_DDS_DOM_ID from it
       fmt::format("PX4_UXRCE_DDS_PORT={}", o.udp_port),
       "PX4_PARAM_COM_OBL_RC_ACT=5"};  // offboard lost: hold (docs/px4.md, "A dead agent")
@@ -134,10 +136,10 @@ std::vector<runtime::ChildProcess> startPx4Sitl(const Px4SitlOptions& o) {
     const fs::path work = base / fmt::format("px4_{}", i);
     fs::remove_all(work);  // a clean start: no parameters.bson, dataman of an earlier run
     fs::create_directories(work);
-    children.emplace_back((kit / "bin/px4").string(),
-                          std::vector<std::string>{"-d", "-i", std::to_string(i),
-                                                   (kit / "etc").string()},
-                          (work / "px4.log").string(), SIGTERM, work.string(), env);
+    children.emplace_back(
+        (kit / "bin/px4").string(),
+        std::vector<std::string>{"-d", "-i", std::to_string(i), (kit / "etc").string()},
+        (work / "px4.log").string(), SIGTERM, work.string(), env);
   }
   return children;
 }

@@ -23,8 +23,8 @@ struct Px4SitlOptions {
   std::string kit;
   std::string run_dir;  ///< DIR: DIR/px4/ holds the working directories and logs
   int drones = 0;
-  int domain = 0;       ///< UXRCE_DDS_DOM_ID of every instance
-  int udp_port = 8888;  ///< the XRCE agent's port (UXRCE_DDS_PRT)
+  int domain = 0;                   ///< UXRCE_DDS_DOM_ID of every instance
+  int udp_port = 8888;              ///< the XRCE agent's port (UXRCE_DDS_PRT)
   std::vector<std::string> params;  ///< NAME=VALUE, set on every instance (PX4_PARAM_NAME)
 };
 

@@ -41,14 +41,14 @@ function(swarmplan_test)
     set_property(GLOBAL APPEND PROPERTY SWARMPLAN_TEST_FILES ${src})
   endforeach()
 
-  # LABEL: a second executable of the group whose tests also carry this label and run one at a
-  # time (px4: real-time PX4 SITL flights, `ctest -L px4`).
+  # LABEL: a second executable of the group whose tests carry this label instead of the
+  # module's and run one at a time (px4: real-time PX4 SITL flights, `ctest -L px4`).
   set(t swarmplan_tests_${T_MODULE})
   set(labels ${T_MODULE})
   set(serial FALSE)
   if(T_LABEL)
     set(t swarmplan_tests_${T_MODULE}_${T_LABEL})
-    list(APPEND labels ${T_LABEL})
+    set(labels ${T_LABEL})  # one label (a list would not pass through gtest_discover_tests)
     set(serial TRUE)
   endif()
   list(TRANSFORM T_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE paths)

@@ -18,16 +18,15 @@ namespace {
 
 std::string kitOrEmpty() {
   const char* env = std::getenv("SWARMPLAN_PX4_KIT");
-  const std::string kit =
-      env != nullptr && *env != '\0' ? env : sourcePath("../shared/px4-sitl");
+  const std::string kit = env != nullptr && *env != '\0' ? env : sourcePath("../shared/px4-sitl");
   return std::filesystem::exists(kit + "/bin/px4") ? kit : std::string();
 }
 
-#define REQUIRE_PX4_KIT(kit)                                                                  \
-  const std::string kit = kitOrEmpty();                                                       \
-  if (kit.empty()) {                                                                          \
-    GTEST_SKIP() << "no PX4 SITL kit at $SWARMPLAN_PX4_KIT or ../shared/px4-sitl: see "       \
-                    "docs/px4.md, 'Getting PX4 SITL'";                                        \
+#define REQUIRE_PX4_KIT(kit)                                                            \
+  const std::string kit = kitOrEmpty();                                                 \
+  if (kit.empty()) {                                                                    \
+    GTEST_SKIP() << "no PX4 SITL kit at $SWARMPLAN_PX4_KIT or ../shared/px4-sitl: see " \
+                    "docs/px4.md, 'Getting PX4 SITL'";                                  \
   }
 
 nlohmann::json readJson(const std::string& path) {
@@ -39,10 +38,10 @@ nlohmann::json readJson(const std::string& path) {
 CliResult launchPx4(const std::string& kit, const std::string& scenario, const std::string& out,
                     const std::string& extra = "") {
   const int domain = useLoopbackDomain();
-  return runCli(fmt::format("launch {} --vehicle px4 --px4-kit {} --out {} --domain {} "
-                            "--dds-config {} --linger-s 0.5 --quiet {}",
-                            sourcePath(scenario), kit, out, domain,
-                            sourcePath("configs/dds/loopback.xml"), extra));
+  return runCli(fmt::format(
+      "launch {} --vehicle px4 --px4-kit {} --out {} --domain {} "
+      "--dds-config {} --linger-s 0.5 --quiet {}",
+      sourcePath(scenario), kit, out, domain, sourcePath("configs/dds/loopback.xml"), extra));
 }
 
 void expectTracked(const nlohmann::json& j) {
@@ -53,7 +52,8 @@ void expectTracked(const nlohmann::json& j) {
     ASSERT_TRUE(a["tracking_error_m"].is_object()) << a.dump(2);
     EXPECT_GT(a["tracking_error_m"]["samples"].get<int>(), 100);
     EXPECT_GT(a["tracking_error_m"]["max"].get<double>(), 0.0);  // PX4 is not perfect
-    EXPECT_LE(a["tracking_error_m"]["p99"].get<double>(), a["tracking_error_m"]["max"].get<double>());
+    EXPECT_LE(a["tracking_error_m"]["p99"].get<double>(),
+              a["tracking_error_m"]["max"].get<double>());
   }
 }
 
@@ -71,6 +71,9 @@ TEST(Px4Sitl, Launch3AllHomeCollisionFreeWithTrackingError) {
   for (int i = 0; i < 3; ++i) {  // each PX4 ran in its own working directory
     EXPECT_TRUE(std::filesystem::exists(fmt::format("{}/px4/px4_{}/px4.log", out, i)));
   }
+  const CliResult view = runCli(fmt::format("view {}", out));  // replays like any run
+  EXPECT_EQ(view.exit_code, 0) << view.output;
+  EXPECT_TRUE(std::filesystem::exists(out + "/view.html"));
 }
 
 TEST(Px4Sitl, CircleOfSixAt100msDelay) {
@@ -89,8 +92,8 @@ TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_kill");
   // Drone 1 flies straight through the middle; its agent dies a few seconds into the flight.
-  const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
-                                "--kill-agent 1 --kill-after-s 32");
+  const CliResult r =
+      launchPx4(kit, "configs/scenarios/launch3.yaml", out, "--kill-agent 1 --kill-after-s 38");
   const nlohmann::json j = readJson(out + "/summary.json");
   ASSERT_FALSE(j.is_null()) << r.output;
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>()) << j.dump(2);

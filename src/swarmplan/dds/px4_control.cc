@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
-#include <numbers>
 #include <memory>
+#include <numbers>
 
 #include "swarmplan/dds/px4_link.h"
 #include "swarmplan/runtime/px4_frame.h"
@@ -84,8 +84,8 @@ struct Px4Loop {
   /// The setpoint of this tick: the climb, or the committed trajectory (with its figures).
   void streamSetpoint(double now) {
     if (sequence.phase() != Px4Phase::kTracking) {
-      link.sendSetpoint(runtime::holdSetpoint(frame.toWorld(sequence.climbSetpointNed(now)), frame,
-                                              yaw_enu));
+      link.sendSetpoint(
+          runtime::holdSetpoint(frame.toWorld(sequence.climbSetpointNed(now)), frame, yaw_enu));
       return;
     }
     std::shared_ptr<const traj::UniformBspline> ref;
@@ -142,7 +142,8 @@ struct Px4Loop {
     for (const auto& cmd : sequence.step(now)) link.sendCommand(cmd);
     if (sequence.phase() != last_phase) {  // into the agent's log
       last_phase = sequence.phase();
-      fmt::print(stderr, "[px4 {} t={:.2f}] {}{}\n", px4.instance, now, runtime::toString(last_phase),
+      fmt::print(stderr, "[px4 {} t={:.2f}] {}{}\n", px4.instance, now,
+                 runtime::toString(last_phase),
                  sequence.failed() ? ": " + sequence.error() : std::string());
     }
     if (sequence.phase() == Px4Phase::kClimbing && !frame_placed) {
@@ -173,8 +174,15 @@ struct Px4Loop {
 ControlResult runPx4Control(const ControlSpec& c, const Px4ControlSpec& px4, Px4Link& link,
                             StateWriter& writer, ControlShared& shared) {
   const runtime::Px4LocalFrame frame = runtime::Px4LocalFrame::under(c.start, px4.ground_z);
-  Px4Loop loop{c,     px4,  link, writer, shared, frame,
-               runtime::Px4Sequence(px4.sequence, frame.toLocal(c.start), c.clock()), {}, {}};
+  Px4Loop loop{c,
+               px4,
+               link,
+               writer,
+               shared,
+               frame,
+               runtime::Px4Sequence(px4.sequence, frame.toLocal(c.start), c.clock()),
+               {},
+               {}};
   const double period = 1.0 / std::max(px4.setpoint_rate_hz, 1.0);
   double next = c.clock();
   while (loop.tick(c.clock())) {
@@ -183,8 +191,8 @@ ControlResult runPx4Control(const ControlSpec& c, const Px4ControlSpec& px4, Px4
     if (next < now - period) next = now;  // fell behind: do not burst
     sleepS(next - now);
   }
-  loop.publishState(c.clock(), loop.sequence.failed() || shared.failed.load() ? Status::kStopped
-                                                                              : Status::kDone);
+  loop.publishState(
+      c.clock(), loop.sequence.failed() || shared.failed.load() ? Status::kStopped : Status::kDone);
   ControlResult r;
   r.jerk_integral = loop.jerk_integral;
   r.max_tracking_error = loop.tracking.max();

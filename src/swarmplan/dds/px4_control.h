@@ -18,15 +18,15 @@
 namespace swarmplan::dds {
 
 struct Px4ControlSpec {
-  int instance = 0;           ///< PX4 instance: topics rt/px4_N/fmu/..., MAV_SYS_ID N + 1
-  std::string ns;             ///< topic namespace override (PX4_UXRCE_DDS_NS), "" = by instance
+  int instance = 0;  ///< PX4 instance: topics rt/px4_N/fmu/..., MAV_SYS_ID N + 1
+  std::string ns;    ///< topic namespace override (PX4_UXRCE_DDS_NS), "" = by instance
   double setpoint_rate_hz = 50.0;
   double tracking_bound_m = 0.6;  ///< the error the safety margin allows (docs/px4.md)
   /// The setpoint is the committed trajectory this far ahead of now (PX4's position loop lags
   /// its setpoint; the error is measured against the trajectory at now).
   double setpoint_lead_s = 0.0;
   double at_rest_speed_mps = 0.25;  ///< "at rest" at the goal (PX4's hover is not still)
-  double ground_z = 0.0;          ///< the vehicle's local frame origin lies at (start.x, start.y, ground_z)
+  double ground_z = 0.0;  ///< the vehicle's local frame origin lies at (start.x, start.y, ground_z)
   runtime::Px4SequenceOptions sequence;
 };
 
@@ -38,8 +38,8 @@ std::optional<std::string> waitForVehicle(ControlShared& shared, double ready_ti
 class Px4ControlThread {
  public:
   /// Creates the PX4 endpoints on `participant` (throws DdsError) and starts the thread.
-  Px4ControlThread(const ControlSpec& spec, const Px4ControlSpec& px4, const Participant& participant,
-                   StateWriter& writer, ControlShared& shared);
+  Px4ControlThread(const ControlSpec& spec, const Px4ControlSpec& px4,
+                   const Participant& participant, StateWriter& writer, ControlShared& shared);
   ~Px4ControlThread();
   Px4ControlThread(const Px4ControlThread&) = delete;
   Px4ControlThread& operator=(const Px4ControlThread&) = delete;

@@ -30,15 +30,15 @@ Px4Recorder::Px4Recorder(const ParticipantOptions& participant, std::vector<Vec3
       first_flying_s_(starts_.size(), -1.0) {
   const Qos qos = Qos().bestEffort().keepLast(32).volatileDurability();
   for (std::size_t i = 0; i < starts_.size(); ++i) {
-    impl_->topics.push_back(std::make_unique<Topic>(
-        participant_, px4_msgs_msg_dds__VehicleOdometry__desc,
-        px4TopicPrefix(static_cast<int>(i)) + "out/vehicle_odometry", qos));
+    impl_->topics.push_back(
+        std::make_unique<Topic>(participant_, px4_msgs_msg_dds__VehicleOdometry__desc,
+                                px4TopicPrefix(static_cast<int>(i)) + "out/vehicle_odometry", qos));
     impl_->odometry.push_back(std::make_unique<Reader>(participant_, *impl_->topics.back(), qos));
   }
-  impl_->state_topic = std::make_unique<Topic>(participant_, swarmplan_msgs_msg_dds__DroneState__desc,
-                                               kStateTopic, stateQos());
-  impl_->states = std::make_unique<Reader>(participant_, *impl_->state_topic,
-                                           Qos(stateQos()).keepLast(1));
+  impl_->state_topic = std::make_unique<Topic>(
+      participant_, swarmplan_msgs_msg_dds__DroneState__desc, kStateTopic, stateQos());
+  impl_->states =
+      std::make_unique<Reader>(participant_, *impl_->state_topic, Qos(stateQos()).keepLast(1));
 }
 
 Px4Recorder::~Px4Recorder() { stop(); }
@@ -64,23 +64,23 @@ void Px4Recorder::run() {
               odometry_[i].push_back({now, o.position_ned, o.velocity_ned});
             });
       }
-      impl_->states->takeEach<DroneStateSample>([&](const DroneStateSample& m,
-                                                    const dds_sample_info_t&) {
-        DroneStateMsg st;
-        if (decode(m, DecodeLimits{}, &st) ||
-            st.agent_id >= static_cast<int>(starts_.size())) {
-          return;
-        }
-        const auto i = static_cast<std::size_t>(st.agent_id);
-        if (first_flying_s_[i] >= 0.0 || st.status != DroneStateMsg::Status::kFlying ||
-            odometry_[i].empty()) {
-          return;
-        }
-        // The agent's first `flying` state: it holds at its start, its position in its own
-        // frame (px4_control.cc); this odometry beside it places the frame here the same way.
-        first_flying_s_[i] = now;
-        frames_[i] = runtime::Px4LocalFrame{st.position_m - runtime::nedToEnu(odometry_[i].back().p)};
-      });
+      impl_->states->takeEach<DroneStateSample>(
+          [&](const DroneStateSample& m, const dds_sample_info_t&) {
+            DroneStateMsg st;
+            if (decode(m, DecodeLimits{}, &st) || st.agent_id >= static_cast<int>(starts_.size())) {
+              return;
+            }
+            const auto i = static_cast<std::size_t>(st.agent_id);
+            if (first_flying_s_[i] >= 0.0 || st.status != DroneStateMsg::Status::kFlying ||
+                odometry_[i].empty()) {
+              return;
+            }
+            // The agent's first `flying` state: it holds at its start, its position in its own
+            // frame (px4_control.cc); this odometry beside it places the frame here the same way.
+            first_flying_s_[i] = now;
+            frames_[i] =
+                runtime::Px4LocalFrame{st.position_m - runtime::nedToEnu(odometry_[i].back().p)};
+          });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

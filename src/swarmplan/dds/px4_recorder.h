@@ -52,9 +52,9 @@ class Px4Recorder {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   mutable std::mutex mutex_;
-  std::vector<std::vector<Sample>> odometry_;  // guarded by mutex_
+  std::vector<std::vector<Sample>> odometry_;                  // guarded by mutex_
   std::vector<std::optional<runtime::Px4LocalFrame>> frames_;  // from the first odometry
-  std::vector<double> first_flying_s_;         // guarded by mutex_, < 0: not yet
+  std::vector<double> first_flying_s_;                         // guarded by mutex_, < 0: not yet
   std::atomic<bool> quit_{false};
   std::thread thread_;
 };

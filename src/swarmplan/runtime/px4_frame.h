@@ -44,8 +44,7 @@ struct Px4Setpoint {
 /// The setpoint that tracks `reference` at t: its position, velocity and acceleration, and a yaw
 /// along the horizontal velocity while that exceeds yaw_speed_mps, else *yaw_enu held (updated).
 Px4Setpoint sampleSetpoint(const traj::UniformBspline& reference, TimeS t,
-                           const Px4LocalFrame& frame, double* yaw_enu,
-                           double yaw_speed_mps = 0.5);
+                           const Px4LocalFrame& frame, double* yaw_enu, double yaw_speed_mps = 0.5);
 
 /// A hold at `position` (ENU world): zero velocity and acceleration, yaw_enu.
 Px4Setpoint holdSetpoint(const Vec3& position, const Px4LocalFrame& frame, double yaw_enu);

@@ -10,37 +10,58 @@ namespace swarmplan::runtime {
 namespace px4 {
 std::string resultName(std::uint8_t result) {
   switch (result) {
-    case 0: return "accepted";
-    case 1: return "temporarily rejected";
-    case 2: return "denied";
-    case 3: return "unsupported";
-    case 4: return "failed";
-    case 5: return "in progress";
-    case 6: return "cancelled";
-    default: return fmt::format("result {}", result);
+    case 0:
+      return "accepted";
+    case 1:
+      return "temporarily rejected";
+    case 2:
+      return "denied";
+    case 3:
+      return "unsupported";
+    case 4:
+      return "failed";
+    case 5:
+      return "in progress";
+    case 6:
+      return "cancelled";
+    default:
+      return fmt::format("result {}", result);
   }
 }
 std::string commandName(std::uint32_t command) {
   switch (command) {
-    case kCmdNavLand: return "NAV_LAND";
-    case kCmdDoSetMode: return "DO_SET_MODE offboard";
-    case kCmdArmDisarm: return "ARM";
-    default: return fmt::format("command {}", command);
+    case kCmdNavLand:
+      return "NAV_LAND";
+    case kCmdDoSetMode:
+      return "DO_SET_MODE offboard";
+    case kCmdArmDisarm:
+      return "ARM";
+    default:
+      return fmt::format("command {}", command);
   }
 }
 }  // namespace px4
 
 const char* toString(Px4Phase p) {
   switch (p) {
-    case Px4Phase::kConnecting: return "connecting";
-    case Px4Phase::kStreaming: return "streaming";
-    case Px4Phase::kOffboard: return "offboard";
-    case Px4Phase::kArming: return "arming";
-    case Px4Phase::kClimbing: return "climbing";
-    case Px4Phase::kTracking: return "tracking";
-    case Px4Phase::kLanding: return "landing";
-    case Px4Phase::kLanded: return "landed";
-    case Px4Phase::kFailed: return "failed";
+    case Px4Phase::kConnecting:
+      return "connecting";
+    case Px4Phase::kStreaming:
+      return "streaming";
+    case Px4Phase::kOffboard:
+      return "offboard";
+    case Px4Phase::kArming:
+      return "arming";
+    case Px4Phase::kClimbing:
+      return "climbing";
+    case Px4Phase::kTracking:
+      return "tracking";
+    case Px4Phase::kLanding:
+      return "landing";
+    case Px4Phase::kLanded:
+      return "landed";
+    case Px4Phase::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -57,8 +78,9 @@ void Px4Sequence::onStatus(const Px4Status& s, double now_s) {
   if (phase_ != Px4Phase::kClimbing && phase_ != Px4Phase::kTracking) return;
   if (s.failsafe) {
     failsafe_active_ = true;
-    fail(now_s, fmt::format("PX4 failsafe in vehicle_status (nav_state {}): PX4 flies the vehicle now",
-                            s.nav_state));
+    fail(now_s,
+         fmt::format("PX4 failsafe in vehicle_status (nav_state {}): PX4 flies the vehicle now",
+                     s.nav_state));
   } else if (was_armed && !armed_) {
     failsafe_active_ = true;
     fail(now_s, "PX4 disarmed the vehicle in flight");
@@ -171,8 +193,8 @@ void Px4Sequence::land(double now_s) {
 
 std::vector<Px4Command> Px4Sequence::step(double now_s) {
   std::vector<Px4Command> out;
-  const bool needs_odometry = phase_ != Px4Phase::kConnecting && phase_ != Px4Phase::kLanded &&
-                              phase_ != Px4Phase::kFailed;
+  const bool needs_odometry =
+      phase_ != Px4Phase::kConnecting && phase_ != Px4Phase::kLanded && phase_ != Px4Phase::kFailed;
   if (needs_odometry && now_s - odometry_->received_s > o_.odometry_timeout_s) {
     fail(now_s, fmt::format("lost PX4's odometry: none for {:.1f} s (in phase {})",
                             now_s - odometry_->received_s, toString(phase_)));
@@ -200,8 +222,8 @@ std::vector<Px4Command> Px4Sequence::step(double now_s) {
       }
       break;
     case Px4Phase::kArming:
-      if (!pending_ && ((status_ && status_->pre_flight_checks_pass) ||
-                        in_phase >= o_.preflight_wait_s)) {
+      if (!pending_ &&
+          ((status_ && status_->pre_flight_checks_pass) || in_phase >= o_.preflight_wait_s)) {
         expectCommand({px4::kCmdArmDisarm, 1.0F, 0.0F}, now_s);
       } else if (pending_ && acked_result_) {
         pending_.reset();
@@ -218,8 +240,7 @@ std::vector<Px4Command> Px4Sequence::step(double now_s) {
       } else if (in_phase > o_.climb_timeout_s) {
         fail(now_s, fmt::format("did not reach the start within {:.0f} s of arming (at {:.2f} m "
                                 "from it)",
-                                o_.climb_timeout_s,
-                                (odometry_->position_ned - start_ned_).norm()));
+                                o_.climb_timeout_s, (odometry_->position_ned - start_ned_).norm()));
       }
       break;
     case Px4Phase::kLanding:

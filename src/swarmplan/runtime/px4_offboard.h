@@ -77,13 +77,13 @@ enum class Px4Phase {
 const char* toString(Px4Phase p);
 
 struct Px4SequenceOptions {
-  double connect_timeout_s = 60.0;   ///< no odometry by then: PX4 not found
-  double stream_before_s = 1.0;      ///< setpoints streamed before DO_SET_MODE
-  double preflight_wait_s = 20.0;    ///< waiting for pre_flight_checks_pass before arming
-  double ack_timeout_s = 1.0;        ///< a command not acked by then is sent again
-  int command_attempts = 5;          ///< sends of one command before giving up
-  double odometry_timeout_s = 0.5;   ///< odometry silence that counts as lost
-  double climb_rate_mps = 0.8;       ///< the take-off setpoint rises this fast
+  double connect_timeout_s = 60.0;  ///< no odometry by then: PX4 not found
+  double stream_before_s = 1.0;     ///< setpoints streamed before DO_SET_MODE
+  double preflight_wait_s = 20.0;   ///< waiting for pre_flight_checks_pass before arming
+  double ack_timeout_s = 1.0;       ///< a command not acked by then is sent again
+  int command_attempts = 5;         ///< sends of one command before giving up
+  double odometry_timeout_s = 0.5;  ///< odometry silence that counts as lost
+  double climb_rate_mps = 0.8;      ///< the take-off setpoint rises this fast
   double at_start_tolerance_m = 0.3;
   double at_start_speed_mps = 0.3;
   double climb_timeout_s = 30.0;
