@@ -59,7 +59,8 @@ struct LaunchArgs {
 };
 
 constexpr double kPx4StartupS = 90.0;
-constexpr double kPx4LandingS = 60.0;  // after SIGTERM an agent lands its PX4 first  // PX4 start, EKF alignment, arming, climb (docs/px4.md)
+constexpr double kPx4LandingS = 60.0;  // after SIGTERM an agent lands its PX4 first  // PX4 start,
+                                       // EKF alignment, arming, climb (docs/px4.md)
 
 constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
 
@@ -95,7 +96,9 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
   }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
   if (a.vehicle == "px4") {
-    if (!a.security.empty()) throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
+    if (!a.security.empty())
+      throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
+    if (n > 64) throw UsageError(fmt::format("--vehicle px4: {} drones, at most 64", n));
     l.px4_kit = findPx4Kit(a.px4_kit);  // before anything starts: no kit, a clear message
     if (!a.timeout_s) l.timeout_s += kPx4StartupS;
   }
@@ -135,9 +138,9 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
     args.insert(args.end(), {"--security", std::filesystem::absolute(a.security).string()});
   }
   if (a.vehicle == "px4") {  // all ready at their starts before anyone flies
-    args.insert(args.end(), {"--vehicle", "px4", "--px4-instance", std::to_string(i),
-                             "--px4-tracking-bound-m", num(a.px4_tracking_bound_m),
-                             "--wait-peers-s", num(kPx4StartupS)});
+    args.insert(args.end(),
+                {"--vehicle", "px4", "--px4-instance", std::to_string(i), "--px4-tracking-bound-m",
+                 num(a.px4_tracking_bound_m), "--wait-peers-s", num(kPx4StartupS)});
   }
   return args;
 }
@@ -166,9 +169,11 @@ struct FlightRecord {
 };
 
 /// Fault injection: SIGKILLs --kill-agent once --kill-after-s passed.
+/// With PX4 the time counts from when every drone flies (PX4 start-up takes 20-35 s).
 void injectKill(const LaunchArgs& a, std::vector<runtime::ChildProcess>& children, double now,
-                FlightRecord& r) {
-  if (!a.kill_agent || now < a.kill_after_s) return;
+                FlightRecord& r, const dds::Px4Recorder* px4) {
+  const double since = px4 ? px4->allFlyingSinceS() : 0.0;
+  if (!a.kill_agent || since < 0.0 || now - since < a.kill_after_s) return;
   const auto victim = static_cast<std::size_t>(*a.kill_agent);
   if (r.killed[victim] || !children[victim].running()) return;
   children[victim].signal(SIGKILL);
@@ -180,7 +185,7 @@ void injectKill(const LaunchArgs& a, std::vector<runtime::ChildProcess>& childre
 /// kGraceS later), while the recorder takes their states and trajectories; then stops it.
 FlightRecord record(const LaunchArgs& a, double timeout_s,
                     std::vector<runtime::ChildProcess>& children, dds::SwarmRecorder& recorder,
-                    const std::function<double()>& clock) {
+                    const std::function<double()>& clock, const dds::Px4Recorder* px4) {
   FlightRecord r;
   r.killed.assign(children.size(), false);
   double kill_all_at = -1.0;  // SIGKILL what still runs then (after SIGTERM)
@@ -190,7 +195,7 @@ FlightRecord record(const LaunchArgs& a, double timeout_s,
     int running = 0;
     for (auto& c : children) running += c.poll() ? 0 : 1;
     if (running == 0) break;
-    injectKill(a, children, now, r);
+    injectKill(a, children, now, r, px4);
     if (r.stopped_by.empty() && (runtime::stopRequested() || now > timeout_s + 2.0)) {
       r.stopped_by = runtime::stopRequested() ? fmt::format("signal {}", runtime::stopSignal())
                                               : std::string("timeout");
@@ -265,8 +270,7 @@ std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
                                                   const dds::SwarmRecorder& recorder,
                                                   const dds::RecorderCounts& counts,
                                                   const std::vector<AgentProcessReport>& reports,
-                                                  double wall_time_s,
-                                                  const dds::Px4Recorder* px4) {
+                                                  double wall_time_s, const dds::Px4Recorder* px4) {
   runtime::StateResampler states = px4 ? px4->flight(px4LandStarts(reports)) : recorder.states();
   double end_s = states.lastStampS(0.0);
   for (const auto& r : reports) {
@@ -338,7 +342,8 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
   if (j.contains("tracking_error_m")) {
     fmt::print("  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)\n",
-               j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>());
+               j["tracking_error_m"]["max"].get<double>(),
+               j["tracking_error_m"]["p99"].get<double>());
   }
   fmt::print(
       "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
@@ -377,8 +382,8 @@ int runLaunch(const LaunchArgs& a) {
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
   if (!a.quiet) {
     fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
-               a.domain, l.timeout_s);
+               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode),
+               s.network.delay_ms, a.domain, l.timeout_s);
     std::fflush(stdout);
   }
   // The agents first, then the recorder's participant: a child forked after a DDS entity exists
@@ -387,8 +392,10 @@ int runLaunch(const LaunchArgs& a) {
   std::vector<runtime::ChildProcess> px4_children;  // the XRCE agent and one PX4 per drone
   if (!l.px4_kit.empty()) {
     px4_children = startPx4Sitl({l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain,
-                                 8888 + a.domain, a.px4_params});
-    if (!a.quiet) fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", s.agents.size(), l.px4_kit, a.out);
+                                 10000 + 64 * a.domain, a.px4_params});
+    if (!a.quiet)
+      fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", s.agents.size(), l.px4_kit,
+                 a.out);
   }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
@@ -402,10 +409,11 @@ int runLaunch(const LaunchArgs& a) {
   recorder.start();
   std::unique_ptr<dds::Px4Recorder> px4;
   if (!l.px4_kit.empty()) {
-    px4 = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{a.domain, "", {}}, starts, clock);
+    px4 = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{a.domain, "", {}}, starts,
+                                             clock);
     px4->start();
   }
-  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
+  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock, px4.get());
   if (px4) px4->stop();
   stopProcesses(px4_children, kGraceS);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
@@ -438,7 +446,9 @@ Command addLaunchCommand(CLI::App& app) {
   cmd->add_option("--kill-agent", a->kill_agent,
                   "Fault injection: SIGKILL this drone's process after --kill-after-s")
       ->check(FiniteRange(0, 100000));
-  cmd->add_option("--kill-after-s", a->kill_after_s, "When to kill --kill-agent (wall s)")
+  cmd->add_option("--kill-after-s", a->kill_after_s,
+                  "When to kill --kill-agent (wall s from the launch; with --vehicle px4 from "
+                  "when every drone flies)")
       ->check(FiniteRange(0.0, 36000.0))
       ->capture_default_str();
   cmd->add_option("--plan-budget-ms", a->plan_budget_ms,

@@ -32,12 +32,28 @@ struct Totals {
 void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::json& j, Totals& t) {
   const nlohmann::json& c = a.counters;
   copyAgentStats(c, j);
-  for (const char* key :
-       {"messages_rejected", "messages_rejected_by_transport", "messages_rejected_by_reason",
-        "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
-        "latency_ms", "state_latency_ms", "rejected_messages_by_reason", "publish_lag_ms",
-        "max_control_lag_ms", "flight_start_s", "reached_s", "vehicle", "tracking_error_m",
-        "tracking_brakes", "vehicle_error", "land_start_s", "tracking_lag_ms", "command_ack_ms"}) {
+  for (const char* key : {"messages_rejected",
+                          "messages_rejected_by_transport",
+                          "messages_rejected_by_reason",
+                          "jerk_integral_m2ps5",
+                          "max_tracking_error_m",
+                          "exit_reason",
+                          "peers_lost",
+                          "lost_peer_ids",
+                          "latency_ms",
+                          "state_latency_ms",
+                          "rejected_messages_by_reason",
+                          "publish_lag_ms",
+                          "max_control_lag_ms",
+                          "flight_start_s",
+                          "reached_s",
+                          "vehicle",
+                          "tracking_error_m",
+                          "tracking_brakes",
+                          "vehicle_error",
+                          "land_start_s",
+                          "tracking_lag_ms",
+                          "command_ack_ms"}) {
     j[key] = orNull(c, key);
   }
   j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
@@ -51,9 +67,9 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   if (c.is_object() && c.contains("peers_lost")) t.peers_lost += c["peers_lost"].get<int>();
   j["killed_by_launcher"] = a.killed_by_launcher;
   if (a.exit && a.exit->term_signal != 0) t.died.push_back(a.id);
-  j["states_after_death"] = a.continued_on_committed ? "last committed trajectory"
-                            : f.px4                  ? "PX4 odometry"
-                                                     : "none";
+  j["states_after_death"] = f.px4                    ? "PX4 odometry"
+                            : a.continued_on_committed ? "last committed trajectory"
+                                                       : "none";
   if (!a.exit) {
     j["process_exit"] = nullptr;
     j["cpu_s"] = nullptr;

@@ -120,26 +120,29 @@ std::vector<runtime::ChildProcess> startPx4Sitl(const Px4SitlOptions& o) {
   fs::create_directories(base);
   const fs::path kit = linkKit(o.kit, base / "kit");
   std::vector<runtime::ChildProcess> children;
-  children.emplace_back((kit / "bin/MicroXRCEAgent").string(),
-                        std::vector<std::string>{"udp4", "-p", std::to_string(o.udp_port)},
-                        (base / "xrce_agent.log").string(), SIGTERM, base.string(),
-                        std::vector<std::string>{"LD_LIBRARY_PATH=" + (kit / "lib").string()});
   std::vector<std::string> env = {
       "PX4_SIM_MODEL=sihsim_quadx",
       "PX4_SIMULATOR=sihsim",
       "PX4_PARAM_UXRCE_DDS_PTCFG=1",
       fmt::format("ROS_DOMAIN_ID={}", o.domain),  // rcS sets UXRCE_DDS_DOM_ID from it
-      fmt::format("PX4_UXRCE_DDS_PORT={}", o.udp_port),
       "PX4_PARAM_COM_OBL_RC_ACT=5"};  // offboard lost: hold (docs/px4.md, "A dead agent")
   for (const auto& p : o.params) env.push_back("PX4_PARAM_" + p);
   for (int i = 0; i < o.drones; ++i) {
     const fs::path work = base / fmt::format("px4_{}", i);
     fs::remove_all(work);  // a clean start: no parameters.bson, dataman of an earlier run
     fs::create_directories(work);
+    // One agent per instance (one serving six stopped answering their pings here).
+    const int port = o.udp_port + i;
+    children.emplace_back((kit / "bin/MicroXRCEAgent").string(),
+                          std::vector<std::string>{"udp4", "-p", std::to_string(port)},
+                          (work / "xrce_agent.log").string(), SIGTERM, work.string(),
+                          std::vector<std::string>{"LD_LIBRARY_PATH=" + (kit / "lib").string()});
+    std::vector<std::string> px4_env = env;
+    px4_env.push_back(fmt::format("PX4_UXRCE_DDS_PORT={}", port));
     children.emplace_back(
         (kit / "bin/px4").string(),
         std::vector<std::string>{"-d", "-i", std::to_string(i), (kit / "etc").string()},
-        (work / "px4.log").string(), SIGTERM, work.string(), env);
+        (work / "px4.log").string(), SIGTERM, work.string(), px4_env);
   }
   return children;
 }

@@ -1,6 +1,6 @@
-// `swarmplan launch --vehicle px4`: the PX4 SITL kit (docs/px4.md) found, one Micro XRCE-DDS
-// Agent and one PX4 SITL instance (SIH physics) per drone started, each PX4 in its own working
-// directory DIR/px4/px4_I, their logs beside them.
+// `swarmplan launch --vehicle px4`: the PX4 SITL kit (docs/px4.md) found, and per drone one
+// Micro XRCE-DDS Agent and one PX4 SITL instance (SIH physics) started in its own working
+// directory DIR/px4/px4_I, their logs there.
 #pragma once
 
 #include <optional>
@@ -24,7 +24,7 @@ struct Px4SitlOptions {
   std::string run_dir;  ///< DIR: DIR/px4/ holds the working directories and logs
   int drones = 0;
   int domain = 0;                   ///< UXRCE_DDS_DOM_ID of every instance
-  int udp_port = 8888;              ///< the XRCE agent's port (UXRCE_DDS_PRT)
+  int udp_port = 8888;              ///< instance I's XRCE agent listens on udp_port + I
   std::vector<std::string> params;  ///< NAME=VALUE, set on every instance (PX4_PARAM_NAME)
 };
 
@@ -34,7 +34,8 @@ void stopProcesses(std::vector<runtime::ChildProcess>& children, double grace_s)
 /// Each drone's land_start_s from its counters (< 0: none, e.g. its agent died).
 std::vector<double> px4LandStarts(const std::vector<AgentProcessReport>& reports);
 
-/// The XRCE agent first, then PX4 instances 0..drones-1 (SIGTERM when the launcher dies).
+/// For each drone I an XRCE agent (DIR/px4/px4_I/xrce_agent.log) and PX4 instance I talking
+/// to it (SIGTERM to each when the launcher dies).
 std::vector<runtime::ChildProcess> startPx4Sitl(const Px4SitlOptions& o);
 
 }  // namespace swarmplan::apps

@@ -49,8 +49,8 @@ struct ControlShared {
   std::atomic<std::uint64_t> states_published{0};
   std::atomic<std::uint64_t> state_write_failures{0};
   // A vehicle that must get ready first (PX4: connect, arm, climb to the start).
-  std::atomic<bool> vehicle_ready{true};      // at the start, tracking the reference
-  std::atomic<bool> vehicle_failed{false};    // vehicle_error says why (guarded by mutex)
+  std::atomic<bool> vehicle_ready{true};       // at the start, tracking the reference
+  std::atomic<bool> vehicle_failed{false};     // vehicle_error says why (guarded by mutex)
   std::atomic<bool> tracking_exceeded{false};  // set by control, cleared by planning
   std::atomic<double> tracking_error_m{0.0};   // the error that set it
   std::string vehicle_error;                   // guarded by mutex
@@ -77,8 +77,8 @@ struct ControlResult {
   double max_tracking_error = 0.0;
   double p99_tracking_error = 0.0;
   std::size_t tracking_samples = 0;
-  double land_start_s = -1.0;  ///< PX4: runtime time the landing began (< 0: none)
-  double tracking_lag_s = -1.0;            ///< PX4: runtime::TrackingLag (< 0: not measured)
+  double land_start_s = -1.0;             ///< PX4: runtime time the landing began (< 0: none)
+  double tracking_lag_s = -1.0;           ///< PX4: runtime::TrackingLag (< 0: not measured)
   std::vector<double> ack_round_trips_s;  ///< PX4: vehicle_command -> ack
   double max_lag_s = 0.0;
   Vec3 final_position = Vec3::Zero();

@@ -4,8 +4,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <map>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -307,22 +307,8 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   j["jerk_integral_m2ps5"] = control.jerk_integral;
   j["max_tracking_error_m"] = control.max_tracking_error;
   j["vehicle"] = o.px4 ? "px4" : "simulated";
-  if (o.px4) {
-    j["tracking_error_m"] = {{"max", control.max_tracking_error},
-                             {"p99", control.p99_tracking_error},
-                             {"samples", control.tracking_samples},
-                             {"bound", o.px4->tracking_bound_m}};
-    j["tracking_brakes"] = f.tracking_brakes;
-    j["land_start_s"] = control.land_start_s;
-    j["tracking_lag_ms"] = control.tracking_lag_s < 0.0 ? nlohmann::json(nullptr)
-                                                        : nlohmann::json(control.tracking_lag_s * 1e3);
-    j["command_ack_ms"] = {{"median", median(control.ack_round_trips_s) * 1e3},
-                           {"count", control.ack_round_trips_s.size()}};
-    j["px4_instance"] = o.px4->instance;
-    std::lock_guard<std::mutex> lock(const_cast<ControlShared&>(shared).mutex);
-    j["vehicle_error"] = shared.vehicle_failed.load() ? nlohmann::json(shared.vehicle_error)
-                                                      : nlohmann::json(nullptr);
-  }
+  if (o.px4) addPx4Counters(*o.px4, control, const_cast<ControlShared&>(shared), &j);
+  if (o.px4) j["tracking_brakes"] = f.tracking_brakes;
   j["max_control_lag_ms"] = control.max_lag_s * 1e3;
   j["injected_delay_ms"] = d.transport_options.delay.fixed_s * 1e3;
   j["injected_jitter_ms"] = d.transport_options.delay.jitter_s * 1e3;
@@ -361,20 +347,29 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
     simulated.emplace(controlSpec(s, o, times.start_s), d->state_writer, shared);
   }
   const int n = static_cast<int>(s.agents.size());
-  PeerWatch peers{d->transport, runtime::PeerLiveness(o.peer_timeout_s),
-                  n,           o.peer_timeout_s,
-                  log,         o.px4.has_value(),
-                  runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.radius_m), {}, {}};
+  PeerWatch peers{d->transport,
+                  runtime::PeerLiveness(o.peer_timeout_s),
+                  n,
+                  o.peer_timeout_s,
+                  log,
+                  o.px4.has_value(),
+                  runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.radius_m),
+                  {},
+                  {}};
   Vec3 start = spec.start;
   if (o.px4) {
     log(fmt::format("PX4 instance {}: connecting, arming, climbing to the start", o.px4->instance));
     if (const auto stop = waitForVehicle(shared, o.px4_ready_timeout_s, clock)) {
       const ControlResult r = px4->finish(true);
       log(fmt::format("exit: {}", *stop));
-      return {{"id", o.id},         {"vehicle", "px4"},  {"exit_reason", "vehicle_failed"},
-              {"reached_goal", false}, {"vehicle_error", *stop},
-              {"final_position", {r.final_position.x(), r.final_position.y(), r.final_position.z()}},
-              {"cpu_s", cpuSecondsSelf() - times.cpu_start_s}};
+      return {
+          {"id", o.id},
+          {"vehicle", "px4"},
+          {"exit_reason", "vehicle_failed"},
+          {"reached_goal", false},
+          {"vehicle_error", *stop},
+          {"final_position", {r.final_position.x(), r.final_position.y(), r.final_position.z()}},
+          {"cpu_s", cpuSecondsSelf() - times.cpu_start_s}};
     }
     std::lock_guard<std::mutex> lock(shared.mutex);
     start = shared.ready_position;  // where PX4 holds it: the Agent's first point A

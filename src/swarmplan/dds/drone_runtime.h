@@ -47,7 +47,7 @@ struct DroneRuntimeOptions {
   /// it waits for the vehicle to hold at its start, lands once every peer it heard finished,
   /// and a lost peer is held where it was last heard (runtime/lost_peer_hold.h).
   std::optional<Px4ControlSpec> px4;
-  double px4_hold_margin_m = 0.5;  ///< added to a lost PX4 peer's radius (its hold's drift)
+  double px4_hold_margin_m = 0.5;      ///< added to a lost PX4 peer's radius (its hold's drift)
   double px4_ready_timeout_s = 120.0;  ///< PX4 found, armed and at the start by then
 };
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 
+#include "swarmplan/common/stats.h"
 #include "swarmplan/dds/px4_link.h"
 #include "swarmplan/runtime/px4_frame.h"
 #include "swarmplan/runtime/stop_signal.h"
@@ -222,6 +223,23 @@ std::optional<std::string> waitForVehicle(ControlShared& shared, double ready_ti
     sleepS(0.02);
   }
   return std::nullopt;
+}
+
+void addPx4Counters(const Px4ControlSpec& px4, const ControlResult& r, ControlShared& shared,
+                    nlohmann::json* j) {
+  (*j)["tracking_error_m"] = {{"max", r.max_tracking_error},
+                              {"p99", r.p99_tracking_error},
+                              {"samples", r.tracking_samples},
+                              {"bound", px4.tracking_bound_m}};
+  (*j)["land_start_s"] = r.land_start_s;
+  (*j)["tracking_lag_ms"] =
+      r.tracking_lag_s < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(r.tracking_lag_s * 1e3);
+  (*j)["command_ack_ms"] = {{"median", median(r.ack_round_trips_s) * 1e3},
+                            {"count", r.ack_round_trips_s.size()}};
+  (*j)["px4_instance"] = px4.instance;
+  std::lock_guard<std::mutex> lock(shared.mutex);
+  (*j)["vehicle_error"] =
+      shared.vehicle_failed.load() ? nlohmann::json(shared.vehicle_error) : nlohmann::json(nullptr);
 }
 
 Px4ControlThread::Px4ControlThread(const ControlSpec& spec, const Px4ControlSpec& px4,

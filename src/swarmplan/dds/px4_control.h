@@ -8,6 +8,7 @@
 // passes tracking_bound_m. On finish() it lands the vehicle and waits until PX4 disarmed.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -34,6 +35,11 @@ struct Px4ControlSpec {
 /// (shared.vehicle_error), a stop signal, or ready_timeout_s passing.
 std::optional<std::string> waitForVehicle(ControlShared& shared, double ready_timeout_s,
                                           const RuntimeClock& clock);
+
+/// The PX4 figures of a drone's counters: tracking_error_m {max, p99, samples, bound},
+/// tracking_lag_ms, command_ack_ms, land_start_s, px4_instance, vehicle_error.
+void addPx4Counters(const Px4ControlSpec& px4, const ControlResult& r, ControlShared& shared,
+                    nlohmann::json* j);
 
 class Px4ControlThread {
  public:

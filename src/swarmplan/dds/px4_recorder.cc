@@ -1,5 +1,6 @@
 #include "swarmplan/dds/px4_recorder.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "idl/px4_msgs.h"
@@ -100,6 +101,16 @@ runtime::StateResampler Px4Recorder::flight(const std::vector<double>& land_star
     }
   }
   return r;
+}
+
+double Px4Recorder::allFlyingSinceS() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  double last = 0.0;
+  for (double t : first_flying_s_) {
+    if (t < 0.0) return -1.0;
+    last = std::max(last, t);
+  }
+  return last;
 }
 
 std::vector<std::size_t> Px4Recorder::samples() const {

@@ -36,6 +36,8 @@ class Px4Recorder {
   /// The odometry of drone i from its first `flying` state until land_start_s[i] (< 0: to the
   /// end) on a resampler; before that a drone rests at its start.
   [[nodiscard]] runtime::StateResampler flight(const std::vector<double>& land_start_s) const;
+  /// When the last drone's first `flying` state arrived (all fly since), < 0: not yet.
+  [[nodiscard]] double allFlyingSinceS() const;
   /// Odometry samples received per drone.
   [[nodiscard]] std::vector<std::size_t> samples() const;
 
