@@ -306,8 +306,13 @@ std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
 /// What the launcher measured itself, for the summary.
 LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
                             const dds::SwarmRecorder& recorder, const dds::RecorderCounts& counts,
-                            const std::vector<analysis::StateSample>& grid) {
+                            const std::vector<analysis::StateSample>& grid,
+                            const std::vector<runtime::ChildProcess>& px4_children) {
   LaunchFigures f;
+  for (std::size_t k = 0; k < px4_children.size(); ++k) {  // per drone: its XRCE agent, its PX4
+    const auto& e = px4_children[k].exit();
+    if (e) (k % 2 == 0 ? f.xrce_agent_cpu_s : f.px4_cpu_s).push_back(e->cpuS());
+  }
   f.wall_time_s = r.wall_time_s;
   f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
   const auto lat = recorder.trajectoryLatency();
@@ -341,9 +346,12 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       j["cpu_s"]["mean_per_agent"].get<double>(),
       100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
   if (j.contains("tracking_error_m")) {
-    fmt::print("  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)\n",
-               j["tracking_error_m"]["max"].get<double>(),
-               j["tracking_error_m"]["p99"].get<double>());
+    fmt::print(
+        "  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)  CPU per PX4 {:.0f}% "
+        "+ its XRCE agent {:.0f}% of a core\n",
+        j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>(),
+        100.0 * j["px4_cpu_s"]["mean_per_instance_per_wall_s"].get<double>(),
+        100.0 * j["px4_cpu_s"]["xrce_agent_mean_per_wall_s"].get<double>());
   }
   fmt::print(
       "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
@@ -355,14 +363,15 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
 /// exists when everything it describes was written.
 void writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
                     dds::SwarmRecorder& recorder, const std::vector<AgentProcessReport>& reports,
-                    const dds::Px4Recorder* px4) {
+                    const dds::Px4Recorder* px4,
+                    const std::vector<runtime::ChildProcess>& px4_children) {
   const dds::RecorderCounts counts = recorder.counts();
   const auto grid = resampleStates(s, recorder, counts, reports, r.wall_time_s, px4);
   const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
   recorder.commitTrajectories();
   writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
   const nlohmann::json j =
-      launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid));
+      launchSummary(a.out, s, reports, launchFigures(a, r, recorder, counts, grid, px4_children));
   run::drawFlight(s, paths, a.out + "/flight.png",
                   fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
                               s.name, swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
@@ -417,7 +426,7 @@ int runLaunch(const LaunchArgs& a) {
   if (px4) px4->stop();
   stopProcesses(px4_children, kGraceS);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
-  writeLaunchRun(a, s, r, recorder, reports, px4.get());
+  writeLaunchRun(a, s, r, recorder, reports, px4.get(), px4_children);
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return allSucceeded(reports) ? 0 : 1;
 }

@@ -67,7 +67,7 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   if (c.is_object() && c.contains("peers_lost")) t.peers_lost += c["peers_lost"].get<int>();
   j["killed_by_launcher"] = a.killed_by_launcher;
   if (a.exit && a.exit->term_signal != 0) t.died.push_back(a.id);
-  j["states_after_death"] = f.px4                    ? "PX4 odometry"
+  j["states_after_death"] = f.px4                      ? "PX4 odometry"
                             : a.continued_on_committed ? "last committed trajectory"
                                                        : "none";
   if (!a.exit) {
@@ -171,6 +171,11 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
       p99 = std::max(p99, a["tracking_error_m"]["p99"].get<double>());
     }
     summary["vehicle"] = "px4";
+    const double wall = std::max(f.wall_time_s, 1e-9);
+    summary["px4_cpu_s"] = {{"mean_per_instance", mean(f.px4_cpu_s)},
+                            {"mean_per_instance_per_wall_s", mean(f.px4_cpu_s) / wall},
+                            {"xrce_agent_mean", mean(f.xrce_agent_cpu_s)},
+                            {"xrce_agent_mean_per_wall_s", mean(f.xrce_agent_cpu_s) / wall}};
     summary["tracking_error_m"] = {{"max", max}, {"p99", p99}, {"note", "worst drone"}};
   }
   summary["dds_domain"] = f.domain;

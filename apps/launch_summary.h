@@ -35,7 +35,8 @@ struct LaunchFigures {
   std::map<std::string, int> recorder_rejected_by_reason;  ///< failed the roster / plausibility
   std::string stopped_by;                                  ///< "", "timeout" or "signal N"
   int domain = 0;
-  bool px4 = false;  ///< --vehicle px4: states from PX4's odometry
+  bool px4 = false;                                 ///< --vehicle px4: states from PX4's odometry
+  std::vector<double> px4_cpu_s, xrce_agent_cpu_s;  ///< per instance, from wait4
 };
 
 /// Reads run_dir/states.csv and map.json (recomputeFromStates) and merges the rest in.

@@ -121,9 +121,7 @@ std::vector<runtime::ChildProcess> startPx4Sitl(const Px4SitlOptions& o) {
   const fs::path kit = linkKit(o.kit, base / "kit");
   std::vector<runtime::ChildProcess> children;
   std::vector<std::string> env = {
-      "PX4_SIM_MODEL=sihsim_quadx",
-      "PX4_SIMULATOR=sihsim",
-      "PX4_PARAM_UXRCE_DDS_PTCFG=1",
+      "PX4_SIM_MODEL=sihsim_quadx", "PX4_SIMULATOR=sihsim", "PX4_PARAM_UXRCE_DDS_PTCFG=1",
       fmt::format("ROS_DOMAIN_ID={}", o.domain),  // rcS sets UXRCE_DDS_DOM_ID from it
       "PX4_PARAM_COM_OBL_RC_ACT=5"};  // offboard lost: hold (docs/px4.md, "A dead agent")
   for (const auto& p : o.params) env.push_back("PX4_PARAM_" + p);
