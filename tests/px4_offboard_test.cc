@@ -49,6 +49,7 @@ struct FakePx4 {
   Px4Status status{px4::kArmingStateDisarmed, 4, false, true};
   std::vector<Px4Command> sent;
   std::uint8_t arm_result = px4::kResultAccepted;
+  std::uint8_t mode_result = px4::kResultAccepted;
 
   void tick(double t) {
     seq.onOdometry({t, position, Vec3::Zero()});
@@ -60,7 +61,10 @@ struct FakePx4 {
         result = arm_result;
         if (result == px4::kResultAccepted) status.arming_state = px4::kArmingStateArmed;
       }
-      if (c.command == px4::kCmdDoSetMode) status.nav_state = px4::kNavStateOffboard;
+      if (c.command == px4::kCmdDoSetMode) {
+        result = mode_result;
+        if (result == px4::kResultAccepted) status.nav_state = px4::kNavStateOffboard;
+      }
       seq.onAck({c.command, result}, t);
     }
   }
@@ -98,6 +102,30 @@ TEST(Px4Sequence, ArmingDeniedIsAClearErrorAndTheVehicleStaysOnTheGround) {
       << p.seq.error();
   EXPECT_TRUE(p.seq.finished());  // disarmed: nothing more to do
   EXPECT_FALSE(p.seq.streaming());
+}
+
+TEST(Px4Sequence, ARejectedModeIsAClearErrorAndNothingArms) {
+  FakePx4 p;
+  p.mode_result = 3;  // unsupported
+  for (double t = 0.0; t < 3.0; t += 0.02) p.tick(t);
+  EXPECT_TRUE(p.seq.failed());
+  EXPECT_NE(p.seq.error().find("PX4 rejected DO_SET_MODE offboard: unsupported"),
+            std::string::npos)
+      << p.seq.error();
+  for (const auto& c : p.sent) EXPECT_NE(c.command, px4::kCmdArmDisarm);
+}
+
+TEST(Px4Sequence, ATemporarilyRejectedArmingIsRetriedThenRefused) {
+  FakePx4 p;
+  p.arm_result = px4::kResultTemporarilyRejected;
+  for (double t = 0.0; t < 12.0; t += 0.02) p.tick(t);
+  EXPECT_TRUE(p.seq.failed());
+  EXPECT_NE(p.seq.error().find("arming refused by PX4: temporarily rejected after 5 attempts"),
+            std::string::npos)
+      << p.seq.error();
+  int arms = 0;
+  for (const auto& c : p.sent) arms += c.command == px4::kCmdArmDisarm ? 1 : 0;
+  EXPECT_EQ(arms, 5);
 }
 
 TEST(Px4Sequence, NoOdometryMeansPx4NotFound) {

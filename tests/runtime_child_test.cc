@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -35,6 +36,22 @@ TEST(ChildProcess, InheritsNoDescriptorButStdio) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(), "clean\n");
+}
+
+TEST(ChildProcess, RunsInItsWorkingDirectoryWithTheGivenEnvironment) {
+  // As the launcher starts PX4: its own directory, PX4_* variables on top of the parent's.
+  const std::string dir = tempDir("child_env");
+  setenv("SWARMPLAN_CHILD_TEST_KEPT", "kept", 1);
+  setenv("SWARMPLAN_CHILD_TEST_SET", "parent", 1);
+  runtime::ChildProcess child(
+      "/bin/sh", {"-c", "echo $(pwd) $SWARMPLAN_CHILD_TEST_KEPT $SWARMPLAN_CHILD_TEST_SET"},
+      dir + "/child.log", 0, dir, {"SWARMPLAN_CHILD_TEST_SET=child"});
+  while (!child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(child.exit()->exit_code, 0);
+  std::ifstream in(dir + "/child.log");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, std::filesystem::canonical(dir).string() + " kept child");
 }
 
 TEST(ChildProcess, ParentDeathSignalReachesTheChild) {
