@@ -345,7 +345,7 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
       j["cpu_s"]["mean_per_agent"].get<double>(),
       100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
-  if (j.contains("tracking_error_m")) {
+  if (j.contains("tracking_error_m") && j["tracking_error_m"].is_object()) {
     fmt::print(
         "  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)  CPU per PX4 {:.0f}% "
         "+ its XRCE agent {:.0f}% of a core\n",

@@ -165,8 +165,13 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["stopped_by"] = f.stopped_by;
   if (f.px4) {  // the worst drone's tracking error (each drone's is in agents[i])
     double max = 0.0, p99 = 0.0;
+    int measured = 0;  // drones that tracked a trajectory at all
     for (const auto& a : summary["agents"]) {
-      if (!a.contains("tracking_error_m") || !a["tracking_error_m"].is_object()) continue;
+      if (!a.contains("tracking_error_m") || !a["tracking_error_m"].is_object() ||
+          a["tracking_error_m"]["samples"].get<int>() == 0) {
+        continue;
+      }
+      ++measured;
       max = std::max(max, a["tracking_error_m"]["max"].get<double>());
       p99 = std::max(p99, a["tracking_error_m"]["p99"].get<double>());
     }
@@ -176,7 +181,9 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
                             {"mean_per_instance_per_wall_s", mean(f.px4_cpu_s) / wall},
                             {"xrce_agent_mean", mean(f.xrce_agent_cpu_s)},
                             {"xrce_agent_mean_per_wall_s", mean(f.xrce_agent_cpu_s) / wall}};
-    summary["tracking_error_m"] = {{"max", max}, {"p99", p99}, {"note", "worst drone"}};
+    summary["tracking_error_m"] =
+        measured == 0 ? nlohmann::json(nullptr)
+                      : nlohmann::json{{"max", max}, {"p99", p99}, {"note", "worst drone"}};
   }
   summary["dds_domain"] = f.domain;
   return summary;

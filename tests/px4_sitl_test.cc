@@ -45,7 +45,7 @@ CliResult launchPx4(const std::string& kit, const std::string& scenario, const s
 }
 
 void expectTracked(const nlohmann::json& j) {
-  ASSERT_TRUE(j.contains("tracking_error_m")) << j.dump(2);
+  ASSERT_TRUE(j["tracking_error_m"].is_object()) << j.dump(2);
   for (const auto& a : j["agents"]) {
     if (a["killed_by_launcher"].get<bool>()) continue;
     EXPECT_EQ(a["vehicle"], "px4");

@@ -365,9 +365,10 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
       return {
           {"id", o.id},
           {"vehicle", "px4"},
-          {"exit_reason", "vehicle_failed"},
+          {"exit_reason", runtime::stopRequested() ? *stop : std::string("vehicle_failed")},
           {"reached_goal", false},
-          {"vehicle_error", *stop},
+          {"vehicle_error",
+           runtime::stopRequested() ? nlohmann::json(nullptr) : nlohmann::json(*stop)},
           {"final_position", {r.final_position.x(), r.final_position.y(), r.final_position.z()}},
           {"cpu_s", cpuSecondsSelf() - times.cpu_start_s}};
     }
