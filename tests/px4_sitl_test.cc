@@ -100,8 +100,12 @@ TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
   EXPECT_EQ(j["agents"][1]["states_after_death"], "PX4 odometry");
   EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);  // from PX4's positions
   EXPECT_GE(j["peers_lost"].get<int>(), 1) << j.dump(2);
+  // Safety, not liveness: collision_free above is computed from PX4's odometry, the dead drone's
+  // hover included. Whether the others get home depends on where it stopped: a drone held on
+  // the way of another (radius r + bound + hold margin, 1.3 m here) may block it (docs/px4.md).
   for (int i : {0, 2}) {
-    EXPECT_TRUE(j["agents"][i]["reached_goal"].get<bool>()) << i << " " << j.dump(2);
+    EXPECT_EQ(j["agents"][i]["peers_lost"], 1) << i << " " << j.dump(2);
+    EXPECT_NE(j["agents"][i]["exit_reason"], "vehicle_failed") << i;
   }
 }
 
