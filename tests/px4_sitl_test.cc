@@ -92,8 +92,8 @@ TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_kill");
   // Drone 1 flies straight through the middle; its agent dies 6 s after every drone flies.
-  const CliResult r =
-      launchPx4(kit, "configs/scenarios/launch3.yaml", out, "--kill-agent 1 --kill-after-s 6");
+  const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
+                                "--kill-agent 1 --kill-after-s 6 --timeout-s 80");
   const nlohmann::json j = readJson(out + "/summary.json");
   ASSERT_FALSE(j.is_null()) << r.output;
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>()) << j.dump(2);
