@@ -18,6 +18,7 @@
 #include "launch_recover.h"
 #include "launch_summary.h"
 #include "output_dir.h"
+#include "px4_sitl.h"
 #include "swarmplan/analysis/states_csv.h"
 #include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
@@ -25,6 +26,7 @@
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/px4_recorder.h"
 #include "swarmplan/dds/security.h"
 #include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/map/map_json.h"
@@ -53,7 +55,15 @@ struct LaunchArgs {
   std::string security;  ///< credentials directory (swarmplan security init), empty: off
   std::string recover;   ///< --recover DIR: complete a killed launch's run directory
   bool quiet = false;
+  std::string vehicle = "simulated";  ///< simulated | px4 (docs/px4.md)
+  std::string px4_kit;
+  std::vector<std::string> px4_params;  ///< NAME=VALUE for every PX4 instance
+  double px4_tracking_bound_m = 0.6;
 };
+
+constexpr double kPx4StartupS = 90.0;
+constexpr double kPx4LandingS = 60.0;  // after SIGTERM an agent lands its PX4 first  // PX4 start,
+                                       // EKF alignment, arming, climb (docs/px4.md)
 
 constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
 
@@ -65,6 +75,7 @@ struct LaunchSetup {
   config::Scenario scenario;
   std::string dds_config;  ///< resolved XML file, empty: Cyclone's default
   double timeout_s = 0.0;
+  std::string px4_kit;  ///< --vehicle px4: the kit found
 };
 
 /// The command's overrides applied to `s`.
@@ -93,6 +104,13 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
     (void)dds::securityProperties(a.security, dds::kRecorderIdentity);
   }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
+  if (a.vehicle == "px4") {
+    if (!a.security.empty())
+      throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
+    if (n > 64) throw UsageError(fmt::format("--vehicle px4: {} drones, at most 64", n));
+    l.px4_kit = findPx4Kit(a.px4_kit);  // before anything starts: no kit, a clear message
+    if (!a.timeout_s) l.timeout_s += kPx4StartupS;
+  }
   return l;
 }
 
@@ -131,6 +149,11 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (const auto cap = config::inputLimits().max_bytes; cap != config::InputLimits{}.max_bytes) {
     args.insert(args.end(), {"--max-input-mb", num(static_cast<double>(cap) / (1 << 20))});
   }
+  if (a.vehicle == "px4") {  // all ready at their starts before anyone flies
+    args.insert(args.end(),
+                {"--vehicle", "px4", "--px4-instance", std::to_string(i), "--px4-tracking-bound-m",
+                 num(a.px4_tracking_bound_m), "--wait-peers-s", num(kPx4StartupS)});
+  }
   return args;
 }
 
@@ -158,9 +181,11 @@ struct FlightRecord {
 };
 
 /// Fault injection: SIGKILLs --kill-agent once --kill-after-s passed.
+/// With PX4 the time counts from when every drone flies (PX4 start-up takes 20-35 s).
 void injectKill(const LaunchArgs& a, std::vector<runtime::ChildProcess>& children, double now,
-                FlightRecord& r) {
-  if (!a.kill_agent || now < a.kill_after_s) return;
+                FlightRecord& r, const dds::Px4Recorder* px4) {
+  const double since = px4 ? px4->allFlyingSinceS() : 0.0;
+  if (!a.kill_agent || since < 0.0 || now - since < a.kill_after_s) return;
   const auto victim = static_cast<std::size_t>(*a.kill_agent);
   if (r.killed[victim] || !children[victim].running()) return;
   children[victim].signal(SIGKILL);
@@ -172,7 +197,7 @@ void injectKill(const LaunchArgs& a, std::vector<runtime::ChildProcess>& childre
 /// kGraceS later), while the recorder takes their states and trajectories; then stops it.
 FlightRecord record(const LaunchArgs& a, double timeout_s,
                     std::vector<runtime::ChildProcess>& children, dds::SwarmRecorder& recorder,
-                    const std::function<double()>& clock) {
+                    const std::function<double()>& clock, const dds::Px4Recorder* px4) {
   FlightRecord r;
   r.killed.assign(children.size(), false);
   double kill_all_at = -1.0;  // SIGKILL what still runs then (after SIGTERM)
@@ -182,13 +207,13 @@ FlightRecord record(const LaunchArgs& a, double timeout_s,
     int running = 0;
     for (auto& c : children) running += c.poll() ? 0 : 1;
     if (running == 0) break;
-    injectKill(a, children, now, r);
+    injectKill(a, children, now, r, px4);
     if (r.stopped_by.empty() && (runtime::stopRequested() || now > timeout_s + 2.0)) {
       r.stopped_by = runtime::stopRequested() ? fmt::format("signal {}", runtime::stopSignal())
                                               : std::string("timeout");
       if (!a.quiet) fmt::print("  {}: stopping the drones (SIGTERM)\n", r.stopped_by);
       for (auto& c : children) c.signal(SIGTERM);
-      kill_all_at = now + kGraceS;
+      kill_all_at = now + (a.vehicle == "px4" ? kPx4LandingS : kGraceS);
     }
     if (kill_all_at >= 0.0 && now > kill_all_at) {
       for (auto& c : children) c.signal(SIGKILL);
@@ -250,12 +275,12 @@ std::vector<AgentProcessReport> reapAgents(const std::string& out,
 std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
                                                   const RecordedFlight& flight,
                                                   const std::vector<AgentProcessReport>& reports,
-                                                  double wall_time_s) {
+                                                  double wall_time_s, bool px4) {
   const dds::RecorderCounts& counts = flight.counts;
   runtime::StateResampler states = flight.states;
   double end_s = states.lastStampS(0.0);
   for (const auto& r : reports) {
-    if (!r.continued_on_committed) continue;
+    if (px4 || !r.continued_on_committed) continue;  // PX4: its odometry goes on
     const traj::UniformBspline committed = counts.last_committed.at(r.id).toBspline();
     states.setContinuation(r.id, committed);
     end_s = std::max(end_s, std::min(wall_time_s, committed.endTime()));
@@ -285,10 +310,16 @@ std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
 }
 
 /// What the launcher measured itself, for the summary.
-LaunchFigures launchFigures(int domain, const FlightRecord& r, const RecordedFlight& flight,
-                            const std::vector<analysis::StateSample>& grid) {
+LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
+                            const RecordedFlight& flight,
+                            const std::vector<analysis::StateSample>& grid,
+                            const std::vector<runtime::ChildProcess>& px4_children) {
   const dds::RecorderCounts& counts = flight.counts;
   LaunchFigures f;
+  for (std::size_t k = 0; k < px4_children.size(); ++k) {  // per drone: its XRCE agent, its PX4
+    const auto& e = px4_children[k].exit();
+    if (e) (k % 2 == 0 ? f.xrce_agent_cpu_s : f.px4_cpu_s).push_back(e->cpuS());
+  }
   f.wall_time_s = r.wall_time_s;
   f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
   const auto lat = flight.trajectory_latency;
@@ -304,7 +335,8 @@ LaunchFigures launchFigures(int domain, const FlightRecord& r, const RecordedFli
   f.rejected = counts.rejected;
   f.recorder_rejected_by_reason = counts.rejected_by_reason;
   f.stopped_by = r.stopped_by;
-  f.domain = domain;
+  f.domain = a.domain;
+  f.px4 = a.vehicle == "px4";
   return f;
 }
 
@@ -320,6 +352,14 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
       j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
       j["cpu_s"]["mean_per_agent"].get<double>(),
       100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
+  if (j.contains("tracking_error_m") && j["tracking_error_m"].is_object()) {
+    fmt::print(
+        "  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)  CPU per PX4 {:.0f}% "
+        "+ its XRCE agent {:.0f}% of a core\n",
+        j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>(),
+        100.0 * j["px4_cpu_s"]["mean_per_instance_per_wall_s"].get<double>(),
+        100.0 * j["px4_cpu_s"]["xrce_agent_mean_per_wall_s"].get<double>());
+  }
   fmt::print(
       "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
       "{0}/flight.png {0}/agents/\n",
@@ -329,17 +369,20 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
 /// states.csv, trajectories.jsonl (commit_trajectories), map.json, flight.png and, last,
 /// summary.json (launchSummary): the summary only exists when everything it describes was
 /// written. partial_reason: why the recording is incomplete ("" for a launch that finished);
-/// summary.json then says partial: true and why. Returns the summary.
+/// summary.json then says partial: true and why. With PX4, flight.states are PX4's odometry and
+/// px4_children its processes (their CPU). Returns the summary.
 nlohmann::json writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
                               const RecordedFlight& flight,
                               const std::vector<AgentProcessReport>& reports,
                               const std::function<void()>& commit_trajectories,
-                              const std::string& partial_reason) {
-  const auto grid = resampleStates(s, flight, reports, r.wall_time_s);
+                              const std::string& partial_reason,
+                              const std::vector<runtime::ChildProcess>& px4_children) {
+  const auto grid = resampleStates(s, flight, reports, r.wall_time_s, a.vehicle == "px4");
   const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
   commit_trajectories();
   writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
-  nlohmann::json j = launchSummary(a.out, s, reports, launchFigures(a.domain, r, flight, grid));
+  nlohmann::json j =
+      launchSummary(a.out, s, reports, launchFigures(a, r, flight, grid, px4_children));
   j["partial"] = !partial_reason.empty();
   if (!partial_reason.empty()) j["partial_reason"] = partial_reason;
   run::drawFlight(s, paths, a.out + "/flight.png",
@@ -403,7 +446,7 @@ int recoverLaunch(const LaunchArgs& args) {
       "from {} ({} lines, {} unreadable) and the agents' JSON: the recording ends at t = {:.2f} s",
       kRecordingLog, rec.log_lines, rec.bad_lines, rec.last_stamp_s);
   if (!a.quiet) fmt::print("recover: {}: {}\n", dir, reason);
-  return launchExit(writeLaunchRun(a, s, r, rec.flight, reports, commit, reason));
+  return launchExit(writeLaunchRun(a, s, r, rec.flight, reports, commit, reason, {}));
 }
 
 int runLaunch(const LaunchArgs& a) {
@@ -422,13 +465,21 @@ int runLaunch(const LaunchArgs& a) {
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
   if (!a.quiet) {
     fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
-               a.domain, l.timeout_s);
+               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode),
+               s.network.delay_ms, a.domain, l.timeout_s);
     std::fflush(stdout);
   }
   // The agents first, then the recorder's participant: a child forked after a DDS entity exists
   // would share its sockets. The agents load the scenario, build their maps and wait for each
   // other (--wait-peers-s) before flying, so the recorder is listening long before they move.
+  std::vector<runtime::ChildProcess> px4_children;  // the XRCE agent and one PX4 per drone
+  if (!l.px4_kit.empty()) {
+    px4_children = startPx4Sitl({l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain,
+                                 10000 + 64 * a.domain, a.px4_params});
+    if (!a.quiet)
+      fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", s.agents.size(), l.px4_kit,
+                 a.out);
+  }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
   for (const auto& spec : s.agents) starts.push_back(spec.start);
@@ -440,10 +491,20 @@ int runLaunch(const LaunchArgs& a) {
                               setup::messageCheckOptions(s),  // roster and plausibility
                               a.out + "/" + kRecordingLog);
   recorder.start();
-  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock);
+  std::unique_ptr<dds::Px4Recorder> px4;
+  if (!l.px4_kit.empty()) {
+    px4 = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{a.domain, "", {}}, starts,
+                                             clock);
+    px4->start();
+  }
+  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock, px4.get());
+  if (px4) px4->stop();
+  stopProcesses(px4_children, kGraceS);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
-  const nlohmann::json j = writeLaunchRun(a, s, r, recordedFlight(recorder), reports,
-                                          [&] { recorder.commitTrajectories(); }, "");
+  RecordedFlight flight = recordedFlight(recorder);
+  if (px4) flight.states = px4->flight(px4LandStarts(reports));  // PX4's odometry
+  const nlohmann::json j = writeLaunchRun(a, s, r, flight, reports,
+                                          [&] { recorder.commitTrajectories(); }, "", px4_children);
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return launchExit(j);
 }
@@ -479,7 +540,9 @@ Command addLaunchCommand(CLI::App& app) {
   cmd->add_option("--kill-agent", a->kill_agent,
                   "Fault injection: SIGKILL this drone's process after --kill-after-s")
       ->check(FiniteRange(0, 100000));
-  cmd->add_option("--kill-after-s", a->kill_after_s, "When to kill --kill-agent (wall s)")
+  cmd->add_option("--kill-after-s", a->kill_after_s,
+                  "When to kill --kill-agent (wall s from the launch; with --vehicle px4 from "
+                  "when every drone flies)")
       ->check(FiniteRange(0.0, 36000.0))
       ->capture_default_str();
   cmd->add_option("--plan-budget-ms", a->plan_budget_ms,
@@ -500,6 +563,20 @@ Command addLaunchCommand(CLI::App& app) {
                   "'recorder', with the credentials in this directory ('swarmplan security "
                   "init')");
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
+  cmd->add_option("--vehicle", a->vehicle,
+                  "simulated, or px4: one PX4 SITL instance (SIH) per drone and the Micro "
+                  "XRCE-DDS Agent from the PX4 kit, each agent flying its PX4 offboard; states.csv "
+                  "from PX4's odometry (docs/px4.md)")
+      ->check(CLI::IsMember({"simulated", "px4"}))
+      ->capture_default_str();
+  cmd->add_option("--px4-kit", a->px4_kit,
+                  "PX4 SITL kit directory (default: $SWARMPLAN_PX4_KIT, else ../shared/px4-sitl)");
+  cmd->add_option("--px4-param", a->px4_params,
+                  "NAME=VALUE: a PX4 parameter for every instance (repeatable)");
+  cmd->add_option("--px4-tracking-bound-m", a->px4_tracking_bound_m,
+                  "Tracking error each drone's radius is widened by (swarmplan agent)")
+      ->check(FiniteRange(0.0, 5.0))
+      ->capture_default_str();
   return [cmd, a]() {
     if (!cmd->parsed()) return -1;
     return runLaunch(*a);

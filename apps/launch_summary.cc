@@ -34,11 +34,28 @@ struct Totals {
 void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::json& j, Totals& t) {
   const nlohmann::json& c = a.counters;
   copyAgentStats(c, j);
-  for (const char* key :
-       {"messages_rejected", "messages_rejected_by_transport", "messages_rejected_by_reason",
-        "jerk_integral_m2ps5", "max_tracking_error_m", "exit_reason", "peers_lost", "lost_peer_ids",
-        "latency_ms", "state_latency_ms", "rejected_messages_by_reason", "publish_lag_ms",
-        "max_control_lag_ms", "flight_start_s", "reached_s"}) {
+  for (const char* key : {"messages_rejected",
+                          "messages_rejected_by_transport",
+                          "messages_rejected_by_reason",
+                          "jerk_integral_m2ps5",
+                          "max_tracking_error_m",
+                          "exit_reason",
+                          "peers_lost",
+                          "lost_peer_ids",
+                          "latency_ms",
+                          "state_latency_ms",
+                          "rejected_messages_by_reason",
+                          "publish_lag_ms",
+                          "max_control_lag_ms",
+                          "flight_start_s",
+                          "reached_s",
+                          "vehicle",
+                          "tracking_error_m",
+                          "tracking_brakes",
+                          "vehicle_error",
+                          "land_start_s",
+                          "tracking_lag_ms",
+                          "command_ack_ms"}) {
     j[key] = orNull(c, key);
   }
   j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
@@ -62,7 +79,9 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   j["reached_goal"] = reached;
   if (v.died) t.died.push_back(a.id);
   if (!reached) t.short_of_goal.push_back({{"id", a.id}, {"outcome", v.outcome}});
-  j["states_after_death"] = a.continued_on_committed ? "last committed trajectory" : "none";
+  j["states_after_death"] = f.px4                      ? "PX4 odometry"
+                            : a.continued_on_committed ? "last committed trajectory"
+                                                       : "none";
   if (!a.exit) {
     j["process_exit"] = nullptr;
     j["cpu_s"] = nullptr;
@@ -188,6 +207,28 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
                          {"rejected_by_reason", f.recorder_rejected_by_reason}};
   summary["inbound"] = inboundTotals(agents);
   summary["stopped_by"] = f.stopped_by;
+  if (f.px4) {  // the worst drone's tracking error (each drone's is in agents[i])
+    double max = 0.0, p99 = 0.0;
+    int measured = 0;  // drones that tracked a trajectory at all
+    for (const auto& a : summary["agents"]) {
+      if (!a.contains("tracking_error_m") || !a["tracking_error_m"].is_object() ||
+          a["tracking_error_m"]["samples"].get<int>() == 0) {
+        continue;
+      }
+      ++measured;
+      max = std::max(max, a["tracking_error_m"]["max"].get<double>());
+      p99 = std::max(p99, a["tracking_error_m"]["p99"].get<double>());
+    }
+    summary["vehicle"] = "px4";
+    const double wall = std::max(f.wall_time_s, 1e-9);
+    summary["px4_cpu_s"] = {{"mean_per_instance", mean(f.px4_cpu_s)},
+                            {"mean_per_instance_per_wall_s", mean(f.px4_cpu_s) / wall},
+                            {"xrce_agent_mean", mean(f.xrce_agent_cpu_s)},
+                            {"xrce_agent_mean_per_wall_s", mean(f.xrce_agent_cpu_s) / wall}};
+    summary["tracking_error_m"] =
+        measured == 0 ? nlohmann::json(nullptr)
+                      : nlohmann::json{{"max", max}, {"p99", p99}, {"note", "worst drone"}};
+  }
   summary["dds_domain"] = f.domain;
   return summary;
 }

@@ -12,6 +12,8 @@ std::string_view toString(DroneOutcome o) {
       return "timeout";
     case DroneOutcome::kBlocked:
       return "blocked";
+    case DroneOutcome::kVehicleFailed:
+      return "vehicle_failed";
     case DroneOutcome::kStopped:
       return "stopped";
   }
@@ -20,7 +22,8 @@ std::string_view toString(DroneOutcome o) {
 
 std::optional<DroneOutcome> parseDroneOutcome(std::string_view name) {
   for (const DroneOutcome o : {DroneOutcome::kReachedGoal, DroneOutcome::kTimeout,
-                               DroneOutcome::kBlocked, DroneOutcome::kStopped}) {
+                               DroneOutcome::kBlocked, DroneOutcome::kVehicleFailed,
+                               DroneOutcome::kStopped}) {
     if (toString(o) == name) return o;
   }
   return std::nullopt;
@@ -34,6 +37,8 @@ int exitCode(DroneOutcome o, int signal) {
       return kExitTimeout;
     case DroneOutcome::kBlocked:
       return kExitBlocked;
+    case DroneOutcome::kVehicleFailed:
+      return kExitVehicleFailed;
     case DroneOutcome::kStopped:
       return kExitSignalBase + signal;
   }
@@ -53,6 +58,8 @@ std::string describeAgentExit(int exit_code, int term_signal) {
       return "timeout";
     case kExitBlocked:
       return "blocked";
+    case kExitVehicleFailed:
+      return "vehicle failed";
     default:
       break;
   }

@@ -8,6 +8,8 @@
 //   3            timeout       --timeout-s passed short of the goal
 //   4            blocked       a peer keeps it from its goal ("goal blocked by drone 2 for 30 s");
 //                              set by the Agent's blocking detection through FlightEnd
+//   5            vehicle_failed the vehicle failed (agent --vehicle px4: PX4 not found, arming or
+//                              mode refused, odometry lost, a failsafe; docs/px4.md)
 //   128 + N      stopped       stopped by signal N short of the goal (143: SIGTERM, e.g. the
 //                              launcher died; 130: SIGINT); a SIGKILLed process has no exit code,
 //                              its wait status names the signal (killed)
@@ -19,16 +21,17 @@
 
 namespace swarmplan::runtime {
 
-enum class DroneOutcome { kReachedGoal, kTimeout, kBlocked, kStopped };
+enum class DroneOutcome { kReachedGoal, kTimeout, kBlocked, kVehicleFailed, kStopped };
 
 inline constexpr int kExitReachedGoal = 0;
 inline constexpr int kExitError = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitTimeout = 3;
 inline constexpr int kExitBlocked = 4;
+inline constexpr int kExitVehicleFailed = 5;
 inline constexpr int kExitSignalBase = 128;
 
-/// "reached_goal", "timeout", "blocked", "stopped".
+/// "reached_goal", "timeout", "blocked", "vehicle_failed", "stopped".
 [[nodiscard]] std::string_view toString(DroneOutcome o);
 [[nodiscard]] std::optional<DroneOutcome> parseDroneOutcome(std::string_view name);
 
@@ -37,6 +40,7 @@ inline constexpr int kExitSignalBase = 128;
 [[nodiscard]] int exitCode(DroneOutcome o, int signal = 0);
 
 /// What a supervisor reads from an agent's wait status: "reached_goal", "timeout", "blocked",
+/// "vehicle failed",
 /// "stopped by signal N" (exit 128+N), "killed by signal N" (no exit code), "error (exit 1)",
 /// "bad input (exit 2)", or "exit N" for a code this table does not define.
 [[nodiscard]] std::string describeAgentExit(int exit_code, int term_signal);
