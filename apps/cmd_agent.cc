@@ -28,6 +28,7 @@ struct AgentArgs {
   std::optional<double> timeout_s;
   double linger_s = 1.0;
   double epoch_s = 0.0;
+  double clock_offset_ms = 0.0;  ///< this drone's clock reads true time plus this
   double plan_budget_ms = 100.0;
   double state_rate_hz = 100.0;
   double peer_timeout_s = 1.0;
@@ -73,7 +74,8 @@ int runAgent(const AgentArgs& a) {
   o.participant.domain_id = a.domain;
   o.participant.config = resolveDdsConfig(a.dds_config);
   if (!a.security.empty()) o.participant.security = {a.security, dds::droneIdentity(a.id)};
-  o.epoch_s = a.epoch_s;
+  // A clock that reads X ms ahead: every stamp it writes and every time it reads is X ms later.
+  o.epoch_s = a.epoch_s - a.clock_offset_ms * 1e-3;
   o.timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 10.0);
   o.linger_s = a.linger_s;
   o.plan_budget_s = a.plan_budget_ms * 1e-3;
@@ -140,6 +142,12 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("--linger-s", a->linger_s,
                   "Stay this long at the goal so the others still see this drone")
       ->check(FiniteRange(0.0, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--clock-offset-ms", a->clock_offset_ms,
+                  "Shift this drone's time base by X ms (positive: its clock runs ahead), as a "
+                  "clock that disagrees with its peers' would (the simulator's "
+                  "network.clock_offset_ms; docs/design.md section 8)")
+      ->check(FiniteRange(-1e7, 1e7))
       ->capture_default_str();
   cmd->add_option("--epoch-s", a->epoch_s,
                   "Time origin (wall-clock seconds since 1970) shared by every drone of a run; "

@@ -12,6 +12,7 @@
 
 #include "cli_test_util.h"
 #include "dds_test_util.h"
+#include "test_scale.h"
 
 namespace swarmplan::testing {
 namespace {
@@ -77,6 +78,9 @@ TEST(Px4Sitl, Launch3AllHomeCollisionFreeWithTrackingError) {
 }
 
 TEST(Px4Sitl, CircleOfSixAt100msDelay) {
+  // Real-time PX4 flights: the sanitizer build flies launch3 and the refused arming only (its
+  // agents run several times slower against PX4's own clock).
+  if (swarmplan::testing::smallScale()) GTEST_SKIP() << "sanitizer build: full scale only";
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_circle6");
   const CliResult r = launchPx4(kit, "configs/scenarios/px4_circle6.yaml", out);
@@ -89,6 +93,9 @@ TEST(Px4Sitl, CircleOfSixAt100msDelay) {
 }
 
 TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
+  // Real-time PX4 flights: the sanitizer build flies launch3 and the refused arming only (its
+  // agents run several times slower against PX4's own clock).
+  if (swarmplan::testing::smallScale()) GTEST_SKIP() << "sanitizer build: full scale only";
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_kill");
   // Drone 1 flies straight through the middle; its agent dies 6 s after every drone flies.

@@ -3,6 +3,8 @@
 // writes the run directory of `swarmplan sim`.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <chrono>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -333,6 +335,31 @@ TEST(RuntimeCli, PerceptionIsRefused) {
     EXPECT_NE(r.output.find(expected), std::string::npos) << cmd << '\n' << r.output;
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "refused before writing anything";
+}
+
+TEST(RuntimeCli, ClockOffsetShiftsTheDronesTimeBase) {
+  // One drone alone, its clock 5 s ahead of the run's epoch: everything it stamps is 5 s later
+  // (its start, its states, its trajectories), as a clock that disagrees with its peers' would.
+  const std::string dir = tempDir("agent_clock_offset");
+  const std::string scen = sourcePath("configs/scenarios/launch3.yaml");
+  const int domain = useLoopbackDomain();
+  double start[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    const std::string json = fmt::format("{}/agent_{}.json", dir, k);
+    const double epoch = std::chrono::duration<double>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
+    const CliResult r = runCli(fmt::format(
+        "agent {} --id 0 --domain {} --dds-config {} --epoch-s {:.3f} --clock-offset-ms {} "
+        "--timeout-s 1 --wait-peers-s 0.1 --linger-s 0 --quiet --out {}",
+        scen, domain, sourcePath("configs/dds/loopback.xml"), epoch, k == 0 ? 0 : 5000, json));
+    EXPECT_EQ(r.exit_code, 3) << r.output;  // alone, 1 s: a timeout short of its goal
+    start[k] = readJson(json)["start_s"].get<double>();
+  }
+  EXPECT_LT(std::abs(start[0]), 2.0);
+  EXPECT_GT(start[1] - start[0], 4.0);
+  EXPECT_LT(start[1] - start[0], 6.0);
+  EXPECT_EQ(runCli("agent " + scen + " --id 0 --clock-offset-ms 1e9").exit_code, 2);
 }
 
 TEST(RuntimeCli, BadOptionsExitTwo) {
