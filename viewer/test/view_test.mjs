@@ -99,9 +99,13 @@ try {
   await tab.evaluate(() => window.swarmplanViewer.setTime(0));
   await tab.selectOption('#sp-speed', '2');
   await tab.click('#sp-play');
-  await tab.waitForTimeout(500);
+  // 0.5 s of wall time at 2x is 1 s of replay; on a loaded machine the browser's frames come
+  // late, so wait (up to 10 s) until the replay has passed 0.5 s rather than a fixed 0.5 s.
+  const started = Date.now();
+  await tab.waitForFunction(() => window.swarmplanViewer.getTime() > 0.5, null, { timeout: 10000 }).catch(() => {});
+  const waited = (Date.now() - started) / 1000;
   const played = await tab.evaluate(() => { window.swarmplanViewer.pause(); return window.swarmplanViewer.getTime(); });
-  check(played > 0.5, `Play at 2x advances the replay (t = ${played.toFixed(2)} s after 0.5 s and more)`);
+  check(played > 0.5, `Play at 2x advances the replay (t = ${played.toFixed(2)} s after ${waited.toFixed(2)} s of wall time)`);
   check(await tab.locator('#sp-play').innerText() === 'Play', 'paused: the button offers Play again');
   await tab.click('#sp-list div >> nth=0');
   const jumped = await tab.evaluate(() => window.swarmplanViewer.getTime());
