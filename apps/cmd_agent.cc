@@ -188,7 +188,7 @@ Command addAgentCommand(CLI::App& app) {
   cmd->add_option("--vehicle", a->vehicle,
                   "simulated: the SE(3) controller + quadrotor model in this process; px4: a PX4 "
                   "autopilot over its uXRCE-DDS bridge, offboard (docs/px4.md). A PX4 failure "
-                  "(not found, arming or mode refused, odometry lost, failsafe) exits 3")
+                  "(not found, arming or mode refused, odometry lost, failsafe) exits 5")
       ->check(CLI::IsMember({"simulated", "px4"}))
       ->capture_default_str();
   cmd->add_option("--px4-instance", a->px4_instance,

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "swarmplan/common/check.h"
 #include "swarmplan/common/safe_path.h"
 #include "swarmplan/config/config_error.h"
 #include "swarmplan/config/scenario_loader.h"
@@ -33,21 +34,17 @@ void requireMapMemory(const config::Scenario& sc, const std::vector<std::optiona
   if (on) config::requirePerceptionMapMemory(sc);
 }
 
-/// Entry i of the suite; a default entry where the suite has fewer entries than scenarios (a
-/// suite built in code).
-const SuiteEntry& entryOf(const Suite& suite, std::size_t i) {
-  static const SuiteEntry kNone;
-  return i < suite.entries.size() ? suite.entries[i] : kNone;
-}
-
 }  // namespace
 
 std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Scenario>& scenarios,
                                 const std::string& out_dir, int trials) {
+  SP_CHECK(scenarios.size() == suite.entries.size(),
+           "expandGrid: {} scenarios for the suite's {} entries (loadScenarios gives one each)",
+           scenarios.size(), suite.entries.size());
   std::set<std::pair<std::string, int>> names;  // name, entry perception (-1 unset, 0 off, 1 on)
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const config::Scenario& s = scenarios[i];
-    const std::optional<bool> entry = entryOf(suite, i).perception;
+    const std::optional<bool> entry = suite.entries[i].perception;
     const int entry_key = entry.has_value() ? (entry.value() ? 1 : 0) : -1;
     if (!names.insert({safePathComponent(s.name), entry_key}).second) {
       throw config::ConfigError(
@@ -58,16 +55,16 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
   // Trials, modes and delays of entry si: its own, else the suite's; --trials replaces the
   // suite's count and caps an entry's.
   const auto trialsOf = [&](std::size_t si) {
-    const std::optional<int> entry = entryOf(suite, si).trials;
+    const std::optional<int> entry = suite.entries[si].trials;
     if (entry) return trials > 0 ? std::min(*entry, trials) : *entry;
     return trials > 0 ? trials : suite.trials;
   };
   const auto modesOf = [&](std::size_t si) -> const std::vector<swarm::DelayMode>& {
-    const std::vector<swarm::DelayMode>& own = entryOf(suite, si).modes;
+    const std::vector<swarm::DelayMode>& own = suite.entries[si].modes;
     return own.empty() ? suite.modes : own;
   };
   const auto delaysOf = [&](std::size_t si) -> const std::vector<double>& {
-    const std::vector<double>& own = entryOf(suite, si).delays_ms;
+    const std::vector<double>& own = suite.entries[si].delays_ms;
     return own.empty() ? suite.delays_ms : own;
   };
   // No perception axis: one pass that keeps the scenario's own setting (or its entry's).
@@ -90,7 +87,7 @@ std::vector<RunSpec> expandGrid(const Suite& suite, const std::vector<config::Sc
     const config::Scenario& sc = scenarios[si];
     const int n = trialsOf(si);
     std::vector<std::optional<bool>> perception = axis;
-    const SuiteEntry& entry = entryOf(suite, si);
+    const SuiteEntry& entry = suite.entries[si];
     if (perception.empty()) perception.push_back(entry.perception);
     requireMapMemory(sc, perception);
     const std::vector<double>& delays = delaysOf(si);

@@ -34,6 +34,15 @@ nlohmann::json transportJson(const DdsTransportCounters& tc, const ControlShared
 
 }  // namespace
 
+void addOutcome(runtime::DroneOutcome outcome, nlohmann::json* j) {
+  (*j)["outcome"] = runtime::toString(outcome);
+  // A stop without a signal (the launcher was gone before the agent watched it) counts as the
+  // SIGTERM the launcher's death would have sent.
+  (*j)["exit_code"] =
+      runtime::exitCode(outcome, runtime::stopSignal() != 0 ? runtime::stopSignal() : SIGTERM);
+  (*j)["reached_goal"] = outcome == runtime::DroneOutcome::kReachedGoal;
+}
+
 double cpuSecondsSelf() {
   struct rusage ru {};
   getrusage(RUSAGE_SELF, &ru);
@@ -64,13 +73,8 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   j["id"] = o.id;
   const runtime::DroneOutcome outcome = outcomeOf(f);
   j["exit_reason"] = f.reason;
-  j["outcome"] = runtime::toString(outcome);
   j["exit_detail"] = f.detail;
-  // A stop without a signal (the launcher was gone before the agent watched it) counts as the
-  // SIGTERM the launcher's death would have sent.
-  j["exit_code"] =
-      runtime::exitCode(outcome, runtime::stopSignal() != 0 ? runtime::stopSignal() : SIGTERM);
-  j["reached_goal"] = outcome == runtime::DroneOutcome::kReachedGoal;
+  addOutcome(outcome, &j);
   j["start_s"] = times.start_s;
   j["flight_start_s"] = times.flight_start_s;
   j["reached_s"] = f.reached_s >= 0.0 ? nlohmann::json(f.reached_s) : nlohmann::json(nullptr);

@@ -37,6 +37,9 @@ struct DroneTimes {
   double cpu_start_s = 0.0;
 };
 
+/// The agent JSON's outcome, exit_code (runtime/drone_outcome.h) and reached_goal.
+void addOutcome(runtime::DroneOutcome outcome, nlohmann::json* j);
+
 /// CPU time of this process so far, s.
 double cpuSecondsSelf();
 

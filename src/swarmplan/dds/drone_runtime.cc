@@ -276,21 +276,17 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
     if (const auto stop = waitForVehicle(shared, o.px4_ready_timeout_s, clock)) {
       const ControlResult r = px4->finish(true);
       log(fmt::format("exit: {}", *stop));
-      return {
+      const bool stopped = runtime::stopRequested();
+      nlohmann::json j = {
           {"id", o.id},
           {"vehicle", "px4"},
-          {"exit_reason", runtime::stopRequested() ? *stop : std::string("vehicle_failed")},
-          {"outcome", runtime::stopRequested() ? "stopped" : "vehicle_failed"},
-          {"exit_code",
-           runtime::stopRequested()
-               ? runtime::exitCode(runtime::DroneOutcome::kStopped,
-                                   runtime::stopSignal() != 0 ? runtime::stopSignal() : SIGTERM)
-               : runtime::kExitVehicleFailed},
-          {"reached_goal", false},
-          {"vehicle_error",
-           runtime::stopRequested() ? nlohmann::json(nullptr) : nlohmann::json(*stop)},
+          {"exit_reason", stopped ? *stop : std::string("vehicle_failed")},
+          {"vehicle_error", stopped ? nlohmann::json(nullptr) : nlohmann::json(*stop)},
           {"final_position", {r.final_position.x(), r.final_position.y(), r.final_position.z()}},
           {"cpu_s", cpuSecondsSelf() - times.cpu_start_s}};
+      addOutcome(stopped ? runtime::DroneOutcome::kStopped : runtime::DroneOutcome::kVehicleFailed,
+                 &j);
+      return j;
     }
     std::lock_guard<std::mutex> lock(shared.mutex);
     start = shared.ready_position;  // where PX4 holds it: the Agent's first point A

@@ -11,6 +11,7 @@
 // trajectory is kept and ends at rest, and brakes and peer watching run on as before.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "swarmplan/common/rng.h"
@@ -29,9 +30,8 @@ class CheckBackoff {
   /// failures is not extended).
   double afterFailure(bool against_new, double window_s) {
     if (!against_new) return 0.0;
-    in_row_ = in_row_ < kMaxWindows ? in_row_ + 1 : kMaxWindows;
-    const int windows = in_row_ >= 3 ? kMaxWindows : 1 << (in_row_ - 1);
-    return rng_.uniform01() * windows * window_s;
+    in_row_ = std::min(in_row_ + 1, kMaxWindows);
+    return rng_.uniform01() * std::min(1 << (in_row_ - 1), kMaxWindows) * window_s;
   }
   /// A check passed: the next failure waits one window at most again.
   void onPass() { in_row_ = 0; }
