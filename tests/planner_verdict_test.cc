@@ -364,5 +364,45 @@ TEST(MapBounds, TheCheckRejectsATrajectoryLeavingTheMapAndAStartOutsideComesBack
   EXPECT_LE(back.trajectory.position(back.trajectory.endTime()).z(), 1.3);
 }
 
+TEST(TrackingBound, TwoDronesABrakeLeftInsideTheirPlannedRadiiCanPart) {
+  // PX4 drones plan with radius r + b (body 0.2 m, tracking bound b = 0.6 m): 1.6 m apart at the
+  // least. A tracking brake left two of them resting 1.4 m apart, bodies 1.0 m clear. A plan
+  // straight away from the peer must pass the CHECK: the relaxed peer rule asks it to come no
+  // closer than it starts, down to the bodies' touching. With that floor at the planned radii'
+  // touching (1.6 m, b not known), no plan from there can pass and the two wait for ever (a
+  // PX4 launch3 flight: 900 failed replans each, 110 s).
+  const TestWorld w({Vec3(-4, -4, -2), Vec3(10, 4, 4)}, 0.2, {});
+  PlannerOptions o = sceneOptions();
+  o.radius_m = 0.8;
+  traj::PeerTrajectory peer;
+  peer.traj = traj::UniformBspline(std::vector<Vec3>(8, Vec3(0, 1.4, 1)), 0.0, 0.15);
+  peer.radius_m = 0.8;
+  peer.agent_id = 1;
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(0, -3, 1));
+  req.peers.push_back(peer);
+  o.tracking_bound_m = 0.6;
+  const PlanResult parts = Planner(o, &w.inflated, &w.field).plan(req);
+  ASSERT_TRUE(parts.ok()) << parts.reason;
+  const auto closest = [&](const traj::UniformBspline& plan) {
+    double d = 1e9;
+    for (double t = plan.startTime(); t <= plan.endTime(); t += 0.01) {
+      d = std::min(d, (plan.position(t) - Vec3(0, 1.4, 1)).norm());
+    }
+    return d;
+  };
+  EXPECT_GE(closest(parts.trajectory), 1.4 - 0.01 - 1e-6);
+  // Aimed past the peer, whatever it flies comes no closer than the start: the floor is the
+  // start's distance, not the bodies' touching.
+  PlanRequest past = straightRequest(Vec3(0, 0, 1), Vec3(0, 3, 1));
+  past.peers.push_back(peer);
+  const PlanResult r = Planner(o, &w.inflated, &w.field).plan(past);
+  if (r.ok()) EXPECT_GE(closest(r.trajectory), 1.4 - 0.01 - 1e-6);
+  // Without the bound the planned radii are bodies: 1.4 m is inside them, no plan passes.
+  o.tracking_bound_m = 0.0;
+  const PlanResult stuck = Planner(o, &w.inflated, &w.field).plan(req);
+  EXPECT_FALSE(stuck.ok());
+  EXPECT_EQ(stuck.status, PlanStatus::kCollidesWithPeer) << stuck.reason;
+}
+
 }  // namespace
 }  // namespace swarmplan::planner

@@ -40,6 +40,11 @@ struct MapSpec {
 /// vehicle: defaults from the modules that use them (planner radius, cost limits, dynamics).
 struct VehicleSpec {
   double radius_m = planner::PlannerOptions{}.radius_m;   ///< body radius: collisions, inflation
+  /// b: how far the vehicle may be from its committed trajectory (a flight controller's tracking
+  /// error). Plans keep radius + b from obstacles and peers; collisions are the body's.
+  double tracking_bound_m = 0.0;
+  /// radius + b: the radius every plan, CHECK, map inflation and broadcast uses.
+  [[nodiscard]] double planningRadiusM() const { return radius_m + tracking_bound_m; }
   double v_max_mps = optim::CostOptions{}.v_max_mps;      ///< v_max
   double a_max_mps2 = optim::CostOptions{}.a_max_mps2;    ///< a_max
   double mass_kg = sim::VehicleParams{}.mass_kg;          ///< m in eq. (2)

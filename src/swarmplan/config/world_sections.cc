@@ -111,6 +111,7 @@ VehicleSpec readVehicle(YamlReader r) {
   const sim::VehicleParams body;
   VehicleSpec v;
   v.radius_m = r.getDouble("radius_m", v.radius_m, 0.01, 5.0);
+  v.tracking_bound_m = r.getDouble("tracking_bound_m", v.tracking_bound_m, 0.0, 5.0);
   v.v_max_mps = r.getDouble("v_max_mps", v.v_max_mps, 0.05, 50.0);
   v.a_max_mps2 = r.getDouble("a_max_mps2", v.a_max_mps2, 0.05, 50.0);
   v.mass_kg = r.getDouble("mass_kg", v.mass_kg, kMinMassKg, kMaxMassKg);

@@ -245,8 +245,8 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
   times.start_s = clock();
   times.cpu_start_s = cpuSecondsSelf();
   const DroneLog log{o.id, o.verbose, clock};
-  config::Scenario s = scenario;  // PX4: the tracking bound widens the drone everywhere
-  if (o.px4) s.vehicle.radius_m += o.px4->tracking_bound_m;
+  config::Scenario s = scenario;  // PX4: the tracking bound widens the drone's plans everywhere
+  if (o.px4) s.vehicle.tracking_bound_m = o.px4->tracking_bound_m;
   const std::unique_ptr<DroneSetup> d = setupDrone(s, o, log);
   const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
 
@@ -267,7 +267,7 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
                   o.peer_timeout_s,
                   log,
                   o.px4.has_value(),
-                  runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.radius_m),
+                  runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.planningRadiusM()),
                   {},
                   {}};
   Vec3 start = spec.start;

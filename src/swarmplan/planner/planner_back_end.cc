@@ -232,8 +232,9 @@ CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRe
     }
   }
   // Peers: d >= r_i + r_k + margin from the start time to the later of the two ends; a peer
-  // already closer at the start must not come closer than it is, never below touching (the
-  // obstacles' relaxedClearance rule).
+  // already closer at the start must not come closer than it is, never below the bodies'
+  // touching (the obstacles' relaxedClearance rule; with a tracking bound b, two planned radii
+  // touch 2b before the bodies do: two drones a brake left that close can still part).
   // The test stops at a peer's first sample closer than its separation (most peers have none,
   // and firstConflictTime skips the samples whose segments are too far apart); only a rejected
   // trajectory pays for the closest distance over all peers, which its note reports.
@@ -241,7 +242,8 @@ CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRe
     const double touching = options_.radius_m + peer.radius_m;
     const double d_start =
         (trajectory.position(req.start_time_s) - peer.traj.position(req.start_time_s)).norm();
-    return optim::relaxedClearance(touching + options_.safety_margin_m, touching + 1e-3, d_start);
+    return optim::relaxedClearance(touching + options_.safety_margin_m,
+                                   options_.floorSeparationM(peer.radius_m), d_start);
   };
   const bool violated = std::any_of(req.peers.begin(), req.peers.end(), [&](const auto& peer) {
     return traj::conflicts(trajectory, peer.traj, req.start_time_s, separation(peer),

@@ -15,7 +15,10 @@ struct PlannerOptions {
   frontend::TopoPrmOptions topo;
   frontend::AStarOptions astar{.max_expansions = 60000};  ///< bounds a failing replan's latency
   optim::OptimizerOptions optimizer;
-  double radius_m = 0.2;      ///< own body radius
+  double radius_m = 0.2;      ///< own radius as planned: the body's plus tracking_bound_m
+  /// b, the part of radius_m that is the vehicle's tracking bound, not body (VehicleSpec): the
+  /// relaxed CHECKs (a start already too close) never go below the body's clearances.
+  double tracking_bound_m = 0.0;
   double knot_span_s = 0.15;  ///< dt of every trajectory (the agent's knot grid)
   /// Timing of the initial spline of a candidate path: this fraction of optimizer.cost's v_max
   /// and a_max.
@@ -39,9 +42,14 @@ struct PlannerOptions {
   double obstacle_floor_margin_m = 0.05;
   /// radius + obstacle_margin_m: the CHECK clearance from a start that has it.
   [[nodiscard]] double requiredClearanceM() const { return radius_m + obstacle_margin_m; }
-  /// The lowest the relaxed CHECK clearance goes: radius + min(floor margin, margin).
+  /// The lowest the relaxed CHECK clearance goes: the body's radius + min(floor margin, margin).
   [[nodiscard]] double floorClearanceM() const {
-    return radius_m + std::min(obstacle_floor_margin_m, obstacle_margin_m);
+    return radius_m - tracking_bound_m + std::min(obstacle_floor_margin_m, obstacle_margin_m);
+  }
+  /// The lowest the relaxed peer CHECK goes, against a peer planned with `peer_radius_m`: the
+  /// bodies' touching distance (peers are taken to fly the same bound b) plus 1 mm.
+  [[nodiscard]] double floorSeparationM(double peer_radius_m) const {
+    return radius_m + peer_radius_m - 2.0 * tracking_bound_m + 1e-3;
   }
   double goal_backoff_m = 1.0;  ///< step of the local-goal fallback when no path exists
   /// Candidates are optimized shortest path first; stop once this many are feasible (0: optimize

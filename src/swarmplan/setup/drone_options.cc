@@ -9,7 +9,8 @@ namespace swarmplan::setup {
 
 planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   planner::PlannerOptions p = s.planner;  // planner and optimizer sections
-  p.radius_m = s.vehicle.radius_m;
+  p.radius_m = s.vehicle.planningRadiusM();
+  p.tracking_bound_m = s.vehicle.tracking_bound_m;
   // With perception the CHECK runs on the drone's voxel map, which needs the allowance.
   if (s.perception.enabled) {
     const double allowance = s.perception.check_allowance_m.value_or(0.5 * s.world.resolution_m);
@@ -21,7 +22,7 @@ planner::PlannerOptions plannerOptions(const config::Scenario& s) {
   }
   p.optimizer.cost.v_max_mps = s.vehicle.v_max_mps;
   p.optimizer.cost.a_max_mps2 = s.vehicle.a_max_mps2;
-  p.optimizer.cost.own_radius_m = s.vehicle.radius_m;
+  p.optimizer.cost.own_radius_m = s.vehicle.planningRadiusM();
   return p;
 }
 
@@ -41,7 +42,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   swarm::AgentOptions a = s.agent;  // agent section
   a.id = id;
   a.goal = s.agents.at(static_cast<std::size_t>(id)).goal;
-  a.radius_m = s.vehicle.radius_m;
+  a.radius_m = s.vehicle.planningRadiusM();
   a.v_max_mps = s.vehicle.v_max_mps;
   a.delay_check = s.delay_check.check;
   a.delay_check.window_s = deltaDcS(s);  // δ_DC
@@ -50,7 +51,7 @@ swarm::AgentOptions agentOptions(const config::Scenario& s, int id) {
   const bool fixed = s.simulation.compute_model == config::ComputeModel::kFixed;
   a.plan_budget_s = fixed ? s.simulation.fixed_compute_ms * 1e-3 + 1e-3 : 0.05;
   a.goal_tolerance_m = s.simulation.goal_tolerance_m;
-  a.separation_m = 2.0 * s.vehicle.radius_m + s.planner.safety_margin_m;
+  a.separation_m = 2.0 * s.vehicle.planningRadiusM() + s.planner.safety_margin_m;
   a.brake_decel_mps2 = s.perception.brake_decel_mps2;
   a.give_way.enabled = s.planner.pipeline.has(planner::AimRule::kGiveWay);
   for (const auto& peer : s.agents) {

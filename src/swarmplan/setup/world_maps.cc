@@ -13,7 +13,7 @@ WorldMaps buildMaps(const map::WorldMap& world, double inflation_m) {
 WorldMaps buildMaps(const config::Scenario& s) { return buildMaps(s.world, mapInflationM(s)); }
 
 double mapInflationM(const config::Scenario& s) {
-  return s.vehicle.radius_m + s.planner.safety_margin_m;
+  return s.vehicle.planningRadiusM() + s.planner.safety_margin_m;
 }
 
 }  // namespace swarmplan::setup

@@ -24,7 +24,7 @@ WorldMaps buildMaps(const map::WorldMap& world, double inflation_m);
 /// The scenario's maps inflated by mapInflationM(s).
 WorldMaps buildMaps(const config::Scenario& s);
 
-/// Inflation of the planning maps: vehicle.radius_m + planner.safety_margin_m.
+/// Inflation of the planning maps: vehicle.planningRadiusM() + planner.safety_margin_m.
 double mapInflationM(const config::Scenario& s);
 
 }  // namespace swarmplan::setup
