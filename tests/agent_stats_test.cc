@@ -16,7 +16,8 @@ TEST(AgentStats, EventKindNamesAreTheSummaryStringsAndRoundTrip) {
   EXPECT_EQ(enumName(AgentEventKind::kDelayCheckFailure), "delay_check_failure");
   EXPECT_EQ(enumName(AgentEventKind::kEmergencyStop), "emergency_stop");
   EXPECT_EQ(enumName(AgentEventKind::kGiveWay), "give_way");
-  ASSERT_EQ(EnumNames<AgentEventKind>::table.size(), 3u);
+  EXPECT_EQ(enumName(AgentEventKind::kPeerFlagged), "peer_flagged");
+  ASSERT_EQ(EnumNames<AgentEventKind>::table.size(), 4u);
   for (const auto& nv : EnumNames<AgentEventKind>::table) {
     const auto back = parseEnum<AgentEventKind>(nv.name);
     ASSERT_TRUE(back.has_value()) << nv.name;

@@ -8,6 +8,7 @@ export const EVENT_COLORS = {
   delay_check_failure: '#ff7f0e',
   emergency_stop: '#e31a8c',
   give_way: '#2ca02c',
+  peer_flagged: '#7f7f7f',
 };
 
 const CSS = `

@@ -14,6 +14,7 @@ enum class AgentEventKind {
   kDelayCheckFailure,  ///< a new trajectory dropped by the delay check
   kEmergencyStop,      ///< a brake committed (for an obstacle or a peer)
   kGiveWay,            ///< a step aside for a waiting peer (swarm/give_way.h)
+  kPeerFlagged,        ///< a peer's word found at odds with what it does (swarm/peer_audit.h)
 };
 
 template <>
@@ -21,7 +22,8 @@ struct EnumNames<AgentEventKind> {
   static constexpr std::array table{
       NamedValue{AgentEventKind::kDelayCheckFailure, "delay_check_failure"},
       NamedValue{AgentEventKind::kEmergencyStop, "emergency_stop"},
-      NamedValue{AgentEventKind::kGiveWay, "give_way"}};
+      NamedValue{AgentEventKind::kGiveWay, "give_way"},
+      NamedValue{AgentEventKind::kPeerFlagged, "peer_flagged"}};
 };
 
 }  // namespace swarmplan

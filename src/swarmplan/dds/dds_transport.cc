@@ -116,6 +116,17 @@ bool DdsTransport::senderIs(const Reader& reader, const dds_sample_info_t& info,
   return false;
 }
 
+void DdsTransport::noteClaim(const Reader& reader, const dds_sample_info_t& info,
+                             std::int32_t claimed_id) {
+  if (claimed_id == options_.agent_id) return;
+  if (claims_.observe(reader.handle(), info.publication_handle, claimed_id)) {
+    ++counters_.contested_ids;
+    contested_.push_back(claimed_id);
+    counters_.last_error =
+        fmt::format("two participants claim agent {}, taking turns", claimed_id);
+  }
+}
+
 bool DdsTransport::firstCommittedCopy(int agent, std::uint64_t seq) {
   std::deque<std::uint64_t>& recent = recent_committed_[agent];
   if (std::find(recent.begin(), recent.end(), seq) != recent.end()) return false;
@@ -153,11 +164,15 @@ std::vector<traj::TrajectoryMsg> DdsTransport::poll(TimeS now_s) {
   // History of late joins first: it is older than what the live topic carries.
   committed_reader_.takeEach<TrajectorySample>(
       [&](const TrajectorySample& s, const dds_sample_info_t& info) {
-        if (senderIs(committed_reader_, info, s.agent_id, false)) receive(s, now_s, true);
+        if (!senderIs(committed_reader_, info, s.agent_id, false)) return;
+        noteClaim(committed_reader_, info, s.agent_id);
+        receive(s, now_s, true);
       });
   traj_reader_.takeEach<TrajectorySample>(
       [&](const TrajectorySample& s, const dds_sample_info_t& info) {
-        if (senderIs(traj_reader_, info, s.agent_id, false)) receive(s, now_s, false);
+        if (!senderIs(traj_reader_, info, s.agent_id, false)) return;
+        noteClaim(traj_reader_, info, s.agent_id);
+        receive(s, now_s, false);
       });
   return traj_queue_.popDue(now_s);
 }
@@ -188,6 +203,7 @@ std::vector<DroneStateMsg> DdsTransport::pollStates(TimeS now_s) {
       ++counters_.states_rejected;
       return;
     }
+    noteClaim(*state_reader_, info, s.agent_id);
     if (const auto rejection = decode(s, options_.limits, &decoded)) {
       ++counters_.states_rejected;
       counters_.last_error =

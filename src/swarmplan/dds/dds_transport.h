@@ -26,6 +26,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swarmplan/comm/transport.h"
@@ -38,6 +39,7 @@
 #include "swarmplan/dds/security.h"
 #include "swarmplan/dds/topic.h"
 #include "swarmplan/dds/wait_set.h"
+#include "swarmplan/dds/writer_claims.h"
 #include "swarmplan/dds/writer.h"
 #include "swarmplan/traj/trajectory_msg.h"
 
@@ -78,6 +80,8 @@ struct DdsTransportCounters {
   /// is unknown. Trajectories count in rejected(), states in states_rejected too.
   std::uint64_t rejected_sender = 0;
   std::uint64_t states_rejected_sender = 0;
+  /// Drone ids two participants claimed at once, taking turns (writer_claims.h).
+  std::uint64_t contested_ids = 0;
   std::string last_error;  ///< last rejection or write failure, for logs
 
   [[nodiscard]] std::uint64_t rejected() const {
@@ -111,6 +115,8 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   [[nodiscard]] std::size_t matchedWriters() const { return traj_reader_.matchedWriters(); }
 
   [[nodiscard]] const DdsTransportCounters& counters() const { return counters_; }
+  /// The drone ids found contested (two participants claiming each) since the last call.
+  std::vector<int> takeContested() { return std::exchange(contested_, {}); }
   /// now_s - stamp_s of accepted trajectory messages at the poll that took them from DDS.
   [[nodiscard]] LatencySummary trajectoryLatency() const { return traj_latency_.summary(); }
   [[nodiscard]] LatencySummary stateLatency() const { return state_latency_.summary(); }
@@ -122,6 +128,8 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   /// Secured: false (counted) when the sample's writer is not drone claimed_id's identity.
   bool senderIs(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id,
                 bool state);
+  /// Records which participant claimed `claimed_id` (contested ids: takeContested()).
+  void noteClaim(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id);
   /// True (and remembered) the first time a committed (agent, seq) is seen.
   bool firstCommittedCopy(int agent, std::uint64_t seq);
 
@@ -146,6 +154,8 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   LatencyStats state_latency_;
   DdsTransportCounters counters_;
   std::optional<SenderIdentity> senders_;  // secured participants only
+  WriterClaims claims_;
+  std::vector<int> contested_;
 };
 
 }  // namespace swarmplan::dds

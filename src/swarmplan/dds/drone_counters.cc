@@ -28,6 +28,7 @@ nlohmann::json transportJson(const DdsTransportCounters& tc, const ControlShared
           {"states_rejected", tc.states_rejected},
           {"rejected_sender", tc.rejected_sender},
           {"states_rejected_sender", tc.states_rejected_sender},
+          {"contested_ids", tc.contested_ids},
           {"states_published", shared.states_published.load()},
           {"state_write_failures", shared.state_write_failures.load()}};
 }
@@ -70,6 +71,7 @@ nlohmann::json finishCounters(const DroneRuntimeOptions& o, const swarm::Agent& 
   const RuntimeClock clock{o.epoch_s};
   const auto& tc = transport.counters();
   nlohmann::json j = setup::toJson(agent.stats());
+  j.update(setup::auditJson(agent.audit(), clock()));
   j["id"] = o.id;
   const runtime::DroneOutcome outcome = outcomeOf(f);
   j["exit_reason"] = f.reason;

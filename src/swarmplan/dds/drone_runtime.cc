@@ -166,8 +166,21 @@ void planningStep(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
   peers.poll(now);
   for (auto& m : peers.held) inbox.push_back(std::move(m));
   peers.held.clear();
+  // The audit (swarm/peer_audit.h): what each peer says against what it does.
+  const std::size_t flags_before = agent.audit().flags().size();
+  for (const DroneStateMsg& st : peers.fresh) {
+    agent.onPeerState(st.agent_id, st.stamp_s, st.position_m, now);
+  }
+  peers.fresh.clear();
+  for (const int id : peers.transport.takeContested()) agent.onTwoWriters(id, now);
   std::vector<traj::TrajectoryMsg> out = agent.step(now, inbox);
   inbox.clear();
+  const auto& flags = agent.audit().flags();
+  for (std::size_t i = flags_before; i < flags.size(); ++i) {
+    peers.log(fmt::format("peer {} flagged ({}): its trajectories stay obstacles, it is not given "
+                          "way to",
+                          flags[i].id, enumName(flags[i].reason)));
+  }
   for (auto& msg : out) {
     const double stamp = clock();
     f.publish_lag_ms.push_back((stamp - now) * 1e3);  // planning inside step() delays it
@@ -196,9 +209,21 @@ FlightEnd flyLoop(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
   ReferenceHandover handover;
   while (true) {
     const double now = clock();
+    const auto block = agent.audit().goalBlocked();
+    const double blocked_s = block ? now - block->since_s : 0.0;
+    if (block && f.reached_s < 0.0 &&
+        blocked_s >= agent.options().audit.blocked_after_s) {  // a peer keeps it from its goal
+      f.reason = "blocked";
+      f.detail = fmt::format("goal blocked by drone {} for {:.0f} s", block->id, blocked_s);
+      break;
+    }
     if (auto stop = stopReason(now, start_s, o.timeout_s)) {
       f.reason = *stop;
-      if (f.reason == "timeout") {
+      if (f.reason == "timeout" && block && f.reached_s < 0.0) {
+        f.reason = "blocked";
+        f.detail = fmt::format("goal blocked by drone {} for {:.0f} s (at the timeout)",
+                               block->id, blocked_s);
+      } else if (f.reason == "timeout") {
         f.detail = fmt::format("not at its goal after --timeout-s {:g} s", o.timeout_s);
       } else if (f.reached_s < 0.0) {
         f.detail = fmt::format("stopped by {} short of its goal", f.reason);
@@ -268,6 +293,7 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
                   log,
                   o.px4.has_value(),
                   runtime::LostPeerHolds(o.px4_hold_margin_m, s.vehicle.planningRadiusM()),
+                  {},
                   {},
                   {}};
   Vec3 start = spec.start;

@@ -13,6 +13,7 @@ void PeerWatch::poll(double now) {
     liveness.onState(st.agent_id, now, st.status == Status::kDone);
     holds.onState(st.agent_id, st.position_m);
     last_status[st.agent_id] = st.status;
+    fresh.push_back(st);
   }
   for (int lost : liveness.update(now)) {
     const auto hold = px4 ? holds.holdFor(lost, now) : std::nullopt;

@@ -39,6 +39,7 @@ struct PeerWatch {
   runtime::LostPeerHolds holds{0.0, 0.0};
   std::vector<traj::TrajectoryMsg> held;  // stops of lost peers for the Agent's next step
   std::map<int, DroneStateMsg::Status> last_status;
+  std::vector<DroneStateMsg> fresh;  // the states taken by the last poll, for the Agent's audit
 
   /// Takes the received states: liveness, last status, positions for the holds; logs losses.
   void poll(double now);

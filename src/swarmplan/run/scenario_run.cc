@@ -229,6 +229,7 @@ Flight flySwarm(const config::Scenario& s, const RunOptions& options, RunSetup& 
 nlohmann::json agentCounters(const swarm::Agent& agent, const sim::SwarmRunResult& r,
                              std::size_t i) {
   nlohmann::json j = setup::toJson(agent.stats());
+  j.update(setup::auditJson(agent.audit(), r.sim_time_s));
   j["messages_rejected"] = agent.peers().rejected();
   j["rejected_messages_by_reason"] = agent.peers().rejectedByReason();
   j["peers_in_range"] = {{"messages_out_of_range", agent.peers().outOfRangeMessages()},

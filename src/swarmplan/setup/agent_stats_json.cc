@@ -36,6 +36,7 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
           {"peer_brakes", st.peer_brakes},
           {"brakes_near_peer", st.brakes_near_peer},
           {"give_ways", st.give_ways},
+          {"peers_flagged", st.peers_flagged},
           {"mean_peer_trajectories_per_plan",
            st.replans > 0 ? static_cast<double>(st.planned_peer_trajectories) / st.replans : 0.0},
           {"compute_ms",
@@ -58,6 +59,18 @@ nlohmann::json toJson(const swarm::AgentStats& st) {
           {"republished", st.republished},
           {"unchanged_received", st.unchanged_received},
           {"events", events}};
+}
+
+nlohmann::json auditJson(const swarm::PeerAudit& audit, TimeS now) {
+  nlohmann::json flags = nlohmann::json::array();
+  for (const swarm::PeerFlag& f : audit.flags()) {
+    flags.push_back({{"id", f.id}, {"reason", enumName(f.reason)}, {"since_s", f.since_s}});
+  }
+  nlohmann::json block = nullptr;
+  if (const auto b = audit.goalBlocked()) {
+    block = {{"by", b->id}, {"since_s", b->since_s}, {"for_s", now - b->since_s}};
+  }
+  return {{"flagged_peers", std::move(flags)}, {"goal_blocked", std::move(block)}};
 }
 
 }  // namespace swarmplan::setup

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "swarmplan/swarm/agent_stats.h"
+#include "swarmplan/swarm/peer_audit.h"
 
 namespace swarmplan::setup {
 
@@ -14,6 +15,10 @@ namespace swarmplan::setup {
 /// Also message_latency_ms (latencyJson of the received messages' latencies), late_beyond_dc,
 /// negative_latencies, delta_dc_ms {configured, final, max}, republished, unchanged_received.
 nlohmann::json toJson(const swarm::AgentStats& st);
+
+/// What the drone held against its peers at `now` (swarm/peer_audit.h): flagged_peers [{id,
+/// reason, since_s}] and goal_blocked ({by, since_s, for_s}, or null).
+nlohmann::json auditJson(const swarm::PeerAudit& audit, TimeS now);
 
 /// {p50, p90, p99, max, count} of latencies in ms (zeros when empty).
 nlohmann::json latencyJson(const std::vector<double>& latency_ms);

@@ -41,6 +41,7 @@ Agent::Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::Traject
       planner_(planner),
       compute_time_(std::move(compute_time)),
       peers_(options_.id, peerStoreOptions(options_)),
+      audit_(options_.id, options_.audit, missionGoals(options_), options_.separation_m),
       outbox_(outboxOptions(options_), t0),
       brake_(swarm::brakeOptions(options_)),
       backoff_(options_.seed),
@@ -83,6 +84,7 @@ Agent::StepStart Agent::beginStep(TimeS now, std::span<const TrajectoryMsg> inbo
   peers_.expire(now);
   peers_.observeOwn(committed_, now);  // peers in range: this drone's reach now
   for (const auto& msg : inbox) onMessage(msg, now);
+  auditPeers(now);
   if (watch_peers_ && options_.peer_brake && delay_check_.active() && now >= next_peer_watch_s_) {
     watchPeers(now);
   }
@@ -350,7 +352,8 @@ void Agent::finishPlan(planner::PlanResult result) {
 std::optional<GiveWay> Agent::askGiveWay(const Vec3& from, TimeS now) const {
   const GiveWayQuery me{options_.id, from, options_.goal, options_.goal_tolerance_m,
                         committedRest()};
-  const std::vector<PeerIntent> peers = peerIntents(peers_, options_.peer_goals, now);
+  std::vector<PeerIntent> peers = peerIntents(peers_, options_.peer_goals, now);
+  std::erase_if(peers, [&](const PeerIntent& p) { return audit_.flagged(p.id); });
   return giveWay(me, peers, options_.give_way);
 }
 

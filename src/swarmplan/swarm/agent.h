@@ -78,6 +78,7 @@
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
 #include "swarmplan/swarm/outbox.h"
+#include "swarmplan/swarm/peer_audit.h"
 #include "swarmplan/swarm/peer_store.h"
 #include "swarmplan/traj/trajectory_msg.h"
 #include "swarmplan/traj/uniform_bspline.h"
@@ -143,6 +144,14 @@ class Agent {
   /// pending plan is dropped and the next step() publishes it. Returns true when it braked.
   bool onTrajectoryUnsafe(TimeS now, TimeS t_unsafe);
 
+  /// A state peer `id` published, stamped `stamp_s` (the DDS runtime's state stream): checked
+  /// against the peer's committed trajectory held (peer_audit.h).
+  void onPeerState(int id, TimeS stamp_s, const Vec3& position, TimeS now);
+  /// The transport saw two writers claim peer `id`'s identity (peer_audit.h).
+  void onTwoWriters(int id, TimeS now);
+  /// What this drone holds against its peers, and whether one keeps it from its goal.
+  [[nodiscard]] const PeerAudit& audit() const { return audit_; }
+
   /// The brake parameters of this agent (from its options).
   [[nodiscard]] const BrakeOptions& brakeOptions() const { return brake_; }
 
@@ -180,7 +189,10 @@ class Agent {
   void commit(TimeS now);
   /// Appends rest control points so the committed spline covers t (knot-aligned).
   void extendCommittedTo(TimeS t);
-  /// The give-way rule at `now` from `from` (aim() starts and counts the step aside).
+  /// The goal watch of the audit at `now`; a new flag goes on the timeline (agent_audit.cc).
+  void auditPeers(TimeS now);
+  /// The give-way rule at `now` from `from` (aim() starts and counts the step aside); flagged
+  /// peers are not given way to.
   [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;
   /// Sets the aim of a plan from `from` at `now`: aside while giving way, else the route to the
   /// goal (req->goal) with the straight-line point horizon_m ahead as fallback.
@@ -191,6 +203,7 @@ class Agent {
   planner::TrajectoryPlanner* planner_;
   ComputeTimeModel compute_time_;
   PeerStore peers_;
+  PeerAudit audit_;
   Outbox outbox_;
   BrakeOptions brake_;
   traj::UniformBspline committed_;

@@ -33,6 +33,12 @@ PeerStoreOptions peerStoreOptions(const AgentOptions& o) {
   return p;
 }
 
+std::map<int, Vec3> missionGoals(const AgentOptions& o) {
+  std::map<int, Vec3> goals = o.peer_goals;
+  goals[o.id] = o.goal;
+  return goals;
+}
+
 OutboxOptions outboxOptions(const AgentOptions& o) {
   return {o.id, o.radius_m, o.history_s, o.republish_period_s};
 }

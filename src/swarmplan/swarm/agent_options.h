@@ -12,6 +12,7 @@
 #include "swarmplan/swarm/give_way.h"
 #include "swarmplan/swarm/latency_monitor.h"
 #include "swarmplan/swarm/outbox.h"
+#include "swarmplan/swarm/peer_audit.h"
 #include "swarmplan/swarm/peer_store.h"
 
 namespace swarmplan::swarm {
@@ -40,6 +41,7 @@ struct AgentOptions {
   bool peer_brake = true;
   double brake_margin_m = BrakeOptions{}.margin_m;
   GiveWayOptions give_way;         ///< liveness: stepping aside for waiting peers
+  PeerAuditOptions audit;          ///< what a peer's word is checked against (peer_audit.h)
   std::map<int, Vec3> peer_goals;  ///< the mission's goals of the other drones (by id)
   double start_delay_s = 0.0;      ///< the first plan waits this long after t0 (start stagger)
   std::uint64_t seed = 1;
@@ -58,6 +60,8 @@ struct AgentOptions {
 /// from the agent's own limits, or off where it does not hold), the outbox and the brake.
 [[nodiscard]] PeerStoreOptions peerStoreOptions(const AgentOptions& o);
 [[nodiscard]] OutboxOptions outboxOptions(const AgentOptions& o);
+/// Every drone's mission goal by id: peer_goals and this drone's own.
+[[nodiscard]] std::map<int, Vec3> missionGoals(const AgentOptions& o);
 [[nodiscard]] BrakeOptions brakeOptions(const AgentOptions& o);
 
 /// The agent section of a scenario (the mission's fields, the vehicle's and the delay check's

@@ -16,6 +16,9 @@ void recordEvent(AgentStats* stats, TimeS t, AgentEventKind kind) {
     case AgentEventKind::kGiveWay:
       ++stats->give_ways;
       break;
+    case AgentEventKind::kPeerFlagged:
+      ++stats->peers_flagged;
+      break;
   }
   stats->events.push_back({t, kind});
 }

@@ -40,6 +40,7 @@ struct AgentStats {
   /// Brakes whose best candidate still came closer than separation_m to a held peer trajectory.
   int brakes_near_peer = 0;
   int give_ways = 0;  ///< steps aside for a waiting peer (give_way.h)
+  int peers_flagged = 0;  ///< peers whose word was found at odds with what they do (peer_audit.h)
   /// Peer trajectories (committed and new ones) handed to the planner, summed over plan calls.
   std::int64_t planned_peer_trajectories = 0;
   std::vector<double> compute_ms;  ///< charged compute time of every plan call

@@ -64,6 +64,7 @@ const ParamTable<AgentOptions>& agentParams() {
             "with a delay check: brake for a peer's executed trajectory that collides too soon "
             "for a replan");
     p.include(giveWayParams(), &A::give_way);
+    p.include(peerAuditParams(), &A::audit);
     return p;
   }();
   return t;

@@ -166,6 +166,8 @@ std::string eventText(const std::string& kind) {
       return "emergency stop (brake)";
     case AgentEventKind::kGiveWay:
       return "gave way to a waiting peer";
+    case AgentEventKind::kPeerFlagged:
+      return "flagged a peer: its word is at odds with what it does";
   }
   return kind;
 }

@@ -1,0 +1,31 @@
+// The Agent's side of the peer audit (peer_audit.h): states and writer claims in, the goal
+// watch every step, each new flag on the timeline.
+#include "swarmplan/swarm/agent.h"
+
+namespace swarmplan::swarm {
+
+void Agent::onPeerState(int id, TimeS stamp_s, const Vec3& position, TimeS now) {
+  const traj::UniformBspline* committed = nullptr;
+  for (const PeerEntry* e : peers_.entries(id)) {
+    if (e->msg.isCommitted()) committed = &e->traj;
+  }
+  const std::size_t before = audit_.flags().size();
+  audit_.onState(id, stamp_s, position, committed, now);
+  if (audit_.flags().size() > before) recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
+}
+
+void Agent::onTwoWriters(int id, TimeS now) {
+  const std::size_t before = audit_.flags().size();
+  audit_.onTwoWriters(id, now);
+  if (audit_.flags().size() > before) recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
+}
+
+void Agent::auditPeers(TimeS now) {
+  const std::size_t before = audit_.flags().size();
+  audit_.update(peers_, now);
+  for (std::size_t i = before; i < audit_.flags().size(); ++i) {
+    recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
+  }
+}
+
+}  // namespace swarmplan::swarm

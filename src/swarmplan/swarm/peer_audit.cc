@@ -1,0 +1,88 @@
+#include "swarmplan/swarm/peer_audit.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace swarmplan::swarm {
+
+const ParamTable<PeerAuditOptions>& peerAuditParams() {
+  static const ParamTable<PeerAuditOptions> t = [] {
+    using P = PeerAuditOptions;
+    ParamTable<P> p;
+    p.number("audit_state_bound_m", &P::state_bound_m, 0.1, 100, "m",
+             "a peer's state this far from its committed trajectory at the state's stamp "
+             "disagrees with it");
+    p.integer("audit_disagreements", &P::disagreements, 1, 100000,
+              "a peer is flagged when its disagreeing states, less a quarter of its agreeing "
+              "ones, reach this");
+    p.number("audit_goal_hold_s", &P::goal_hold_s, 0.1, 3600, "s",
+             "a peer resting on another drone's goal this long is flagged");
+    p.number("audit_hold_radius_m", &P::hold_radius_m, 0.01, 10, "m",
+             "on a goal: resting this close to it");
+    p.number("blocked_after_s", &P::blocked_after_s, 0.1, 36000, "s",
+             "the DDS agent ends a flight whose goal one peer blocked this long (exit 4)");
+    return p;
+  }();
+  return t;
+}
+
+PeerAudit::PeerAudit(int own_id, PeerAuditOptions options, std::map<int, Vec3> goals,
+                     double separation_m)
+    : own_id_(own_id),
+      options_(options),
+      goals_(std::move(goals)),
+      separation_m_(separation_m) {}
+
+void PeerAudit::flag(int id, PeerFlagReason reason, TimeS now) {
+  if (!flagged_.emplace(id, reason).second) return;
+  flags_.push_back({id, reason, now});
+}
+
+void PeerAudit::onState(int id, TimeS stamp_s, const Vec3& position,
+                        const traj::UniformBspline* committed, TimeS now) {
+  if (id == own_id_ || committed == nullptr || committed->numControlPoints() == 0) return;
+  // Before the trajectory's start the peer flew an earlier one: nothing to compare.
+  if (stamp_s < committed->startTime()) return;
+  const double off = (committed->position(stamp_s) - position).norm();
+  double& score = disagreeing_[id];
+  score = off > options_.state_bound_m ? score + 1.0 : std::max(0.0, score - 0.25);
+  if (score >= options_.disagreements) flag(id, PeerFlagReason::kDisagrees, now);
+}
+
+void PeerAudit::onTwoWriters(int id, TimeS now) {
+  if (id != own_id_) flag(id, PeerFlagReason::kTwoWriters, now);
+}
+
+void PeerAudit::update(const PeerStore& peers, TimeS now) {
+  const auto own_goal = goals_.find(own_id_);
+  std::optional<GoalBlock> block;
+  for (const int id : peers.peerIds()) {
+    const PeerEntry* committed = nullptr;
+    for (const PeerEntry* e : peers.entries(id)) {
+      if (e->msg.isCommitted()) committed = e;
+    }
+    if (committed == nullptr) continue;
+    const traj::UniformBspline& tr = committed->traj;
+    const Vec3 rest = tr.position(tr.endTime());
+    const bool resting = tr.endTime() <= now;
+    // On another drone's mission goal (not its own), at rest there.
+    bool on_goal = false;
+    for (const auto& [gid, goal] : goals_) {
+      if (gid != id && resting && (rest - goal).norm() <= options_.hold_radius_m) on_goal = true;
+    }
+    if (on_goal) {
+      const TimeS since = resting_on_.try_emplace(id, now).first->second;
+      if (now - since >= options_.goal_hold_s) flag(id, PeerFlagReason::kHoldsAGoal, now);
+    } else {
+      resting_on_.erase(id);
+    }
+    // This drone's goal: a peer resting closer than the separation leaves no plan ending there.
+    if (own_goal != goals_.end() && (rest - own_goal->second).norm() < separation_m_ &&
+        (!block || (block_ && block_->id == id))) {
+      block = GoalBlock{id, block_ && block_->id == id ? block_->since_s : now};
+    }
+  }
+  block_ = block;
+}
+
+}  // namespace swarmplan::swarm
