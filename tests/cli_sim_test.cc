@@ -37,6 +37,12 @@ TEST(CliParams, SetChangesTheRunAndABadSettingExitsTwoBeforeWriting) {
   const auto unknown = testing::runCli("sim " + scen + " --set agent.speed=3 --out " + dir + "/u");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.output.find("no parameter agent.speed"), std::string::npos) << unknown.output;
+  const auto camera =
+      testing::runCli("sim " + scen + " --set perception.camera.fov_deg=190 --out " + dir + "/c");
+  EXPECT_EQ(camera.exit_code, 2);
+  EXPECT_NE(camera.output.find("perception.camera.fov_deg: 190 is out of range"), std::string::npos)
+      << camera.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c"));
   // `params --markdown` is the committed reference.
   const auto md = testing::runCli("params --markdown");
   ASSERT_EQ(md.exit_code, 0);

@@ -12,6 +12,8 @@
 #include "swarmplan/config/parameters.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/setup/drone_options.h"
+#include "swarmplan/setup/perception_options.h"
+#include "swarmplan/setup/world_maps.h"
 
 namespace swarmplan::config {
 namespace {
@@ -58,6 +60,24 @@ TEST(Parameters, AYamlUserFliesTheLibrarysDefaults) {
             "");
 }
 
+TEST(Parameters, APerceivingYamlUserFliesTheLibrarysSensing) {
+  const Scenario s = parseScenario(kTwo + "perception: on\n", "p.yaml");
+  const perception::DronePerceptionOptions o = setup::dronePerceptionOptions(s, 0);
+  const perception::DronePerceptionOptions lib;
+  EXPECT_EQ(differences(perception::depthCameraParams(), o.camera, lib.camera), "");
+  EXPECT_EQ(differences(perception::fusedMapParams(), o.fusion, lib.fusion), "");
+  EXPECT_EQ(o.camera.render_floor, lib.camera.render_floor);
+  EXPECT_EQ(o.initial_scan_frames, lib.initial_scan_frames);
+  EXPECT_DOUBLE_EQ(o.start_free_radius_m, lib.start_free_radius_m);
+  const sim::HeadingOptions h = setup::headingOptions(s);
+  EXPECT_DOUBLE_EQ(h.max_yaw_rate_rps, sim::HeadingOptions{}.max_yaw_rate_rps);
+  EXPECT_DOUBLE_EQ(h.lookahead_s, sim::HeadingOptions{}.lookahead_s);
+  EXPECT_DOUBLE_EQ(setup::agentOptions(s, 0).brake_decel_mps2,
+                   swarm::AgentOptions{}.brake_decel_mps2);
+  // The one fusion option a scenario does not set: the ground-truth map's inflation.
+  EXPECT_DOUBLE_EQ(o.fusion.inflation_m, setup::mapInflationM(s));
+}
+
 /// Each row's default written back as YAML reads as the same value (units and scales agree).
 TEST(Parameters, EveryDefaultReadsBackAsItself) {
   const Scenario d;
@@ -82,6 +102,24 @@ TEST(Parameters, EveryDefaultReadsBackAsItself) {
     const Scenario t = parseScenario(kTwo + "delay_check:\n  " + p.name + ": " + text + "\n", "t");
     EXPECT_EQ(paramValueText(p, t.delay_check), text) << p.name;
   }
+  for (const auto& p : perceptionSpecParams().rows()) {
+    if (p.kind == ParamKind::kOptionalNumber) continue;
+    const std::string text = paramValueText(p, d.perception);
+    const Scenario t = parseScenario(kTwo + "perception:\n  " + p.name + ": " + text + "\n", "t");
+    EXPECT_EQ(paramValueText(p, t.perception), text) << p.name;
+  }
+  for (const auto& p : perception::depthCameraParams().rows()) {
+    const std::string text = paramValueText(p, d.perception.camera);
+    const Scenario t =
+        parseScenario(kTwo + "perception:\n  camera:\n    " + p.name + ": " + text + "\n", "t");
+    EXPECT_EQ(paramValueText(p, t.perception.camera), text) << p.name;
+  }
+  for (const auto& p : perception::fusedMapParams().rows()) {
+    const std::string text = paramValueText(p, d.perception.fusion);
+    const Scenario t =
+        parseScenario(kTwo + "perception:\n  fusion:\n    " + p.name + ": " + text + "\n", "t");
+    EXPECT_EQ(paramValueText(p, t.perception.fusion), text) << p.name;
+  }
 }
 
 TEST(Parameters, SetGoesThroughTheTableWithTheLoadersChecks) {
@@ -105,6 +143,39 @@ TEST(Parameters, SetGoesThroughTheTableWithTheLoadersChecks) {
   EXPECT_NE(error("planner.solve=[slower]").find("must start with a solve step"),
             std::string::npos);
   EXPECT_NE(error("horizon").find("section.key=value"), std::string::npos);
+}
+
+TEST(Parameters, SetReachesThePerceptionSubsectionsWithTheLoadersChecks) {
+  Scenario s = parseScenario(kTwo + "simulation: {control_rate_hz: 100}\n", "two.yaml");
+  applySetting(s, "perception.camera.fov_deg=100");
+  EXPECT_DOUBLE_EQ(s.perception.camera.horizontal_fov_deg, 100.0);
+  applySetting(s, "perception.fusion.unknown=occupied");
+  EXPECT_EQ(s.perception.fusion.unknown_policy, perception::UnknownPolicy::kOccupied);
+  EXPECT_FALSE(s.perception.enabled);  // a subsection's key does not turn perception on
+  applySetting(s, "perception.enabled=on");
+  EXPECT_TRUE(s.perception.enabled);
+  applySetting(s, "perception.check_allowance_m=0.05");
+  EXPECT_DOUBLE_EQ(*s.perception.check_allowance_m, 0.05);
+  const auto error = [&](const std::string& a) {
+    try {
+      applySetting(s, a);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string range = error("perception.camera.width_px=2");
+  EXPECT_NE(range.find("perception.camera.width_px"), std::string::npos) << range;
+  EXPECT_NE(range.find("[4, 4096]"), std::string::npos) << range;
+  EXPECT_EQ(s.perception.camera.width_px, 160);
+  EXPECT_NE(error("perception.fusion.occupied_threshold_log_odds=4").find("max_log_odds = 3.5"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(s.perception.fusion.occupied_threshold_log_odds, 0.8);  // a failed --set: none
+  EXPECT_NE(error("perception.camera.rate_hz=150").find("control_rate_hz = 100"),
+            std::string::npos);
+  EXPECT_NE(error("perception.fusion.inflation_m=0.3").find("vehicle.radius_m"), std::string::npos);
+  EXPECT_NE(error("perception.camera.fov=90").find("no parameter perception.camera.fov"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -213,6 +213,12 @@ TEST(ScenarioLoader, PerceptionErrorsNameKeyAndAllowedRange) {
   expectError(kMinimal + "perception: {start_free_radius_m: -1}\n",
               {"perception.start_free_radius_m", "allowed"});
   expectError(kMinimal + "perception: {camera: 5}\n", {"perception.camera", "mapping"});
+  expectError(kMinimal + "perception: {fusion: {inflation_m: 0.3}}\n",
+              {"bad.yaml:", "perception.fusion.inflation_m", "not a key", "vehicle.radius_m"});
+  expectError(kMinimal + "perception: {fusion: {min_log_odds: -0.1}}\n",
+              {"perception.fusion.min_log_odds", "above miss_log_odds"});
+  expectError(kMinimal + "perception: {brake_decel_mps2: 40}\n",
+              {"perception.brake_decel_mps2", "[0.5, 30]"});
 }
 
 TEST(ScenarioLoader, YamlSyntaxErrorHasLine) {

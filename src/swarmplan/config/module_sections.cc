@@ -1,6 +1,8 @@
 // The modules' sections of a scenario, read through their parameter tables
-// (section_readers.h): planner (with the profile), and the delay_check section's table.
+// (section_readers.h): planner (with the profile), perception (with its subsections), and the
+// tables of the delay_check and perception sections' own structs.
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <utility>
@@ -94,6 +96,46 @@ void readPlanner(YamlReader r, Scenario& s) {
   r.finish();
 }
 
+PerceptionSpec readPerception(YamlReader& root) {
+  PerceptionSpec p;
+  const YAML::Node n = root.node("perception");
+  if (!n.IsDefined() || n.IsNull()) return p;
+  if (n.IsScalar()) {
+    const std::string v = n.Scalar();
+    if (v != "on" && v != "off" && v != "true" && v != "false") {
+      std::string keys = "enabled, camera, fusion";
+      for (const auto& row : perceptionSpecParams().rows()) {
+        if (row.name != "enabled") keys += ", " + row.name;
+      }
+      failAt(root.file(), n, "perception",
+             fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with {})", v, keys));
+    }
+    p.enabled = v == "on" || v == "true";
+    return p;
+  }
+  YamlReader r(n, root.file(), "perception");
+  p.enabled = true;  // a mapping means on unless it says enabled: off
+  readTable(r, perceptionSpecParams(), p);
+  readSection(r.child("camera"), perception::depthCameraParams(), p.camera);
+  YamlReader f = r.child("fusion");
+  if (f.has("inflation_m")) f.fail("inflation_m", kFusionInflationIsNoKey);
+  readTable(f, perception::fusedMapParams(), p.fusion);
+  if (const std::string e = perception::fusedMapOptionsError(p.fusion); !e.empty()) {
+    f.fail(e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
+  }
+  f.finish();
+  r.finish();
+  return p;
+}
+
+std::string cameraRateError(const Scenario& s) {
+  if (s.perception.camera.rate_hz <= s.simulation.control_rate_hz) return "";
+  return fmt::format(
+      "perception.camera.rate_hz: {} Hz is above simulation.control_rate_hz = {} Hz (allowed: "
+      "<= the control rate)",
+      s.perception.camera.rate_hz, s.simulation.control_rate_hz);
+}
+
 }  // namespace sections
 
 const ParamTable<DelayCheckSpec>& delayCheckSpecParams() {
@@ -107,6 +149,33 @@ const ParamTable<DelayCheckSpec>& delayCheckSpecParams() {
     p.optionalNumber("t_max_ms", &D::t_max_ms, 0, 10000, "ms",
                      "t_max of Alg. 2 (x_max = v_max t_max); unset: agent.horizon_m / v_max");
     p.include(swarm::adaptiveDelayParams(), &D::adaptive);
+    return p;
+  }();
+  return t;
+}
+
+const ParamTable<PerceptionSpec>& perceptionSpecParams() {
+  static const ParamTable<PerceptionSpec> t = [] {
+    using P = PerceptionSpec;
+    ParamTable<P> p;
+    p.onOff("enabled", &P::enabled,
+            "every drone senses with its own camera and plans in the map it fused (off: all share "
+            "the ground-truth map); `perception: on|off` is short for this key, and a perception "
+            "mapping without it means on");
+    p.integer("initial_scan_frames", &P::initial_scan_frames, 1, 36,
+              "frames before the first plan, at yaws spread over 360 deg (1: along the heading)");
+    p.number("start_free_radius_m", &P::start_free_radius_m, 0, 5, "m",
+             "voxels this close to the start are known free at take-off");
+    p.number("max_yaw_rate_dps", &P::max_yaw_rate_dps, 5, 2000, "deg/s",
+             "the heading turns towards the direction of travel at most this fast");
+    p.number("yaw_lookahead_s", &P::yaw_lookahead_s, 0, 5, "s",
+             "the heading aims at the committed trajectory's velocity this far ahead");
+    p.optionalNumber("check_allowance_m", &P::check_allowance_m, 0, 1, "m",
+                     "added to the CHECK clearance where the own voxel map is checked; unset: "
+                     "half of map.resolution_m");
+    p.number("brake_decel_mps2", &P::brake_decel_mps2, 0.5, 30, "m/s^2",
+             "deceleration of the emergency stop when a frame shows the committed trajectory "
+             "unsafe too soon for a replan");
     return p;
   }();
   return t;

@@ -16,8 +16,10 @@
 #include "swarmplan/map/obstacles.h"
 #include "swarmplan/optim/cost_options.h"
 #include "swarmplan/perception/depth_camera.h"
+#include "swarmplan/perception/drone_perception.h"
 #include "swarmplan/perception/fused_map.h"
 #include "swarmplan/planner/planner.h"
+#include "swarmplan/sim/heading_reference.h"
 #include "swarmplan/sim/quadrotor_dynamics.h"
 #include "swarmplan/swarm/agent.h"
 #include "swarmplan/swarm/delay_check.h"
@@ -102,19 +104,25 @@ struct SimulationSpec {
 };
 
 /// perception: every drone senses the forest with its own depth camera and plans in the map it
-/// fused (off: every planner shares the ground-truth map). See README.md "Perception".
+/// fused (off: every planner shares the ground-truth map). See docs/perception.md. The defaults
+/// are the library's (perception::DronePerceptionOptions, sim::HeadingOptions,
+/// swarm::AgentOptions), which Parameters.AYamlUserFliesTheLibrarysDefaults checks.
 struct PerceptionSpec {
   bool enabled = false;                   ///< perception.enabled (or `perception: on|off`)
-  perception::DepthCameraOptions camera;  ///< perception.camera
-  /// perception.fusion; inflation_m is not read (it follows vehicle.radius_m +
+  perception::DepthCameraOptions camera;  ///< perception.camera (depthCameraParams)
+  /// perception.fusion (fusedMapParams); inflation_m is no key (it follows vehicle.radius_m +
   /// planner.safety_margin_m, like the ground-truth map's inflation).
   perception::FusedMapOptions fusion;
   /// Frames rendered at the start before the first plan, at yaws evenly spread over 360 degrees
   /// from the initial heading (1: only the frame along the heading).
-  int initial_scan_frames = 4;
-  double start_free_radius_m = 0.5;  ///< voxels this close to the start are known free at take-off
-  double max_yaw_rate_dps = 120.0;   ///< heading follows the direction of travel at most this fast
-  double yaw_lookahead_s = 0.3;  ///< heading of the committed trajectory's velocity this far ahead
+  int initial_scan_frames = perception::DronePerceptionOptions{}.initial_scan_frames;
+  /// Voxels this close to the start are known free at take-off.
+  double start_free_radius_m = perception::DronePerceptionOptions{}.start_free_radius_m;
+  /// Heading follows the direction of travel at most this fast (sim::HeadingOptions's
+  /// max_yaw_rate_rps in deg/s; a literal, since rad -> deg -> rad does not round-trip).
+  double max_yaw_rate_dps = 120.0;
+  /// Heading of the committed trajectory's velocity this far ahead.
+  double yaw_lookahead_s = sim::HeadingOptions{}.lookahead_s;
   /// Added to the CHECK clearance (radius + planner margin) where the own voxel map is checked
   /// (the planner's CHECK and the sensor's test of the committed trajectory): a voxel-centre
   /// ESDF overestimates the distance to a surface inside an occupied voxel by up to half a voxel
@@ -124,6 +132,9 @@ struct PerceptionSpec {
   /// soon for a replan (Agent::onTrajectoryUnsafe).
   double brake_decel_mps2 = swarm::AgentOptions{}.brake_decel_mps2;
 };
+/// The perception section's own rows; its camera and fusion subsections are
+/// perception::depthCameraParams() and perception::fusedMapParams().
+const ParamTable<PerceptionSpec>& perceptionSpecParams();
 
 struct Scenario {
   std::string name;         ///< scenario name (defaults to the file stem)

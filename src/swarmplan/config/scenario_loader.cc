@@ -166,11 +166,8 @@ Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& 
                                   "per drone, or one number X for offsets drawn in [-X, X])",
                                   s.network.clock_offsets_ms.size(), s.agents.size()));
   }
-  if (s.perception.camera.rate_hz > s.simulation.control_rate_hz) {
-    throw ConfigError(fmt::format(
-        "{}: perception.camera.rate_hz: {} Hz is above simulation.control_rate_hz = {} Hz "
-        "(allowed: <= the control rate)",
-        source, s.perception.camera.rate_hz, s.simulation.control_rate_hz));
+  if (const std::string e = sections::cameraRateError(s); !e.empty()) {
+    throw ConfigError(fmt::format("{}: {}", source, e));
   }
   r.finish();
   checkMapMemory(s, root);

@@ -1,7 +1,7 @@
 // The section readers of the scenario loader (scenario_loader.cc), private to config/: the
-// world's sections (world_sections.cc: map, vehicle, agents, network, simulation, perception)
-// and the modules' sections read through their parameter tables (module_sections.cc: planner,
-// optimizer, agent, delay_check).
+// world's sections (world_sections.cc: map, vehicle, agents, network, simulation) and the
+// modules' sections read through their parameter tables (module_sections.cc: planner,
+// optimizer, agent, delay_check, perception).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -20,10 +20,20 @@ VehicleSpec readVehicle(YamlReader r);
 std::vector<AgentSpec> readAgents(const YAML::Node& n, const std::string& file);
 NetworkSpec readNetwork(YamlReader r);
 SimulationSpec readSimulation(YamlReader r);
-/// `perception: on|off`, or the mapping {enabled, camera, fusion, ...}.
+/// `perception: on|off` (enabled alone), or a mapping of perceptionSpecParams() with the
+/// subsections camera (depthCameraParams) and fusion (fusedMapParams); a mapping means on unless
+/// it says `enabled: off`. The fusion rules across keys (fusedMapOptionsError) and a key
+/// fusion.inflation_m fail naming the key.
 PerceptionSpec readPerception(YamlReader& root);
-/// on | off (also true | false, which YAML spells the same way).
-bool readSwitch(YamlReader& r, const std::string& key, bool fallback);
+
+/// Why perception.fusion.inflation_m is no key (the loader's and --set's error).
+inline constexpr const char* kFusionInflationIsNoKey =
+    "not a key: the fused map is inflated as the ground-truth map is, by vehicle.radius_m + "
+    "planner.safety_margin_m (remove it)";
+
+/// The rule across sections: perception.camera.rate_hz <= simulation.control_rate_hz;
+/// "perception.camera.rate_hz: ..." when `s` breaks it, else "".
+[[nodiscard]] std::string cameraRateError(const Scenario& s);
 
 /// planner: the profile first (its defaults for the planner, optimizer and agent sections), the
 /// seed, then plannerParams(); a removed switch or a key that moved to another section fails

@@ -1,4 +1,5 @@
-// The world's sections of a scenario (section_readers.h).
+// The world's sections of a scenario (section_readers.h): map, vehicle, agents, network,
+// simulation.
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -218,11 +219,6 @@ NetworkSpec readNetwork(YamlReader r) {
   return s;
 }
 
-bool readSwitch(YamlReader& r, const std::string& key, bool fallback) {
-  const std::string v = r.getChoice(key, fallback ? "on" : "off", {"on", "off", "true", "false"});
-  return v == "on" || v == "true";
-}
-
 SimulationSpec readSimulation(YamlReader r) {
   SimulationSpec s;
   s.time_limit_s = r.getDouble("time_limit_s", s.time_limit_s, 0.1, 36000.0);
@@ -235,82 +231,6 @@ SimulationSpec readSimulation(YamlReader r) {
   s.start_stagger_s = r.getDouble("start_stagger_s", s.start_stagger_s, 0.0, 60.0);
   r.finish();
   return s;
-}
-
-static perception::DepthCameraOptions readCamera(YamlReader r) {
-  perception::DepthCameraOptions c;
-  c.width_px = r.getInt("width_px", c.width_px, 4, 4096);
-  c.height_px = r.getInt("height_px", c.height_px, 4, 4096);
-  c.horizontal_fov_deg = r.getDouble("fov_deg", c.horizontal_fov_deg, 1.0, 170.0);
-  c.max_range_m = r.getDouble("range_m", c.max_range_m, 0.5, 100.0);
-  c.rate_hz = r.getDouble("rate_hz", c.rate_hz, 0.5, 200.0);
-  c.noise_stddev_m = r.getDouble("noise_stddev_m", c.noise_stddev_m, 0.0, 1.0);
-  c.noise_stddev_per_m = r.getDouble("noise_stddev_per_m", c.noise_stddev_per_m, 0.0, 0.5);
-  r.finish();
-  return c;
-}
-
-static perception::FusedMapOptions readFusion(YamlReader r) {
-  perception::FusedMapOptions f;
-  f.hit_log_odds = r.getDouble("hit_log_odds", f.hit_log_odds, 0.01, 10.0);
-  f.miss_log_odds = r.getDouble("miss_log_odds", f.miss_log_odds, -10.0, -0.01);
-  f.min_log_odds = r.getDouble("min_log_odds", f.min_log_odds, -50.0, -0.01);
-  f.max_log_odds = r.getDouble("max_log_odds", f.max_log_odds, 0.01, 50.0);
-  f.occupied_threshold_log_odds =
-      r.getDouble("occupied_threshold_log_odds", f.occupied_threshold_log_odds, 0.01, 50.0);
-  if (f.occupied_threshold_log_odds > f.max_log_odds) {
-    r.fail("occupied_threshold_log_odds",
-           fmt::format("{} is above max_log_odds = {} (allowed: (0, max_log_odds])",
-                       f.occupied_threshold_log_odds, f.max_log_odds));
-  }
-  if (f.min_log_odds > f.miss_log_odds) {
-    r.fail("min_log_odds", fmt::format("{} is above miss_log_odds = {} (allowed: <= miss_log_odds)",
-                                       f.min_log_odds, f.miss_log_odds));
-  }
-  if (f.max_log_odds < f.hit_log_odds) {
-    r.fail("max_log_odds", fmt::format("{} is below hit_log_odds = {} (allowed: >= hit_log_odds)",
-                                       f.max_log_odds, f.hit_log_odds));
-  }
-  f.hit_overrides_free = readSwitch(r, "hit_overrides_free", f.hit_overrides_free);
-  f.occupied_clear_radius_m =
-      r.getDouble("occupied_clear_radius_m", f.occupied_clear_radius_m, 0.0, 10.0);
-  f.unknown_policy = r.getEnum("unknown", f.unknown_policy);
-  f.pixel_stride = r.getInt("pixel_stride", f.pixel_stride, 1, 64);
-  f.esdf_margin_m = r.getDouble("esdf_margin_m", f.esdf_margin_m, 0.0, 20.0);
-  f.occluded_layer = readSwitch(r, "occluded_layer", f.occluded_layer);
-  r.finish();
-  return f;
-}
-
-PerceptionSpec readPerception(YamlReader& root) {
-  PerceptionSpec p;
-  const YAML::Node n = root.node("perception");
-  if (!n.IsDefined() || n.IsNull()) return p;
-  if (n.IsScalar()) {
-    const std::string v = n.Scalar();
-    if (v != "on" && v != "off" && v != "true" && v != "false") {
-      failAt(
-          root.file(), n, "perception",
-          fmt::format("'{}' is not allowed (allowed: on, off, or a mapping with enabled, "
-                      "camera, fusion, initial_scan_frames, start_free_radius_m, max_yaw_rate_dps, "
-                      "yaw_lookahead_s, check_allowance_m, brake_decel_mps2)",
-                      v));
-    }
-    p.enabled = v == "on" || v == "true";
-    return p;
-  }
-  YamlReader r(n, root.file(), "perception");
-  p.enabled = readSwitch(r, "enabled", true);
-  p.camera = readCamera(r.child("camera"));
-  p.fusion = readFusion(r.child("fusion"));
-  p.initial_scan_frames = r.getInt("initial_scan_frames", p.initial_scan_frames, 1, 36);
-  p.start_free_radius_m = r.getDouble("start_free_radius_m", p.start_free_radius_m, 0.0, 5.0);
-  p.max_yaw_rate_dps = r.getDouble("max_yaw_rate_dps", p.max_yaw_rate_dps, 5.0, 2000.0);
-  p.yaw_lookahead_s = r.getDouble("yaw_lookahead_s", p.yaw_lookahead_s, 0.0, 5.0);
-  p.check_allowance_m = r.getOptionalDouble("check_allowance_m", 0.0, 1.0);
-  p.brake_decel_mps2 = r.getDouble("brake_decel_mps2", p.brake_decel_mps2, 0.5, 30.0);
-  r.finish();
-  return p;
 }
 
 }  // namespace swarmplan::config::sections

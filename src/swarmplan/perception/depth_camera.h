@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/rng.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/obstacles.h"
@@ -33,6 +34,10 @@ struct DepthCameraOptions {
   double noise_stddev_per_m = 0.0;  ///< range-proportional part (metres of stddev per metre)
   bool render_floor = true;         ///< floor plane at z = bounds.min.z
 };
+
+/// The perception.camera section of a scenario (render_floor is no key: the floor is always
+/// seen).
+const ParamTable<DepthCameraOptions>& depthCameraParams();
 
 /// One frame: ranges per pixel plus everything needed to turn it back into rays.
 struct DepthImage {

@@ -40,9 +40,11 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "swarmplan/common/enum_names.h"
+#include "swarmplan/common/params.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/esdf.h"
 #include "swarmplan/map/obstacles.h"
@@ -85,6 +87,15 @@ struct FusedMapOptions {
   double esdf_margin_m = 1.0;  ///< growth of the changed box for the local ESDF update
   double inflation_m = 0.2;    ///< drone radius: inflated = occupied voxel centre within this
 };
+
+/// The perception.fusion section of a scenario: every member but inflation_m, which a scenario
+/// does not set (setup/ gives it the ground-truth map's inflation, vehicle.radius_m +
+/// planner.safety_margin_m).
+const ParamTable<FusedMapOptions>& fusedMapParams();
+
+/// The rules across the rows of fusedMapParams() that FusedMap requires: "key: what is wrong
+/// (allowed: ...)" for the first one `o` breaks, "" when it keeps them all.
+[[nodiscard]] std::string fusedMapOptionsError(const FusedMapOptions& o);
 
 /// Counters since construction.
 struct FusedMapStats {
