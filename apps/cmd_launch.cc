@@ -1,6 +1,8 @@
 // swarmplan launch SCENARIO.yaml --out DIR: one `swarmplan agent` process per drone (fork/exec
 // of this binary) plus a recorder thread listening on DDS; writes the same run directory as
-// `swarmplan sim`.
+// `swarmplan sim`. Here: the flags and stages 1-3 (spawn, record, reap); stage 4, the run
+// directory, is launch_run.h, the PX4 side (--vehicle px4) launch_px4.h, --recover
+// launch_recover.h.
 #include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
@@ -15,23 +17,18 @@
 
 #include "commands.h"
 #include "dds_config.h"
+#include "launch_px4.h"
 #include "launch_recover.h"
+#include "launch_run.h"
 #include "launch_summary.h"
 #include "output_dir.h"
-#include "px4_sitl.h"
-#include "swarmplan/analysis/states_csv.h"
-#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
 #include "swarmplan/config/input_limits.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
-#include "swarmplan/dds/px4_recorder.h"
 #include "swarmplan/dds/security.h"
 #include "swarmplan/dds/swarm_recorder.h"
-#include "swarmplan/map/map_json.h"
-#include "swarmplan/run/flight_picture.h"
-#include "swarmplan/run/overrides.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/runtime/stop_signal.h"
 #include "swarmplan/setup/drone_options.h"
@@ -61,10 +58,6 @@ struct LaunchArgs {
   double px4_tracking_bound_m = 0.6;
 };
 
-constexpr double kPx4StartupS = 90.0;
-constexpr double kPx4LandingS = 60.0;  // after SIGTERM an agent lands its PX4 first  // PX4 start,
-                                       // EKF alignment, arming, climb (docs/px4.md)
-
 constexpr double kGraceS = 5.0;  // after SIGTERM, before SIGKILL
 
 std::string num(double v) { return fmt::format("{}", v); }
@@ -77,16 +70,6 @@ struct LaunchSetup {
   double timeout_s = 0.0;
   std::string px4_kit;  ///< --vehicle px4: the kit found
 };
-
-/// The command's overrides applied to `s`.
-void applyLaunchOverrides(config::Scenario& s, const std::string& mode,
-                          std::optional<double> delay_ms, std::optional<double> jitter_ms) {
-  run::RunOverrides ov;
-  if (!mode.empty()) ov.mode = run::parseDelayMode(mode);
-  ov.delay_ms = delay_ms;
-  ov.jitter_ms = jitter_ms;
-  run::applyOverrides(s, ov);
-}
 
 LaunchSetup prepareLaunch(const LaunchArgs& a) {
   LaunchSetup l;
@@ -105,10 +88,7 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
   }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
   if (a.vehicle == "px4") {
-    if (!a.security.empty())
-      throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
-    if (n > 64) throw UsageError(fmt::format("--vehicle px4: {} drones, at most 64", n));
-    l.px4_kit = findPx4Kit(a.px4_kit);  // before anything starts: no kit, a clear message
+    l.px4_kit = px4LaunchKit(a.px4_kit, n, !a.security.empty());
     if (!a.timeout_s) l.timeout_s += kPx4StartupS;
   }
   return l;
@@ -149,10 +129,9 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (const auto cap = config::inputLimits().max_bytes; cap != config::InputLimits{}.max_bytes) {
     args.insert(args.end(), {"--max-input-mb", num(static_cast<double>(cap) / (1 << 20))});
   }
-  if (a.vehicle == "px4") {  // all ready at their starts before anyone flies
-    args.insert(args.end(),
-                {"--vehicle", "px4", "--px4-instance", std::to_string(i), "--px4-tracking-bound-m",
-                 num(a.px4_tracking_bound_m), "--wait-peers-s", num(kPx4StartupS)});
+  if (a.vehicle == "px4") {
+    const std::vector<std::string> px4 = px4AgentArgs(i, a.px4_tracking_bound_m);
+    args.insert(args.end(), px4.begin(), px4.end());
   }
   return args;
 }
@@ -172,13 +151,6 @@ std::vector<runtime::ChildProcess> spawnAgents(const LaunchArgs& a, const Launch
 }
 
 // --- Stage 2: record ---
-
-/// What happened to the processes while the recorder listened.
-struct FlightRecord {
-  std::vector<bool> killed;  ///< by the launcher (--kill-agent)
-  std::string stopped_by;    ///< "", "timeout" or "signal N"
-  double wall_time_s = 0.0;  ///< launch epoch to the recorder's stop
-};
 
 /// Fault injection: SIGKILLs --kill-agent once --kill-after-s passed.
 /// With PX4 the time counts from when every drone flies (PX4 start-up takes 20-35 s).
@@ -268,189 +240,8 @@ std::vector<AgentProcessReport> reapAgents(const std::string& out,
   return reports;
 }
 
-// --- Stage 4: writeLaunchRun ---
-
-/// The recorded states on the common grid (>= 100 Hz, the log rate), from the launch epoch to
-/// the last state heard or, for a drone that died, to the end of its last committed trajectory.
-std::vector<analysis::StateSample> resampleStates(const config::Scenario& s,
-                                                  const RecordedFlight& flight,
-                                                  const std::vector<AgentProcessReport>& reports,
-                                                  double wall_time_s, bool px4) {
-  const dds::RecorderCounts& counts = flight.counts;
-  runtime::StateResampler states = flight.states;
-  double end_s = states.lastStampS(0.0);
-  for (const auto& r : reports) {
-    if (px4 || !r.continued_on_committed) continue;  // PX4: its odometry goes on
-    const traj::UniformBspline committed = counts.last_committed.at(r.id).toBspline();
-    states.setContinuation(r.id, committed);
-    end_s = std::max(end_s, std::min(wall_time_s, committed.endTime()));
-  }
-  const double rate = std::max(100.0, s.simulation.log_rate_hz);  // states.csv: >= 100 Hz
-  return states.resample(0.0, end_s, rate);
-}
-
-/// Writes states.csv (atomically); returns the flown paths (for flight.png).
-std::vector<Path> writeStatesCsv(const std::string& out, std::size_t drones,
-                                 const std::vector<analysis::StateSample>& grid) {
-  std::vector<Path> paths(drones);
-  AtomicFile file(out + "/states.csv");
-  std::ostream& csv = file.stream();
-  analysis::writeStatesHeader(csv);
-  for (const auto& sample : grid) {
-    analysis::writeStates(csv, sample);
-    file.check();
-    for (std::size_t i = 0; i < sample.positions.size(); ++i) {
-      if (paths[i].empty() || (paths[i].back() - sample.positions[i]).norm() > 0.02) {
-        paths[i].push_back(sample.positions[i]);
-      }
-    }
-  }
-  file.commit();
-  return paths;
-}
-
-/// What the launcher measured itself, for the summary.
-LaunchFigures launchFigures(const LaunchArgs& a, const FlightRecord& r,
-                            const RecordedFlight& flight,
-                            const std::vector<analysis::StateSample>& grid,
-                            const std::vector<runtime::ChildProcess>& px4_children) {
-  const dds::RecorderCounts& counts = flight.counts;
-  LaunchFigures f;
-  for (std::size_t k = 0; k < px4_children.size(); ++k) {  // per drone: its XRCE agent, its PX4
-    const auto& e = px4_children[k].exit();
-    if (e) (k % 2 == 0 ? f.xrce_agent_cpu_s : f.px4_cpu_s).push_back(e->cpuS());
-  }
-  f.wall_time_s = r.wall_time_s;
-  f.recorded_s = grid.empty() ? 0.0 : grid.back().t_s;
-  const auto lat = flight.trajectory_latency;
-  f.latency_p50_ms = lat.p50_s * 1e3;
-  f.latency_p99_ms = lat.p99_s * 1e3;
-  f.latency_count = lat.count;
-  const auto slat = flight.state_latency;
-  f.state_latency_p50_ms = slat.p50_s * 1e3;
-  f.state_latency_p99_ms = slat.p99_s * 1e3;
-  f.states_recorded = counts.states;
-  f.states_ignored = counts.states_ignored;
-  f.trajectories_recorded = counts.trajectories;
-  f.rejected = counts.rejected;
-  f.recorder_rejected_by_reason = counts.rejected_by_reason;
-  f.stopped_by = r.stopped_by;
-  f.domain = a.domain;
-  f.px4 = a.vehicle == "px4";
-  return f;
-}
-
-void printLaunchResult(const std::string& out, const nlohmann::json& j, double wall_time_s) {
-  fmt::print("  collision-free {}  obstacle-collision-free {}  all reached goal {}\n",
-             j["collision_free"].get<bool>(), j["obstacle_collision_free"].get<bool>(),
-             j["all_reached_goal"].get<bool>());
-  fmt::print("  min inter-drone distance {}  mean travel time {:.2f} s\n",
-             j["min_inter_agent_distance_m"].dump(), j["mean_travel_time_s"].get<double>());
-  fmt::print(
-      "  DDS one-way latency p50 {:.3f} ms p99 {:.3f} ms  CPU per drone {:.2f} s "
-      "({:.0f}% of a core)  wall {:.1f} s\n",
-      j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
-      j["cpu_s"]["mean_per_agent"].get<double>(),
-      100.0 * j["cpu_s"]["mean_per_agent_per_wall_s"].get<double>(), wall_time_s);
-  if (j.contains("tracking_error_m") && j["tracking_error_m"].is_object()) {
-    fmt::print(
-        "  PX4 tracking error max {:.3f} m  p99 {:.3f} m (worst drone)  CPU per PX4 {:.0f}% "
-        "+ its XRCE agent {:.0f}% of a core\n",
-        j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>(),
-        100.0 * j["px4_cpu_s"]["mean_per_instance_per_wall_s"].get<double>(),
-        100.0 * j["px4_cpu_s"]["xrce_agent_mean_per_wall_s"].get<double>());
-  }
-  fmt::print(
-      "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "
-      "{0}/flight.png {0}/agents/\n",
-      out);
-}
-
-/// states.csv, trajectories.jsonl (commit_trajectories), map.json, flight.png and, last,
-/// summary.json (launchSummary): the summary only exists when everything it describes was
-/// written. partial_reason: why the recording is incomplete ("" for a launch that finished);
-/// summary.json then says partial: true and why. With PX4, flight.states are PX4's odometry and
-/// px4_children its processes (their CPU). Returns the summary.
-nlohmann::json writeLaunchRun(const LaunchArgs& a, const config::Scenario& s, const FlightRecord& r,
-                              const RecordedFlight& flight,
-                              const std::vector<AgentProcessReport>& reports,
-                              const std::function<void()>& commit_trajectories,
-                              const std::string& partial_reason,
-                              const std::vector<runtime::ChildProcess>& px4_children) {
-  const auto grid = resampleStates(s, flight, reports, r.wall_time_s, a.vehicle == "px4");
-  const std::vector<Path> paths = writeStatesCsv(a.out, s.agents.size(), grid);
-  commit_trajectories();
-  writeFileAtomically(a.out + "/map.json", map::toJson(s.world).dump(1) + "\n");
-  nlohmann::json j =
-      launchSummary(a.out, s, reports, launchFigures(a, r, flight, grid, px4_children));
-  j["partial"] = !partial_reason.empty();
-  if (!partial_reason.empty()) j["partial_reason"] = partial_reason;
-  run::drawFlight(s, paths, a.out + "/flight.png",
-                  fmt::format("{} | DDS runtime | mode {} | delay {} ms | collision-free {}",
-                              s.name, swarm::toString(s.delay_check.check.mode), s.network.delay_ms,
-                              j["collision_free"].get<bool>() ? "yes" : "NO"));
-  writeJson(a.out, "summary.json", j);
-  if (!a.quiet) printLaunchResult(a.out, j, r.wall_time_s);
-  // Finalized: the write-ahead log is no longer needed (launch.json stays: what was flown).
-  std::error_code ec;
-  std::filesystem::remove(std::filesystem::path(a.out) / kRecordingLog, ec);
-  return j;
-}
-
-/// Prints the drones that did not make it; the launch's exit status: 0 when every drone reached
-/// its goal and no process died, else 1.
-int launchExit(const nlohmann::json& j) {
-  for (const auto& d : j["agents_short_of_goal"]) {
-    fmt::print(stderr, "drone {} did not reach its goal: {}\n", d["id"].get<int>(),
-               d["outcome"].get<std::string>());
-  }
-  return j["all_agents_succeeded"].get<bool>() ? 0 : 1;
-}
-
-/// --recover DIR: completes the run directory of a launch that died (SIGKILL, OOM, power) from
-/// DIR/launch.json, DIR/recording.log and the agents' JSON; summary.json says partial: true.
-int recoverLaunch(const LaunchArgs& args) {
-  const std::string& dir = args.recover;
-  const LaunchManifest m = readLaunchManifest(dir);
-  if (std::filesystem::exists(dir + "/summary.json") &&
-      !std::filesystem::exists(std::filesystem::path(dir) / kRecordingLog)) {
-    throw UsageError(fmt::format("{}: the launch finished (summary.json is written): nothing to "
-                                 "recover",
-                                 dir));
-  }
-  config::Scenario s = config::parseScenario(m.scenario_text, m.scenario_file);
-  applyLaunchOverrides(s, m.mode, m.delay_ms, m.jitter_ms);
-  const RecoveredFlight rec = recoverFlight(dir, s);
-  const std::vector<AgentProcessReport> reports = recoveredReports(dir, s, rec.flight.counts);
-  LaunchArgs a = args;
-  a.out = dir;
-  a.domain = m.domain;
-  FlightRecord r;
-  r.killed.assign(s.agents.size(), false);
-  r.stopped_by = "launcher died";
-  r.wall_time_s = rec.last_stamp_s;
-  // The dead launcher's temporaries (its unfinished trajectories.jsonl): the log has it all.
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with(".trajectories.jsonl.tmp.") || name.starts_with(".states.csv.tmp.")) {
-      std::filesystem::remove(e.path());
-    }
-  }
-  const auto commit = [&] {
-    AtomicFile file(dir + "/trajectories.jsonl");
-    for (const auto& line : rec.trajectory_lines) file.stream() << line << '\n';
-    file.commit();
-  };
-  const std::string reason = fmt::format(
-      "the launcher ended before finalizing the run; recovered by 'swarmplan launch --recover' "
-      "from {} ({} lines, {} unreadable) and the agents' JSON: the recording ends at t = {:.2f} s",
-      kRecordingLog, rec.log_lines, rec.bad_lines, rec.last_stamp_s);
-  if (!a.quiet) fmt::print("recover: {}: {}\n", dir, reason);
-  return launchExit(writeLaunchRun(a, s, r, rec.flight, reports, commit, reason, {}));
-}
-
 int runLaunch(const LaunchArgs& a) {
-  if (!a.recover.empty()) return recoverLaunch(a);
+  if (!a.recover.empty()) return recoverLaunch(a.recover, a.vehicle == "px4", a.quiet);
   if (a.scenario.empty()) throw UsageError("launch: a scenario file (or --recover DIR) is required");
   const LaunchSetup l = prepareLaunch(a);
   const config::Scenario& s = l.scenario;
@@ -472,13 +263,10 @@ int runLaunch(const LaunchArgs& a) {
   // The agents first, then the recorder's participant: a child forked after a DDS entity exists
   // would share its sockets. The agents load the scenario, build their maps and wait for each
   // other (--wait-peers-s) before flying, so the recorder is listening long before they move.
-  std::vector<runtime::ChildProcess> px4_children;  // the XRCE agent and one PX4 per drone
+  std::optional<LaunchPx4> px4;  // the XRCE agent and one PX4 per drone
   if (!l.px4_kit.empty()) {
-    px4_children = startPx4Sitl({l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain,
-                                 10000 + 64 * a.domain, a.px4_params});
-    if (!a.quiet)
-      fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", s.agents.size(), l.px4_kit,
-                 a.out);
+    px4.emplace(l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain, a.px4_params,
+                a.quiet);
   }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
@@ -491,20 +279,17 @@ int runLaunch(const LaunchArgs& a) {
                               setup::messageCheckOptions(s),  // roster and plausibility
                               a.out + "/" + kRecordingLog);
   recorder.start();
-  std::unique_ptr<dds::Px4Recorder> px4;
-  if (!l.px4_kit.empty()) {
-    px4 = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{a.domain, "", {}}, starts,
-                                             clock);
-    px4->start();
-  }
-  const FlightRecord r = record(a, l.timeout_s, children, recorder, clock, px4.get());
-  if (px4) px4->stop();
-  stopProcesses(px4_children, kGraceS);
+  if (px4) px4->listen(starts, clock);
+  const FlightRecord r =
+      record(a, l.timeout_s, children, recorder, clock, px4 ? px4->recorder() : nullptr);
+  if (px4) px4->stop(kGraceS);
   const std::vector<AgentProcessReport> reports = reapAgents(a.out, children, r, recorder.counts());
   RecordedFlight flight = recordedFlight(recorder);
-  if (px4) flight.states = px4->flight(px4LandStarts(reports));  // PX4's odometry
-  const nlohmann::json j = writeLaunchRun(a, s, r, flight, reports,
-                                          [&] { recorder.commitTrajectories(); }, "", px4_children);
+  if (px4) flight.states = px4->states(reports);  // PX4's odometry
+  const std::vector<runtime::ChildProcess> none;
+  const nlohmann::json j = writeLaunchRun(
+      {a.out, a.domain, a.vehicle == "px4", a.quiet}, s, r, flight, reports,
+      [&] { recorder.commitTrajectories(); }, "", px4 ? px4->processes() : none);
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return launchExit(j);
 }

@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "launch_run.h"
 #include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
+#include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/runtime/recording_log.h"
 
 namespace swarmplan::apps {
@@ -128,6 +130,43 @@ std::vector<AgentProcessReport> recoveredReports(const std::string& dir, const c
     reports.push_back(std::move(rep));
   }
   return reports;
+}
+
+int recoverLaunch(const std::string& dir, bool px4, bool quiet) {
+  const LaunchManifest m = readLaunchManifest(dir);
+  if (std::filesystem::exists(dir + "/summary.json") &&
+      !std::filesystem::exists(std::filesystem::path(dir) / kRecordingLog)) {
+    throw UsageError(fmt::format("{}: the launch finished (summary.json is written): nothing to "
+                                 "recover",
+                                 dir));
+  }
+  config::Scenario s = config::parseScenario(m.scenario_text, m.scenario_file);
+  applyLaunchOverrides(s, m.mode, m.delay_ms, m.jitter_ms);
+  const RecoveredFlight rec = recoverFlight(dir, s);
+  const std::vector<AgentProcessReport> reports = recoveredReports(dir, s, rec.flight.counts);
+  const LaunchOutput o{dir, m.domain, px4, quiet};
+  FlightRecord r;
+  r.killed.assign(s.agents.size(), false);
+  r.stopped_by = "launcher died";
+  r.wall_time_s = rec.last_stamp_s;
+  // The dead launcher's temporaries (its unfinished trajectories.jsonl): the log has it all.
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".trajectories.jsonl.tmp.") || name.starts_with(".states.csv.tmp.")) {
+      std::filesystem::remove(e.path());
+    }
+  }
+  const auto commit = [&] {
+    AtomicFile file(dir + "/trajectories.jsonl");
+    for (const auto& line : rec.trajectory_lines) file.stream() << line << '\n';
+    file.commit();
+  };
+  const std::string reason = fmt::format(
+      "the launcher ended before finalizing the run; recovered by 'swarmplan launch --recover' "
+      "from {} ({} lines, {} unreadable) and the agents' JSON: the recording ends at t = {:.2f} s",
+      kRecordingLog, rec.log_lines, rec.bad_lines, rec.last_stamp_s);
+  if (!o.quiet) fmt::print("recover: {}: {}\n", dir, reason);
+  return launchExit(writeLaunchRun(o, s, r, rec.flight, reports, commit, reason, {}));
 }
 
 }  // namespace swarmplan::apps

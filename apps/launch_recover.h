@@ -5,7 +5,7 @@
 //  - DIR/recording.log, the recorder's write-ahead log (runtime/recording_log.h);
 //  - DIR/agents/agent_I.json, each drone's own counters (the agents stop when the launcher dies).
 // The recorded flight reaches the summary the same way whether it comes from the live recorder
-// or from the log (RecordedFlight).
+// or from the log (RecordedFlight); recoverLaunch() writes it as the launch would have.
 #pragma once
 
 #include <optional>
@@ -63,5 +63,11 @@ struct RecoveredFlight {
 [[nodiscard]] std::vector<AgentProcessReport> recoveredReports(const std::string& dir,
                                                                const config::Scenario& s,
                                                                const dds::RecorderCounts& counts);
+
+/// --recover DIR: completes the run directory of a launch that died (SIGKILL, OOM, power) from
+/// DIR/launch.json, DIR/recording.log and the agents' JSON (launch_run.h's stage 4);
+/// summary.json says partial: true. px4: the launch flew PX4 (--vehicle px4 given with
+/// --recover). Returns the launch's exit status (launchExit).
+int recoverLaunch(const std::string& dir, bool px4, bool quiet);
 
 }  // namespace swarmplan::apps
