@@ -115,7 +115,7 @@ struct SimulationSpec {
 struct PerceptionSpec {
   bool enabled = false;                   ///< perception.enabled (or `perception: on|off`)
   perception::DepthCameraOptions camera;  ///< perception.camera (depthCameraParams)
-  /// perception.fusion (fusedMapParams); inflation_m is no key (it follows vehicle.radius_m +
+  /// perception.fusion (fusedMapParams); inflation_m is no key (it follows vehicle.planningRadiusM() +
   /// planner.safety_margin_m, like the ground-truth map's inflation).
   perception::FusedMapOptions fusion;
   /// Frames rendered at the start before the first plan, at yaws evenly spread over 360 degrees

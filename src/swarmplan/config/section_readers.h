@@ -29,6 +29,7 @@ PerceptionSpec readPerception(YamlReader& root);
 /// Why perception.fusion.inflation_m is no key (the loader's and --set's error).
 inline constexpr const char* kFusionInflationIsNoKey =
     "not a key: the fused map is inflated as the ground-truth map is, by vehicle.radius_m + "
+    "vehicle.tracking_bound_m + "
     "planner.safety_margin_m (remove it)";
 
 /// The rule across sections: perception.camera.rate_hz <= simulation.control_rate_hz;

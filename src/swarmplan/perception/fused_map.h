@@ -89,7 +89,7 @@ struct FusedMapOptions {
 };
 
 /// The perception.fusion section of a scenario: every member but inflation_m, which a scenario
-/// does not set (setup/ gives it the ground-truth map's inflation, vehicle.radius_m +
+/// does not set (setup/ gives it the ground-truth map's inflation, radius + tracking bound +
 /// planner.safety_margin_m).
 const ParamTable<FusedMapOptions>& fusedMapParams();
 
