@@ -97,6 +97,7 @@ int runAgent(const AgentArgs& a) {
     o.px4 = px4;
     o.px4_hold_margin_m = a.px4_hold_margin_m;
   }
+  if (!a.out.empty()) o.participant_file = a.out + ".participant";
   nlohmann::json j = dds::runDrone(s, o);
   j["scenario"] = s.name;
   j["scenario_file"] = s.source_file;

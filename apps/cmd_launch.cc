@@ -268,6 +268,13 @@ int runLaunch(const LaunchArgs& a) {
     px4.emplace(l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain, a.px4_params,
                 a.quiet);
   }
+  // Each agent tells its participant in agents/agent_I.json.participant; the recorder pins the
+  // drone's id to it, so a second process claiming the id is not recorded (dds/writer_claims.h).
+  std::vector<std::string> participant_files;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    participant_files.push_back(fmt::format("{}/agents/agent_{}.json.participant", a.out, i));
+    std::filesystem::remove(participant_files.back());  // a stale one from an earlier run
+  }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
   for (const auto& spec : s.agents) starts.push_back(spec.start);
@@ -278,6 +285,7 @@ int runLaunch(const LaunchArgs& a) {
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock,
                               setup::messageCheckOptions(s),  // roster and plausibility
                               a.out + "/" + kRecordingLog);
+  recorder.pinParticipantsFrom(std::move(participant_files));
   recorder.start();
   if (px4) px4->listen(starts, clock);
   const FlightRecord r =

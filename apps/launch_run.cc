@@ -74,6 +74,7 @@ LaunchFigures launchFigures(const LaunchOutput& o, const FlightRecord& r,
   f.state_latency_p99_ms = slat.p99_s * 1e3;
   f.states_recorded = counts.states;
   f.states_ignored = counts.states_ignored;
+  f.impostor_samples = counts.impostor_samples;
   f.trajectories_recorded = counts.trajectories;
   f.rejected = counts.rejected;
   f.recorder_rejected_by_reason = counts.rejected_by_reason;

@@ -202,6 +202,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
   summary["all_agents_succeeded"] = t.short_of_goal.empty() && t.died.empty();
   summary["recorder"] = {{"states", f.states_recorded},
                          {"states_ignored", f.states_ignored},
+                         {"impostor_samples", f.impostor_samples},
                          {"trajectories", f.trajectories_recorded},
                          {"rejected", f.rejected},
                          {"rejected_by_reason", f.recorder_rejected_by_reason}};

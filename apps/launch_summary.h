@@ -31,6 +31,7 @@ struct LaunchFigures {
   std::uint64_t latency_count = 0;
   double state_latency_p50_ms = 0.0, state_latency_p99_ms = 0.0;
   std::uint64_t states_recorded = 0, states_ignored = 0, trajectories_recorded = 0;
+  std::uint64_t impostor_samples = 0;  ///< claiming a drone from another participant than its own
   std::uint64_t rejected = 0;
   std::map<std::string, int> recorder_rejected_by_reason;  ///< failed the roster / plausibility
   std::string stopped_by;                                  ///< "", "timeout" or "signal N"

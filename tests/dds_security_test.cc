@@ -201,6 +201,115 @@ TEST(DdsSecurity, InsiderCannotPublishAsAnotherDrone) {
   EXPECT_GT(senderRejections(out), 0) << readText(out + "/agents/agent_0.json");
 }
 
+/// launch3 with a blocked goal ending a flight after `blocked_after_s` (agent section).
+std::string launch3Blocking(double blocked_after_s) {
+  const std::string path = tempDir(fmt::format("launch3_blocking_{}", getpid())) + "/launch3.yaml";
+  std::ofstream(path) << readText(sourcePath("configs/scenarios/launch3.yaml"))
+                      << fmt::format("agent:\n  blocked_after_s: {}\n", blocked_after_s);
+  return path;
+}
+
+/// A secured launch of `scenario` while an insider with drone 2's own credentials publishes as
+/// drone 2 (beside the real one) a committed trajectory parked at `at`, and states there, every
+/// 50 ms; its seq counts from 1, as a restarted drone's would.
+CliResult launchWithParkedInsider(const std::string& scenario, const std::string& out, int domain,
+                                  const Vec3& at) {
+  dds::ParticipantOptions popt{.domain_id = domain};
+  popt.security = {credentials(), dds::droneIdentity(2)};
+  dds::Participant insider(popt);
+  dds::DdsTransport t(insider, dds::DdsTransportOptions{.agent_id = 2});
+  std::atomic<bool> done{false};
+  CliResult r;
+  std::thread launch([&] {
+    r = runCli(fmt::format(
+        "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
+        "--linger-s 0.5 --quiet --security {}",
+        scenario, out, domain, sourcePath("configs/dds/loopback.xml"), scaled(40, 90),
+        scaled(100, 400), credentials()));
+    done = true;
+  });
+  // The swarm's time base: wall clock minus the launch's epoch (launch.json, written first), so
+  // that the fakes are stamped as the drones stamp theirs.
+  double epoch_s = -1.0;
+  while (!done && epoch_s < 0.0) {
+    std::ifstream in(out + "/launch.json");
+    if (in.good()) {
+      const nlohmann::json lj = nlohmann::json::parse(in, nullptr, false);
+      if (lj.is_object() && lj.contains("epoch_s")) epoch_s = lj["epoch_s"].get<double>();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::uint64_t seq = 1;
+  while (!done) {
+    const double now = dds::wallClockS() - epoch_s;
+    traj::TrajectoryMsg m = sampleMsg(2, seq++, Kind::kCommitted, now);
+    for (auto& p : m.control_points) p = at;
+    t.publish(now, m);
+    dds::DroneStateMsg st;
+    st.agent_id = 2;
+    st.stamp_s = now;
+    st.position_m = at;
+    st.status = dds::DroneStateMsg::Status::kFlying;
+    t.publishState(now, st);
+    (void)t.poll(now);
+    (void)t.pollStates(now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  launch.join();
+  return r;
+}
+
+bool flaggedAs(const nlohmann::json& agent, int id, const std::string& reason) {
+  for (const auto& f : agent["flagged_peers"]) {
+    if (f["id"] == id && f["reason"] == reason) return true;
+  }
+  return false;
+}
+
+TEST(DdsSecurity, AnInsiderParkedOnAGoalIsFlaggedAndTheDroneItBlocksSaysSo) {
+  // Issue 33's attack: drone 2's credentials, a stop parked on drone 0's goal. Drone 0 flags
+  // drone 2 (two participants take turns at its id), still avoids what it claims, and ends its
+  // flight as blocked after 6 s instead of timing out silently; the launch exits 1.
+  const int domain = useLoopbackDomain();
+  const std::string out = tempDir("security_parked_on_goal");
+  const CliResult r =
+      launchWithParkedInsider(launch3Blocking(6.0), out, domain, Vec3(4.0, 2.0, 1.0));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("drone 0 did not reach its goal: blocked"), std::string::npos)
+      << r.output;
+  const nlohmann::json a0 = nlohmann::json::parse(readText(out + "/agents/agent_0.json"));
+  EXPECT_EQ(a0["exit_code"], 4) << a0.dump(2);
+  EXPECT_EQ(a0["exit_reason"], "blocked");
+  EXPECT_NE(a0["exit_detail"].get<std::string>().find("goal blocked by drone 2 for"),
+            std::string::npos)
+      << a0["exit_detail"];
+  EXPECT_FALSE(a0["reached_goal"].get<bool>());
+  EXPECT_TRUE(flaggedAs(a0, 2, "two_writers")) << a0["flagged_peers"].dump();
+  EXPECT_GE(a0["transport"]["contested_ids"].get<int>(), 1);
+  EXPECT_EQ(a0["goal_blocked"]["by"], 2) << a0.dump(2);
+  // The recording is the real drones': the launcher pinned drone 2 to its own agent's
+  // participant, so the insider's states at drone 0's goal are dropped, not a collision.
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
+  EXPECT_GT(j["recorder"].value("impostor_samples", std::uint64_t{0}), 0u) << j["recorder"].dump();
+  EXPECT_FALSE(j["all_reached_goal"].get<bool>());
+}
+
+TEST(DdsSecurity, AnInsiderParkedOffEveryWayIsFlaggedAndBlocksNobody) {
+  // The same insider parked in a corner no drone flies through: flagged, and every drone home.
+  const int domain = useLoopbackDomain();
+  const std::string out = tempDir("security_parked_aside");
+  const CliResult r =
+      launchWithParkedInsider(launch3Blocking(6.0), out, domain, Vec3(-5.5, -3.5, 1.5));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(j["collision_free"].get<bool>());
+  const nlohmann::json a0 = nlohmann::json::parse(readText(out + "/agents/agent_0.json"));
+  EXPECT_TRUE(flaggedAs(a0, 2, "two_writers")) << a0["flagged_peers"].dump();
+  EXPECT_TRUE(a0["goal_blocked"].is_null()) << a0.dump(2);
+}
+
 TEST(DdsSecurity, DroneThatCannotStartFailsTheLaunch) {
   // Drone 0's key is garbage (its files exist, so the launch starts): its agent exits 1 at
   // start, the others fly. That drone died, is not at its goal, and the launch exits 1.

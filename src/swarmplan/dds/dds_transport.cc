@@ -116,15 +116,23 @@ bool DdsTransport::senderIs(const Reader& reader, const dds_sample_info_t& info,
   return false;
 }
 
-void DdsTransport::noteClaim(const Reader& reader, const dds_sample_info_t& info,
+bool DdsTransport::noteClaim(const Reader& reader, const dds_sample_info_t& info,
                              std::int32_t claimed_id) {
-  if (claimed_id == options_.agent_id) return;
+  if (claimed_id == options_.agent_id) return true;
+  if (const auto pin = pinned_.find(claimed_id); pin != pinned_.end()) {
+    const auto p = claims_.participantOf(reader.handle(), info.publication_handle);
+    if (!p || guidHex(*p) != pin->second) {
+      ++counters_.impostor_samples;
+      return false;
+    }
+  }
   if (claims_.observe(reader.handle(), info.publication_handle, claimed_id)) {
     ++counters_.contested_ids;
     contested_.push_back(claimed_id);
     counters_.last_error =
         fmt::format("two participants claim agent {}, taking turns", claimed_id);
   }
+  return true;
 }
 
 bool DdsTransport::firstCommittedCopy(int agent, std::uint64_t seq) {
@@ -165,14 +173,12 @@ std::vector<traj::TrajectoryMsg> DdsTransport::poll(TimeS now_s) {
   committed_reader_.takeEach<TrajectorySample>(
       [&](const TrajectorySample& s, const dds_sample_info_t& info) {
         if (!senderIs(committed_reader_, info, s.agent_id, false)) return;
-        noteClaim(committed_reader_, info, s.agent_id);
-        receive(s, now_s, true);
+        if (noteClaim(committed_reader_, info, s.agent_id)) receive(s, now_s, true);
       });
   traj_reader_.takeEach<TrajectorySample>(
       [&](const TrajectorySample& s, const dds_sample_info_t& info) {
         if (!senderIs(traj_reader_, info, s.agent_id, false)) return;
-        noteClaim(traj_reader_, info, s.agent_id);
-        receive(s, now_s, false);
+        if (noteClaim(traj_reader_, info, s.agent_id)) receive(s, now_s, false);
       });
   return traj_queue_.popDue(now_s);
 }
@@ -203,7 +209,10 @@ std::vector<DroneStateMsg> DdsTransport::pollStates(TimeS now_s) {
       ++counters_.states_rejected;
       return;
     }
-    noteClaim(*state_reader_, info, s.agent_id);
+    if (!noteClaim(*state_reader_, info, s.agent_id)) {
+      ++counters_.states_rejected;
+      return;
+    }
     if (const auto rejection = decode(s, options_.limits, &decoded)) {
       ++counters_.states_rejected;
       counters_.last_error =

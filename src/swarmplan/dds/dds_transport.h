@@ -82,6 +82,8 @@ struct DdsTransportCounters {
   std::uint64_t states_rejected_sender = 0;
   /// Drone ids two participants claimed at once, taking turns (writer_claims.h).
   std::uint64_t contested_ids = 0;
+  /// Samples claiming a pinned drone from another participant (pinParticipant), dropped.
+  std::uint64_t impostor_samples = 0;
   std::string last_error;  ///< last rejection or write failure, for logs
 
   [[nodiscard]] std::uint64_t rejected() const {
@@ -115,6 +117,10 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   [[nodiscard]] std::size_t matchedWriters() const { return traj_reader_.matchedWriters(); }
 
   [[nodiscard]] const DdsTransportCounters& counters() const { return counters_; }
+  /// From now on only participant `guid_hex` (guidHex) speaks for drone `id`: samples claiming
+  /// it from any other are dropped and counted (impostor_samples). The launcher pins each drone
+  /// to the participant its agent process reported.
+  void pinParticipant(int id, const std::string& guid_hex) { pinned_[id] = guid_hex; }
   /// The drone ids found contested (two participants claiming each) since the last call.
   std::vector<int> takeContested() { return std::exchange(contested_, {}); }
   /// now_s - stamp_s of accepted trajectory messages at the poll that took them from DDS.
@@ -128,8 +134,9 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   /// Secured: false (counted) when the sample's writer is not drone claimed_id's identity.
   bool senderIs(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id,
                 bool state);
-  /// Records which participant claimed `claimed_id` (contested ids: takeContested()).
-  void noteClaim(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id);
+  /// Records which participant claimed `claimed_id` (contested ids: takeContested()); false
+  /// (counted) when the id is pinned to another participant.
+  bool noteClaim(const Reader& reader, const dds_sample_info_t& info, std::int32_t claimed_id);
   /// True (and remembered) the first time a committed (agent, seq) is seen.
   bool firstCommittedCopy(int agent, std::uint64_t seq);
 
@@ -156,6 +163,7 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   std::optional<SenderIdentity> senders_;  // secured participants only
   WriterClaims claims_;
   std::vector<int> contested_;
+  std::map<int, std::string> pinned_;
 };
 
 }  // namespace swarmplan::dds

@@ -1,5 +1,8 @@
 #include "swarmplan/dds/drone_runtime.h"
 
+#include "swarmplan/common/atomic_file.h"
+#include "swarmplan/dds/writer_claims.h"
+
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -273,6 +276,12 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
   config::Scenario s = scenario;  // PX4: the tracking bound widens the drone's plans everywhere
   if (o.px4) s.vehicle.tracking_bound_m = o.px4->tracking_bound_m;
   const std::unique_ptr<DroneSetup> d = setupDrone(s, o, log);
+  if (!o.participant_file.empty()) {  // the launcher pins this drone's id to its participant
+    dds_guid_t guid{};
+    if (dds_get_guid(d->participant.handle(), &guid) == DDS_RETCODE_OK) {
+      writeFileAtomically(o.participant_file, guidHex(guid) + "\n");
+    }
+  }
   const auto& spec = s.agents[static_cast<std::size_t>(o.id)];
 
   ControlShared shared;

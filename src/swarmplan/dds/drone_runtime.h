@@ -34,6 +34,9 @@ struct DroneRuntimeOptions {
   int id = 0;
   ParticipantOptions participant;
   double epoch_s = 0.0;            ///< runtime time = wallClockS() - epoch_s
+  /// Written at start with this drone's participant GUID (guidHex), for the launcher to pin the
+  /// drone's id to it ("": not written).
+  std::string participant_file;
   double timeout_s = 120.0;        ///< wall seconds from start until the drone gives up
   double linger_s = 1.0;           ///< stay after reaching the goal
   double state_rate_hz = 100.0;    ///< DroneState publication rate (>= 20)

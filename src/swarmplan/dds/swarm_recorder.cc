@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,6 +37,7 @@ nlohmann::json toJson(const RecorderCounts& c, const LatencySummary& states,
                       const LatencySummary& trajectories) {
   return {{"states", c.states},
           {"states_ignored", c.states_ignored},
+          {"impostor_samples", c.impostor_samples},
           {"trajectories", c.trajectories},
           {"rejected", c.rejected},
           {"rejected_by_reason", c.rejected_by_reason},
@@ -49,6 +51,7 @@ void fromJson(const nlohmann::json& j, RecorderCounts* c, LatencySummary* states
   try {
     c->states = j.value("states", std::uint64_t{0});
     c->states_ignored = j.value("states_ignored", std::uint64_t{0});
+    c->impostor_samples = j.value("impostor_samples", std::uint64_t{0});
     c->trajectories = j.value("trajectories", std::uint64_t{0});
     c->rejected = j.value("rejected", std::uint64_t{0});
     if (j.contains("rejected_by_reason") && j["rejected_by_reason"].is_object()) {
@@ -99,6 +102,22 @@ SwarmRecorder::SwarmRecorder(const ParticipantOptions& participant, std::vector<
 }
 
 SwarmRecorder::~SwarmRecorder() { stop(); }
+
+void SwarmRecorder::pinParticipantsFrom(std::vector<std::string> participant_files) {
+  participant_files_ = std::move(participant_files);
+}
+
+void SwarmRecorder::pinNewParticipants() {
+  for (std::size_t i = 0; i < participant_files_.size(); ++i) {
+    if (participant_files_[i].empty()) continue;
+    std::ifstream in(participant_files_[i]);
+    std::string hex;
+    if (in >> hex && hex.size() == 32) {
+      transport_.pinParticipant(static_cast<int>(i), hex);
+      participant_files_[i].clear();
+    }
+  }
+}
 
 void SwarmRecorder::start() {
   if (!thread_.joinable()) thread_ = std::thread([this] { loop(); });
@@ -170,6 +189,10 @@ void SwarmRecorder::loop() {
   while (!quit_.load()) {
     transport_.waitForData(0.01);
     const double now = clock_();
+    if (now >= next_pin_check_s_) {
+      pinNewParticipants();
+      next_pin_check_s_ = now + 0.1;
+    }
     auto states = transport_.pollStates(now);
     auto msgs = admit(transport_.poll(now), now);
     for (const auto& m : msgs) {
@@ -205,6 +228,7 @@ void SwarmRecorder::loop() {
       }
     }
     counts_.rejected = transport_.counters().rejected() + transport_.counters().states_rejected;
+    counts_.impostor_samples = transport_.counters().impostor_samples;
     state_latency_ = transport_.stateLatency();
     traj_latency_ = transport_.trajectoryLatency();
   }

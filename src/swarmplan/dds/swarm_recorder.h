@@ -31,6 +31,8 @@ namespace swarmplan::dds {
 struct RecorderCounts {
   std::uint64_t states = 0;                           ///< states accepted into the resampler
   std::uint64_t states_ignored = 0;                   ///< out of order, duplicates, unknown drones
+  /// Samples claiming a drone from another participant than its agent's (dropped).
+  std::uint64_t impostor_samples = 0;
   std::uint64_t trajectories = 0;                     ///< messages written to trajectories.jsonl
   std::uint64_t rejected = 0;                         ///< samples the transport rejected
   std::map<int, DroneStateMsg::Status> last_status;   ///< per drone
@@ -61,6 +63,10 @@ class SwarmRecorder {
                 swarm::MessageCheckOptions check = {}, const std::string& recording_log = {});
   ~SwarmRecorder();  ///< stops the thread
 
+  /// Drone i's participant will be written to participant_files[i] by its agent (the agents'
+  /// --out + ".participant"): once a file appears, only that participant speaks for drone i in
+  /// the recording (DdsTransport::pinParticipant). Call before start().
+  void pinParticipantsFrom(std::vector<std::string> participant_files);
   void start();
   void stop();  ///< joins the thread; the recording log then holds everything (flushed)
   /// stop(), then moves trajectories.jsonl into place; throws IoError when a write failed (the
@@ -75,6 +81,8 @@ class SwarmRecorder {
 
  private:
   void loop();
+  /// Pins every drone whose participant file appeared (loop thread).
+  void pinNewParticipants();
   void writeTrajectory(const traj::TrajectoryMsg& m);
   /// Appends the accepted states and trajectories (and, once a second, the counters) to the
   /// recording log; flushes when due.
@@ -86,6 +94,8 @@ class SwarmRecorder {
   std::function<double()> clock_;
   swarm::MessageCheckOptions check_;
   std::map<int, swarm::SenderRecord> senders_;  // loop thread only
+  std::vector<std::string> participant_files_;  // by drone id; "" once pinned (loop thread)
+  double next_pin_check_s_ = 0.0;
   Participant participant_;
   DdsTransport transport_;
   std::unique_ptr<AtomicFile> trajs_;  ///< trajectories.jsonl, written by the thread

@@ -5,6 +5,16 @@
 
 namespace swarmplan::dds {
 
+std::string guidHex(const dds_guid_t& g) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s;
+  for (const std::uint8_t b : g.v) {
+    s += kHex[b >> 4];
+    s += kHex[b & 0xf];
+  }
+  return s;
+}
+
 std::optional<dds_guid_t> WriterClaims::participantOf(dds_entity_t reader,
                                                       dds_instance_handle_t publication) {
   if (const auto it = participant_.find(publication); it != participant_.end()) return it->second;

@@ -9,10 +9,15 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 namespace swarmplan::dds {
+
+/// A participant's GUID as 32 lowercase hex digits (how an agent tells its launcher which
+/// participant is its own: the launcher pins the drone to it, DdsTransport::pinParticipant).
+std::string guidHex(const dds_guid_t& g);
 
 class WriterClaims {
  public:
@@ -21,6 +26,8 @@ class WriterClaims {
   bool observe(dds_entity_t reader, dds_instance_handle_t publication, int id);
   /// Switches of the claiming participant, over all ids.
   [[nodiscard]] std::uint64_t switches() const { return switches_; }
+  /// The participant of a writer matched on `reader` (nullopt: not matched, or no longer).
+  std::optional<dds_guid_t> participantOf(dds_entity_t reader, dds_instance_handle_t publication);
 
  private:
   struct Claim {
@@ -28,7 +35,6 @@ class WriterClaims {
     std::size_t last = 0;          // index in seen of the latest one
     bool contested = false;
   };
-  std::optional<dds_guid_t> participantOf(dds_entity_t reader, dds_instance_handle_t publication);
 
   std::unordered_map<dds_instance_handle_t, dds_guid_t> participant_;  // known writers
   std::map<int, Claim> claims_;

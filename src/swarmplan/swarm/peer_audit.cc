@@ -21,6 +21,8 @@ const ParamTable<PeerAuditOptions>& peerAuditParams() {
              "on a goal: resting this close to it");
     p.number("blocked_after_s", &P::blocked_after_s, 0.1, 36000, "s",
              "the DDS agent ends a flight whose goal one peer blocked this long (exit 4)");
+    p.number("blocked_clear_s", &P::clear_s, 0, 3600, "s",
+             "a blocked goal clear this long is no longer blocked");
     return p;
   }();
   return t;
@@ -55,7 +57,7 @@ void PeerAudit::onTwoWriters(int id, TimeS now) {
 
 void PeerAudit::update(const PeerStore& peers, TimeS now) {
   const auto own_goal = goals_.find(own_id_);
-  std::optional<GoalBlock> block;
+  std::optional<int> blocker;
   for (const int id : peers.peerIds()) {
     const PeerEntry* committed = nullptr;
     for (const PeerEntry* e : peers.entries(id)) {
@@ -78,11 +80,17 @@ void PeerAudit::update(const PeerStore& peers, TimeS now) {
     }
     // This drone's goal: a peer resting closer than the separation leaves no plan ending there.
     if (own_goal != goals_.end() && (rest - own_goal->second).norm() < separation_m_ &&
-        (!block || (block_ && block_->id == id))) {
-      block = GoalBlock{id, block_ && block_->id == id ? block_->since_s : now};
+        (!blocker || (block_ && block_->id == id))) {
+      blocker = id;
     }
   }
-  block_ = block;
+  if (blocker && block_ && block_->id == *blocker) {
+    block_->seen_s = now;
+  } else if (blocker && (!block_ || now - block_->seen_s > options_.clear_s)) {
+    block_ = GoalBlock{*blocker, now, now};
+  } else if (!blocker && block_ && now - block_->seen_s > options_.clear_s) {
+    block_.reset();
+  }
 }
 
 }  // namespace swarmplan::swarm

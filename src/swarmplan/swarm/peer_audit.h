@@ -17,8 +17,9 @@
 //
 // This drone's goal is *blocked* by a peer whose committed trajectory rests within the CHECK's
 // separation of the goal: then no plan can end there. goalBlocked() tells by whom and since when
-// (continuously); the runtimes report it, and the DDS agent ends its flight as blocked after
-// blocked_after_s (exit 4).
+// (gaps shorter than clear_s do not end it: two writers taking turns at the peer's id alternate
+// the trajectory held); the runtimes report it, and the DDS agent ends its flight as blocked
+// after blocked_after_s (exit 4).
 //
 // Clock-free and transport-free, like the Agent that holds it.
 #pragma once
@@ -44,6 +45,7 @@ struct PeerAuditOptions {
   double hold_radius_m = 0.5;    ///< "on" a goal: its trajectory rests this close to it
   /// The DDS agent ends a flight whose goal was blocked by one peer this long (exit 4).
   double blocked_after_s = 30.0;
+  double clear_s = 2.0;  ///< a goal clear this long is no longer blocked
 };
 
 /// The audit_* and blocked_after_s keys of the scenario's agent section.
@@ -57,10 +59,12 @@ struct PeerFlag {
   TimeS since_s = 0.0;
 };
 
-/// A peer whose committed trajectory rests on this drone's goal, continuously since since_s.
+/// A peer whose committed trajectory rests on this drone's goal, since since_s (last seen there
+/// at seen_s).
 struct GoalBlock {
   int id = -1;
   TimeS since_s = 0.0;
+  TimeS seen_s = 0.0;
 };
 
 class PeerAudit {
