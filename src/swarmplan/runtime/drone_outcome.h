@@ -7,7 +7,7 @@
 //   2            bad input     the scenario or a flag was refused before flying
 //   3            timeout       --timeout-s passed short of the goal
 //   4            blocked       a peer keeps it from its goal ("goal blocked by drone 2 for 30 s");
-//                              set by the Agent's blocking detection through FlightEnd
+//                              after agent.blocked_after_s (the peer audit, swarm/peer_audit.h)
 //   5            vehicle_failed the vehicle failed (agent --vehicle px4: PX4 not found, arming or
 //                              mode refused, odometry lost, a failsafe; docs/px4.md)
 //   128 + N      stopped       stopped by signal N short of the goal (143: SIGTERM, e.g. the
