@@ -55,6 +55,43 @@ TEST(AStar, EnclosedGoalIsNoPath) {
   EXPECT_GT(r.expansions, 100);
 }
 
+TEST(AStar, AFailedSearchIsAnsweredFromTheCacheUntilTheGridChanges) {
+  TestWorld w({Vec3(-3, -3, 0), Vec3(3, 3, 1)}, 0.2,
+              {box(Vec3(1, -1, 0), Vec3(2.4, -0.8, 1)), box(Vec3(1, 0.8, 0), Vec3(2.4, 1, 1)),
+               box(Vec3(1, -1, 0), Vec3(1.2, 1, 1)), box(Vec3(2.2, -1, 0), Vec3(2.4, 1, 1))});
+  const AStar astar;
+  const Vec3 goal(1.7, 0, 0.5);
+  const AStarResult first = astar.search(Vec3(-2, 0, 0.5), goal, w.inflated);
+  ASSERT_EQ(first.status, AStarStatus::kNoPath);
+  EXPECT_EQ(astar.cachedFailures(), 0);
+  // The same voxels (the start 3 cm off, as a hovering drone's): the same answer, not searched.
+  const AStarResult again = astar.search(Vec3(-1.97, 0.02, 0.5), goal, w.inflated);
+  EXPECT_EQ(astar.cachedFailures(), 1);
+  EXPECT_EQ(again.status, first.status);
+  EXPECT_EQ(again.expansions, first.expansions);
+  EXPECT_EQ(again.reason, first.reason);
+  // A copy of the grid has the same contents: still the cache.
+  const map::OccupancyGrid copy = w.inflated;
+  (void)astar.search(Vec3(-2, 0, 0.5), goal, copy);
+  EXPECT_EQ(astar.cachedFailures(), 2);
+  // Another start voxel is searched.
+  (void)astar.search(Vec3(-1, 0, 0.5), goal, w.inflated);
+  EXPECT_EQ(astar.cachedFailures(), 2);
+  // Open the pocket (its west wall, voxels x = 1.0 .. 1.4 at y = 0): searched again, and found.
+  const std::uint64_t before = w.inflated.revision();
+  for (double x = 0.7; x <= 1.5; x += 0.2) {
+    for (double z = 0.1; z < 1.0; z += 0.2) w.inflated.set(w.inflated.toIndex(Vec3(x, 0.1, z)), false);
+  }
+  EXPECT_NE(w.inflated.revision(), before);
+  const AStarResult open = astar.search(Vec3(-2, 0, 0.5), goal, w.inflated);
+  EXPECT_EQ(astar.cachedFailures(), 2);
+  EXPECT_EQ(open.status, AStarStatus::kSuccess) << open.reason;
+  // Setting a voxel to what it was does not change the contents.
+  const std::uint64_t same = w.inflated.revision();
+  w.inflated.set(w.inflated.toIndex(Vec3(0.7, 0.1, 0.1)), false);
+  EXPECT_EQ(w.inflated.revision(), same);
+}
+
 TEST(AStar, RespectsTheExpansionCap) {
   const TestWorld w = wallWorld();
   AStarOptions o;

@@ -13,7 +13,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "swarmplan/common/types.h"
 #include "swarmplan/map/occupancy_grid.h"
@@ -64,12 +66,29 @@ class AStar {
   explicit AStar(AStarOptions options = {});
   [[nodiscard]] const AStarOptions& options() const { return options_; }
 
-  /// Never throws for any start/goal (expected failures are statuses).
+  /// Never throws for any start/goal (expected failures are statuses). A search that failed
+  /// (no path, or the expansion limit) from the same start and goal voxels on the same grid
+  /// contents (OccupancyGrid::revision) is answered from a small cache of failures with the
+  /// same result, without searching again: a drone stuck where no path exists replans every
+  /// period from about the same voxel (issue 31: 276 ms per failed replan). Not thread-safe:
+  /// one AStar per planner.
   AStarResult search(const Vec3& start, const Vec3& goal,
                      const map::OccupancyGrid& inflated_grid) const;
+  /// Searches answered from the failure cache.
+  [[nodiscard]] std::int64_t cachedFailures() const { return cached_failures_; }
 
  private:
+  struct Failure {
+    std::uint64_t revision = 0;
+    Vec3i start = Vec3i::Zero(), goal = Vec3i::Zero();
+    AStarStatus status = AStarStatus::kNoPath;
+    int expansions = 0;
+  };
+  static constexpr std::size_t kFailuresKept = 8;
+
   AStarOptions options_;
+  mutable std::vector<Failure> failures_;  // the latest kFailuresKept, oldest first
+  mutable std::int64_t cached_failures_ = 0;
 };
 
 }  // namespace swarmplan::frontend

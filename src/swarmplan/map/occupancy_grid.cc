@@ -1,5 +1,7 @@
 #include "swarmplan/map/occupancy_grid.h"
 
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 
@@ -39,6 +41,7 @@ OccupancyGrid::OccupancyGrid(const Bounds& bounds, double resolution_m)
   const double count = static_cast<double>(size_.x()) * size_.y() * size_.z();
   SP_CHECK(count <= 2e9, "grid of {}x{}x{} voxels is too large", size_.x(), size_.y(), size_.z());
   occupied_.assign(static_cast<std::size_t>(count), 0);
+  touch();
 }
 
 Vec3i OccupancyGrid::toIndex(const Vec3& p) const {
@@ -55,13 +58,25 @@ Vec3 OccupancyGrid::toCenter(const Vec3i& idx) const {
   return bounds_.min + (idx.cast<double>().array() + 0.5).matrix() * resolution_;
 }
 
+void OccupancyGrid::touch() const {
+  static std::atomic<std::uint64_t> next{1};
+  revision_ = next.fetch_add(1, std::memory_order_relaxed);
+  changed_ = false;
+}
+
 void OccupancyGrid::set(const Vec3i& idx, bool occupied) {
   SP_CHECK(inside(idx), "voxel ({}, {}, {}) outside grid {}x{}x{}", idx.x(), idx.y(), idx.z(),
            size_.x(), size_.y(), size_.z());
-  occupied_[linear(idx)] = occupied ? 1 : 0;
+  std::uint8_t& v = occupied_[linear(idx)];
+  const std::uint8_t now = occupied ? 1 : 0;
+  if (v != now) changed_ = true;
+  v = now;
 }
 
-void OccupancyGrid::clear() { std::fill(occupied_.begin(), occupied_.end(), 0); }
+void OccupancyGrid::clear() {
+  std::fill(occupied_.begin(), occupied_.end(), 0);
+  touch();
+}
 
 void OccupancyGrid::addObstacles(const std::vector<Obstacle>& obstacles, double inflation_m) {
   SP_CHECK(std::isfinite(inflation_m) && inflation_m >= 0.0, "inflation {} m must be >= 0",
@@ -90,6 +105,7 @@ void OccupancyGrid::addObstacles(const std::vector<Obstacle>& obstacles, double 
       }
     }
   }
+  touch();
 }
 
 OccupancyGrid rasterize(const WorldMap& world, double inflation_m) {

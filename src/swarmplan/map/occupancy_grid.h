@@ -54,12 +54,23 @@ class OccupancyGrid {
   void addObstacles(const std::vector<Obstacle>& obstacles, double inflation_m);
 
   [[nodiscard]] const std::vector<std::uint8_t>& data() const { return occupied_; }
+  /// Names this grid's contents: a value no other contents of any grid had (a copy shares its
+  /// source's until either changes). For caches of what was computed on a grid (astar.h).
+  /// After a set() it draws a new value: call it from the thread that changes the grid (a grid
+  /// only read, shared by threads, never draws).
+  [[nodiscard]] std::uint64_t revision() const {
+    if (changed_) touch();
+    return revision_;
+  }
 
  private:
+  void touch() const;  ///< a new revision
   Bounds bounds_;
   double resolution_;
   Vec3i size_;
   std::vector<std::uint8_t> occupied_;
+  mutable std::uint64_t revision_ = 0;
+  mutable bool changed_ = false;  ///< set() since the last revision drawn
 };
 
 /// Grid of `world` at its resolution with every obstacle inflated by `inflation_m`.
