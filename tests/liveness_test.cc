@@ -258,5 +258,30 @@ TEST(GiveWay, ParkedAgentStepsAsideAndReturns) {
   EXPECT_EQ(agent.stats().give_ways, 1);
 }
 
+TEST(GiveWay, AFlaggedPeerIsNotGivenWay) {
+  // The scene above, with peer 1 flagged first (two participants claimed its id, peer_audit.h):
+  // its waiting stop is still avoided, but the parked drone does not leave its goal for it.
+  testing::StraightPlanner planner;
+  swarm::AgentOptions o;
+  o.id = 0;
+  o.goal = Vec3(0, 0, 1);
+  o.knot_span_s = 0.15;
+  o.delay_check.mode = swarm::DelayMode::kNone;
+  o.peer_goals[1] = Vec3(4, 0, 1);
+  swarm::Agent agent(o, o.goal, 0.0, &planner, [](const planner::PlanResult&) { return 0.01; });
+  double t = 0.0;
+  for (; t <= 1.0 + 1e-9; t += 0.01) (void)agent.step(t, {});
+  ASSERT_EQ(agent.phase(), swarm::AgentPhase::kDone);
+  agent.onTwoWriters(1, t);
+  ASSERT_TRUE(agent.audit().flagged(1));
+  const std::vector<traj::TrajectoryMsg> inbox = {traj::TrajectoryMsg::fromBspline(
+      restingAt(Vec3(-2, 0, 1), t), 1, 1, traj::TrajectoryMsg::Kind::kCommitted, t, 0.2)};
+  (void)agent.step(t, inbox);
+  for (t += 0.01; t <= 4.0; t += 0.01) (void)agent.step(t, {});
+  EXPECT_EQ(agent.stats().give_ways, 0);
+  EXPECT_TRUE(agent.committedToGoal());
+  EXPECT_EQ(agent.peers().peerIds(), std::vector<int>{1});  // still held: an obstacle
+}
+
 }  // namespace
 }  // namespace swarmplan
