@@ -35,6 +35,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
+# libcrypto: the DDS Security credentials, made and checked in process (dds/security_*.cc).
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # Git commit recorded in every result file (swarmplan::gitCommit()), regenerated at every build.
 set(SWARMPLAN_GIT_COMMIT_CC ${CMAKE_BINARY_DIR}/generated/git_commit.cc)
@@ -109,7 +111,7 @@ add_custom_command(OUTPUT ${SWARMPLAN_PX4_IDL}
                    COMMENT "PX4 message definitions -> px4_msgs.idl")
 idlc_generate(TARGET swarmplan_px4_idl BASE_DIR ${CMAKE_BINARY_DIR}/generated
               FILES ${SWARMPLAN_PX4_IDL})  # -> build/idl/px4_msgs.h
-swarmplan_module(dds DEPS setup runtime comm config traj LIBS CycloneDDS::ddsc)
+swarmplan_module(dds DEPS setup runtime comm config traj LIBS CycloneDDS::ddsc OpenSSL::Crypto)
 target_include_directories(swarmplan_lib_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(swarmplan_lib_dds PRIVATE swarmplan_dds_idl swarmplan_px4_idl)
 

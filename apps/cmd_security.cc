@@ -19,7 +19,6 @@ struct SecurityInitArgs {
   std::string dir;
   std::string scenario;
   int valid_days = 3650;
-  std::string openssl = "openssl";
   bool quiet = false;
 };
 
@@ -32,7 +31,6 @@ int runSecurityInit(const SecurityInitArgs& a) {
   names.emplace_back(dds::kRecorderIdentity);
   dds::CredentialOptions o;
   o.valid_days = a.valid_days;
-  o.openssl = a.openssl;
   dds::writeSwarmCredentials(a.dir, names, o);
   if (!a.quiet) {
     fmt::print(
@@ -57,8 +55,9 @@ Command addSecurityCommand(CLI::App& app) {
       "(drone_<id>) and for the launcher's recorder a certificate, a key and permissions signed by "
       "the CA (publish only on its own partition drone_<id>, subscribe on drone_*), and the "
       "signed governance (authentication required, no unauthenticated participants, join and "
-      "read/write access control, discovery, liveliness and data encrypted). Uses the openssl "
-      "command");
+      "read/write access control, discovery, liveliness and data encrypted). EC P-256 keys, "
+      "made in this process (OpenSSL's libcrypto); DIR/ca_key.pem is the CA's private key: keep "
+      "it off the drones");
   init->add_option("dir", a->dir, "Output directory (made if missing; files are replaced)")
       ->required();
   init->add_option("--scenario", a->scenario, "Scenario YAML file: one identity per drone")
@@ -66,7 +65,6 @@ Command addSecurityCommand(CLI::App& app) {
   init->add_option("--days", a->valid_days, "Validity of certificates and permissions (days)")
       ->check(CLI::Range(1, 36500))
       ->capture_default_str();
-  init->add_option("--openssl", a->openssl, "The openssl command")->capture_default_str();
   init->add_flag("--quiet", a->quiet, "Print nothing on success");
   return [init, a]() {
     if (!init->parsed()) return -1;

@@ -11,7 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev  # make fuzz: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
-  openssl  # swarmplan security init (DDS Security credentials); Cyclone's plugins: libddsc0debian
+  libssl-dev  # libcrypto: DDS Security credentials, made and checked in process (dds/security_*.cc)
+  openssl  # the tests' openssl commands (expired and foreign credentials); Cyclone's plugins: libddsc0debian
   chromium
   # The PX4 SITL kit's Micro XRCE-DDS Agent (swarmplan launch --vehicle px4, docs/px4.md)
   libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libspdlog1.10 libfmt9 libtinyxml2-9

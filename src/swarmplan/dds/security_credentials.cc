@@ -2,23 +2,21 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <openssl/bn.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+#include <string_view>
 
+#include "swarmplan/common/atomic_file.h"
 #include "swarmplan/common/check.h"
+#include "swarmplan/dds/openssl_util.h"
 #include "swarmplan/dds/security.h"
-
-extern char** environ;
 
 namespace swarmplan::dds {
 namespace {
@@ -26,51 +24,47 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kOrganization = "swarmplan";
+constexpr const char* kCaName = "swarmplan swarm CA";
+/// Certificates start an hour before they are made: a drone whose clock is a little behind the
+/// machine that made them still accepts them.
+constexpr long kBackdateS = 3600;
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+[[noreturn]] void fail(const std::string& what) {
+  const std::string why = ossl::errors();
+  throw std::runtime_error(fmt::format("security credentials: {} failed{}", what,
+                                       why.empty() ? "" : " (OpenSSL: " + why + ")"));
 }
 
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::trunc);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + p.string());
+/// `bytes` into `path` through a temporary beside it created with `mode` (a key is never
+/// readable by others, not even for an instant), then renamed over it. No fsync: the
+/// credentials are remade when lost.
+void writeFile(const fs::path& path, std::string_view bytes, mode_t mode) {
+  const std::string tmp = temporaryPathBeside(path.string());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  if (fd < 0) {
+    throw IoError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+  }
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw IoError(fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
+  }
+  renameOver(tmp, path.string());
 }
 
-/// Runs openssl with args (no shell), its output into dir/openssl.log; throws on failure.
-void runOpenssl(const CredentialOptions& o, const fs::path& dir,
-                const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {o.openssl};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const fs::path log = dir / "openssl.log";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, o.openssl.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    throw UsageError(fmt::format("cannot run '{}': {} (install Debian's openssl package)",
-                                 o.openssl, std::strerror(rc)));
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string cmd;
-    for (const auto& a : argv_s) cmd += (cmd.empty() ? "" : " ") + a;
-    throw std::runtime_error(fmt::format("{} failed:\n{}", cmd, readAll(log)));
-  }
-}
+void writeText(const fs::path& p, const std::string& text) { writeFile(p, text, 0644); }
 
 /// "YYYY-MM-DDT00:00:00" of now + days (UTC).
 std::string isoDay(int days_from_now) {
@@ -85,46 +79,111 @@ std::string domainsXml(const CredentialOptions& o, const char* indent) {
                      indent, o.min_domain, o.max_domain);
 }
 
-/// A fresh EC P-256 key: openssl 3 `genpkey`, PEM (PKCS#8), readable by the owner only.
-void makeKey(const CredentialOptions& o, const fs::path& dir, const fs::path& key) {
-  runOpenssl(
-      o, dir,
-      {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()});
-  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
+/// A fresh EC P-256 key (the one key type of the swarm: fast to make and to use, and what the
+/// builtin authentication plugin takes besides RSA-2048).
+ossl::PKey newKey() {
+  ossl::PKey k(EVP_EC_gen("P-256"));
+  if (!k) fail("EC P-256 key generation");
+  return k;
 }
 
-void makeCa(const CredentialOptions& o, const fs::path& dir) {
-  makeKey(o, dir, dir / "ca_key.pem");
-  runOpenssl(o, dir,
-             {"req", "-new", "-x509", "-key", (dir / "ca_key.pem").string(), "-out",
-              (dir / "ca.pem").string(), "-days", std::to_string(o.valid_days), "-subj",
-              fmt::format("/O={}/CN=swarmplan swarm CA", kOrganization), "-addext",
-              "basicConstraints=critical,CA:TRUE", "-addext",
-              "keyUsage=critical,digitalSignature,keyCertSign,cRLSign"});
+std::string keyPem(EVP_PKEY* key) {  // PKCS#8, unencrypted, as `openssl genpkey` writes it
+  ossl::Bio b(BIO_new(BIO_s_mem()));
+  if (!b || PEM_write_bio_PrivateKey(b.get(), key, nullptr, nullptr, 0, nullptr, nullptr) != 1) {
+    fail("writing a private key");
+  }
+  return ossl::memText(b.get());
 }
 
-void smimeSign(const CredentialOptions& o, const fs::path& dir, const fs::path& in,
-               const fs::path& out) {
-  runOpenssl(o, dir,
-             {"smime", "-sign", "-text", "-in", in.string(), "-out", out.string(), "-signer",
-              (dir / "ca.pem").string(), "-inkey", (dir / "ca_key.pem").string()});
+std::string certPem(X509* cert) {
+  ossl::Bio b(BIO_new(BIO_s_mem()));
+  if (!b || PEM_write_bio_X509(b.get(), cert) != 1) fail("writing a certificate");
+  return ossl::memText(b.get());
 }
 
-void makeIdentity(const CredentialOptions& o, const fs::path& dir, const std::string& name,
-                  int serial) {
+void addExtension(X509* cert, X509V3_CTX* ctx, int nid, const char* value) {
+  X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, ctx, nid, value);
+  if (ext == nullptr) fail(fmt::format("certificate extension {}", value));
+  const int ok = X509_add_ext(cert, ext, -1);
+  X509_EXTENSION_free(ext);
+  if (ok != 1) fail(fmt::format("certificate extension {}", value));
+}
+
+/// An X.509 v3 certificate for subject O=swarmplan, CN=`cn` with `key`'s public key, valid from
+/// an hour ago for `days`, a random 127-bit serial, signed ECDSA-SHA256 by `issuer_key`:
+/// self-signed when `issuer` is null (the CA: CA:TRUE, may sign certificates), else an end
+/// entity of `issuer` (CA:FALSE, digital signatures only).
+ossl::Cert makeCertificate(const std::string& cn, EVP_PKEY* key, X509* issuer,
+                           EVP_PKEY* issuer_key, int days) {
+  ossl::Cert x(X509_new());
+  if (!x || X509_set_version(x.get(), 2) != 1) fail("X509_new");
+  BIGNUM* serial = BN_new();
+  const bool serial_ok = serial != nullptr &&
+                         BN_rand(serial, 127, BN_RAND_TOP_ANY, BN_RAND_BOTTOM_ANY) == 1 &&
+                         BN_to_ASN1_INTEGER(serial, X509_get_serialNumber(x.get())) != nullptr;
+  BN_free(serial);
+  if (!serial_ok) fail("a random serial number");
+  if (X509_gmtime_adj(X509_getm_notBefore(x.get()), -kBackdateS) == nullptr ||
+      X509_time_adj_ex(X509_getm_notAfter(x.get()), days, 0, nullptr) == nullptr) {
+    fail("certificate validity");
+  }
+  X509_NAME* name = X509_get_subject_name(x.get());
+  const auto* org = reinterpret_cast<const unsigned char*>(kOrganization);
+  const auto* common = reinterpret_cast<const unsigned char*>(cn.c_str());
+  if (X509_NAME_add_entry_by_txt(name, "O", MBSTRING_UTF8, org, -1, -1, 0) != 1 ||
+      X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8, common, -1, -1, 0) != 1) {
+    fail("certificate subject");
+  }
+  if (X509_set_issuer_name(x.get(), issuer ? X509_get_subject_name(issuer) : name) != 1 ||
+      X509_set_pubkey(x.get(), key) != 1) {
+    fail("certificate issuer and key");
+  }
+  X509V3_CTX ctx;
+  X509V3_set_ctx_nodb(&ctx);
+  X509V3_set_ctx(&ctx, issuer ? issuer : x.get(), x.get(), nullptr, nullptr, 0);
+  if (issuer == nullptr) {
+    addExtension(x.get(), &ctx, NID_basic_constraints, "critical,CA:TRUE");
+    addExtension(x.get(), &ctx, NID_key_usage, "critical,digitalSignature,keyCertSign,cRLSign");
+  } else {
+    addExtension(x.get(), &ctx, NID_basic_constraints, "critical,CA:FALSE");
+    addExtension(x.get(), &ctx, NID_key_usage, "critical,digitalSignature");
+  }
+  addExtension(x.get(), &ctx, NID_subject_key_identifier, "hash");
+  addExtension(x.get(), &ctx, NID_authority_key_identifier, "keyid:always");
+  if (X509_sign(x.get(), issuer_key, EVP_sha256()) <= 0) fail(fmt::format("signing {}", cn));
+  return x;
+}
+
+/// `text` S/MIME signed by the CA: detached, as text/plain, the CA's certificate included
+/// (what `openssl smime -sign -text -signer ca.pem -inkey ca_key.pem` writes).
+std::string smimeSign(const std::string& text, X509* ca, EVP_PKEY* ca_key) {
+  const int flags = PKCS7_DETACHED | PKCS7_TEXT | PKCS7_STREAM;
+  ossl::Bio in = ossl::memIn(text);
+  ossl::Pkcs7 p7(PKCS7_sign(ca, ca_key, nullptr, in.get(), flags));
+  ossl::Bio out(BIO_new(BIO_s_mem()));
+  if (!p7 || !out || SMIME_write_PKCS7(out.get(), p7.get(), in.get(), flags) != 1) {
+    fail("S/MIME signing");
+  }
+  return ossl::memText(out.get());
+}
+
+/// The swarm CA, in memory.
+struct Ca {
+  ossl::PKey key;
+  ossl::Cert cert;
+};
+
+void makeIdentity(const CredentialOptions& o, const fs::path& dir, const Ca& ca,
+                  const std::string& name) {
   const fs::path d = dir / name;
   fs::create_directories(d);
-  makeKey(o, dir, d / "key.pem");
-  runOpenssl(o, dir,
-             {"req", "-new", "-key", (d / "key.pem").string(), "-out", (d / "cert.csr").string(),
-              "-subj", subjectOf(name)});
-  runOpenssl(o, dir,
-             {"x509", "-req", "-in", (d / "cert.csr").string(), "-CA", (dir / "ca.pem").string(),
-              "-CAkey", (dir / "ca_key.pem").string(), "-set_serial", std::to_string(serial),
-              "-days", std::to_string(o.valid_days), "-out", (d / "cert.pem").string()});
-  fs::remove(d / "cert.csr");
-  writeText(d / "permissions.xml", permissionsXml(name, isoDay(-1), isoDay(o.valid_days), o));
-  smimeSign(o, dir, d / "permissions.xml", d / "permissions.p7s");
+  const ossl::PKey key = newKey();
+  const ossl::Cert cert = makeCertificate(name, key.get(), ca.cert.get(), ca.key.get(), o.valid_days);
+  writeFile(d / "key.pem", keyPem(key.get()), 0600);
+  writeText(d / "cert.pem", certPem(cert.get()));
+  const std::string perms = permissionsXml(name, isoDay(-1), isoDay(o.valid_days), o);
+  writeText(d / "permissions.xml", perms);
+  writeText(d / "permissions.p7s", smimeSign(perms, ca.cert.get(), ca.key.get()));
 }
 
 }  // namespace
@@ -202,14 +261,26 @@ void writeSwarmCredentials(const std::string& dir, const std::vector<std::string
   SP_CHECK(o.valid_days >= 1, "valid_days must be >= 1, got {}", o.valid_days);
   SP_CHECK(o.min_domain >= 0 && o.min_domain <= o.max_domain && o.max_domain <= 230,
            "domain range [{}, {}] not within [0, 230]", o.min_domain, o.max_domain);
+  for (const std::string& name : names) {
+    SP_CHECK(!name.empty() && name.find_first_of("/\\") == std::string::npos && name != "." &&
+                 name != "..",
+             "identity name '{}' is not a directory name", name);
+  }
   const fs::path d = fs::absolute(dir);
   fs::create_directories(d);
-  makeCa(o, d);
-  writeText(d / "governance.xml", governanceXml(o));
-  smimeSign(o, d, d / "governance.xml", d / "governance.p7s");
-  int serial = 2;
-  for (const std::string& name : names) makeIdentity(o, d, name, serial++);
-  fs::remove(d / "openssl.log");
+  Ca ca;
+  ca.key = newKey();
+  ca.cert = makeCertificate(kCaName, ca.key.get(), nullptr, ca.key.get(), o.valid_days);
+  if (o.keep_ca_key) {
+    writeFile(d / "ca_key.pem", keyPem(ca.key.get()), 0600);
+  } else {
+    fs::remove(d / "ca_key.pem");  // an earlier CA's: it signs nothing of this one
+  }
+  writeText(d / "ca.pem", certPem(ca.cert.get()));
+  const std::string gov = governanceXml(o);
+  writeText(d / "governance.xml", gov);
+  writeText(d / "governance.p7s", smimeSign(gov, ca.cert.get(), ca.key.get()));
+  for (const std::string& name : names) makeIdentity(o, d, ca, name);
 }
 
 }  // namespace swarmplan::dds
