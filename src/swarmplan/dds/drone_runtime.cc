@@ -18,6 +18,7 @@
 #include "swarmplan/dds/drone_control.h"
 #include "swarmplan/dds/drone_counters.h"
 #include "swarmplan/dds/peer_watch.h"
+#include "swarmplan/dds/px4_link.h"
 #include "swarmplan/planner/planner.h"
 #include "swarmplan/runtime/drone_outcome.h"
 #include "swarmplan/runtime/lost_peer_hold.h"
@@ -47,6 +48,12 @@ DdsTransportOptions transportOptions(const config::Scenario& s, int id) {
   return topt;
 }
 
+/// The DDS domain of the drone's PX4 bridge, nullopt without PX4.
+std::optional<int> px4Domain(const DroneRuntimeOptions& o) {
+  if (!o.px4) return std::nullopt;
+  return o.px4->domain >= 0 ? o.px4->domain : o.participant.domain_id;
+}
+
 /// What setupDrone makes: the ground-truth maps and the planner on them, the Agent's options
 /// (setup/, with this process's planning budget) and the DDS endpoints.
 struct DroneSetup {
@@ -56,9 +63,9 @@ struct DroneSetup {
                 [] { return steadyClockS(); }),
         agent_options(setup::agentOptions(s, o.id)),
         transport_options(transportOptions(s, o.id)),
-        participant(o.participant),
-        transport(participant, transport_options),
-        state_writer(participant) {
+        participants(o.participant, px4Domain(o)),
+        transport(participants.swarm(), transport_options),
+        state_writer(participants.swarm()) {
     planner.setCheckField(maps.exact.get());
     agent_options.plan_budget_s = o.plan_budget_s;
     agent_options.cpu_clock = threadCpuS;
@@ -67,7 +74,7 @@ struct DroneSetup {
   planner::Planner planner;
   swarm::AgentOptions agent_options;
   DdsTransportOptions transport_options;
-  Participant participant;
+  DroneParticipants participants;  // the swarm's and, PX4 on a domain of its own, the PX4 link's
   DdsTransport transport;
   StateWriter state_writer;
 };
@@ -281,7 +288,8 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
   std::optional<ControlThread> simulated;
   std::optional<Px4ControlThread> px4;
   if (o.px4) {
-    px4.emplace(controlSpec(s, o, times.start_s), *o.px4, d->participant, d->state_writer, shared);
+    px4.emplace(controlSpec(s, o, times.start_s), *o.px4, d->participants.px4(), d->state_writer,
+                shared);
   } else {
     simulated.emplace(controlSpec(s, o, times.start_s), d->state_writer, shared);
   }

@@ -21,6 +21,9 @@ namespace swarmplan::dds {
 struct Px4ControlSpec {
   int instance = 0;  ///< PX4 instance: topics rt/px4_N/fmu/..., MAV_SYS_ID N + 1
   std::string ns;    ///< topic namespace override (PX4_UXRCE_DDS_NS), "" = by instance
+  /// DDS domain of PX4's bridge (its UXRCE_DDS_DOM_ID), -1: the swarm's (px4_link.h's
+  /// defaultPx4Domain; a secured swarm needs another).
+  int domain = -1;
   double setpoint_rate_hz = 50.0;
   double tracking_bound_m = 0.6;  ///< the error the safety margin allows (docs/px4.md)
   /// The setpoint is the committed trajectory this far ahead of now (PX4's position loop lags

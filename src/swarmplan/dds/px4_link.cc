@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "idl/px4_msgs.h"
+#include "swarmplan/common/check.h"
 #include "swarmplan/dds/qos.h"
 
 namespace swarmplan::dds {
@@ -67,6 +68,34 @@ runtime::Px4Status decodeStatus(const px4_msgs_msg_dds__VehicleStatus_& m) {
 runtime::Px4Ack decodeAck(const px4_msgs_msg_dds__VehicleCommandAck_& m) {
   return {m.command, m.result};
 }
+
+int defaultPx4Domain(int swarm_domain, bool secured) {
+  if (!secured) return swarm_domain;
+  return swarm_domain < 230 ? swarm_domain + 1 : swarm_domain - 1;
+}
+
+namespace {
+
+std::optional<Participant> px4Participant(const ParticipantOptions& swarm,
+                                          std::optional<int> px4_domain) {
+  if (!px4_domain || *px4_domain == swarm.domain_id) {
+    if (px4_domain && swarm.security.enabled()) {
+      throw UsageError(fmt::format(
+          "PX4 on the swarm's DDS domain {} with DDS Security: PX4's bridge has no security and "
+          "Cyclone DDS cannot hold secured and unsecured participants in one domain; put PX4 on "
+          "another domain (--px4-domain, PX4's UXRCE_DDS_DOM_ID), or fly --insecure",
+          swarm.domain_id));
+    }
+    return std::nullopt;
+  }
+  return Participant(ParticipantOptions{*px4_domain, swarm.config, {}});
+}
+
+}  // namespace
+
+DroneParticipants::DroneParticipants(const ParticipantOptions& swarm,
+                                     std::optional<int> px4_domain)
+    : swarm_(swarm), px4_(px4Participant(swarm, px4_domain)) {}
 
 Px4Link::Px4Link(const Participant& p, int instance, const std::string& ns)
     : prefix_(px4TopicPrefix(instance, ns)),

@@ -40,6 +40,33 @@ struct Px4Inputs {
   std::uint64_t odometry_timestamp_us = 0;  ///< PX4's stamp of the newest odometry (0: none)
 };
 
+/// The DDS domain of PX4's uXRCE-DDS bridge (PX4's UXRCE_DDS_DOM_ID) when none is given: the
+/// swarm's own without DDS Security; with it the next one (229 for 230). PX4's bridge has no
+/// security, and Cyclone DDS 0.10 cannot hold a secured and an unsecured participant in one
+/// domain of one process (a participant without security properties is refused once a secured
+/// one exists, and creating a topic on one made before crashes), so a secured drone's PX4 link
+/// needs a domain of its own.
+[[nodiscard]] int defaultPx4Domain(int swarm_domain, bool secured);
+
+/// The DDS participants of one drone: the swarm's (secured or not) and, when the PX4 link is on
+/// another domain, one without security there for it (same configuration). Otherwise one
+/// participant serves both.
+class DroneParticipants {
+ public:
+  /// px4_domain: the domain of the drone's PX4 bridge, nullopt without PX4. Throws UsageError
+  /// for a secured swarm with PX4 on the swarm's own domain, DdsError (UsageError for missing
+  /// credential files) as Participant does.
+  DroneParticipants(const ParticipantOptions& swarm, std::optional<int> px4_domain);
+  [[nodiscard]] const Participant& swarm() const { return swarm_; }
+  [[nodiscard]] const Participant& px4() const { return px4_ ? *px4_ : swarm_; }
+  /// Whether the PX4 link has a participant (and a domain) of its own.
+  [[nodiscard]] bool separate() const { return px4_.has_value(); }
+
+ private:
+  Participant swarm_;
+  std::optional<Participant> px4_;
+};
+
 class Px4Link {
  public:
   /// Throws DdsError on setup failure. target_system: the instance's MAV_SYS_ID (instance + 1).
