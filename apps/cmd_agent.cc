@@ -13,7 +13,9 @@
 #include "swarmplan/common/version.h"
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/px4_link.h"
 #include "swarmplan/dds/security.h"
+#include "swarmplan/dds/security_check.h"
 #include "swarmplan/run/overrides.h"
 #include "swarmplan/runtime/stop_signal.h"
 
@@ -38,10 +40,12 @@ struct AgentArgs {
   std::optional<double> jitter_ms;
   std::string out;
   std::optional<int> parent_pid;
-  std::string security;  ///< credentials directory (swarmplan security init), empty: off
+  std::string security;   ///< credentials directory (swarmplan security init)
+  bool insecure = false;  ///< --insecure: explicitly without DDS Security
   bool quiet = false;
   std::string vehicle = "simulated";  ///< simulated | px4
   int px4_instance = 0;
+  std::optional<int> px4_domain;  ///< default: dds::defaultPx4Domain
   std::string px4_namespace;
   double px4_tracking_bound_m = 0.6;
   double px4_setpoint_rate_hz = 50.0;
@@ -58,6 +62,12 @@ int runAgent(const AgentArgs& a) {
   if (a.parent_pid && !runtime::stopWhenParentDies(*a.parent_pid)) {
     fmt::print(stderr, "agent {}: launcher (pid {}) is gone: stopping\n", a.id, *a.parent_pid);
   }
+  if (a.security.empty() && !a.insecure) {
+    throw UsageError(
+        "agent: give --security DIR (fly secured with the credentials of 'swarmplan security "
+        "init') or --insecure (fly without DDS Security: anyone on the domain can hear the swarm "
+        "and publish as any drone)");
+  }
   config::Scenario s = config::loadScenario(a.scenario);
   run::RunOverrides ov;
   if (!a.mode.empty()) ov.mode = run::parseDelayMode(a.mode);
@@ -68,6 +78,11 @@ int runAgent(const AgentArgs& a) {
   if (a.id >= static_cast<int>(s.agents.size())) {
     throw UsageError(
         fmt::format("--id {}: {} has drones 0..{}", a.id, a.scenario, s.agents.size() - 1));
+  }
+  if (!a.security.empty()) {  // what the plugins would refuse, said before anything starts
+    dds::requireValidCredentials(
+        a.security, {dds::droneIdentity(a.id)}, a.domain,
+        fmt::format("agent --security {}: credentials refused:", a.security));
   }
   dds::DroneRuntimeOptions o;
   o.id = a.id;
@@ -84,11 +99,16 @@ int runAgent(const AgentArgs& a) {
   o.wait_peers_s = a.wait_peers_s;
   o.verbose = !a.quiet;
   if (a.vehicle == "px4") {
-    if (!a.security.empty()) {
-      throw UsageError("--security with --vehicle px4: PX4's DDS bridge is not secured");
-    }
     dds::Px4ControlSpec px4;
     px4.instance = a.px4_instance;
+    px4.domain = a.px4_domain.value_or(dds::defaultPx4Domain(a.domain, !a.security.empty()));
+    if (!a.security.empty() && px4.domain == a.domain) {
+      throw UsageError(fmt::format(
+          "--px4-domain {0} with --security: PX4's bridge has no DDS Security and Cyclone DDS "
+          "cannot hold secured and unsecured participants in one domain; give PX4 another "
+          "domain (its UXRCE_DDS_DOM_ID; default: --domain + 1), or fly --insecure",
+          px4.domain));
+    }
     px4.ns = a.px4_namespace;
     px4.tracking_bound_m = a.px4_tracking_bound_m;
     px4.setpoint_rate_hz = a.px4_setpoint_rate_hz;
@@ -180,10 +200,17 @@ Command addAgentCommand(CLI::App& app) {
                   "Supervisor's pid ('swarmplan launch' passes its own): when it dies the drone "
                   "stops (SIGTERM via PR_SET_PDEATHSIG) and writes what it has")
       ->check(FiniteRange(1, 4194304));
-  cmd->add_option("--security", a->security,
-                  "DDS Security: fly as identity drone_<id> with the credentials in this "
-                  "directory ('swarmplan security init'); unauthenticated participants are not "
-                  "heard and messages of another identity claiming a drone's id are rejected");
+  CLI::Option* security = cmd->add_option(
+      "--security", a->security,
+      "DDS Security: fly as identity drone_<id> with the credentials in this directory "
+      "('swarmplan security init'; checked before anything starts); unauthenticated participants "
+      "are not heard and messages of another identity claiming a drone's id are rejected. With "
+      "--vehicle px4 only the link to PX4 is unsecured (its own participant on --px4-domain). "
+      "This or --insecure is required");
+  cmd->add_flag("--insecure", a->insecure,
+                "Fly without DDS Security: anyone on the DDS domain can hear the swarm and "
+                "publish as any drone")
+      ->excludes(security);
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   cmd->add_option("--vehicle", a->vehicle,
                   "simulated: the SE(3) controller + quadrotor model in this process; px4: a PX4 "
@@ -195,6 +222,11 @@ Command addAgentCommand(CLI::App& app) {
                   "PX4 instance: topics rt/px4_N/fmu/... (rt/fmu/... for 0), MAV_SYS_ID N + 1")
       ->check(FiniteRange(0, 254))
       ->capture_default_str();
+  cmd->add_option("--px4-domain", a->px4_domain,
+                  "DDS domain of PX4's uXRCE-DDS bridge (PX4's UXRCE_DDS_DOM_ID). Default: "
+                  "--domain with --insecure; with --security --domain + 1 (229 for 230), the "
+                  "link to PX4 being the one unsecured part (PX4's bridge has no DDS Security)")
+      ->check(FiniteRange(0, 230));
   cmd->add_option("--px4-namespace", a->px4_namespace,
                   "PX4's topic namespace (its PX4_UXRCE_DDS_NS) instead of the instance's");
   cmd->add_option("--px4-tracking-bound-m", a->px4_tracking_bound_m,

@@ -20,6 +20,7 @@
 #include "launch_px4.h"
 #include "launch_recover.h"
 #include "launch_run.h"
+#include "launch_security.h"
 #include "launch_summary.h"
 #include "output_dir.h"
 #include "swarmplan/common/check.h"
@@ -27,6 +28,7 @@
 #include "swarmplan/config/scenario_loader.h"
 #include "swarmplan/dds/clock.h"
 #include "swarmplan/dds/drone_runtime.h"
+#include "swarmplan/dds/px4_link.h"
 #include "swarmplan/dds/security.h"
 #include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/runtime/child_process.h"
@@ -49,7 +51,8 @@ struct LaunchArgs {
   std::string mode;
   std::optional<double> delay_ms;
   std::optional<double> jitter_ms;
-  std::string security;  ///< credentials directory (swarmplan security init), empty: off
+  std::string security;   ///< credentials directory (swarmplan security init), empty: throwaway
+  bool insecure = false;  ///< --insecure: no DDS Security at all
   std::string recover;   ///< --recover DIR: complete a killed launch's run directory
   bool quiet = false;
   std::string vehicle = "simulated";  ///< simulated | px4 (docs/px4.md)
@@ -69,6 +72,8 @@ struct LaunchSetup {
   std::string dds_config;  ///< resolved XML file, empty: Cyclone's default
   double timeout_s = 0.0;
   std::string px4_kit;  ///< --vehicle px4: the kit found
+  int px4_domain = 0;   ///< --vehicle px4: the DDS domain of PX4's bridges (dds::defaultPx4Domain)
+  LaunchSecurity security;  ///< off with --insecure; the default's are made in runLaunch
 };
 
 LaunchSetup prepareLaunch(const LaunchArgs& a) {
@@ -82,14 +87,16 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
         fmt::format("--kill-agent {}: {} has drones 0..{}", *a.kill_agent, a.scenario, n - 1));
   }
   l.dds_config = resolveDdsConfig(a.dds_config);
-  if (!a.security.empty()) {  // every identity's files, before any process starts
-    for (int i = 0; i < n; ++i) (void)dds::securityProperties(a.security, dds::droneIdentity(i));
-    (void)dds::securityProperties(a.security, dds::kRecorderIdentity);
-  }
   l.timeout_s = a.timeout_s.value_or(l.scenario.simulation.time_limit_s + 20.0);
   if (a.vehicle == "px4") {
-    l.px4_kit = px4LaunchKit(a.px4_kit, n, !a.security.empty());
+    l.px4_kit = px4LaunchKit(a.px4_kit, n);
+    l.px4_domain = dds::defaultPx4Domain(a.domain, !a.insecure);
     if (!a.timeout_s) l.timeout_s += kPx4StartupS;
+  }
+  // Every drone's and the recorder's credentials, before anything is written or started.
+  if (!a.security.empty()) {
+    checkLaunchCredentials(a.security, n, a.domain);
+    l.security = {true, std::filesystem::absolute(a.security).string(), false, 0.0};
   }
   return l;
 }
@@ -123,14 +130,17 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
   if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
   if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
-  if (!a.security.empty()) {
-    args.insert(args.end(), {"--security", std::filesystem::absolute(a.security).string()});
+  if (l.security.enabled) {
+    args.insert(args.end(),
+                {"--security", std::filesystem::absolute(l.security.credentials).string()});
+  } else {
+    args.emplace_back("--insecure");
   }
   if (const auto cap = config::inputLimits().max_bytes; cap != config::InputLimits{}.max_bytes) {
     args.insert(args.end(), {"--max-input-mb", num(static_cast<double>(cap) / (1 << 20))});
   }
   if (a.vehicle == "px4") {
-    const std::vector<std::string> px4 = px4AgentArgs(i, a.px4_tracking_bound_m);
+    const std::vector<std::string> px4 = px4AgentArgs(i, a.px4_tracking_bound_m, l.px4_domain);
     args.insert(args.end(), px4.begin(), px4.end());
   }
   return args;
@@ -243,30 +253,38 @@ std::vector<AgentProcessReport> reapAgents(const std::string& out,
 int runLaunch(const LaunchArgs& a) {
   if (!a.recover.empty()) return recoverLaunch(a.recover, a.vehicle == "px4", a.quiet);
   if (a.scenario.empty()) throw UsageError("launch: a scenario file (or --recover DIR) is required");
-  const LaunchSetup l = prepareLaunch(a);
+  LaunchSetup l = prepareLaunch(a);
   const config::Scenario& s = l.scenario;
+  const int n = static_cast<int>(s.agents.size());
   makeOutputDir(a.out);
   makeOutputDir(a.out + "/agents");
   runtime::installStopHandlers();
+  if (!a.quiet) {
+    fmt::print(
+        "launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s, security {}\n",
+        s.name, n, swarm::toString(s.delay_check.check.mode), s.network.delay_ms, a.domain,
+        l.timeout_s,
+        a.insecure ? std::string("OFF (--insecure: anyone on the domain can hear the swarm and "
+                                 "publish as any drone)")
+        : l.security.enabled ? "on (" + l.security.credentials + ")"
+                             : std::string("on"));
+    std::fflush(stdout);
+  }
+  if (!a.insecure && a.security.empty()) {
+    l.security = makeLaunchCredentials(a.out, n, a.domain, a.quiet);
+  }
 
   const double epoch = dds::wallClockS();
   writeLaunchManifest(a.out, {std::filesystem::absolute(a.scenario).string(),
                               config::readInputFile(a.scenario, "scenario"), a.mode, a.delay_ms,
-                              a.jitter_ms, a.domain, epoch, l.timeout_s});
+                              a.jitter_ms, a.domain, epoch, l.timeout_s, l.security});
   const std::function<double()> clock = [epoch] { return dds::wallClockS() - epoch; };
-  if (!a.quiet) {
-    fmt::print("launch: {} ({} drones), mode {}, delay {} ms, DDS domain {}, timeout {} s\n",
-               s.name, s.agents.size(), swarm::toString(s.delay_check.check.mode),
-               s.network.delay_ms, a.domain, l.timeout_s);
-    std::fflush(stdout);
-  }
   // The agents first, then the recorder's participant: a child forked after a DDS entity exists
   // would share its sockets. The agents load the scenario, build their maps and wait for each
   // other (--wait-peers-s) before flying, so the recorder is listening long before they move.
   std::optional<LaunchPx4> px4;  // the XRCE agent and one PX4 per drone
   if (!l.px4_kit.empty()) {
-    px4.emplace(l.px4_kit, a.out, static_cast<int>(s.agents.size()), a.domain, a.px4_params,
-                a.quiet);
+    px4.emplace(l.px4_kit, a.out, n, a.domain, l.px4_domain, a.px4_params, a.quiet);
   }
   std::vector<runtime::ChildProcess> children = spawnAgents(a, l, epoch);
   std::vector<Vec3> starts;
@@ -274,12 +292,12 @@ int runLaunch(const LaunchArgs& a) {
   dds::ParticipantOptions popt;
   popt.domain_id = a.domain;
   popt.config = l.dds_config;
-  if (!a.security.empty()) popt.security = {a.security, dds::kRecorderIdentity};
+  if (l.security.enabled) popt.security = {l.security.credentials, dds::kRecorderIdentity};
   dds::SwarmRecorder recorder(popt, starts, a.out + "/trajectories.jsonl", clock,
                               setup::messageCheckOptions(s),  // roster and plausibility
                               a.out + "/" + kRecordingLog);
   recorder.start();
-  if (px4) px4->listen(starts, clock);
+  if (px4) px4->listen(starts, clock, l.dds_config);
   const FlightRecord r =
       record(a, l.timeout_s, children, recorder, clock, px4 ? px4->recorder() : nullptr);
   if (px4) px4->stop(kGraceS);
@@ -288,7 +306,7 @@ int runLaunch(const LaunchArgs& a) {
   if (px4) flight.states = px4->states(reports);  // PX4's odometry
   const std::vector<runtime::ChildProcess> none;
   const nlohmann::json j = writeLaunchRun(
-      {a.out, a.domain, a.vehicle == "px4", a.quiet}, s, r, flight, reports,
+      {a.out, a.domain, a.vehicle == "px4", a.quiet, l.security}, s, r, flight, reports,
       [&] { recorder.commitTrajectories(); }, "", px4 ? px4->processes() : none);
   if (runtime::stopRequested()) return 128 + runtime::stopSignal();  // the shell convention
   return launchExit(j);
@@ -343,10 +361,16 @@ Command addLaunchCommand(CLI::App& app) {
       ->check(FiniteRange(0.0, 10000.0));
   cmd->add_option("--jitter-ms", a->jitter_ms, "Injected jitter bound (ms)")
       ->check(FiniteRange(0.0, 10000.0));
-  cmd->add_option("--security", a->security,
-                  "DDS Security: every drone flies as identity drone_<id>, the recorder as "
-                  "'recorder', with the credentials in this directory ('swarmplan security "
-                  "init')");
+  CLI::Option* security =
+      cmd->add_option("--security", a->security,
+                      "DDS Security with the credentials in this directory ('swarmplan security "
+                      "init'): every drone flies as identity drone_<id>, the recorder as "
+                      "'recorder'; each one's credentials are checked before anything starts. "
+                      "Default: throwaway credentials made in OUT/security/");
+  cmd->add_flag("--insecure", a->insecure,
+                "Fly without DDS Security: anyone on the DDS domain can hear the swarm and "
+                "publish as any drone")
+      ->excludes(security);
   cmd->add_flag("--quiet", a->quiet, "Only print errors");
   cmd->add_option("--vehicle", a->vehicle,
                   "simulated, or px4: one PX4 SITL instance (SIH) per drone and the Micro "

@@ -6,17 +6,18 @@
 
 namespace swarmplan::apps {
 
-std::string px4LaunchKit(const std::string& kit_flag, int drones, bool secured) {
-  if (secured) throw UsageError("--security with --vehicle px4: PX4's bridge is not secured");
+std::string px4LaunchKit(const std::string& kit_flag, int drones) {
   if (drones > 64) throw UsageError(fmt::format("--vehicle px4: {} drones, at most 64", drones));
   return findPx4Kit(kit_flag);  // before anything starts: no kit, a clear message
 }
 
-std::vector<std::string> px4AgentArgs(int i, double tracking_bound_m) {
+std::vector<std::string> px4AgentArgs(int i, double tracking_bound_m, int px4_domain) {
   return {"--vehicle",
           "px4",
           "--px4-instance",
           std::to_string(i),
+          "--px4-domain",
+          std::to_string(px4_domain),
           "--px4-tracking-bound-m",
           fmt::format("{}", tracking_bound_m),
           "--wait-peers-s",
@@ -31,17 +32,29 @@ void addPx4Cpu(const std::vector<runtime::ChildProcess>& px4_processes, LaunchFi
 }
 
 LaunchPx4::LaunchPx4(const std::string& kit, const std::string& out, int drones, int domain,
-                     const std::vector<std::string>& params, bool quiet)
+                     int px4_domain, const std::vector<std::string>& params, bool quiet)
     : domain_(domain),
-      processes_(startPx4Sitl({kit, out, drones, domain, 10000 + 64 * domain, params})) {
+      px4_domain_(px4_domain),
+      processes_(startPx4Sitl({kit, out, drones, px4_domain, 10000 + 64 * domain, params})) {
   if (!quiet) {
-    fmt::print("  PX4 SITL: {} instances from {} (logs in {}/px4/)\n", drones, kit, out);
+    fmt::print(
+        "  PX4 SITL: {} instances from {} (logs in {}/px4/), their DDS bridges on domain "
+        "{}{}\n",
+        drones, kit, out, px4_domain,
+        px4_domain == domain ? std::string()
+                             : fmt::format(" (unsecured; the swarm's topics are secured "
+                                           "on domain {})",
+                                           domain));
   }
 }
 
-void LaunchPx4::listen(const std::vector<Vec3>& starts, const std::function<double()>& clock) {
-  recorder_ =
-      std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{domain_, "", {}}, starts, clock);
+void LaunchPx4::listen(const std::vector<Vec3>& starts, const std::function<double()>& clock,
+                       const std::string& dds_config) {
+  // On the swarm's domain it joins the recorder's participant's domain (one configuration per
+  // domain and process); on its own it creates it with the same configuration.
+  const std::string config = px4_domain_ == domain_ ? std::string() : dds_config;
+  recorder_ = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{px4_domain_, config, {}},
+                                                 starts, clock);
   recorder_->start();
 }
 

@@ -24,12 +24,12 @@ inline constexpr double kPx4StartupS = 90.0;
 inline constexpr double kPx4LandingS = 60.0;
 
 /// The kit for `drones` drones (px4_sitl.h: `kit_flag`, else $SWARMPLAN_PX4_KIT, ...). Throws
-/// UsageError with DDS Security (PX4's bridge is not secured), over 64 drones, or without a kit.
-std::string px4LaunchKit(const std::string& kit_flag, int drones, bool secured);
+/// UsageError over 64 drones or without a kit.
+std::string px4LaunchKit(const std::string& kit_flag, int drones);
 
-/// The `swarmplan agent` flags of drone i flying PX4 instance i: all wait until every drone is
-/// ready at its start before anyone flies.
-std::vector<std::string> px4AgentArgs(int i, double tracking_bound_m);
+/// The `swarmplan agent` flags of drone i flying PX4 instance i, whose bridge is on DDS domain
+/// px4_domain: all wait until every drone is ready at its start before anyone flies.
+std::vector<std::string> px4AgentArgs(int i, double tracking_bound_m, int px4_domain);
 
 /// Each PX4 process's CPU time into `f` (per drone: its XRCE agent, its PX4).
 void addPx4Cpu(const std::vector<runtime::ChildProcess>& px4_processes, LaunchFigures& f);
@@ -37,12 +37,16 @@ void addPx4Cpu(const std::vector<runtime::ChildProcess>& px4_processes, LaunchFi
 /// The SITL processes of a launch and the recorder of their odometry.
 class LaunchPx4 {
  public:
-  /// Starts an XRCE agent and a PX4 instance per drone (logs in out/px4/). Call before this
-  /// process creates any DDS entity: a child would share its sockets.
-  LaunchPx4(const std::string& kit, const std::string& out, int drones, int domain,
+  /// Starts an XRCE agent and a PX4 instance per drone (logs in out/px4/), PX4's DDS bridges on
+  /// domain px4_domain (the swarm's `domain`, or another when the swarm is secured: PX4's bridge
+  /// is not). Call before this process creates any DDS entity: a child would share its sockets.
+  LaunchPx4(const std::string& kit, const std::string& out, int drones, int domain, int px4_domain,
             const std::vector<std::string>& params, bool quiet);
-  /// Starts recording PX4's odometry (drone i: instance i, resting at starts[i] until it flies).
-  void listen(const std::vector<Vec3>& starts, const std::function<double()>& clock);
+  /// Starts recording PX4's odometry (drone i: instance i, resting at starts[i] until it flies)
+  /// on a participant without DDS Security in PX4's domain (with `dds_config` when that is not
+  /// the swarm's). Call after the swarm's recorder exists.
+  void listen(const std::vector<Vec3>& starts, const std::function<double()>& clock,
+              const std::string& dds_config);
   [[nodiscard]] const dds::Px4Recorder* recorder() const { return recorder_.get(); }
   /// Stops the recorder, then the processes (SIGTERM, SIGKILL grace_s later).
   void stop(double grace_s);
@@ -53,6 +57,7 @@ class LaunchPx4 {
 
  private:
   int domain_ = 0;
+  int px4_domain_ = 0;
   std::vector<runtime::ChildProcess> processes_;
   std::unique_ptr<dds::Px4Recorder> recorder_;
 };

@@ -34,7 +34,8 @@ void writeLaunchManifest(const std::string& dir, const LaunchManifest& m) {
                             {"jitter_ms", optionalJson(m.jitter_ms)},
                             {"domain", m.domain},
                             {"epoch_s", m.epoch_s},
-                            {"timeout_s", m.timeout_s}};
+                            {"timeout_s", m.timeout_s},
+                            {"security", m.security ? toJson(*m.security) : nlohmann::json()}};
   writeFileAtomically(dir + "/" + kLaunchManifest, j.dump(2) + "\n");
 }
 
@@ -63,6 +64,7 @@ LaunchManifest readLaunchManifest(const std::string& dir) {
     m.domain = j.at("domain").get<int>();
     m.epoch_s = j.at("epoch_s").get<double>();
     m.timeout_s = j.at("timeout_s").get<double>();
+    if (j.contains("security")) m.security = launchSecurityFromJson(j["security"]);
   } catch (const nlohmann::json::exception& e) {
     throw UsageError(fmt::format("{}: {}", path, e.what()));
   }
@@ -144,7 +146,7 @@ int recoverLaunch(const std::string& dir, bool px4, bool quiet) {
   applyLaunchOverrides(s, m.mode, m.delay_ms, m.jitter_ms);
   const RecoveredFlight rec = recoverFlight(dir, s);
   const std::vector<AgentProcessReport> reports = recoveredReports(dir, s, rec.flight.counts);
-  const LaunchOutput o{dir, m.domain, px4, quiet};
+  const LaunchOutput o{dir, m.domain, px4, quiet, m.security};
   FlightRecord r;
   r.killed.assign(s.agents.size(), false);
   r.stopped_by = "launcher died";

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "launch_security.h"
 #include "launch_summary.h"
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/dds/swarm_recorder.h"
@@ -30,6 +31,7 @@ struct LaunchManifest {
   int domain = 0;
   double epoch_s = 0.0;
   double timeout_s = 0.0;
+  std::optional<LaunchSecurity> security;  ///< nullopt: a launch.json from before it was kept
 };
 
 void writeLaunchManifest(const std::string& dir, const LaunchManifest& m);

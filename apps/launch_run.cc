@@ -80,6 +80,7 @@ LaunchFigures launchFigures(const LaunchOutput& o, const FlightRecord& r,
   f.stopped_by = r.stopped_by;
   f.domain = o.domain;
   f.px4 = o.px4;
+  f.security = o.security ? toJson(*o.security) : nlohmann::json();
   return f;
 }
 
@@ -102,6 +103,12 @@ void printLaunchResult(const std::string& out, const nlohmann::json& j, double w
         j["tracking_error_m"]["max"].get<double>(), j["tracking_error_m"]["p99"].get<double>(),
         100.0 * j["px4_cpu_s"]["mean_per_instance_per_wall_s"].get<double>(),
         100.0 * j["px4_cpu_s"]["xrce_agent_mean_per_wall_s"].get<double>());
+  }
+  if (j["security"].is_object()) {
+    fmt::print("  security: {}\n",
+               j["security"]["enabled"].get<bool>()
+                   ? "on (DDS Security, " + j["security"]["credentials"].get<std::string>() + ")"
+                   : std::string("off (--insecure)"));
   }
   fmt::print(
       "  wrote {0}/summary.json {0}/states.csv {0}/trajectories.jsonl {0}/map.json "

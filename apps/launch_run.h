@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "launch_recover.h"
+#include "launch_security.h"
 #include "launch_summary.h"
 #include "swarmplan/config/scenario.h"
 #include "swarmplan/runtime/child_process.h"
@@ -29,6 +30,7 @@ struct LaunchOutput {
   int domain = 0;      ///< the DDS domain flown on (summary.json)
   bool px4 = false;    ///< --vehicle px4: the states are PX4's odometry
   bool quiet = false;  ///< print nothing but errors
+  std::optional<LaunchSecurity> security;  ///< how it was secured; nullopt: unknown (recovered)
 };
 
 /// The launch command's overrides (--mode, --delay-ms, --jitter-ms) applied to `s`.

@@ -230,6 +230,7 @@ nlohmann::json launchSummary(const std::string& run_dir, const config::Scenario&
                       : nlohmann::json{{"max", max}, {"p99", p99}, {"note", "worst drone"}};
   }
   summary["dds_domain"] = f.domain;
+  summary["security"] = f.security;
   return summary;
 }
 

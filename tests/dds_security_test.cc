@@ -1,7 +1,9 @@
-// DDS Security (dds/security.h): `swarmplan security init` writes signed credentials, and a
-// secured `swarmplan launch` of launch3 flies unchanged next to an intruder (a participant
-// without credentials publishing fake trajectories as drone 1: never matched) and an insider
-// (drone 2's credentials publishing as drone 1: delivered, rejected and counted).
+// DDS Security (dds/security.h): `swarmplan security init` writes signed credentials; `swarmplan
+// launch` flies secured by default (throwaway credentials in its run directory) and launch3
+// flies unchanged next to an intruder (a participant without credentials publishing fake
+// trajectories as drone 1: never matched) and an insider (drone 2's credentials publishing as
+// drone 1: delivered, rejected and counted); --insecure flies open to anyone; bad credentials
+// are refused before anything flies, naming the drone; `agent` needs --security or --insecure.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -49,12 +51,14 @@ const std::string& credentials() {
   return dir;
 }
 
-std::string securedLaunchArgs(const std::string& out, int domain) {
+/// launch3 on loopback, `security` the security flags ("" for the default: throwaway
+/// credentials).
+std::string launchArgs(const std::string& out, int domain, const std::string& security) {
   return fmt::format(
       "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
-      "--linger-s 0.5 --quiet --security {}",
+      "--linger-s 0.5 --quiet {}",
       sourcePath("configs/scenarios/launch3.yaml"), out, domain,
-      sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400), credentials());
+      sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400), security);
 }
 
 /// A committed "drone 1" trajectory parked at the crossing's centre for 15 s.
@@ -64,14 +68,15 @@ traj::TrajectoryMsg fakeMsg(std::uint64_t seq, double now) {
   return m;
 }
 
-/// Runs the secured launch on its own thread while `attacker` publishes fakes as drone 1 every
-/// 50 ms; returns the launch's result and the most readers the attacker's writer matched.
-CliResult launchUnderAttack(const std::string& out, int domain, dds::DdsTransport& attacker,
-                            std::size_t* max_matched) {
+/// Runs the launch (`security`: its security flags) on its own thread while `attacker`
+/// publishes fakes as drone 1 every 50 ms; returns the launch's result and the most readers the
+/// attacker's writer matched.
+CliResult launchUnderAttack(const std::string& out, int domain, const std::string& security,
+                            dds::DdsTransport& attacker, std::size_t* max_matched) {
   std::atomic<bool> done{false};
   CliResult r;
   std::thread launch([&] {
-    r = runCli(securedLaunchArgs(out, domain));
+    r = runCli(launchArgs(out, domain, security));
     done = true;
   });
   std::uint64_t seq = kFakeSeq;
@@ -165,19 +170,94 @@ TEST(DdsSecurity, InitWritesSignedCredentials) {
                                                sourcePath("configs/scenarios/launch3.yaml"), d));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("swarmplan security init"), std::string::npos) << missing.output;
+  EXPECT_TRUE(fs::is_regular_file(d + "/ca_key.pem")) << "security init keeps the CA's key";
 }
 
-TEST(DdsSecurity, IntruderWithoutCredentialsIsNotHeard) {
+TEST(DdsSecurity, LaunchIsSecuredByDefaultAndAnIntruderIsNotHeard) {
+  // No security flag: the launch makes throwaway credentials in DIR/security/ and every drone
+  // and the recorder fly with them (were any of them unsecured, the intruder would match it).
   const int domain = useLoopbackDomain();
-  const std::string out = tempDir("security_intruder");
+  const std::string out = tempDir("security_default");
   dds::Participant intruder(dds::ParticipantOptions{.domain_id = domain});
   dds::DdsTransport t(intruder, dds::DdsTransportOptions{.agent_id = 1});
   std::size_t max_matched = 0;
-  const CliResult r = launchUnderAttack(out, domain, t, &max_matched);
+  const CliResult r = launchUnderAttack(out, domain, "", t, &max_matched);
   expectUnchangedFlight(r, out);
-  EXPECT_EQ(max_matched, 0u) << "a secured participant matched the intruder";
+  EXPECT_EQ(max_matched, 0u) << "a participant of the launch matched the intruder";
   EXPECT_EQ(t.counters().received, 0u) << "the intruder heard the swarm";
   EXPECT_EQ(senderRejections(out), 0);
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_EQ(j["security"]["enabled"], true) << j["security"];
+  EXPECT_EQ(j["security"]["throwaway"], true) << j["security"];
+  EXPECT_EQ(j["security"]["credentials"], out + "/security") << j["security"];
+  EXPECT_EQ(nlohmann::json::parse(readText(out + "/launch.json"))["security"], j["security"]);
+  for (const char* f : {"ca.pem", "governance.p7s", "drone_0/key.pem", "drone_2/permissions.p7s",
+                        "recorder/cert.pem"}) {
+    EXPECT_TRUE(fs::is_regular_file(out + "/security/" + f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(out + "/security/ca_key.pem")) << "the throwaway CA's key was written";
+}
+
+TEST(DdsSecurity, InsecureLaunchIsOpenToAnyone) {
+  // --insecure: no credentials, and a participant without any hears the swarm. (3 s: the
+  // drones time out short of their goals, which is not the point here.)
+  const int domain = useLoopbackDomain();
+  const std::string out = tempDir("security_insecure");
+  dds::Participant listener(dds::ParticipantOptions{.domain_id = domain});
+  dds::DdsTransport t(listener, dds::DdsTransportOptions{.agent_id = 7});
+  std::atomic<bool> done{false};
+  CliResult r;
+  std::thread launch([&] {
+    r = runCli(fmt::format(
+        "launch {} --out {} --domain {} --dds-config {} --timeout-s 3 --linger-s 0.5 --quiet "
+        "--insecure",
+        sourcePath("configs/scenarios/launch3.yaml"), out, domain,
+        sourcePath("configs/dds/loopback.xml")));
+    done = true;
+  });
+  std::size_t heard = 0;
+  while (!done) {
+    t.waitForData(0.05);
+    heard += t.poll(dds::wallClockS()).size();
+    t.pollStates(dds::wallClockS());
+  }
+  launch.join();
+  EXPECT_EQ(r.exit_code, 1) << r.output;  // short of the goals in 3 s
+  EXPECT_GT(heard, 0u) << "nobody outside the swarm heard an --insecure launch";
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_EQ(j["security"]["enabled"], false) << j["security"];
+  EXPECT_FALSE(fs::exists(out + "/security"));
+  EXPECT_EQ(runCli(fmt::format("launch {} --insecure --security {}",
+                               sourcePath("configs/scenarios/launch3.yaml"), credentials()))
+                .exit_code,
+            2);
+}
+
+TEST(DdsSecurity, AgentNeedsSecurityOrInsecure) {
+  const std::string scen = sourcePath("configs/scenarios/launch3.yaml");
+  const CliResult none = runCli("agent " + scen + " --id 0 --quiet");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("give --security DIR"), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("or --insecure"), std::string::npos) << none.output;
+  const CliResult both = runCli("agent " + scen + " --id 0 --insecure --security " + credentials());
+  EXPECT_EQ(both.exit_code, 2) << both.output;
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
+  // Its own credentials are checked before it flies: another drone's key.
+  const std::string creds = tempDir(fmt::format("security_agent_bad_{}", getpid()));
+  fs::copy(credentials(), creds, fs::copy_options::recursive);
+  fs::copy_file(creds + "/drone_1/key.pem", creds + "/drone_0/key.pem",
+                fs::copy_options::overwrite_existing);
+  const CliResult bad = runCli(fmt::format("agent {} --id 0 --quiet --security {}", scen, creds));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("drone 0: " + creds + "/drone_0/key.pem: not the key of"),
+            std::string::npos)
+      << bad.output;
+  // PX4's bridge has no security: it cannot share the secured swarm's domain.
+  const CliResult px4 = runCli(
+      fmt::format("agent {} --id 0 --quiet --security {} --vehicle px4 --domain 3 --px4-domain 3",
+                  scen, credentials()));
+  EXPECT_EQ(px4.exit_code, 2) << px4.output;
+  EXPECT_NE(px4.output.find("--px4-domain 3 with --security"), std::string::npos) << px4.output;
 }
 
 TEST(DdsSecurity, InsiderCannotPublishAsAnotherDrone) {
@@ -195,34 +275,73 @@ TEST(DdsSecurity, InsiderCannotPublishAsAnotherDrone) {
   // On its own partition it is delivered, claiming agent 1: every receiver rejects it.
   dds::DdsTransport t(insider, dds::DdsTransportOptions{.agent_id = 1});
   std::size_t max_matched = 0;
-  const CliResult r = launchUnderAttack(out, domain, t, &max_matched);
+  const CliResult r =
+      launchUnderAttack(out, domain, "--security " + credentials(), t, &max_matched);
   expectUnchangedFlight(r, out);
   EXPECT_GT(max_matched, 0u) << "the insider was never matched: the test proves nothing";
+  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
+  EXPECT_EQ(j["security"]["credentials"], credentials()) << j["security"];
+  EXPECT_EQ(j["security"]["throwaway"], false) << j["security"];
   EXPECT_GT(senderRejections(out), 0) << readText(out + "/agents/agent_0.json");
 }
 
-TEST(DdsSecurity, DroneThatCannotStartFailsTheLaunch) {
-  // Drone 0's key is garbage (its files exist, so the launch starts): its agent exits 1 at
-  // start, the others fly. That drone died, is not at its goal, and the launch exits 1.
-  const std::string creds = tempDir(fmt::format("security_broken_{}", getpid()));
+/// A copy of the launch3 credentials to break.
+std::string brokenCopy(const std::string& name) {
+  const std::string creds = tempDir(fmt::format("security_{}_{}", name, getpid()));
+  fs::remove_all(creds);
   fs::copy(credentials(), creds, fs::copy_options::recursive);
-  std::ofstream(creds + "/drone_0/key.pem", std::ios::trunc) << "not a key\n";
-  const std::string out = tempDir("security_broken_launch");
-  const int domain = useLoopbackDomain();
-  const CliResult r = runCli(fmt::format(
-      "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
-      "--linger-s 0.5 --quiet --security {}",
-      sourcePath("configs/scenarios/launch3.yaml"), out, domain,
-      sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400), creds));
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("drone 0 did not reach its goal: error (exit 1)"), std::string::npos)
+  return creds;
+}
+
+/// `launch --security creds` is refused before anything starts: exit 2, `expected` in the
+/// message, no run directory.
+void expectRefusedBeforeFlight(const std::string& creds, const std::string& expected) {
+  const std::string out = tempDir("security_refused") + "/run";
+  const CliResult r = runCli(launchArgs(out, useLoopbackDomain(), "--security " + creds));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("credentials refused, nothing was started"), std::string::npos)
       << r.output;
-  const nlohmann::json j = nlohmann::json::parse(readText(out + "/summary.json"));
-  EXPECT_EQ(j["agents_died"], nlohmann::json::array({0})) << j.dump(2);
-  EXPECT_FALSE(j["agents"][0]["reached_goal"].get<bool>());
-  EXPECT_EQ(j["agents"][0]["outcome"], "error (exit 1)");
-  EXPECT_FALSE(j["all_reached_goal"].get<bool>());
-  EXPECT_FALSE(j["all_agents_succeeded"].get<bool>());
+  EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "the refused launch wrote its run directory";
+}
+
+TEST(DdsSecurity, BadCredentialsAreRefusedBeforeFlight) {
+  // Before, a garbage key of drone 0 got as far as its agent (exit 1 at start) and the other two
+  // flew without it. Now each bad drone is named with its reason and nothing starts.
+  std::string c = brokenCopy("garbage_key");
+  std::ofstream(c + "/drone_0/key.pem", std::ios::trunc) << "not a key\n";
+  expectRefusedBeforeFlight(c, "drone 0: " + c + "/drone_0/key.pem: not a readable private key");
+
+  c = brokenCopy("wrong_key");
+  fs::copy_file(c + "/drone_2/key.pem", c + "/drone_1/key.pem",
+                fs::copy_options::overwrite_existing);
+  expectRefusedBeforeFlight(
+      c, "drone 1: " + c + "/drone_1/key.pem: not the key of " + c + "/drone_1/cert.pem");
+
+  c = brokenCopy("expired");  // an expired certificate, made with openssl from the swarm's CA
+  const CliResult made = runShell(fmt::format(
+      "openssl req -new -key {0}/drone_2/key.pem -subj /O=swarmplan/CN=drone_2 -out {0}/d2.csr "
+      "2>&1 && openssl x509 -req -in {0}/d2.csr -CA {0}/ca.pem -CAkey {0}/ca_key.pem -days -1 "
+      "-out {0}/drone_2/cert.pem 2>&1",
+      c));
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  expectRefusedBeforeFlight(c, "drone 2: " + c + "/drone_2/cert.pem: expired on");
+
+  c = brokenCopy("other_ca");  // drone 0 from another swarm (its certificate and key)
+  const std::string other = tempDir(fmt::format("security_other_swarm_{}", getpid()));
+  ASSERT_EQ(runCli(fmt::format("security init {} --scenario {} --quiet", other,
+                               sourcePath("configs/scenarios/launch3.yaml")))
+                .exit_code,
+            0);
+  for (const char* f : {"cert.pem", "key.pem"}) {
+    fs::copy_file(fmt::format("{}/drone_0/{}", other, f), fmt::format("{}/drone_0/{}", c, f),
+                  fs::copy_options::overwrite_existing);
+  }
+  expectRefusedBeforeFlight(c, "drone 0: " + c + "/drone_0/cert.pem: not signed by the swarm CA");
+
+  c = brokenCopy("recorder");
+  fs::remove(c + "/recorder/permissions.p7s");
+  expectRefusedBeforeFlight(c, "the recorder: " + c + "/recorder/permissions.p7s: missing");
 }
 
 }  // namespace

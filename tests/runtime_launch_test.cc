@@ -40,7 +40,7 @@ nlohmann::json readJson(const std::string& path) {
 std::string launchArgs(const std::string& out, int domain) {
   return fmt::format(
       "launch {} --out {} --domain {} --dds-config {} --timeout-s {} --plan-budget-ms {} "
-      "--linger-s 0.5 --quiet",
+      "--linger-s 0.5 --quiet --insecure",  // DDS Security: dds_security_test.cc
       sourcePath("configs/scenarios/launch3.yaml"), out, domain,
       sourcePath("configs/dds/loopback.xml"), scaled(40, 90), scaled(100, 400));
 }
@@ -56,6 +56,8 @@ TEST(RuntimeLaunch, ThreeDronesReachGoalsAndSummaryMatchesStates) {
   }
   const nlohmann::json j = readJson(out + "/summary.json");
   EXPECT_EQ(j["runtime"], "dds");
+  EXPECT_EQ(j["security"]["enabled"], false) << j["security"];  // --insecure
+  EXPECT_FALSE(std::filesystem::exists(out + "/security")) << "credentials made for --insecure";
   EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
   EXPECT_TRUE(j["obstacle_collision_free"].get<bool>());
   EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
@@ -190,7 +192,7 @@ TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
                                    "--timeout-s",  "120",
                                    "--linger-s",
                                    "60",  // without a stop they would stay for a minute
-                                   "--quiet"};
+                                   "--quiet",      "--insecure"};
   runtime::ChildProcess launcher(SWARMPLAN_CLI, args, out + "/launcher.log");
   std::vector<pid_t> agents;
   ASSERT_TRUE(waitFor(
@@ -284,7 +286,8 @@ TEST(RuntimeLaunch, DronesShortOfTheirGoalFailTheLaunch) {
   const std::string out = tempDir("launch3_timeout");
   const int domain = useLoopbackDomain();
   const CliResult r = runCli(fmt::format(
-      "launch {} --out {} --domain {} --dds-config {} --timeout-s 3 --linger-s 0.5 --quiet",
+      "launch {} --out {} --domain {} --dds-config {} --timeout-s 3 --linger-s 0.5 --quiet "
+      "--insecure",
       sourcePath("configs/scenarios/launch3.yaml"), out, domain,
       sourcePath("configs/dds/loopback.xml")));
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -328,8 +331,8 @@ TEST(RuntimeCli, PerceptionIsRefused) {
   }
   const std::string expected =
       scen + ": perception.enabled: on is not supported by the DDS runtime (use swarmplan sim)";
-  for (const std::string& cmd :
-       {"agent " + scen + " --id 0 --quiet", "launch " + scen + " --out " + dir + "/run --quiet"}) {
+  for (const std::string& cmd : {"agent " + scen + " --id 0 --quiet --insecure",
+                                 "launch " + scen + " --out " + dir + "/run --quiet"}) {
     const CliResult r = runCli(cmd);
     EXPECT_EQ(r.exit_code, 2) << cmd << '\n' << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << cmd << '\n' << r.output;
@@ -351,7 +354,7 @@ TEST(RuntimeCli, ClockOffsetShiftsTheDronesTimeBase) {
                              .count();
     const CliResult r = runCli(fmt::format(
         "agent {} --id 0 --domain {} --dds-config {} --epoch-s {:.3f} --clock-offset-ms {} "
-        "--timeout-s 1 --wait-peers-s 0.1 --linger-s 0 --quiet --out {}",
+        "--timeout-s 1 --wait-peers-s 0.1 --linger-s 0 --quiet --insecure --out {}",
         scen, domain, sourcePath("configs/dds/loopback.xml"), epoch, k == 0 ? 0 : 5000, json));
     EXPECT_EQ(r.exit_code, 3) << r.output;  // alone, 1 s: a timeout short of its goal
     start[k] = readJson(json)["start_s"].get<double>();
@@ -359,15 +362,20 @@ TEST(RuntimeCli, ClockOffsetShiftsTheDronesTimeBase) {
   EXPECT_LT(std::abs(start[0]), 2.0);
   EXPECT_GT(start[1] - start[0], 4.0);
   EXPECT_LT(start[1] - start[0], 6.0);
-  EXPECT_EQ(runCli("agent " + scen + " --id 0 --clock-offset-ms 1e9").exit_code, 2);
+  EXPECT_EQ(runCli("agent " + scen + " --id 0 --clock-offset-ms 1e9 --insecure").exit_code, 2);
 }
 
 TEST(RuntimeCli, BadOptionsExitTwo) {
   const std::string scen = sourcePath("configs/scenarios/launch3.yaml");
-  EXPECT_EQ(runCli("agent " + scen + " --id 7").exit_code, 2);
-  EXPECT_EQ(runCli("agent " + scen).exit_code, 2);  // --id required
-  EXPECT_EQ(runCli("agent " + scen + " --id 0 --domain 999").exit_code, 2);
-  EXPECT_EQ(runCli("agent " + scen + " --id 0 --dds-config /nonexistent.xml").exit_code, 2);
+  const CliResult id = runCli("agent " + scen + " --id 7 --insecure");
+  EXPECT_EQ(id.exit_code, 2);
+  EXPECT_NE(id.output.find("--id 7"), std::string::npos) << id.output;
+  EXPECT_EQ(runCli("agent " + scen + " --insecure").exit_code, 2);  // --id required
+  EXPECT_EQ(runCli("agent " + scen + " --id 0 --domain 999 --insecure").exit_code, 2);
+  const CliResult cfg =
+      runCli("agent " + scen + " --id 0 --dds-config /nonexistent.xml --insecure");
+  EXPECT_EQ(cfg.exit_code, 2);
+  EXPECT_NE(cfg.output.find("/nonexistent.xml"), std::string::npos) << cfg.output;
   const CliResult k =
       runCli("launch " + scen + " --out " + tempDir("launch_bad") + " --kill-agent 5");
   EXPECT_EQ(k.exit_code, 2);
