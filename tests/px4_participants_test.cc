@@ -115,8 +115,8 @@ TEST(Px4Participants, Px4LinkIsUnsecuredInItsOwnDomainBesideASecuredSwarm) {
   setenv(kCredentialsEnv, creds.c_str(), 1);
   const int px4_domain = defaultPx4Domain(domain, true);
   EXPECT_NE(px4_domain, domain);
-  const DroneParticipants parts(
-      ParticipantOptions{domain, loopbackConfigUri(), {creds, "drone_0"}}, px4_domain);
+  const DroneParticipants parts(ParticipantOptions{domain, loopbackConfigUri(), {creds, "drone_0"}},
+                                px4_domain);
   ASSERT_TRUE(parts.separate());
   EXPECT_TRUE(parts.swarm().security().enabled());
   EXPECT_FALSE(parts.px4().security().enabled());

@@ -51,7 +51,8 @@ void expectOnly(const std::vector<dds::CredentialProblem>& ps, const std::string
                 const std::vector<std::string>& expected) {
   ASSERT_EQ(ps.size(), 1u) << text(ps);
   EXPECT_EQ(ps[0].identity, identity) << text(ps);
-  for (const auto& e : expected) EXPECT_NE(ps[0].reason.find(e), std::string::npos) << e << "\n" << text(ps);
+  for (const auto& e : expected)
+    EXPECT_NE(ps[0].reason.find(e), std::string::npos) << e << "\n" << text(ps);
 }
 
 /// A certificate for drone_0's key signed by `d`'s CA with `openssl ca`, valid from `start` to
@@ -66,12 +67,14 @@ void opensslCaCert(const std::string& d, const std::string& start, const std::st
       "{0}/serial\ndefault_md = sha256\npolicy = p\n[p]\norganizationName = supplied\ncommonName "
       "= supplied\n",
       ca);
-  sh(fmt::format("openssl req -new -key {0}/drone_0/key.pem -subj /O=swarmplan/CN=drone_0 -out "
-                 "{1}/d0.csr",
-                 d, ca));
-  sh(fmt::format("openssl ca -batch -config {0}/ca.cnf -cert {1}/ca.pem -keyfile {1}/ca_key.pem "
-                 "-in {0}/d0.csr -out {1}/drone_0/cert.pem -startdate {2} -enddate {3} -notext",
-                 ca, d, start, end));
+  sh(
+      fmt::format("openssl req -new -key {0}/drone_0/key.pem -subj /O=swarmplan/CN=drone_0 -out "
+                  "{1}/d0.csr",
+                  d, ca));
+  sh(
+      fmt::format("openssl ca -batch -config {0}/ca.cnf -cert {1}/ca.pem -keyfile {1}/ca_key.pem "
+                  "-in {0}/d0.csr -out {1}/drone_0/cert.pem -startdate {2} -enddate {3} -notext",
+                  ca, d, start, end));
 }
 
 TEST(SecurityCredentials, FreshCredentialsPassTheCheck) {
@@ -81,9 +84,10 @@ TEST(SecurityCredentials, FreshCredentialsPassTheCheck) {
   // As openssl sees them: each certificate chains to the CA, each key is its certificate's.
   for (const auto& id : kIds) {
     sh(fmt::format("openssl verify -CAfile {0}/ca.pem {0}/{1}/cert.pem", d, id));
-    sh(fmt::format("test \"$(openssl pkey -in {0}/{1}/key.pem -pubout)\" = \"$(openssl x509 -in "
-                   "{0}/{1}/cert.pem -pubkey -noout)\"",
-                   d, id));
+    sh(
+        fmt::format("test \"$(openssl pkey -in {0}/{1}/key.pem -pubout)\" = \"$(openssl x509 -in "
+                    "{0}/{1}/cert.pem -pubkey -noout)\"",
+                    d, id));
     EXPECT_EQ(fs::status(fmt::format("{}/{}/key.pem", d, id)).permissions() & fs::perms::all,
               fs::perms::owner_read | fs::perms::owner_write);
   }
@@ -129,12 +133,12 @@ TEST(SecurityCredentials, MissingFilesAreNamed) {
 
 TEST(SecurityCredentials, ExpiredCertificateMadeWithOpensslIsRefused) {
   const std::string d = freshCredentials("expired");
-  sh(fmt::format("openssl req -new -key {0}/drone_1/key.pem -subj /O=swarmplan/CN=drone_1 -out "
-                 "{0}/d1.csr && openssl x509 -req -in {0}/d1.csr -CA {0}/ca.pem -CAkey "
-                 "{0}/ca_key.pem -days -1 -out {0}/drone_1/cert.pem",
-                 d));
-  expectOnly(dds::checkCredentials(d, kIds, 0), "drone_1",
-             {d + "/drone_1/cert.pem", "expired on"});
+  sh(
+      fmt::format("openssl req -new -key {0}/drone_1/key.pem -subj /O=swarmplan/CN=drone_1 -out "
+                  "{0}/d1.csr && openssl x509 -req -in {0}/d1.csr -CA {0}/ca.pem -CAkey "
+                  "{0}/ca_key.pem -days -1 -out {0}/drone_1/cert.pem",
+                  d));
+  expectOnly(dds::checkCredentials(d, kIds, 0), "drone_1", {d + "/drone_1/cert.pem", "expired on"});
 }
 
 TEST(SecurityCredentials, CertificateNotYetValidIsRefused) {
@@ -204,9 +208,10 @@ TEST(SecurityCredentials, ExpiredPermissionsSignedWithOpensslAreRefused) {
   std::string old = xml;
   old.replace(a, xml.find("</not_after>") - a, "2020-01-01T00:00:00");
   std::ofstream(d + "/drone_2/permissions.xml", std::ios::trunc) << old;
-  sh(fmt::format("openssl smime -sign -text -in {0}/drone_2/permissions.xml -out "
-                 "{0}/drone_2/permissions.p7s -signer {0}/ca.pem -inkey {0}/ca_key.pem",
-                 d));
+  sh(
+      fmt::format("openssl smime -sign -text -in {0}/drone_2/permissions.xml -out "
+                  "{0}/drone_2/permissions.p7s -signer {0}/ca.pem -inkey {0}/ca_key.pem",
+                  d));
   expectOnly(dds::checkCredentials(d, kIds, 0), "drone_2",
              {d + "/drone_2/permissions.p7s", "expired on 2020-01-01T00:00:00 UTC"});
 }
@@ -223,8 +228,7 @@ TEST(SecurityCredentials, DomainOutsideGovernanceAndPermissionsIsRefused) {
   EXPECT_NE(ps[0].reason.find("governance.p7s: no domain rule covers DDS domain 4"),
             std::string::npos)
       << text(ps);
-  EXPECT_NE(ps[1].reason.find("permissions.p7s: no allow rule for DDS domain 4"),
-            std::string::npos)
+  EXPECT_NE(ps[1].reason.find("permissions.p7s: no allow rule for DDS domain 4"), std::string::npos)
       << text(ps);
 }
 
@@ -234,8 +238,7 @@ TEST(SecurityCredentials, ExpiredCaIsSaidOnce) {
   const auto ps = dds::checkCredentials(d, kIds, 0, later);
   ASSERT_EQ(ps.size(), 1u) << text(ps);
   EXPECT_EQ(ps[0].identity, "");
-  EXPECT_NE(ps[0].reason.find("ca.pem: the swarm CA is expired on"), std::string::npos)
-      << text(ps);
+  EXPECT_NE(ps[0].reason.find("ca.pem: the swarm CA is expired on"), std::string::npos) << text(ps);
   EXPECT_EQ(dds::identityLabel(""), "the swarm");
 }
 

@@ -93,8 +93,7 @@ std::optional<Participant> px4Participant(const ParticipantOptions& swarm,
 
 }  // namespace
 
-DroneParticipants::DroneParticipants(const ParticipantOptions& swarm,
-                                     std::optional<int> px4_domain)
+DroneParticipants::DroneParticipants(const ParticipantOptions& swarm, std::optional<int> px4_domain)
     : swarm_(swarm), px4_(px4Participant(swarm, px4_domain)) {}
 
 Px4Link::Px4Link(const Participant& p, int instance, const std::string& ns)

@@ -229,7 +229,9 @@ class Checker {
     const SecurityFiles f = securityFiles(dir_, "x");
     ca_path_ = f.ca;
     const auto ca = readFile(f.ca);
-    if (!ca) return problem("", f.ca, "missing (make the credentials with `swarmplan security init`)");
+    if (!ca) {
+      return problem("", f.ca, "missing (make the credentials with `swarmplan security init`)");
+    }
     ca_ = readCert(*ca);
     if (!ca_) return problem("", f.ca, "not a PEM certificate");
     if (X509_check_ca(ca_.get()) < 1) {
@@ -251,7 +253,9 @@ class Checker {
     for (const auto rule : elements(g.text, "domain_rule")) {
       for (const auto d : elements(rule, "domains")) covered = covered || domainsHold(d, domain_);
     }
-    if (!covered) problem("", f.governance, fmt::format("no domain rule covers DDS domain {}", domain_));
+    if (!covered) {
+      problem("", f.governance, fmt::format("no domain rule covers DDS domain {}", domain_));
+    }
   }
 
   void identity(const std::string& name) {
@@ -260,9 +264,9 @@ class Checker {
     const auto key_pem = readFile(f.private_key);
     const auto perm = readFile(f.permissions);
     bool missing = false;
-    for (const auto& [text, path] : {std::pair{&cert_pem, &f.certificate},
-                                     std::pair{&key_pem, &f.private_key},
-                                     std::pair{&perm, &f.permissions}}) {
+    for (const auto& [text, path] :
+         {std::pair{&cert_pem, &f.certificate}, std::pair{&key_pem, &f.private_key},
+          std::pair{&perm, &f.permissions}}) {
       if (!*text) {
         problem(name, *path, "missing (make the credentials with `swarmplan security init`)");
         missing = true;
@@ -283,8 +287,7 @@ class Checker {
     }
     const std::string subject = ossl::nameText(X509_get_subject_name(cert.get()));
     if (commonName(cert.get()) != name) {
-      return problem(name, f.certificate,
-                     fmt::format("issued to {}, not to CN={}", subject, name));
+      return problem(name, f.certificate, fmt::format("issued to {}, not to CN={}", subject, name));
     }
     if (!ca_) return;  // the CA's problem is said once; nothing else can be checked
     if (const int err = verifyCert(store_.get(), cert.get()); err != X509_V_OK) {
@@ -368,7 +371,9 @@ void requireValidCredentials(const std::string& dir, const std::vector<std::stri
   const std::vector<CredentialProblem> problems = checkCredentials(dir, identities, domain);
   if (problems.empty()) return;
   std::string text = what;
-  for (const auto& p : problems) text += fmt::format("\n  {}: {}", identityLabel(p.identity), p.reason);
+  for (const auto& p : problems) {
+    text += fmt::format("\n  {}: {}", identityLabel(p.identity), p.reason);
+  }
   throw UsageError(text);
 }
 

@@ -113,8 +113,8 @@ void addExtension(X509* cert, X509V3_CTX* ctx, int nid, const char* value) {
 /// an hour ago for `days`, a random 127-bit serial, signed ECDSA-SHA256 by `issuer_key`:
 /// self-signed when `issuer` is null (the CA: CA:TRUE, may sign certificates), else an end
 /// entity of `issuer` (CA:FALSE, digital signatures only).
-ossl::Cert makeCertificate(const std::string& cn, EVP_PKEY* key, X509* issuer,
-                           EVP_PKEY* issuer_key, int days) {
+ossl::Cert makeCertificate(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* issuer_key,
+                           int days) {
   ossl::Cert x(X509_new());
   if (!x || X509_set_version(x.get(), 2) != 1) fail("X509_new");
   BIGNUM* serial = BN_new();
@@ -178,7 +178,8 @@ void makeIdentity(const CredentialOptions& o, const fs::path& dir, const Ca& ca,
   const fs::path d = dir / name;
   fs::create_directories(d);
   const ossl::PKey key = newKey();
-  const ossl::Cert cert = makeCertificate(name, key.get(), ca.cert.get(), ca.key.get(), o.valid_days);
+  const ossl::Cert cert =
+      makeCertificate(name, key.get(), ca.cert.get(), ca.key.get(), o.valid_days);
   writeFile(d / "key.pem", keyPem(key.get()), 0600);
   writeText(d / "cert.pem", certPem(cert.get()));
   const std::string perms = permissionsXml(name, isoDay(-1), isoDay(o.valid_days), o);
