@@ -321,10 +321,12 @@ Command addLaunchCommand(CLI::App& app) {
       "Fly a scenario's swarm in real time with one 'swarmplan agent' process per drone over "
       "Cyclone DDS, recording the flight. Writes the same DIR/summary.json, states.csv, "
       "trajectories.jsonl, map.json and flight.png as 'swarmplan sim' (plus agents/: each "
-      "drone's counters and log). Ctrl-C stops every drone and still writes what was recorded; a "
+      "drone's counters and log). Secured by default: DDS Security with throwaway credentials "
+      "made in DIR/security/ (--security CREDS: your own, --insecure: none), every drone's checked "
+      "before anything starts. Ctrl-C stops every drone and still writes what was recorded; a "
       "killed launcher leaves DIR/recording.log for --recover. Exit status: 0 every drone at its "
-      "goal, 1 a drone short of its goal or a process that died, 2 bad input, 128+N stopped by "
-      "signal N");
+      "goal, 1 a drone short of its goal or a process that died, 2 bad input (also credentials "
+      "refused), 128+N stopped by signal N");
   cmd->add_option("scenario", a->scenario, "Scenario YAML file");
   cmd->add_option("--recover", a->recover,
                   "Complete the run directory DIR of a launch that was killed before it finished, "
@@ -375,7 +377,8 @@ Command addLaunchCommand(CLI::App& app) {
   cmd->add_option("--vehicle", a->vehicle,
                   "simulated, or px4: one PX4 SITL instance (SIH) per drone and the Micro "
                   "XRCE-DDS Agent from the PX4 kit, each agent flying its PX4 offboard; states.csv "
-                  "from PX4's odometry (docs/px4.md)")
+                  "from PX4's odometry (docs/px4.md). Secured, PX4's bridges (which have no DDS "
+                  "Security) are on DDS domain --domain + 1, the swarm's topics stay secured")
       ->check(CLI::IsMember({"simulated", "px4"}))
       ->capture_default_str();
   cmd->add_option("--px4-kit", a->px4_kit,
