@@ -114,10 +114,14 @@ TEST(SecurityCredentials, HundredDronesAreMadeQuickly) {
   const std::string d = tempDir(fmt::format("check_hundred_{}", getpid()));
   const auto t0 = std::chrono::steady_clock::now();
   dds::writeSwarmCredentials(d, ids);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(took, 5.0);
+  const auto t1 = std::chrono::steady_clock::now();
   EXPECT_EQ(text(dds::checkCredentials(d, ids, 0)), "");
-  std::cout << "100 drones' credentials made in " << took << " s\n";
+  const auto t2 = std::chrono::steady_clock::now();
+  const double made = std::chrono::duration<double>(t1 - t0).count();
+  const double checked = std::chrono::duration<double>(t2 - t1).count();
+  EXPECT_LT(made + checked, 5.0);
+  std::cout << "100 drones' credentials made in " << made << " s, checked in " << checked
+            << " s\n";
 }
 
 TEST(SecurityCredentials, MissingFilesAreNamed) {
