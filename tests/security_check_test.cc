@@ -120,8 +120,7 @@ TEST(SecurityCredentials, HundredDronesAreMadeQuickly) {
   const double made = std::chrono::duration<double>(t1 - t0).count();
   const double checked = std::chrono::duration<double>(t2 - t1).count();
   EXPECT_LT(made + checked, 5.0);
-  std::cout << "100 drones' credentials made in " << made << " s, checked in " << checked
-            << " s\n";
+  std::cout << "100 drones' credentials made in " << made << " s, checked in " << checked << " s\n";
 }
 
 TEST(SecurityCredentials, MissingFilesAreNamed) {
