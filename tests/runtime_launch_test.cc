@@ -259,6 +259,7 @@ TEST(RuntimeLaunch, AgentsStopWhenTheLauncherIsKilled) {
   EXPECT_NE(j["partial_reason"].get<std::string>().find("recovered by 'swarmplan launch --recover'"),
             std::string::npos);
   EXPECT_EQ(j["stopped_by"], "launcher died");
+  EXPECT_EQ(j["security"]["enabled"], false) << "launch.json's --insecure lost";
   EXPECT_EQ(j["agents_died"], nlohmann::json::array());  // each wrote its JSON: none died
   EXPECT_EQ(j["agents_short_of_goal"].size(), static_cast<std::size_t>(reported[143]));
   // The recording reaches the kill (>= 4 s of flight) and is the same format as any launch.
