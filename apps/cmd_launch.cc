@@ -96,7 +96,7 @@ LaunchSetup prepareLaunch(const LaunchArgs& a) {
   // Every drone's and the recorder's credentials, before anything is written or started.
   if (!a.security.empty()) {
     checkLaunchCredentials(a.security, n, a.domain);
-    l.security = {true, std::filesystem::absolute(a.security).string(), false, 0.0};
+    l.security = {true, a.security, false, 0.0};  // as given; the agents get it absolute
   }
   return l;
 }
