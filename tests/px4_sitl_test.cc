@@ -62,10 +62,13 @@ void expectTracked(const nlohmann::json& j) {
 TEST(Px4Sitl, Launch3AllHomeCollisionFreeWithTrackingError) {
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_launch3");
+  // The default: the swarm secured on its domain, PX4's bridges unsecured on the next one
+  // (docs/px4.md, "DDS Security"); the other PX4 flights here pass --insecure.
   const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = readJson(out + "/summary.json");
   EXPECT_EQ(j["vehicle"], "px4");
+  EXPECT_EQ(j["security"]["enabled"], true) << j["security"];
   EXPECT_TRUE(j["collision_free"].get<bool>()) << j.dump(2);
   EXPECT_TRUE(j["obstacle_collision_free"].get<bool>()) << j.dump(2);
   EXPECT_TRUE(j["all_reached_goal"].get<bool>()) << j.dump(2);
@@ -84,7 +87,7 @@ TEST(Px4Sitl, CircleOfSixAt100msDelay) {
   if (swarmplan::testing::smallScale()) GTEST_SKIP() << "sanitizer build: full scale only";
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_circle6");
-  const CliResult r = launchPx4(kit, "configs/scenarios/px4_circle6.yaml", out);
+  const CliResult r = launchPx4(kit, "configs/scenarios/px4_circle6.yaml", out, "--insecure");
   // Safety is asserted; liveness is not yet: with every radius widened by the 0.6 m tracking
   // bound the six drones can lock each other at the centre (5 of 6 short of their goals in one
   // clean-clone run at 8ca7236, home in others; docs/px4.md). Such a run exits 1 and says so.
@@ -108,7 +111,7 @@ TEST(Px4Sitl, AgentKilledMidFlightIsHeldByPx4AndNotHit) {
   const std::string out = tempDir("px4_kill");
   // Drone 1 flies straight through the middle; its agent dies 6 s after every drone flies.
   const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
-                                "--kill-agent 1 --kill-after-s 6 --timeout-s 80");
+                                "--kill-agent 1 --kill-after-s 6 --timeout-s 80 --insecure");
   const nlohmann::json j = readJson(out + "/summary.json");
   ASSERT_FALSE(j.is_null()) << r.output;
   EXPECT_TRUE(j["agents"][1]["killed_by_launcher"].get<bool>()) << j.dump(2);
@@ -128,7 +131,7 @@ TEST(Px4Sitl, ArmingRefusedGivesAClearError) {
   REQUIRE_PX4_KIT(kit);
   const std::string out = tempDir("px4_arm_refused");
   const CliResult r = launchPx4(kit, "configs/scenarios/launch3.yaml", out,
-                                "--px4-param COM_ARMABLE=0 --timeout-s 100");
+                                "--px4-param COM_ARMABLE=0 --timeout-s 100 --insecure");
   EXPECT_NE(r.exit_code, 0) << r.output;
   const nlohmann::json a = readJson(out + "/agents/agent_0.json");
   ASSERT_TRUE(a.contains("vehicle_error")) << a.dump(2);
