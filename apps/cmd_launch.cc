@@ -305,7 +305,7 @@ int runLaunch(const LaunchArgs& a) {
                               a.out + "/" + kRecordingLog);
   recorder.pinParticipantsFrom(std::move(participant_files));
   recorder.start();
-  if (px4) px4->listen(starts, clock, l.dds_config);
+  if (px4) px4->listen(recorder, starts, clock, l.dds_config);
   const FlightRecord r =
       record(a, l.timeout_s, children, recorder, clock, px4 ? px4->recorder() : nullptr);
   if (px4) px4->stop(kGraceS);

@@ -48,17 +48,23 @@ LaunchPx4::LaunchPx4(const std::string& kit, const std::string& out, int drones,
   }
 }
 
-void LaunchPx4::listen(const std::vector<Vec3>& starts, const std::function<double()>& clock,
-                       const std::string& dds_config) {
+void LaunchPx4::listen(dds::SwarmRecorder& swarm, const std::vector<Vec3>& starts,
+                       const std::function<double()>& clock, const std::string& dds_config) {
   // On the swarm's domain it joins the recorder's participant's domain (one configuration per
   // domain and process); on its own it creates it with the same configuration.
   const std::string config = px4_domain_ == domain_ ? std::string() : dds_config;
   recorder_ = std::make_unique<dds::Px4Recorder>(dds::ParticipantOptions{px4_domain_, config, {}},
                                                  starts, clock);
+  // The swarm's states come from the swarm recorder (its domain, secured or not).
+  swarm_ = &swarm;
+  swarm.observeStates(
+      [rec = recorder_.get()](const dds::DroneStateMsg& st, double now) { rec->onSwarmState(st, now); });
   recorder_->start();
 }
 
 void LaunchPx4::stop(double grace_s) {
+  if (swarm_ != nullptr) swarm_->observeStates(nullptr);
+  swarm_ = nullptr;
   if (recorder_) recorder_->stop();
   stopProcesses(processes_, grace_s);
 }

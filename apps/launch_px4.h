@@ -12,6 +12,7 @@
 #include "px4_sitl.h"
 #include "swarmplan/common/types.h"
 #include "swarmplan/dds/px4_recorder.h"
+#include "swarmplan/dds/swarm_recorder.h"
 #include "swarmplan/runtime/child_process.h"
 #include "swarmplan/runtime/state_resampler.h"
 
@@ -45,8 +46,10 @@ class LaunchPx4 {
   /// Starts recording PX4's odometry (drone i: instance i, resting at starts[i] until it flies)
   /// on a participant without DDS Security in PX4's domain (with `dds_config` when that is not
   /// the swarm's). Call after the swarm's recorder exists.
-  void listen(const std::vector<Vec3>& starts, const std::function<double()>& clock,
-              const std::string& dds_config);
+  /// Records PX4's odometry; `swarm` feeds it the swarm's states (their first `flying` ones
+  /// place each vehicle's frame) until stop().
+  void listen(dds::SwarmRecorder& swarm, const std::vector<Vec3>& starts,
+              const std::function<double()>& clock, const std::string& dds_config);
   [[nodiscard]] const dds::Px4Recorder* recorder() const { return recorder_.get(); }
   /// Stops the recorder, then the processes (SIGTERM, SIGKILL grace_s later).
   void stop(double grace_s);
@@ -59,6 +62,7 @@ class LaunchPx4 {
   int domain_ = 0;
   int px4_domain_ = 0;
   std::vector<runtime::ChildProcess> processes_;
+  dds::SwarmRecorder* swarm_ = nullptr;  // feeds recorder_ until stop()
   std::unique_ptr<dds::Px4Recorder> recorder_;
 };
 

@@ -6,7 +6,9 @@
 // (the same validator, then the token bucket and the (stamp, seq) order) and, when stored,
 // TrajectoryMsg::toBspline evaluated across its time span. Nothing may crash or throw, and the
 // store must agree with checkMessage: its verdict on a fresh store is checkMessage's, and the
-// same message a second time is stale.
+// same message a second time is stale. A stored one then meets the peer audit
+// (swarm/peer_audit.h) with a state read from the rest of the input (f64 stamp, 3 f64 position):
+// the audit flags only the sender, and a blocked goal names it.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +16,7 @@
 
 #include "swarmplan/dds/message_codec.h"
 #include "swarmplan/swarm/message_check.h"
+#include "swarmplan/swarm/peer_audit.h"
 #include "swarmplan/swarm/peer_store.h"
 
 namespace {
@@ -107,5 +110,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int order = 0; order <= 3; ++order) (void)spline.evaluate(t, order);
   }
   require(store.trajectories().size() == 1);
+  // The peer audit on what was stored: any state against it, the goal watch at that time.
+  const double stamp = in.take<double>();
+  const swarmplan::Vec3 position(in.take<double>(), in.take<double>(), in.take<double>());
+  swarmplan::swarm::PeerAuditOptions audit_options;
+  audit_options.disagreements = 1;
+  audit_options.goal_hold_s = 0.0;
+  swarmplan::swarm::PeerAudit audit(kOwnId, audit_options,
+                                    {{0, swarmplan::Vec3(0, 0, 1)}, {1, swarmplan::Vec3(5, 0, 1)}},
+                                    0.5);
+  audit.onState(msg.agent_id, stamp, position, &spline, now);
+  audit.update(store, now);
+  for (const auto& f : audit.flags()) require(f.id == msg.agent_id);
+  if (const auto b = audit.goalBlocked()) require(b->id == msg.agent_id);
   return 0;
 }

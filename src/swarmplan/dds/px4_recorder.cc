@@ -16,8 +16,6 @@ namespace swarmplan::dds {
 struct Px4Recorder::Impl {
   std::vector<std::unique_ptr<Topic>> topics;
   std::vector<std::unique_ptr<Reader>> odometry;
-  std::unique_ptr<Topic> state_topic;
-  std::unique_ptr<Reader> states;
 };
 
 Px4Recorder::Px4Recorder(const ParticipantOptions& participant, std::vector<Vec3> starts,
@@ -36,10 +34,20 @@ Px4Recorder::Px4Recorder(const ParticipantOptions& participant, std::vector<Vec3
                                 px4TopicPrefix(static_cast<int>(i)) + "out/vehicle_odometry", qos));
     impl_->odometry.push_back(std::make_unique<Reader>(participant_, *impl_->topics.back(), qos));
   }
-  impl_->state_topic = std::make_unique<Topic>(
-      participant_, swarmplan_msgs_msg_dds__DroneState__desc, kStateTopic, stateQos());
-  impl_->states =
-      std::make_unique<Reader>(participant_, *impl_->state_topic, Qos(stateQos()).keepLast(1));
+}
+
+void Px4Recorder::onSwarmState(const DroneStateMsg& st, double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (st.agent_id < 0 || st.agent_id >= static_cast<int>(starts_.size())) return;
+  const auto i = static_cast<std::size_t>(st.agent_id);
+  if (first_flying_s_[i] >= 0.0 || st.status != DroneStateMsg::Status::kFlying ||
+      odometry_[i].empty()) {
+    return;
+  }
+  // The agent's first `flying` state: it holds at its start, its position in its own frame
+  // (px4_control.cc); this odometry beside it places the frame here the same way.
+  first_flying_s_[i] = now;
+  frames_[i] = runtime::Px4LocalFrame{st.position_m - runtime::nedToEnu(odometry_[i].back().p)};
 }
 
 Px4Recorder::~Px4Recorder() { stop(); }
@@ -65,23 +73,6 @@ void Px4Recorder::run() {
               odometry_[i].push_back({now, o.position_ned, o.velocity_ned});
             });
       }
-      impl_->states->takeEach<DroneStateSample>(
-          [&](const DroneStateSample& m, const dds_sample_info_t&) {
-            DroneStateMsg st;
-            if (decode(m, DecodeLimits{}, &st) || st.agent_id >= static_cast<int>(starts_.size())) {
-              return;
-            }
-            const auto i = static_cast<std::size_t>(st.agent_id);
-            if (first_flying_s_[i] >= 0.0 || st.status != DroneStateMsg::Status::kFlying ||
-                odometry_[i].empty()) {
-              return;
-            }
-            // The agent's first `flying` state: it holds at its start, its position in its own
-            // frame (px4_control.cc); this odometry beside it places the frame here the same way.
-            first_flying_s_[i] = now;
-            frames_[i] =
-                runtime::Px4LocalFrame{st.position_m - runtime::nedToEnu(odometry_[i].back().p)};
-          });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

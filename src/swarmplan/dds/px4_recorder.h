@@ -17,6 +17,7 @@
 
 #include "swarmplan/dds/participant.h"
 #include "swarmplan/dds/px4_link.h"
+#include "swarmplan/dds/drone_state_msg.h"
 #include "swarmplan/runtime/px4_frame.h"
 #include "swarmplan/runtime/state_resampler.h"
 
@@ -33,6 +34,9 @@ class Px4Recorder {
 
   void start();
   void stop();
+  /// A DroneState the swarm recorder accepted (the swarm's topics may be on another, secured
+  /// domain): a drone's first `flying` one places its frame (thread-safe).
+  void onSwarmState(const DroneStateMsg& st, double now);
   /// The odometry of drone i from its first `flying` state until land_start_s[i] (< 0: to the
   /// end) on a resampler; before that a drone rests at its start.
   [[nodiscard]] runtime::StateResampler flight(const std::vector<double>& land_start_s) const;

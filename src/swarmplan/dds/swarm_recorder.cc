@@ -119,6 +119,11 @@ void SwarmRecorder::pinNewParticipants() {
   }
 }
 
+void SwarmRecorder::observeStates(std::function<void(const DroneStateMsg&, double)> observer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_observer_ = std::move(observer);
+}
+
 void SwarmRecorder::start() {
   if (!thread_.joinable()) thread_ = std::thread([this] { loop(); });
 }
@@ -207,6 +212,7 @@ void SwarmRecorder::loop() {
         ++counts_.states_ignored;
         continue;
       }
+      if (state_observer_) state_observer_(s, now);
       if (resampler_.add(s.agent_id, s.stamp_s, s.position_m, s.velocity_mps)) {
         ++counts_.states;
         if (log_) accepted.push_back(s);

@@ -67,6 +67,9 @@ class SwarmRecorder {
   /// --out + ".participant"): once a file appears, only that participant speaks for drone i in
   /// the recording (DdsTransport::pinParticipant). Call before start().
   void pinParticipantsFrom(std::vector<std::string> participant_files);
+  /// Called on the recorder's thread with every state it accepts (the PX4 recorder places its
+  /// frames by them); set it at any time.
+  void observeStates(std::function<void(const DroneStateMsg&, double)> observer);
   void start();
   void stop();  ///< joins the thread; the recording log then holds everything (flushed)
   /// stop(), then moves trajectories.jsonl into place; throws IoError when a write failed (the
@@ -108,6 +111,7 @@ class SwarmRecorder {
   RecorderCounts counts_;
   LatencySummary state_latency_;
   LatencySummary traj_latency_;
+  std::function<void(const DroneStateMsg&, double)> state_observer_;  // guarded by mutex_
   std::atomic<bool> quit_{false};
   std::thread thread_;
 };
