@@ -109,8 +109,13 @@ TEST(PeerAudit, AGoalBlockedByARestingPeerIsReportedSinceItBegan) {
   PeerAudit audit(0, PeerAuditOptions{}, kGoals, 0.5);
   audit.update(store, 0.0);
   EXPECT_FALSE(audit.goalBlocked());
-  // Peer 2 rests 0.4 m from drone 0's goal, within the 0.5 m separation.
-  ASSERT_FALSE(store.insert(restingMsg(2, 1, 1.0, kGoals.at(0) + Vec3(0, 0.4, 0)), 1.0));
+  // Peer 2 rests 0.4 m from drone 0's goal, within the 0.5 m separation, on its way (a jam, a
+  // start): not blocking, that is for the liveness mechanisms.
+  ASSERT_FALSE(store.insert(restingMsg(2, 1, 0.5, kGoals.at(0) + Vec3(0, 0.4, 0)), 0.5));
+  audit.update(store, 0.9);
+  EXPECT_FALSE(audit.goalBlocked());
+  // Flagged (two writers claim it), it blocks from then on.
+  audit.onTwoWriters(2, 1.0);
   for (int k = 0; k <= 50; ++k) audit.update(store, 1.0 + 0.1 * k);
   ASSERT_TRUE(audit.goalBlocked());
   EXPECT_EQ(audit.goalBlocked()->id, 2);
@@ -134,6 +139,15 @@ TEST(PeerAudit, AGoalBlockedByARestingPeerIsReportedSinceItBegan) {
   audit.update(store, 11.0);
   ASSERT_TRUE(audit.goalBlocked());
   EXPECT_DOUBLE_EQ(audit.goalBlocked()->since_s, 11.0);
+
+  // An unflagged peer parked at its own goal 0.4 m from drone 0's blocks too (goals too close).
+  const std::map<int, Vec3> close_goals = {{0, Vec3(0, 0, 1)}, {1, Vec3(0, 0.4, 1)}};
+  PeerStore parked(0, PeerStoreOptions{});
+  ASSERT_FALSE(parked.insert(restingMsg(1, 1, 0.0, Vec3(0, 0.4, 1)), 0.0));
+  PeerAudit at_goal(0, PeerAuditOptions{}, close_goals, 0.5);
+  at_goal.update(parked, 1.0);
+  ASSERT_TRUE(at_goal.goalBlocked());
+  EXPECT_EQ(at_goal.goalBlocked()->id, 1);
 }
 
 TEST(PeerAudit, TheAgentCountsAFlagAndPutsItOnTheTimeline) {

@@ -79,8 +79,13 @@ void PeerAudit::update(const PeerStore& peers, TimeS now) {
       resting_on_.erase(id);
     }
     // This drone's goal: a peer resting closer than the separation leaves no plan ending there.
+    // It blocks for good when it is flagged or parked at its own goal; a peer resting on its
+    // way (waiting, or not yet started) is the liveness mechanisms' to resolve.
+    const auto peer_goal = goals_.find(id);
+    const bool parked =
+        peer_goal != goals_.end() && (rest - peer_goal->second).norm() <= options_.hold_radius_m;
     if (own_goal != goals_.end() && (rest - own_goal->second).norm() < separation_m_ &&
-        (!blocker || (block_ && block_->id == id))) {
+        (flagged(id) || parked) && (!blocker || (block_ && block_->id == id))) {
       blocker = id;
     }
   }

@@ -15,8 +15,10 @@
 // safety first), but it is never the last word on liveness: the give-way rule does not step
 // aside for it, and when it keeps this drone from its goal the flight says so (goalBlocked()).
 //
-// This drone's goal is *blocked* by a peer whose committed trajectory rests within the CHECK's
-// separation of the goal: then no plan can end there. goalBlocked() tells by whom and since when
+// This drone's goal is *blocked* by a flagged peer, or one parked at its own goal, whose committed
+// trajectory rests within the CHECK's separation of the goal: then no plan can end there (a peer
+// resting on its way, e.g. at its start in a jam, is left to the liveness mechanisms).
+// goalBlocked() tells by whom and since when
 // (gaps shorter than clear_s do not end it: two writers taking turns at the peer's id alternate
 // the trajectory held); the runtimes report it, and the DDS agent ends its flight as blocked
 // after blocked_after_s (exit 4).
