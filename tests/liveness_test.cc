@@ -222,14 +222,21 @@ TEST(GuidePath, LocalGoalsLeadThroughTheGap) {
   EXPECT_EQ(guide.builds(), 2);
 }
 
-TEST(GiveWay, ParkedAgentStepsAsideAndReturns) {
-  testing::StraightPlanner planner;
+/// Drone 0 at its goal (0, 0, 1), no delay check, a 10 ms compute charge; peer 1 flies to
+/// (4, 0, 1).
+swarm::AgentOptions parkedOptions() {
   swarm::AgentOptions o;
   o.id = 0;
   o.goal = Vec3(0, 0, 1);
   o.knot_span_s = 0.15;
   o.delay_check.mode = swarm::DelayMode::kNone;
   o.peer_goals[1] = Vec3(4, 0, 1);
+  return o;
+}
+
+TEST(GiveWay, ParkedAgentStepsAsideAndReturns) {
+  testing::StraightPlanner planner;
+  const swarm::AgentOptions o = parkedOptions();
   swarm::Agent agent(o, o.goal, 0.0, &planner, [](const planner::PlanResult&) { return 0.01; });
   double t = 0.0;
   auto run = [&](double until, const std::vector<traj::TrajectoryMsg>& inbox) {
@@ -262,12 +269,7 @@ TEST(GiveWay, AFlaggedPeerIsNotGivenWay) {
   // The scene above, with peer 1 flagged first (two participants claimed its id, peer_audit.h):
   // its waiting stop is still avoided, but the parked drone does not leave its goal for it.
   testing::StraightPlanner planner;
-  swarm::AgentOptions o;
-  o.id = 0;
-  o.goal = Vec3(0, 0, 1);
-  o.knot_span_s = 0.15;
-  o.delay_check.mode = swarm::DelayMode::kNone;
-  o.peer_goals[1] = Vec3(4, 0, 1);
+  const swarm::AgentOptions o = parkedOptions();
   swarm::Agent agent(o, o.goal, 0.0, &planner, [](const planner::PlanResult&) { return 0.01; });
   double t = 0.0;
   for (; t <= 1.0 + 1e-9; t += 0.01) (void)agent.step(t, {});

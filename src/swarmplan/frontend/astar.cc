@@ -300,31 +300,21 @@ AStarResult AStar::search(const Vec3& start, const Vec3& goal,
   for (const Failure& f : failures_) {
     if (f.revision == revision && f.start == s_idx && f.goal == g_idx) {
       ++cached_failures_;
-      r.status = f.status;
-      r.expansions = f.expansions;
-      r.reason = f.status == AStarStatus::kExpansionLimit
-                     ? fmt::format("expansion limit {} reached", options_.max_expansions)
-                     : fmt::format("goal unreachable from start ({} voxels expanded)",
-                                   r.expansions);
-      return r;
+      return f.result;
     }
   }
   const SearchTree tree = expandSearch(grid, s_idx, g_idx, options_);
   r.expansions = tree.expansions;
   if (tree.expansion_limit || tree.goal_node < 0) {
+    if (tree.expansion_limit) {
+      r.status = AStarStatus::kExpansionLimit;
+      r.reason = fmt::format("expansion limit {} reached", options_.max_expansions);
+    } else {
+      r.status = AStarStatus::kNoPath;
+      r.reason = fmt::format("goal unreachable from start ({} voxels expanded)", r.expansions);
+    }
     if (failures_.size() == kFailuresKept) failures_.erase(failures_.begin());
-    failures_.push_back({revision, s_idx, g_idx,
-                         tree.expansion_limit ? AStarStatus::kExpansionLimit : AStarStatus::kNoPath,
-                         tree.expansions});
-  }
-  if (tree.expansion_limit) {
-    r.status = AStarStatus::kExpansionLimit;
-    r.reason = fmt::format("expansion limit {} reached", options_.max_expansions);
-    return r;
-  }
-  if (tree.goal_node < 0) {
-    r.status = AStarStatus::kNoPath;
-    r.reason = fmt::format("goal unreachable from start ({} voxels expanded)", r.expansions);
+    failures_.push_back({revision, s_idx, g_idx, r});
     return r;
   }
   r.grid_cost_m = tree.nodes[tree.goal_node].g * grid.resolution();

@@ -81,8 +81,7 @@ class AStar {
   struct Failure {
     std::uint64_t revision = 0;
     Vec3i start = Vec3i::Zero(), goal = Vec3i::Zero();
-    AStarStatus status = AStarStatus::kNoPath;
-    int expansions = 0;
+    AStarResult result;  ///< as the search returned it
   };
   static constexpr std::size_t kFailuresKept = 8;
 

@@ -191,6 +191,8 @@ class Agent {
   void extendCommittedTo(TimeS t);
   /// The goal watch of the audit at `now`; a new flag goes on the timeline (agent_audit.cc).
   void auditPeers(TimeS now);
+  /// Puts the audit's flags raised after the first `before` on the timeline.
+  void recordFlagsSince(std::size_t before, TimeS now);
   /// The give-way rule at `now` from `from` (aim() starts and counts the step aside); flagged
   /// peers are not given way to.
   [[nodiscard]] std::optional<GiveWay> askGiveWay(const Vec3& from, TimeS now) const;

@@ -5,24 +5,25 @@
 namespace swarmplan::swarm {
 
 void Agent::onPeerState(int id, TimeS stamp_s, const Vec3& position, TimeS now) {
-  const traj::UniformBspline* committed = nullptr;
-  for (const PeerEntry* e : peers_.entries(id)) {
-    if (e->msg.isCommitted()) committed = &e->traj;
-  }
+  const PeerEntry* committed = peers_.committed(id);
   const std::size_t before = audit_.flags().size();
-  audit_.onState(id, stamp_s, position, committed, now);
-  if (audit_.flags().size() > before) recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
+  audit_.onState(id, stamp_s, position, committed != nullptr ? &committed->traj : nullptr, now);
+  recordFlagsSince(before, now);
 }
 
 void Agent::onTwoWriters(int id, TimeS now) {
   const std::size_t before = audit_.flags().size();
   audit_.onTwoWriters(id, now);
-  if (audit_.flags().size() > before) recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
+  recordFlagsSince(before, now);
 }
 
 void Agent::auditPeers(TimeS now) {
   const std::size_t before = audit_.flags().size();
   audit_.update(peers_, now);
+  recordFlagsSince(before, now);
+}
+
+void Agent::recordFlagsSince(std::size_t before, TimeS now) {
   for (std::size_t i = before; i < audit_.flags().size(); ++i) {
     recordEvent(&stats_, now, AgentEventKind::kPeerFlagged);
   }

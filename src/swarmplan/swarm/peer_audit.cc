@@ -59,19 +59,15 @@ void PeerAudit::update(const PeerStore& peers, TimeS now) {
   const auto own_goal = goals_.find(own_id_);
   std::optional<int> blocker;
   for (const int id : peers.peerIds()) {
-    const PeerEntry* committed = nullptr;
-    for (const PeerEntry* e : peers.entries(id)) {
-      if (e->msg.isCommitted()) committed = e;
-    }
+    const PeerEntry* committed = peers.committed(id);
     if (committed == nullptr) continue;
     const traj::UniformBspline& tr = committed->traj;
     const Vec3 rest = tr.position(tr.endTime());
-    const bool resting = tr.endTime() <= now;
     // On another drone's mission goal (not its own), at rest there.
-    bool on_goal = false;
-    for (const auto& [gid, goal] : goals_) {
-      if (gid != id && resting && (rest - goal).norm() <= options_.hold_radius_m) on_goal = true;
-    }
+    const bool on_goal =
+        tr.endTime() <= now && std::any_of(goals_.begin(), goals_.end(), [&](const auto& g) {
+          return g.first != id && (rest - g.second).norm() <= options_.hold_radius_m;
+        });
     if (on_goal) {
       const TimeS since = resting_on_.try_emplace(id, now).first->second;
       if (now - since >= options_.goal_hold_s) flag(id, PeerFlagReason::kHoldsAGoal, now);

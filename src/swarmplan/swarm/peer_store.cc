@@ -303,6 +303,11 @@ std::vector<const PeerEntry*> PeerStore::entries(int peer_id) const {
   return out;
 }
 
+const PeerEntry* PeerStore::committed(int peer_id) const {
+  const auto it = peers_.find(peer_id);
+  return it != peers_.end() && it->second.committed ? &*it->second.committed : nullptr;
+}
+
 std::vector<int> PeerStore::peerIds() const {
   std::vector<int> ids;
   for (const auto& [id, peer] : peers_) {

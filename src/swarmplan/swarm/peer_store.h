@@ -145,6 +145,8 @@ class PeerStore {
   [[nodiscard]] std::vector<traj::PeerTrajectory> trajectories() const;
   /// The stored entries of one peer (empty when unknown).
   [[nodiscard]] std::vector<const PeerEntry*> entries(int peer_id) const;
+  /// The peer's committed (or brake) entry; nullptr when none is stored.
+  [[nodiscard]] const PeerEntry* committed(int peer_id) const;
   [[nodiscard]] std::vector<int> peerIds() const;
   [[nodiscard]] int accepted() const { return accepted_; }
   [[nodiscard]] int rejected() const { return rejected_; }
