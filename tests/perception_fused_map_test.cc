@@ -177,6 +177,40 @@ TEST(PerceptionFusedMap, OccludedLayerOccupiesTheHiddenLayerUntilObserved) {
   EXPECT_NEAR(with.esdf().distance(hidden), rebuilt.distance(hidden), 1e-5);
 }
 
+// The occluded layer's column: a wall seen from 1 m shows only the band of its face within the
+// camera's vertical field of view (+-37 deg: z 0.25-1.75 m). The never-observed voxels of the
+// face's column above and below that band are occupied (a wall has height), the space in front
+// of them is not, and a frame that observes them (the wall gone, seen from farther away) frees
+// them. Without the prior the wall's top is free: the front end and the optimizer plan over it.
+TEST(PerceptionFusedMap, OccludedLayerContinuesASeenFaceAboveAndBelowTheFieldOfView) {
+  const map::Bounds b = bounds(Vec3(-4, -3, 0), Vec3(4, 3, 4));
+  const double res = 0.1;
+  const std::vector<map::Obstacle> wall = {box(Vec3(1.0, -2.0, 0.0), Vec3(1.4, 2.0, 4.0))};
+  const Vec3 eye(0.0, 0.0, 1.0);
+  Rng rng(1);
+  const DepthImage img = DepthCamera().render(eye, cameraRotation(0.0), wall, b, rng);
+  FusedMapOptions none;
+  none.occluded_layer = false;
+  FusedMap without(b, res, none);
+  FusedMap with(b, res);
+  without.integrate(img);
+  with.integrate(img);
+  const Vec3 seen(1.05, 0.05, 1.05), top(1.05, 0.05, 3.05), low(1.05, 0.05, 0.05);
+  ASSERT_EQ(with.stateAt(seen), VoxelState::kOccupied);
+  ASSERT_EQ(with.stateAt(top), VoxelState::kUnknown);  // above the field of view
+  EXPECT_TRUE(with.occupancy().occupiedAt(top));
+  EXPECT_TRUE(with.occupancy().occupiedAt(low));
+  EXPECT_FALSE(without.occupancy().occupiedAt(top));
+  EXPECT_FALSE(with.occupancy().occupiedAt(Vec3(0.85, 0.05, 3.05)));  // in front of the column
+  EXPECT_LT(with.esdf().distance(Vec3(0.6, 0.05, 3.05)), 0.5);
+  EXPECT_GT(without.esdf().distance(Vec3(0.6, 0.05, 3.05)), 0.5);
+  // Observed from 3.5 m with the wall gone: rays through the column free it.
+  const DepthImage far = DepthCamera().render(Vec3(-2.5, 0.0, 2.0), cameraRotation(0.0), {}, b, rng);
+  with.integrate(far);
+  EXPECT_EQ(with.stateAt(top), VoxelState::kFree);
+  EXPECT_FALSE(with.occupancy().occupiedAt(top));
+}
+
 // A ray grazing a wall along its face and hitting it near its end puts the prior inside the wall
 // (across the face the ray entered through), not past the end along the ray.
 TEST(PerceptionFusedMap, OccludedLayerFollowsTheSurfaceNotTheRay) {

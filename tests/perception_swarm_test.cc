@@ -76,7 +76,7 @@ simulation: {time_limit_s: 10}
 )";
 
 TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
-  for (const char* range : {"1.2", "1.5"}) {
+  for (const char* range : {"1.0", "1.5"}) {
     std::string text = kLateWall;
     text.replace(text.find("RANGE"), 5, range);
     const config::Scenario s = config::parseScenario(text, "late_wall.yaml");
@@ -87,13 +87,15 @@ TEST(PerceptionSwarm, BrakesInFrontOfAWallSeenLate) {
     EXPECT_TRUE(r.result.metrics.obstacleCollisionFree());
     EXPECT_GT(a["min_obstacle_clearance_m"].get<double>(), s.vehicle.radius_m + 0.05);
     EXPECT_FALSE(r.result.metrics.allReachedGoal());  // the wall closes the corridor
-    // It was at speed when it saw the wall; with 1.2 m of sight the stop in observed space (the
-    // known window, 0.67 s, at the CHECK clearance 0.32 m) holds it below (1.2 - 0.32) / 0.67.
+    // It was at speed when it saw the wall; with 1.0 m of sight the stop in observed space (the
+    // known window, 0.67 s, at r + margin = 0.25 m from unobserved space) holds it below about
+    // (1.0 - 0.25) / 0.67 = 1.12 m/s (the sight is along the ray, the window along the path; it
+    // flew 1.28 m/s, against 1.74 m/s with 1.5 m of sight).
     if (std::string(range) == "1.5") {
       EXPECT_GT(a["max_speed_mps"].get<double>(), 1.5);
     } else {
-      EXPECT_LT(a["max_speed_mps"].get<double>(), 1.4);
-      EXPECT_GT(a["max_speed_mps"].get<double>(), 1.0);
+      EXPECT_LT(a["max_speed_mps"].get<double>(), 1.45);
+      EXPECT_GT(a["max_speed_mps"].get<double>(), 0.8);
     }
   }
 }

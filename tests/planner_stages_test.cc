@@ -142,14 +142,14 @@ TEST(CandidateSources, AWaitingPathStopsShortOfAParkedPeerAndKeepsItsClearance) 
   h.req.peers = {movingPeer(Vec3(6, 1, 1), Vec3(5, 0, 1), 1.0)};  // parks on the way at x = 5
   const std::optional<PeerConflict> conflict = earliestPeerConflict(h.ctx, h.own, h.req);
   ASSERT_TRUE(conflict);
-  const std::optional<Path> wait = waitingPath(h.ctx, h.own, *conflict, h.req);
+  const std::optional<Path> wait = waitingPath(h.ctx, h.own, conflict->t_s, h.req);
   ASSERT_TRUE(wait);
   const double c = h.o.optimizer.cost.swarmClearance(0.2);
   EXPECT_GE(ellipsoidal(wait->back(), Vec3(5, 0, 1), h.o.optimizer.cost.ellipsoid_c), c - 1e-9);
   EXPECT_GT(wait->back().x(), h.o.waiting_min_ahead_m);
   // Already resting as near the goal: a waiting plan gains nothing.
   h.req.committed_rest = wait->back();
-  EXPECT_FALSE(waitingPath(h.ctx, h.own, *conflict, h.req));
+  EXPECT_FALSE(waitingPath(h.ctx, h.own, conflict->t_s, h.req));
 }
 
 }  // namespace

@@ -186,6 +186,7 @@ void FusedMap::fuseFrame(const DepthImage& image) {
                 const std::size_t lin = grid.linear(behind);
                 if ((flags_[lin] & (kObserved | kFrameBits)) == 0) markVoxel(lin, kOccluded);
               }
+              occludeColumn(idx);
             }
           }
         }
@@ -195,6 +196,21 @@ void FusedMap::fuseFrame(const DepthImage& image) {
   stats_.voxel_visits += visits;
   applyMarks();
   ++stats_.frames;
+}
+
+void FusedMap::occludeColumn(const Vec3i& hit) {
+  // Up and down from the hit voxel, every never-observed voxel until the first observed one (or
+  // one an earlier frame already put in the layer, whose column is done).
+  const map::OccupancyGrid& grid = esdf_.grid();
+  const std::uint8_t* occ = grid.data().data();
+  for (const int dz : {1, -1}) {
+    for (Vec3i v(hit.x(), hit.y(), hit.z() + dz); grid.inside(v); v.z() += dz) {
+      const std::size_t lin = grid.linear(v);
+      if ((flags_[lin] & kObserved) != 0 || (flags_[lin] & (kHit | kMiss)) != 0) break;
+      if ((flags_[lin] & kOccluded) != 0 || occ[lin] != 0) break;
+      markVoxel(lin, kOccluded);
+    }
+  }
 }
 
 void FusedMap::markFree(const Vec3& center, double radius_m) {

@@ -19,8 +19,9 @@
 // The binary view marks occupied voxels plus, with UnknownPolicy::kOccupied, unknown ones, and,
 // with occluded_layer, the unknown voxels right behind a seen surface (below).
 //
-// Occluded layer (a prior, not an observation): obstacles have thickness, and the voxel right
-// behind a surface voxel a ray hit is hidden from that camera. Without the prior a thin wall seen
+// Occluded layer (a prior, not an observation): obstacles have thickness and height, and the
+// voxel right behind a surface voxel a ray hit is hidden from that camera, as are the parts of
+// the surface above and below the camera's vertical field of view. Without the prior a thin wall seen
 // from one side is one voxel thick in the map however thick it is (the far layer stays unknown =
 // free), and a drone passing the wall's end plans around a corner that is not where the map says.
 // With it, for every hit the never-observed voxel across the hit voxel's far face (opposite the
@@ -28,7 +29,11 @@
 // wall's end does not put the prior past the end) counts as occupied in the binary view (and so
 // in the ESDF and the inflated grid) until a ray observes it: any miss through it frees it (it
 // has no log-odds to outvote), any hit keeps it occupied. It stays unknown in state() and in the
-// statistics.
+// statistics. The same holds for the column of a hit voxel: the never-observed voxels above and
+// below it, up to the first observed one, count as occupied until observed. Without it the top
+// of a wall the camera saw only up to its vertical field of view is free in the map, and the
+// front end and the optimizer plan over it, into space the drone can never observe before it
+// gets there (and the known window then refuses every such plan).
 //
 // ESDF exactness (see map::Esdf::updateBox): after a frame the field is recomputed only on the
 // box of voxels whose binary state changed, grown by the margin. Inside that box a value is exact
@@ -81,8 +86,8 @@ struct FusedMapOptions {
   /// Values >= resolution * sqrt(3) / 2 disable the rule.
   double occupied_clear_radius_m = 0.0;
   UnknownPolicy unknown_policy = UnknownPolicy::kFree;
-  /// The never-observed voxel behind each hit voxel counts as occupied until observed (see the
-  /// header comment).
+  /// The never-observed voxel behind each hit voxel, and those above and below it in its
+  /// column, count as occupied until observed (see the header comment).
   bool occluded_layer = true;
   /// Integrate every stride-th pixel along both image axes. 2 (a quarter of the rays) keeps the
   /// ray spacing at 5 m (0.125 m with 160 px over 90 deg) below a 0.2 m voxel and costs a
@@ -169,6 +174,8 @@ class FusedMap {
 
  private:
   void markVoxel(std::size_t linear, std::uint8_t bit);
+  /// The occluded layer's column: the never-observed voxels above and below a hit voxel.
+  void occludeColumn(const Vec3i& hit);
   /// Applies the per-frame hit/miss bits of the touched voxels to the log-odds and binary view.
   void applyMarks();
   void refreshInflated(const Vec3i& lo, const Vec3i& hi);

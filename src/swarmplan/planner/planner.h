@@ -74,6 +74,13 @@ class Planner final : public TrajectoryPlanner {
     Vec3 goal;
   };
   [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
+  /// The clearance the known window asks of a trajectory from `req`'s start to the unobserved
+  /// voxels (known field set).
+  [[nodiscard]] optim::ClearanceRule unobservedRule(const PlanRequest& req, double t0_s) const;
+  /// The first sample of `trajectory` closer to unobserved space than unobservedRule() allows,
+  /// over its whole duration; nullopt without a known field or when there is none.
+  [[nodiscard]] std::optional<double> firstUnobservedTime(const traj::UniformBspline& trajectory,
+                                                          const PlanRequest& req) const;
   [[nodiscard]] StageContext context() const { return {options_, *inflated_, *field_}; }
 
   // The stages of plan(), in order.

@@ -76,7 +76,8 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     out.push_back(std::move(c));
   }
   // Nothing feasible: the sources peer_detours and waiting start from the first optimized
-  // candidate's earliest peer conflict.
+  // candidate's earliest conflict; waiting also from its first sample in space the drone has not
+  // observed (a turn round a corner it has not seen behind: it comes to rest where it can look).
   const auto first = std::find_if(out.begin(), out.end(), [](const CandidateOutcome& c) {
     return c.optimized() && !c.trajectory.empty();
   });
@@ -87,9 +88,10 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   const auto first_i = static_cast<std::size_t>(first - out.begin());
   const std::optional<PeerConflict> conflict =
       earliestPeerConflict(context(), first->trajectory, req);
-  if (!conflict) return out;
+  const std::optional<double> unobserved = firstUnobservedTime(first->trajectory, req);
+  if (!conflict && !unobserved) return out;
   // Source peer_detours: pass the conflicting peer on either side, with what is left of the budget.
-  if (detours) {
+  if (detours && conflict) {
     for (Path& detour : peerDetours(context(), out[first_i].trajectory, *conflict, req)) {
       const int budget = remainingBudget(evaluations);
       if (budget <= 0) {
@@ -107,10 +109,12 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
     }
   }
   // Source waiting: still nothing feasible: come to rest along the first candidate's way, short of
-  // its earliest peer conflict.
+  // its earliest conflict.
   if (feasible == 0 && waiting) {
+    const double t_conflict =
+        std::min(conflict ? conflict->t_s : kInf, unobserved.value_or(kInf));
     if (std::optional<Path> wait =
-            waitingPath(context(), out[first_i].trajectory, *conflict, req)) {
+            waitingPath(context(), out[first_i].trajectory, t_conflict, req)) {
       PlanRequest stop = req;
       stop.local_goal = wait->back();
       const int budget = std::max(remainingBudget(evaluations), options_.waiting_evaluations);
@@ -194,6 +198,25 @@ optim::LimitsReport Planner::limitsCheck(const traj::UniformBspline& trajectory)
       0.5 * options_.check_step_s);
 }
 
+optim::ClearanceRule Planner::unobservedRule(const PlanRequest& req, double t0_s) const {
+  // Unobserved voxels count whole: no map error (PlannerOptions::knownClearanceM). Only never
+  // deeper from a start already closer (unobserved space shrinks as the drone looks, it does not
+  // grow around it as a map can): no escape.
+  return {options_.knownClearanceM(), options_.knownFloorClearanceM(),
+          known_field_->distance(req.start.pos_m), 0.0, t0_s};
+}
+
+std::optional<double> Planner::firstUnobservedTime(const traj::UniformBspline& trajectory,
+                                                   const PlanRequest& req) const {
+  if (known_field_ == nullptr || options_.known_window_s <= 0.0) return std::nullopt;
+  const optim::ClearanceRule rule = unobservedRule(req, trajectory.startTime());
+  for (double t = trajectory.startTime();; t += options_.check_step_s) {
+    const double at = std::min(t, trajectory.endTime());
+    if (known_field_->distance(trajectory.position(at)) < rule.at(at)) return at;
+    if (at >= trajectory.endTime()) return std::nullopt;
+  }
+}
+
 CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRequest& req) const {
   const auto limits = limitsCheck(trajectory);
   if (!limits.ok) {
@@ -202,14 +225,11 @@ CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRe
                         limits.max_acceleration_mps2)};
   }
   const map::DistanceField& check_field = check_field_ != nullptr ? *check_field_ : *field_;
-  // Obstacles: from a start too close, get back out (the escape rule). Unobserved space: only
-  // never deeper (it shrinks as the drone looks, it does not grow around it as a map can).
-  const auto ruleIn = [&](const map::DistanceField& f, double escape_accel_mps2) {
-    return optim::ClearanceRule{options_.requiredClearanceM(), options_.floorClearanceM(),
-                                f.distance(req.start.pos_m), escape_accel_mps2,
-                                trajectory.startTime()};
-  };
-  const auto clear = optim::checkClearance(trajectory, check_field, ruleIn(check_field, options_.escape_accel_mps2),
+  // Obstacles: from a start too close, get back out (the escape rule).
+  const optim::ClearanceRule obstacles{options_.requiredClearanceM(), options_.floorClearanceM(),
+                                       check_field.distance(req.start.pos_m),
+                                       options_.escape_accel_mps2, trajectory.startTime()};
+  const auto clear = optim::checkClearance(trajectory, check_field, obstacles,
                                            options_.check_step_s, trajectory.startTime(),
                                            trajectory.endTime());
   if (!clear.ok) {
@@ -219,8 +239,9 @@ CheckVerdict Planner::check(const traj::UniformBspline& trajectory, const PlanRe
   }
   if (known_field_ != nullptr && options_.known_window_s > 0.0) {
     const auto known = optim::checkClearance(
-        trajectory, *known_field_, ruleIn(*known_field_, 0.0), options_.check_step_s,
-        trajectory.startTime(), trajectory.startTime() + options_.known_window_s);
+        trajectory, *known_field_, unobservedRule(req, trajectory.startTime()),
+        options_.check_step_s, trajectory.startTime(),
+        trajectory.startTime() + options_.known_window_s);
     if (!known.ok) {
       return {CandidateVerdict::kObstacle,
               fmt::format("; CHECK: observed-space clearance {:.3f} m < {:.3f} m at t {:.2f} s",

@@ -47,15 +47,22 @@ struct PlannerOptions {
   /// shapes; with perception the stated bound of the own voxel map, design.md section 8). Not a
   /// key: setup derives it (perception.check_allowance_m).
   double map_error_m = 0.0;
-  /// With perception: the first known_window_s of every trajectory must keep the clearance in
-  /// observed space too (unobserved voxels count as obstacles there, Planner::setKnownField), so
-  /// that a stop begun at the next frame comes to rest in space the drone has seen free. Not a
+  /// With perception: the first known_window_s of every trajectory must keep knownClearanceM()
+  /// in observed space too (unobserved voxels count as obstacles there, Planner::setKnownField),
+  /// so that a stop begun at the next frame comes to rest in space the drone has seen free. Not a
   /// key: setup derives it from the camera period, the brake's reaction and v_max / brake decel.
   double known_window_s = 0.0;
   /// radius + obstacle_margin_m + map_error_m: the CHECK clearance from a start that has it.
   [[nodiscard]] double requiredClearanceM() const {
     return radius_m + obstacle_margin_m + map_error_m;
   }
+  /// The clearance the known window asks to the voxels never observed: requiredClearanceM()
+  /// less map_error_m. A never-observed voxel counts as its whole box, so whatever it holds lies
+  /// inside it and the box distance has no map error; the occupied voxels, which do, are held to
+  /// requiredClearanceM() by the CHECK over the whole trajectory.
+  [[nodiscard]] double knownClearanceM() const { return requiredClearanceM() - map_error_m; }
+  /// floorClearanceM() less map_error_m, for the same reason.
+  [[nodiscard]] double knownFloorClearanceM() const { return floorClearanceM() - map_error_m; }
   /// The body's radius + map_error_m + min(floor margin, margin): at it the true clearance is
   /// still the body's radius plus the floor margin.
   [[nodiscard]] double floorClearanceM() const {

@@ -60,13 +60,13 @@ struct PeerConflict {
                                             const PeerConflict& conflict,
                                             const PlanRequest& request);
 
-/// waiting: the way of `failed` from the start to the furthest point before its earliest peer
-/// conflict that keeps C from every peer from then on (nullopt without such a point at least
-/// waiting_min_ahead_m ahead and waiting_min_gain_m nearer the goal than committed_rest); the
-/// path ends at the stop point.
+/// waiting: the way of `failed` from the start to the furthest point before `conflict_t_s`
+/// (its earliest conflict: with a peer, earliestPeerConflict, or with space the drone has not
+/// observed, Planner::firstUnobservedTime) that keeps C from every peer from then on (nullopt
+/// without such a point at least waiting_min_ahead_m ahead and waiting_min_gain_m nearer the
+/// goal than committed_rest); the path ends at the stop point.
 [[nodiscard]] std::optional<Path> waitingPath(const StageContext& ctx,
                                               const traj::UniformBspline& failed,
-                                              const PeerConflict& conflict,
-                                              const PlanRequest& request);
+                                              double conflict_t_s, const PlanRequest& request);
 
 }  // namespace swarmplan::planner

@@ -15,7 +15,7 @@
 namespace swarmplan::planner {
 
 std::optional<Path> waitingPath(const StageContext& ctx, const traj::UniformBspline& failed,
-                                const PeerConflict& conflict, const PlanRequest& req) {
+                                double conflict_t_s, const PlanRequest& req) {
   const auto& cost = ctx.options.optimizer.cost;
   const double t0 = req.start_time_s;
   const double sample_s = 0.05;
@@ -23,7 +23,7 @@ std::optional<Path> waitingPath(const StageContext& ctx, const traj::UniformBspl
   // The stops to try, latest first: free in the inflated grid, back from the conflict until one
   // lies closer than waiting_min_ahead_m to the start.
   std::vector<std::pair<double, Vec3>> stops;  // (t_s, s = failed(t_s))
-  for (double t_s = conflict.t_s; t_s > t0; t_s -= 2.0 * sample_s) {
+  for (double t_s = conflict_t_s; t_s > t0; t_s -= 2.0 * sample_s) {
     const Vec3 s = failed.position(t_s);
     if ((s - start).norm() < ctx.options.waiting_min_ahead_m) break;
     if (ctx.inflated.bounds().contains(s) && !ctx.inflated.occupiedAt(s))
