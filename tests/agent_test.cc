@@ -25,6 +25,37 @@ traj::TrajectoryMsg peerMsg(int id, std::uint64_t seq, double stamp, const Vec3&
   return traj::TrajectoryMsg::fromBspline(s, id, seq, kind, stamp, 0.2);
 }
 
+TEST(Agent, APeerHeldBeforeItsClockIsMeasuredWidensTheDelayCheckByTheLimit) {
+  // Before its first pong a peer's clock may be off by anything up to agent.clock_offset_limit_ms
+  // (assumed): its messages may arrive that much later than their stamps say, so the window
+  // covers the limit (docs/design.md section 4, "Clocks that disagree"); once measured, the
+  // bound. A peer never heard of widens nothing.
+  StraightPlanner planner;
+  swarm::AgentOptions o = options(DelayMode::kCdd);
+  Agent agent = testing::cruisingAgent(&planner, o);
+  const double base = o.delay_check.window_s;
+  EXPECT_NEAR(agent.delayCheck().windowS(), base, 1e-12);
+  const double now = 3.0;
+  // Parked far off the line of travel: no conflict, no replan.
+  const traj::UniformBspline parked(std::vector<Vec3>(40, Vec3(5, 6, 1)), now, 0.15);
+  (void)agent.step(now, std::vector{traj::TrajectoryMsg::fromBspline(
+                            parked, 1, 1, traj::TrajectoryMsg::Kind::kCommitted, now, 0.2)});
+  double t = now;
+  while (agent.phase() != swarm::AgentPhase::kIdle && agent.phase() != swarm::AgentPhase::kDone) {
+    (void)agent.step(t += 0.01, {});
+  }
+  (void)agent.step(t += 0.01, {});
+  EXPECT_NEAR(agent.clockResidualS(), o.clock.offset_limit_s, 1e-12);
+  EXPECT_NEAR(agent.delayCheck().windowS(), base + o.clock.offset_limit_s, 1e-12);
+  testing::measurePeer(&agent, t, 0.06);
+  while (agent.phase() != swarm::AgentPhase::kIdle && agent.phase() != swarm::AgentPhase::kDone) {
+    (void)agent.step(t += 0.01, {});
+  }
+  (void)agent.step(t += 0.01, {});
+  EXPECT_NEAR(agent.clockResidualS(), 0.03, 1e-9);
+  EXPECT_NEAR(agent.delayCheck().windowS(), base + 0.03, 1e-9);
+}
+
 TEST(Agent, NoneModeCommitsInOneStep) {
   StraightPlanner planner(0.15);
   Agent agent(options(DelayMode::kNone), Vec3(0, 0, 1), 0.0, &planner, kFixed);

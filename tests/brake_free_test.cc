@@ -131,6 +131,34 @@ TEST(BrakeFree, ThePeerWatchFindsTheFirstCollisionWithAnExecutedTrajectoryOnly) 
   EXPECT_FALSE(firstPeerCollision(c, noPeers(), now, o).has_value());
 }
 
+TEST(BrakeFree, EachPeersCollideDistanceAndClearanceAreWidenedByItsWidening) {
+  // A peer parked 0.6 m beside the line of travel: clear of the radii sum plus the margin
+  // (0.45 m), not of it plus a clock widening of 0.5 m (v_max 2 m/s x 250 ms), which may put the
+  // peer that much closer than its stamps say.
+  const UniformBspline c = cruise();
+  const BrakeOptions o;
+  const double now = 1.0;
+  const PeerStore store = storeWith(parkedAt(Vec3(4.0, 0.6, 1.0), now), now);
+  EXPECT_FALSE(firstPeerCollision(c, store, now, o).has_value());
+  EXPECT_FALSE(firstPeerCollision(c, store, now, o, [](int) { return 0.1; }).has_value());
+  const PeerWidening widen = [](int id) { return id == 1 ? 0.5 : 0.0; };
+  const auto t_hit = firstPeerCollision(c, store, now, o, widen);
+  ASSERT_TRUE(t_hit.has_value());
+  // Within sqrt(0.95^2 - 0.6^2) = 0.737 m of x = 4 along the line, at 1 m/s.
+  EXPECT_NEAR(*t_hit, 4.0 - std::sqrt(0.95 * 0.95 - 0.36), 0.05);
+  // Only the peer's own widening counts.
+  EXPECT_FALSE(firstPeerCollision(c, store, now, o, [](int id) { return id == 1 ? 0.0 : 0.5; })
+                   .has_value());
+  // The clearance is the distance less the widening: 0.6 - 0.5.
+  EXPECT_NEAR(peerClearance(c, store, now, o.separation_m), 0.6, 0.01);
+  EXPECT_NEAR(peerClearance(c, store, now, o.separation_m, widen), 0.1, 0.01);
+  // Late enough, the widened collision calls for the peer brake; unwidened nothing does.
+  const double late = *t_hit - 0.2;
+  const auto brake = brakeForPeer(c, store, late, *t_hit, late + 0.2, o, widen);
+  ASSERT_TRUE(brake.has_value());
+  EXPECT_GT(brake->clearance_m, peerClearance(c, store, late, o.separation_m, widen) + 0.1);
+}
+
 TEST(BrakeFree, ThePeerBrakeWaitsUntilNeitherAReplanNorTheStopCanWait) {
   const UniformBspline c = cruise();
   const BrakeOptions o;

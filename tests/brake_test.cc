@@ -149,6 +149,27 @@ TEST(Brake, ADroneThatWouldHitAPeersBrakeTooSoonBrakesToo) {
   }
 }
 
+TEST(Brake, ThePeerWatchWidensEachPeerByItsClockDisagreement) {
+  // A peer's brake leaves it at rest 1 m ahead and 0.6 m beside the line of travel: clear of the
+  // radii sum plus brake_margin_m (0.45 m). Its clock is known to 50 ms (widening 0.1 m: still
+  // clear), to 200 ms (0.4 m) or not at all (the limit, 250 ms: 0.5 m): then the peer may be
+  // that much closer than its stamps say, and the watch brakes.
+  for (const double rtt_s : {0.1, 0.4, -1.0}) {
+    StraightPlanner planner;
+    Agent agent = cruising(&planner, options(DelayMode::kCdd));
+    const double now = 3.0;
+    if (rtt_s > 0.0) testing::measurePeer(&agent, now - rtt_s - 0.01, rtt_s);
+    const Vec3 at = agent.committed().position(now);
+    const UniformBspline stopped(std::vector<Vec3>(4, at + Vec3(1.0, 0.6, 0)), now, 0.15);
+    (void)agent.step(now, std::vector{msgOf(stopped, 1, 1, TrajectoryMsg::Kind::kBrake, now)});
+    for (int k = 1; k <= 30; ++k) (void)agent.step(now + 0.01 * k, {});
+    SCOPED_TRACE(::testing::Message() << "round trip " << rtt_s << " s, widening "
+                                      << agent.clockWidenM(1) << " m");
+    EXPECT_NEAR(agent.clockWidenM(1), rtt_s > 0.0 ? rtt_s : 0.5, 1e-6);
+    EXPECT_EQ(agent.stats().peer_brakes, rtt_s == 0.1 ? 0 : 1);
+  }
+}
+
 TEST(Brake, APeerFarEnoughAheadOnlyCallsForAReplan) {
   StraightPlanner planner;
   Agent agent = cruising(&planner, options(DelayMode::kCdd));

@@ -202,6 +202,9 @@ AgentOptions agentOptions(int id, const Vec3& goal) {
   o.delay_check.window_s = 0.15;
   o.knot_span_s = 0.15;
   o.replan_period_s = 10.0;  // one plan in these tests
+  // No clock exchange runs here: the clocks agree exactly, so a peer not measured is not widened
+  // (else every window grows by the limit; clock_sync_test.cc and agent_test.cc test that).
+  o.clock.offset_limit_s = 0.0;
   return o;
 }
 

@@ -148,10 +148,16 @@ void Agent::adaptWindow() {
   // The window covers the delay and the residual clock disagreement: a receiver reads point A of
   // a new trajectory up to ε early (docs/design.md section 5, S1 (c)).
   const double base = options_.adaptive.enabled ? latency_.windowS() : options_.delay_check.window_s;
-  const double window = base + clock_.maxResidualS();
+  const double window = base + clockResidualS();
   if (window == delay_check_.windowS()) return;
   delay_check_.setWindowS(window);
   recordWindow(&stats_, delay_check_.windowS());
+}
+
+double Agent::clockResidualS() const {
+  double residual = clock_.maxResidualS();
+  for (const int id : peers_.peerIds()) residual = std::max(residual, clock_.residualS(id));
+  return residual;
 }
 
 void Agent::measureLatency(const TrajectoryMsg& msg, TimeS now) {
@@ -182,7 +188,7 @@ void Agent::commitBrake(const BrakeChoice& brake, TimeS now) {
 bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
   checkNoPlanInFlight("onTrajectoryUnsafe()");
   requestReplan(now);
-  const auto brake = brakeForUnsafe(committed_, peers_, now, t_unsafe, brake_);
+  const auto brake = brakeForUnsafe(committed_, peers_, now, t_unsafe, brake_, clockWidening());
   if (!brake) return false;  // a replan has time, or the drone already stops as fast
   commitBrake(*brake, now);
   return true;
@@ -190,12 +196,15 @@ bool Agent::onTrajectoryUnsafe(TimeS now, TimeS t_unsafe) {
 
 void Agent::watchPeers(TimeS now) {
   next_peer_watch_s_ = now + kPeerWatchPeriodS;
-  const std::optional<TimeS> t_hit = firstPeerCollision(committed_, peers_, now, brake_);
+  // Each peer's collide distance and clearance widened by its clock disagreement, like every
+  // other conflict test against it.
+  const PeerWidening widen = clockWidening();
+  const std::optional<TimeS> t_hit = firstPeerCollision(committed_, peers_, now, brake_, widen);
   if (!t_hit) {
     watch_peers_ = false;
     return;
   }
-  const auto brake = brakeForPeer(committed_, peers_, now, *t_hit, pointA(now), brake_);
+  const auto brake = brakeForPeer(committed_, peers_, now, *t_hit, pointA(now), brake_, widen);
   if (!brake) return;  // not yet, already stopping as fast, or no clearer than flying on
   commitBrake(*brake, now);
   ++stats_.peer_brakes;

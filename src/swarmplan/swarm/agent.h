@@ -173,6 +173,13 @@ class Agent {
   [[nodiscard]] double clockWidenM(int id) const {
     return options_.v_max_mps * clock_.residualS(id);
   }
+  /// The largest residual clock disagreement of a peer measured or held (a peer held but not
+  /// measured yet: agent.clock_offset_limit_ms): the delay check's window grows by it.
+  [[nodiscard]] double clockResidualS() const;
+  /// clockWidenM as the brake's per-peer widening (brake.h), valid while this agent lives.
+  [[nodiscard]] PeerWidening clockWidening() const {
+    return [this](int id) { return clockWidenM(id); };
+  }
 
  private:
   void onMessage(const traj::TrajectoryMsg& msg, TimeS now);

@@ -27,6 +27,8 @@ double pathLength(const UniformBspline& b, double t0, double t1, double step_s =
   return len;
 }
 
+double widening(const PeerWidening& widen, int id) { return widen ? widen(id) : 0.0; }
+
 }  // namespace
 
 bool comesWithin(const UniformBspline& b, const Vec3& c, TimeS t_from, double r) {
@@ -91,26 +93,27 @@ UniformBspline brakeTrajectory(const UniformBspline& committed, TimeS now, doubl
 }
 
 double peerClearance(const UniformBspline& b, const PeerStore& peers, TimeS now,
-                     double separation_m) {
+                     double separation_m, const PeerWidening& widen) {
   // Peers whose trajectories cannot come near b's hull from now on are skipped.
   const HullBall hull = hullBall(b, now);
-  const double reach_m = hull.radius_m + separation_m + 0.1;
   double best = std::numeric_limits<double>::infinity();
   for (const int id : peers.peerIds()) {
+    const double widen_m = widening(widen, id);
+    const double reach_m = hull.radius_m + separation_m + 0.1 + widen_m;
     for (const PeerEntry* e : peers.entries(id)) {
       if (!comesWithin(e->traj, hull.centre, now, reach_m)) continue;
       const double t_to = std::max({b.endTime(), e->traj.endTime(), now});
-      best = std::min(best, traj::minDistance(b, e->traj, now, t_to));
+      best = std::min(best, traj::minDistance(b, e->traj, now, t_to) - widen_m);
     }
   }
   return best;
 }
 
 BrakeChoice chooseBrake(const UniformBspline& committed, const PeerStore& peers, TimeS now,
-                        TimeS safe_until, const BrakeOptions& options) {
+                        TimeS safe_until, const BrakeOptions& options, const PeerWidening& widen) {
   const double sep = options.separation_m;
   BrakeChoice best{brakeTrajectory(committed, now, options.decel_mps2), 0.0};
-  best.clearance_m = peerClearance(best.trajectory, peers, now, sep);
+  best.clearance_m = peerClearance(best.trajectory, peers, now, sep, widen);
   const double enough_m = sep + 0.1;
   if (best.clearance_m < enough_m) {
     // Any stop whose path to rest is no longer than the committed trajectory's up to safe_until
@@ -122,7 +125,7 @@ BrakeChoice chooseBrake(const UniformBspline& committed, const PeerStore& peers,
         if (k == 0 && decel == options.decel_mps2) continue;  // the plain brake
         UniformBspline c = brakeTrajectory(committed, now, decel, k);
         if (pathLength(c, now, c.restTime()) > budget_m) break;  // later starts only go further
-        const double d = peerClearance(c, peers, now, sep);
+        const double d = peerClearance(c, peers, now, sep, widen);
         if (d > best.clearance_m + 1e-6) {
           best.trajectory = std::move(c);
           best.clearance_m = d;
@@ -134,21 +137,25 @@ BrakeChoice chooseBrake(const UniformBspline& committed, const PeerStore& peers,
 }
 
 std::optional<BrakeChoice> brakeForUnsafe(const UniformBspline& committed, const PeerStore& peers,
-                                          TimeS now, TimeS t_unsafe, const BrakeOptions& options) {
+                                          TimeS now, TimeS t_unsafe, const BrakeOptions& options,
+                                          const PeerWidening& widen) {
   const double rest_s = brakeTrajectory(committed, now, options.decel_mps2).restTime();
   if (t_unsafe - options.reaction_s > rest_s) return std::nullopt;  // a replan has time
   if (committed.restTime() <= rest_s + 1e-9) return std::nullopt;   // already stopping as fast
-  return chooseBrake(committed, peers, now, t_unsafe - options.reaction_s, options);
+  return chooseBrake(committed, peers, now, t_unsafe - options.reaction_s, options, widen);
 }
 
 std::optional<TimeS> firstPeerCollision(const UniformBspline& committed, const PeerStore& peers,
-                                        TimeS now, const BrakeOptions& options) {
+                                        TimeS now, const BrakeOptions& options,
+                                        const PeerWidening& widen) {
   const HullBall hull = hullBall(committed, now);
   std::optional<TimeS> t_hit;
   for (const int id : peers.peerIds()) {
+    // The peer may be up to its widening from where its stamps put it (its clock's residual).
+    const double widen_m = widening(widen, id);
     for (const PeerEntry* e : peers.entries(id)) {
       if (!e->msg.isCommitted()) continue;  // a `new` one may never be flown
-      const double collide_m = options.radius_m + e->msg.radius_m + options.margin_m;
+      const double collide_m = options.radius_m + e->msg.radius_m + options.margin_m + widen_m;
       if (!comesWithin(e->traj, hull.centre, now, hull.radius_m + collide_m)) continue;
       const auto t = traj::firstConflictTime(committed, e->traj, now, collide_m);
       if (t && (!t_hit || *t < *t_hit)) t_hit = t;
@@ -159,14 +166,14 @@ std::optional<TimeS> firstPeerCollision(const UniformBspline& committed, const P
 
 std::optional<BrakeChoice> brakeForPeer(const UniformBspline& committed, const PeerStore& peers,
                                         TimeS now, TimeS t_hit, TimeS point_a,
-                                        const BrakeOptions& options) {
+                                        const BrakeOptions& options, const PeerWidening& widen) {
   // Brake once neither a replan started now (it would take over at its point A) nor the stop
   // itself (at rest by rest_s) can wait any longer.
   const double rest_s = brakeTrajectory(committed, now, options.decel_mps2).restTime();
   if (t_hit - options.reaction_s > std::max(point_a, rest_s)) return std::nullopt;  // not yet
   if (committed.restTime() <= rest_s + 1e-9) return std::nullopt;  // already stopping as fast
-  BrakeChoice brake = chooseBrake(committed, peers, now, committed.restTime(), options);
-  const double flying_on_m = peerClearance(committed, peers, now, options.separation_m);
+  BrakeChoice brake = chooseBrake(committed, peers, now, committed.restTime(), options, widen);
+  const double flying_on_m = peerClearance(committed, peers, now, options.separation_m, widen);
   if (brake.clearance_m <= flying_on_m + 1e-6) return std::nullopt;  // no better than flying on
   return brake;
 }

@@ -11,6 +11,7 @@
 // is known safe.
 #pragma once
 
+#include <functional>
 #include <optional>
 
 #include "swarmplan/common/types.h"
@@ -27,16 +28,23 @@ struct BrakeOptions {
   double margin_m = 0.05;     ///< ... plus this (AgentOptions::brake_margin_m)
 };
 
+/// Extra distance kept from peer `id` in every peer test of this file: the Agent passes its clock
+/// widening, v_max times that peer's residual clock disagreement (Agent::clockWidenM), so the
+/// brake's collide distance and clearances are widened the way the delay check and the planner's
+/// CHECK are (docs/design.md section 4, "Clocks that disagree"). Empty: none.
+using PeerWidening = std::function<double(int id)>;
+
 /// The committed trajectory unchanged up to the first knot after `now` plus `later_knots`, then
 /// a stop along its control polygon, the control-point speed falling by decel_mps2 · dt per knot
 /// span, ending at rest. On the committed trajectory's knot grid (cubic only).
 [[nodiscard]] traj::UniformBspline brakeTrajectory(const traj::UniformBspline& committed, TimeS now,
                                                    double decel_mps2, int later_knots = 0);
 
-/// Smallest distance from `b` to any peer trajectory held from `now` on (+inf: none near).
-/// Peers that cannot come within separation_m + 0.1 m of b's hull are skipped.
+/// Smallest distance from `b` to any peer trajectory held from `now` on, each less that peer's
+/// widening (+inf: none near). Peers that cannot come within separation_m + 0.1 m (+ their
+/// widening) of b's hull are skipped.
 [[nodiscard]] double peerClearance(const traj::UniformBspline& b, const PeerStore& peers, TimeS now,
-                                   double separation_m);
+                                   double separation_m, const PeerWidening& widen = {});
 
 struct BrakeChoice {
   traj::UniformBspline trajectory;  ///< the stop to commit
@@ -50,7 +58,8 @@ struct BrakeChoice {
 /// peer trajectory held; the plain brakeTrajectory(committed, now, decel) when it is already
 /// clear or nothing else fits.
 [[nodiscard]] BrakeChoice chooseBrake(const traj::UniformBspline& committed, const PeerStore& peers,
-                                      TimeS now, TimeS safe_until, const BrakeOptions& options);
+                                      TimeS now, TimeS safe_until, const BrakeOptions& options,
+                                      const PeerWidening& widen = {});
 
 /// The drone's sensing found the committed trajectory unsafe from t_unsafe on: the stop to
 /// commit when the plain one would not come to rest before t_unsafe - reaction_s (chosen for a
@@ -59,14 +68,17 @@ struct BrakeChoice {
 [[nodiscard]] std::optional<BrakeChoice> brakeForUnsafe(const traj::UniformBspline& committed,
                                                         const PeerStore& peers, TimeS now,
                                                         TimeS t_unsafe,
-                                                        const BrakeOptions& options);
+                                                        const BrakeOptions& options,
+                                                        const PeerWidening& widen = {});
 
 /// The first time from `now` on that the committed trajectory comes within the radii sum plus
-/// margin_m of an executed (committed or brake) peer trajectory held; nullopt: never. Peers
-/// whose control-point boxes never come near the committed one's hull are skipped.
+/// margin_m plus the peer's widening of an executed (committed or brake) peer trajectory held;
+/// nullopt: never. Peers whose control-point boxes never come near the committed one's hull are
+/// skipped.
 [[nodiscard]] std::optional<TimeS> firstPeerCollision(const traj::UniformBspline& committed,
                                                       const PeerStore& peers, TimeS now,
-                                                      const BrakeOptions& options);
+                                                      const BrakeOptions& options,
+                                                      const PeerWidening& widen = {});
 
 /// The peer brake (AgentOptions::peer_brake) for a collision at t_hit: the stop to commit once
 /// neither a replan started now (taking over at point_a) nor the stop itself can wait any longer
@@ -75,7 +87,8 @@ struct BrakeChoice {
 [[nodiscard]] std::optional<BrakeChoice> brakeForPeer(const traj::UniformBspline& committed,
                                                       const PeerStore& peers, TimeS now,
                                                       TimeS t_hit, TimeS point_a,
-                                                      const BrakeOptions& options);
+                                                      const BrakeOptions& options,
+                                                      const PeerWidening& widen = {});
 
 /// Whether b may pass within r of c from t_from on (before its start and after its end b rests
 /// at its end points, which the first and last segment cover). Conservative and sample-free:
