@@ -91,6 +91,7 @@ int runAgent(const AgentArgs& a) {
   if (!a.security.empty()) o.participant.security = {a.security, dds::droneIdentity(a.id)};
   // A clock that reads X ms ahead: every stamp it writes and every time it reads is X ms later.
   o.epoch_s = a.epoch_s - a.clock_offset_ms * 1e-3;
+  o.clock_offset_ms = a.clock_offset_ms;
   o.timeout_s = a.timeout_s.value_or(s.simulation.time_limit_s + 10.0);
   o.linger_s = a.linger_s;
   o.plan_budget_s = a.plan_budget_ms * 1e-3;

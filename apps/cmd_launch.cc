@@ -133,6 +133,12 @@ std::vector<std::string> agentArgs(const LaunchArgs& a, const LaunchSetup& l, do
   if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
   if (a.delay_ms) args.insert(args.end(), {"--delay-ms", num(*a.delay_ms)});
   if (a.jitter_ms) args.insert(args.end(), {"--jitter-ms", num(*a.jitter_ms)});
+  // The scenario's network.clock_offset_ms, injected into each drone's time base as on a host
+  // whose clock is off (the recorder takes them back out: it records the truth).
+  if (const double off_s = setup::clockOffsetsS(l.scenario)[static_cast<std::size_t>(i)];
+      off_s != 0.0) {
+    args.insert(args.end(), {"--clock-offset-ms", fmt::format("{:.6f}", off_s * 1e3)});
+  }
   if (l.security.enabled) {
     args.insert(args.end(),
                 {"--security", hosts ? hosts->drone(i).security
@@ -325,6 +331,7 @@ int runLaunch(const LaunchArgs& a) {
                               a.out + "/" + kRecordingLog);
   in_recorder_host.reset();
   recorder.pinParticipantsFrom(std::move(participant_files));
+  recorder.trueClockOffsets(setup::clockOffsetsS(s));
   recorder.start();
   if (px4) px4->listen(recorder, starts, clock, l.dds_config);
   const FlightRecord r =

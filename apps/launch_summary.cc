@@ -40,6 +40,7 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
                           "jerk_integral_m2ps5",
                           "max_tracking_error_m",
                           "exit_reason",
+                          "exit_detail",
                           "peers_lost",
                           "lost_peer_ids",
                           "latency_ms",
@@ -55,7 +56,13 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
                           "vehicle_error",
                           "land_start_s",
                           "tracking_lag_ms",
-                          "command_ack_ms"}) {
+                          "command_ack_ms",
+                          "clock_offset_ms",
+                          "clock_offsets",
+                          "clock_beyond_limit",
+                          "clock_sync",
+                          "clock_sync_wait_s",
+                          "clock_unmeasured_at_start"}) {
     j[key] = orNull(c, key);
   }
   j["messages_rejected_sender_identity"] = orNull(c, "messages_rejected_sender_identity");
@@ -78,7 +85,12 @@ void mergeAgent(const AgentProcessReport& a, const LaunchFigures& f, nlohmann::j
   if (!reached && j.value("reached_goal", false)) j["travel_time_s"] = f.recorded_s;
   j["reached_goal"] = reached;
   if (v.died) t.died.push_back(a.id);
-  if (!reached) t.short_of_goal.push_back({{"id", a.id}, {"outcome", v.outcome}});
+  if (!reached) {
+    // With the drone's own reason when it gave one (e.g. the peer and offset of exit 6).
+    const std::string detail = c.is_object() ? c.value("exit_detail", std::string()) : "";
+    t.short_of_goal.push_back(
+        {{"id", a.id}, {"outcome", detail.empty() ? v.outcome : v.outcome + ": " + detail}});
+  }
   j["states_after_death"] = f.px4                      ? "PX4 odometry"
                             : a.continued_on_committed ? "last committed trajectory"
                                                        : "none";
@@ -149,6 +161,7 @@ AgentVerdict agentVerdict(const AgentProcessReport& a) {
     const int code = a.exit->exit_code;
     const bool flight_outcome = code == runtime::kExitReachedGoal ||
                                 code == runtime::kExitTimeout || code == runtime::kExitBlocked ||
+                                code == runtime::kExitClockOffset ||
                                 code > runtime::kExitSignalBase;
     v.died = a.exit->term_signal != 0 || !flight_outcome;
   } else if (c.is_object() && c.contains("outcome") && c["outcome"].is_string()) {

@@ -107,8 +107,8 @@ swarmplan_test(MODULE bench SOURCES bench_confidence_test.cc bench_plots_test.cc
 swarmplan_test(MODULE dds SOURCES dds_codec_test.cc dds_process_test.cc dds_transport_test.cc
                inbound_recorder_test.cc px4_participants_test.cc security_check_test.cc)
 swarmplan_test(MODULE apps SOURCES bad_input_test.cc bench_cli_test.cc cli_map_test.cc
-               cli_numbers_test.cc cli_sim_test.cc dds_security_test.cc output_files_test.cc
-               runtime_launch_test.cc)
+               cli_numbers_test.cc cli_sim_test.cc dds_clock_offset_test.cc dds_security_test.cc
+               output_files_test.cc runtime_launch_test.cc)
 swarmplan_test(MODULE apps LABEL netns SOURCES runtime_netns_test.cc)
 swarmplan_test(MODULE apps LABEL px4 SOURCES px4_sitl_test.cc)
 

@@ -137,6 +137,37 @@ std::vector<traj::TrajectoryMsg> waitForPeers(PeerWatch& peers, double wait_s, R
   return early;
 }
 
+/// Start-up, second part (docs/design.md section 4, "Clocks that disagree": the first plan):
+/// exchanges clock pings and pongs until every peer heard has an estimate, bounded by wait_s, so
+/// that no first plan reads a peer on a clock not measured yet; a peer beyond
+/// agent.clock_offset_limit_ms is then found before anything flies (flyLoop's first check).
+/// A drone that found one answers pings two ping periods longer, so that its peers measure it
+/// too before it stops (else one that pings later would never hear it). Trajectories received
+/// meanwhile go to `early`. Returns the peers heard but not measured.
+int waitForClocks(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg>& early,
+                  double wait_s, RuntimeClock clock) {
+  const double wait_end = clock() + wait_s;
+  const auto unmeasured = [&] {
+    return peers.liveness.knownPeers() - static_cast<int>(agent.clockSync().estimates().size());
+  };
+  double answer_until = -1.0;  // set once a peer is found beyond the limit
+  while (((unmeasured() > 0 && clock() < wait_end) || clock() < answer_until) &&
+         !runtime::stopRequested()) {
+    const double now = clock();
+    for (swarm::ClockMsg& m : agent.clockStep(now, peers.transport.pollClock(now))) {
+      if (m.kind == swarm::ClockMsg::Kind::kPong) m.t3_s = clock();
+      peers.transport.publishClock(m);
+    }
+    if (answer_until < 0.0 && agent.clockSync().firstBeyond()) {
+      answer_until = now + 2.0 * agent.clockSync().options().ping_period_s;
+    }
+    peers.transport.waitForData(0.005);
+    peers.poll(clock());
+    for (auto& m : peers.transport.poll(clock())) early.push_back(std::move(m));
+  }
+  return std::max(0, unmeasured());
+}
+
 // --- Stage 3: flyLoop ---
 
 /// Why the drone must stop now (signal, timeout), if it must.
@@ -364,13 +395,25 @@ nlohmann::json runDrone(const config::Scenario& scenario, const DroneRuntimeOpti
                      [](const planner::PlanResult& r) {
                        return r.timing.total_ms * 1e-3;  // measured wall time of the plan call
                      });
+  const double clock_wait_start_s = clock();
+  const int unmeasured = waitForClocks(agent, peers, early, o.wait_peers_s, clock);
+  const double clock_wait_s = clock() - clock_wait_start_s;
+  log(unmeasured == 0
+          ? fmt::format("clocks: every peer heard measured after {:.2f} s", clock_wait_s)
+          : fmt::format("clocks: {} peer(s) not measured after {:.2f} s: read widened by "
+                        "agent.clock_offset_limit_ms until they are",
+                        unmeasured, clock_wait_s));
   const FlightEnd f = flyLoop(agent, peers, std::move(early), shared, o, times.start_s);
   const bool failed = f.reason != "reached_goal";
   const ControlResult control_result = px4 ? px4->finish(failed) : simulated->finish(failed);
   log(f.detail.empty() ? fmt::format("exit: {}", f.reason)
                        : fmt::format("exit: {}: {}", f.reason, f.detail));
-  return finishCounters(o, agent, d->transport, d->transport_options, peers, f, control_result,
-                        shared, times);
+  nlohmann::json j = finishCounters(o, agent, d->transport, d->transport_options, peers, f,
+                                    control_result, shared, times);
+  j["clock_offset_ms"] = o.clock_offset_ms;  // injected (agent --clock-offset-ms)
+  j["clock_sync_wait_s"] = clock_wait_s;
+  j["clock_unmeasured_at_start"] = unmeasured;
+  return j;
 }
 
 }  // namespace swarmplan::dds

@@ -34,6 +34,7 @@ struct DroneRuntimeOptions {
   int id = 0;
   ParticipantOptions participant;
   double epoch_s = 0.0;            ///< runtime time = wallClockS() - epoch_s
+  double clock_offset_ms = 0.0;    ///< injected offset already in epoch_s (reported only)
   /// Written at start with this drone's participant GUID (guidHex), for the launcher to pin the
   /// drone's id to it ("": not written).
   std::string participant_file;

@@ -124,6 +124,10 @@ void SwarmRecorder::observeStates(std::function<void(const DroneStateMsg&, doubl
   state_observer_ = std::move(observer);
 }
 
+void SwarmRecorder::trueClockOffsets(std::vector<double> offsets_s) {
+  true_offsets_s_ = std::move(offsets_s);
+}
+
 void SwarmRecorder::start() {
   if (!thread_.joinable()) thread_ = std::thread([this] { loop(); });
 }
@@ -205,7 +209,10 @@ void SwarmRecorder::loop() {
     }
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<DroneStateMsg> accepted;  // into the recording log
-    for (const DroneStateMsg& s : states) {
+    for (DroneStateMsg& s : states) {
+      if (s.agent_id >= 0 && static_cast<std::size_t>(s.agent_id) < true_offsets_s_.size()) {
+        s.stamp_s -= true_offsets_s_[static_cast<std::size_t>(s.agent_id)];
+      }
       const swarm::MessageVerdict v = plausibleState(s, now, check_);
       if (v != swarm::MessageVerdict::kAccepted) {
         ++counts_.rejected_by_reason[swarm::toString(v)];

@@ -70,6 +70,11 @@ class SwarmRecorder {
   /// Called on the recorder's thread with every state it accepts (the PX4 recorder places its
   /// frames by them); set it at any time.
   void observeStates(std::function<void(const DroneStateMsg&, double)> observer);
+  /// The clock offsets injected into the drones (agent --clock-offset-ms, by drone id, s): the
+  /// recorder is the ground truth, so drone i's states are placed at their stamps less
+  /// offsets_s[i] (else a drone whose clock runs ahead would be recorded late, and the recorded
+  /// distances would be wrong). Call before start().
+  void trueClockOffsets(std::vector<double> offsets_s);
   void start();
   void stop();  ///< joins the thread; the recording log then holds everything (flushed)
   /// stop(), then moves trajectories.jsonl into place; throws IoError when a write failed (the
@@ -98,6 +103,7 @@ class SwarmRecorder {
   swarm::MessageCheckOptions check_;
   std::map<int, swarm::SenderRecord> senders_;  // loop thread only
   std::vector<std::string> participant_files_;  // by drone id; "" once pinned (loop thread)
+  std::vector<double> true_offsets_s_;          // by drone id (set before start)
   double next_pin_check_s_ = 0.0;
   Participant participant_;
   DdsTransport transport_;
