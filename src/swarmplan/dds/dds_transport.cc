@@ -252,7 +252,12 @@ void DdsTransport::publishClock(const swarm::ClockMsg& msg) {
 }
 
 std::vector<swarm::ClockMsg> DdsTransport::pollClock(TimeS now_s) {
-  SP_CHECK(std::isfinite(now_s), "poll time must be finite, got {}", now_s);
+  return pollClock([now_s] { return now_s; }, &now_s);
+}
+
+std::vector<swarm::ClockMsg> DdsTransport::pollClock(const std::function<double()>& clock,
+                                                     TimeS* now_s) {
+  std::vector<swarm::ClockMsg> taken;
   swarm::ClockMsg decoded;
   clock_reader_.takeEach<ClockSample>([&](const ClockSample& s, const dds_sample_info_t& info) {
     ++counters_.clock_received;
@@ -264,12 +269,15 @@ std::vector<swarm::ClockMsg> DdsTransport::pollClock(TimeS now_s) {
         return;
       }
       if (decoded.from == options_.agent_id) return;
-      clock_queue_.push(decoded.from, now_s, decoded);
+      taken.push_back(decoded);
     } else {
       ++counters_.clock_rejected;  // (senderIs counted it with the states' rejected senders)
     }
   });
-  return clock_queue_.popDue(now_s);
+  *now_s = clock();  // after the take
+  SP_CHECK(std::isfinite(*now_s), "poll time must be finite, got {}", *now_s);
+  for (auto& m : taken) clock_queue_.push(m.from, *now_s, std::move(m));
+  return clock_queue_.popDue(*now_s);
 }
 
 bool DdsTransport::waitForData(double timeout_s) const { return waitset_.wait(timeout_s); }

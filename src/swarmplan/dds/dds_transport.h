@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -114,6 +115,10 @@ class DdsTransport final : public comm::Transport<traj::TrajectoryMsg> {
   /// are judged by the drone's ClockSync.
   void publishClock(const swarm::ClockMsg& msg);
   std::vector<swarm::ClockMsg> pollClock(TimeS now_s);
+  /// pollClock on a time read from `clock` after the take (returned in *now_s): every message
+  /// taken arrived before it, so each is held at least the injected delay after its arrival
+  /// and released no earlier (what the clock bound's d_min assumes; swarm/clock_sync.h).
+  std::vector<swarm::ClockMsg> pollClock(const std::function<double()>& clock, TimeS* now_s);
 
   /// Blocks until some sample is waiting in DDS (not in the delay queue) or timeout_s passes.
   bool waitForData(double timeout_s) const;

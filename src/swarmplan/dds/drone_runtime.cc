@@ -137,6 +137,22 @@ std::vector<traj::TrajectoryMsg> waitForPeers(PeerWatch& peers, double wait_s, R
   return early;
 }
 
+/// Clock pings and pongs (swarm/clock_sync.h), on a time read after the take from DDS, not the
+/// loop's: a message taken is held from that time (so at least the injected delay after it
+/// arrived) and t2 / t4 are stamped with it (at or after its release), the ping's t1 is taken
+/// before it is sent and a pong's t3 when handed to DDS, so every apparent one-way delay is at
+/// least d_min. (With the loop's time, read up to milliseconds before the take on a loaded
+/// machine, a message that arrived after it was held from before its arrival: bounds broke by up
+/// to 1.8 ms in namespace launches of circle10.)
+void exchangeClocks(swarm::Agent& agent, PeerWatch& peers, RuntimeClock clock) {
+  double t = 0.0;
+  std::vector<swarm::ClockMsg> inbox = peers.transport.pollClock(clock, &t);
+  for (swarm::ClockMsg& m : agent.clockStep(t, inbox)) {
+    if (m.kind == swarm::ClockMsg::Kind::kPong) m.t3_s = clock();
+    peers.transport.publishClock(m);
+  }
+}
+
 /// Start-up, second part (docs/design.md section 4, "Clocks that disagree": the first plan):
 /// exchanges clock pings and pongs until every peer heard has an estimate, bounded by wait_s, so
 /// that no first plan reads a peer on a clock not measured yet; a peer beyond
@@ -154,10 +170,7 @@ int waitForClocks(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
   while (((unmeasured() > 0 && clock() < wait_end) || clock() < answer_until) &&
          !runtime::stopRequested()) {
     const double now = clock();
-    for (swarm::ClockMsg& m : agent.clockStep(now, peers.transport.pollClock(now))) {
-      if (m.kind == swarm::ClockMsg::Kind::kPong) m.t3_s = clock();
-      peers.transport.publishClock(m);
-    }
+    exchangeClocks(agent, peers, clock);
     if (answer_until < 0.0 && agent.clockSync().firstBeyond()) {
       answer_until = now + 2.0 * agent.clockSync().options().ping_period_s;
     }
@@ -217,11 +230,7 @@ void planningStep(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
   }
   peers.fresh.clear();
   for (const int id : peers.transport.takeContested()) agent.onTwoWriters(id, now);
-  // Clock pings and pongs (swarm/clock_sync.h); a pong's t3 is stamped when handed to DDS.
-  for (swarm::ClockMsg& m : agent.clockStep(now, peers.transport.pollClock(now))) {
-    if (m.kind == swarm::ClockMsg::Kind::kPong) m.t3_s = clock();
-    peers.transport.publishClock(m);
-  }
+  exchangeClocks(agent, peers, clock);
   std::vector<traj::TrajectoryMsg> out = agent.step(now, inbox);
   inbox.clear();
   const auto& flags = agent.audit().flags();
