@@ -47,4 +47,5 @@ for entry in "${PLAN[@]}"; do
       "$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')"
   done
 done
+echo "sudo scripts/netns_clock_offsets.sh $BUILD $OUT" >"$OUT/command"
 python3 scripts/netns_clock_table.py "$OUT"

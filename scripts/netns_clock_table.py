@@ -83,9 +83,11 @@ def main(out):
             "launcher_exit", "drone_exit_codes", "drones_detecting", "collision_free",
             "min_distance_m", "drones_home", "max_path_m", "max_error_ms", "max_bound_ms",
             "bound_violations", "unmeasured_at_first_plan", "wall_s", "as_required"]
-    lines = ["# Namespace launches with injected clock offsets", "",
-             f"{len(rows)} launches (`swarmplan launch --hosts netns`), binary of commit(s) "
-             f"{', '.join(sorted({r['git_commit'] for r in rows}))}; "
+    commits = ", ".join(sorted({r["git_commit"] for r in rows}))
+    # The first two lines in the form of `swarmplan bench`'s table.md, for scripts/results.sh.
+    lines = ["# Benchmark netns_clock_offsets", "",
+             f"{len(rows)} runs; git commit(s): {commits}; compute model(s): measured.", "",
+             f"{len(rows)} namespace launches (`swarmplan launch --hosts netns`, real time); "
              f"{sum(r['as_required'] for r in rows)} as required "
              f"(within the limit: collision-free, all home, none detected; beyond it: every drone "
              f"exit 6, no collision, nothing moved 0.05 m). Recomputed by "

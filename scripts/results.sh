@@ -49,9 +49,11 @@ commits() {
   if [ -z "$c" ] || [ "$c" = "unknown" ]; then echo "commit not recorded"; else echo "$c"; fi
 }
 
-# command DIR: the bench command that flies the directory's suite again, from bench.json.
+# command DIR: the bench command that flies the directory's suite again, from bench.json (or the
+# first line of DIR/command for a directory not written by `swarmplan bench`).
 command_for() {
   local d="$1" j="$1/bench.json" suite trials jobs threads cmd
+  if [ -f "$d/command" ]; then head -n 1 "$d/command"; return; fi
   if [ ! -f "$j" ]; then echo ""; return; fi
   suite="$(json_field "$j" scenario_file | sed 's#^.*\(configs/bench/\)#\1#')"
   [ -n "$suite" ] || suite="configs/bench/$(json_field "$j" suite).yaml"
@@ -104,7 +106,11 @@ trap 'rm -f "$tmp"' EXIT
     echo "- Commit(s): $(commits "$d")"
     cmd="$(command_for "$d")"
     if [ -n "$cmd" ]; then echo "- Command: \`$cmd\`"; else echo "- Command: not recorded (no bench.json)"; fi
-    echo "- Files: [$d/table.md](${up}$d/table.md), \`$d/results.csv\` (one row per run), \`$d/plots/\`"
+    files="[$d/table.md](${up}$d/table.md)"
+    [ -f "$d/results.csv" ] && files="$files, \`$d/results.csv\` (one row per run)"
+    [ -f "$d/launches.csv" ] && files="$files, \`$d/launches.csv\` (one row per launch)"
+    [ -d "$d/plots" ] && files="$files, \`$d/plots/\`"
+    echo "- Files: $files"
     echo
     # The table as written, without its title and commit line; its headings one level down.
     awk 'NR == 1 && /^# Benchmark / { next }
