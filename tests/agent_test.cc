@@ -56,6 +56,27 @@ TEST(Agent, APeerHeldBeforeItsClockIsMeasuredWidensTheDelayCheckByTheLimit) {
   EXPECT_NEAR(agent.delayCheck().windowS(), base + 0.03, 1e-9);
 }
 
+TEST(Agent, AnAnnouncedHoverIsPublishedOnceBeforeTheFirstStep) {
+  // A drone held at its start (the DDS agent until its peers' clocks are measured) publishes
+  // its hover first, so that peers already flying plan around it; the first step does not
+  // publish it again, and nothing more is announced.
+  StraightPlanner planner;
+  Agent agent(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  const auto first = agent.announce(0.0);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].kind, traj::TrajectoryMsg::Kind::kCommitted);
+  EXPECT_LT((first[0].toBspline().position(5.0) - Vec3(0, 0, 1)).norm(), 1e-9);  // at its start
+  EXPECT_TRUE(agent.announce(0.01).empty());
+  for (const auto& m : agent.step(0.02, {})) {
+    EXPECT_NE(m.kind, traj::TrajectoryMsg::Kind::kCommitted) << "the hover again";
+  }
+  // Without an announcement the first step publishes the hover.
+  Agent plain(options(DelayMode::kCdd), Vec3(0, 0, 1), 0.0, &planner, kFixed);
+  const auto out = plain.step(0.02, {});
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out.front().kind, traj::TrajectoryMsg::Kind::kCommitted);
+}
+
 TEST(Agent, NoneModeCommitsInOneStep) {
   StraightPlanner planner(0.15);
   Agent agent(options(DelayMode::kNone), Vec3(0, 0, 1), 0.0, &planner, kFixed);

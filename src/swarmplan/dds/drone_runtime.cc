@@ -158,8 +158,9 @@ void exchangeClocks(swarm::Agent& agent, PeerWatch& peers, RuntimeClock clock) {
 /// that no first plan reads a peer on a clock not measured yet; a peer beyond
 /// agent.clock_offset_limit_ms is then found before anything flies (flyLoop's first check).
 /// A drone that found one answers pings two ping periods longer, so that its peers measure it
-/// too before it stops (else one that pings later would never hear it). Trajectories received
-/// meanwhile go to `early`. Returns the peers heard but not measured.
+/// too before it stops (else one that pings later would never hear it). Its hover at the start
+/// is published first (Agent::announce). Trajectories received meanwhile go to `early`. Returns
+/// the peers heard but not measured.
 int waitForClocks(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::TrajectoryMsg>& early,
                   double wait_s, RuntimeClock clock) {
   const double wait_end = clock() + wait_s;
@@ -167,6 +168,11 @@ int waitForClocks(swarm::Agent& agent, PeerWatch& peers, std::vector<traj::Traje
     return peers.liveness.knownPeers() - static_cast<int>(agent.clockSync().estimates().size());
   };
   double answer_until = -1.0;  // set once a peer is found beyond the limit
+  // Its hover at the start, so that a peer that flies already plans around it while it waits.
+  for (auto& msg : agent.announce(clock())) {
+    msg.stamp_s = clock();
+    peers.transport.publish(msg.stamp_s, msg);
+  }
   while (((unmeasured() > 0 && clock() < wait_end) || clock() < answer_until) &&
          !runtime::stopRequested()) {
     const double now = clock();

@@ -60,6 +60,13 @@ bool Agent::committedToGoal() const {
   return (committedRest() - options_.goal).norm() <= 0.5 * options_.goal_tolerance_m;
 }
 
+std::vector<TrajectoryMsg> Agent::announce(TimeS now) {
+  std::vector<TrajectoryMsg> out;
+  outbox_.publishOpening(committed_, now, &out);
+  stats_.published = outbox_.published();
+  return out;
+}
+
 std::vector<TrajectoryMsg> Agent::step(TimeS now, std::span<const TrajectoryMsg> inbox) {
   StepStart s = beginStep(now, inbox);
   if (s.plan) finishPlan(runPlan(*s.plan));

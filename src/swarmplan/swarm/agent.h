@@ -96,6 +96,11 @@ class Agent {
   Agent(AgentOptions options, const Vec3& start, TimeS t0, planner::TrajectoryPlanner* planner,
         ComputeTimeModel compute_time);
 
+  /// Before the first step (a drone held at its start, e.g. until its peers' clocks are
+  /// measured): the committed trajectory, the hover at the start, to publish now so that every
+  /// peer already plans around this drone; the first step then does not publish it again. Empty
+  /// once anything was published.
+  std::vector<traj::TrajectoryMsg> announce(TimeS now);
   /// Advances the state machine to `now` with the messages received since the last step.
   /// Returns the messages to publish now. Plans (synchronously) when a replan is due.
   std::vector<traj::TrajectoryMsg> step(TimeS now, std::span<const traj::TrajectoryMsg> inbox);
