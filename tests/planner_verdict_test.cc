@@ -249,6 +249,50 @@ TEST(WaitingPlan, NoneWhenTheReplanSucceedsOrNoPeerConflicts) {
   for (const CandidateOutcome& c : r.candidates) EXPECT_FALSE(c.waiting);
 }
 
+// Unobserved space ahead: a field in which everything beyond x = 1.5 is never observed (a known
+// field, Planner::setKnownField). A drone flying at 2 m/s towards the goal at x = 7 cannot keep
+// its first known_window_s (0.67 s, ~1.3 m) r + margin from it, so no candidate passes the
+// CHECK; the waiting source stops it short of the first unobserved sample instead, at rest in
+// observed space, and without the source the replan fails.
+struct UnobservedBeyond final : map::DistanceField {
+  double x0;
+  explicit UnobservedBeyond(double x) : x0(x) {}
+  double distance(const Vec3& p) const override { return x0 - p.x(); }
+  double distanceAndGradient(const Vec3& p, Vec3* grad) const override {
+    *grad = Vec3(-1, 0, 0);
+    return distance(p);
+  }
+};
+
+TEST(WaitingPlan, StopsShortOfUnobservedSpaceAhead) {
+  const TestWorld w({Vec3(-2, -3, 0), Vec3(10, 3, 2)}, 0.1, {});
+  const UnobservedBeyond unobserved(1.5);
+  PlanRequest req = straightRequest(Vec3(0, 0, 1), Vec3(7, 0, 1));
+  req.start.vel_mps = Vec3(2.0, 0, 0);
+  PlannerOptions o = sceneOptions();
+  o.known_window_s = 0.67;
+  PlannerOptions with = o;
+  o.pipeline.remove(CandidateSource::kWaiting);
+  Planner without(o, &w.inflated, &w.field);
+  without.setKnownField(&unobserved);
+  const PlanResult failed = without.plan(req);
+  ASSERT_FALSE(failed.ok()) << "the window must reach unobserved space";
+  EXPECT_NE(failed.reason.find("observed-space"), std::string::npos) << failed.reason;
+
+  Planner planner(with, &w.inflated, &w.field);
+  planner.setKnownField(&unobserved);
+  const PlanResult r = planner.plan(req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_TRUE(r.waiting);
+  // At rest, and on the way (sampled 5x finer than the CHECK) never within r + margin of the
+  // unobserved space, less the chord between the CHECK's samples.
+  EXPECT_LT(r.trajectory.velocity(r.trajectory.endTime()).norm(), 1e-6);
+  for (double t = r.trajectory.startTime(); t <= r.trajectory.endTime(); t += 0.01) {
+    ASSERT_GE(unobserved.distance(r.trajectory.position(t)), with.knownClearanceM() - 0.005) << t;
+  }
+  EXPECT_GT(r.trajectory.position(r.trajectory.endTime()).x(), 0.6);  // a stop from 2 m/s: 0.67 m
+}
+
 TEST(LimitsRetry, AResultTheCheckRejectsIsRetimedSlower) {
   // Open space, 10 m straight. The initial spline cruises 4 % above v_max and J_d is so weak
   // that the optimizer keeps it there: within its own 5 % (usable), above the CHECK's 3 %.

@@ -77,10 +77,11 @@ class Planner final : public TrajectoryPlanner {
   /// The clearance the known window asks of a trajectory from `req`'s start to the unobserved
   /// voxels (known field set).
   [[nodiscard]] optim::ClearanceRule unobservedRule(const PlanRequest& req, double t0_s) const;
-  /// The first sample of `trajectory` closer to unobserved space than unobservedRule() allows,
-  /// over its whole duration; nullopt without a known field or when there is none.
+  /// The first sample of `trajectory` closer to unobserved space than unobservedRule() allows
+  /// plus extra_m, over its whole duration; nullopt without a known field or when there is none.
   [[nodiscard]] std::optional<double> firstUnobservedTime(const traj::UniformBspline& trajectory,
-                                                          const PlanRequest& req) const;
+                                                          const PlanRequest& req,
+                                                          double extra_m) const;
   [[nodiscard]] StageContext context() const { return {options_, *inflated_, *field_}; }
 
   // The stages of plan(), in order.

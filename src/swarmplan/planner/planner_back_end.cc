@@ -88,7 +88,10 @@ std::vector<CandidateOutcome> Planner::optimizeCandidates(std::vector<Path> path
   const auto first_i = static_cast<std::size_t>(first - out.begin());
   const std::optional<PeerConflict> conflict =
       earliestPeerConflict(context(), first->trajectory, req);
-  const std::optional<double> unobserved = firstUnobservedTime(first->trajectory, req);
+  // (with obstacle_margin_m to spare: the optimized stop may end a little past the point aimed at,
+  // as J_w's C spares the peers' separation)
+  const std::optional<double> unobserved =
+      firstUnobservedTime(first->trajectory, req, options_.obstacle_margin_m);
   if (!conflict && !unobserved) return out;
   // Source peer_detours: pass the conflicting peer on either side, with what is left of the budget.
   if (detours && conflict) {
@@ -207,12 +210,12 @@ optim::ClearanceRule Planner::unobservedRule(const PlanRequest& req, double t0_s
 }
 
 std::optional<double> Planner::firstUnobservedTime(const traj::UniformBspline& trajectory,
-                                                   const PlanRequest& req) const {
+                                                   const PlanRequest& req, double extra_m) const {
   if (known_field_ == nullptr || options_.known_window_s <= 0.0) return std::nullopt;
   const optim::ClearanceRule rule = unobservedRule(req, trajectory.startTime());
   for (double t = trajectory.startTime();; t += options_.check_step_s) {
     const double at = std::min(t, trajectory.endTime());
-    if (known_field_->distance(trajectory.position(at)) < rule.at(at)) return at;
+    if (known_field_->distance(trajectory.position(at)) < rule.at(at) + extra_m) return at;
     if (at >= trajectory.endTime()) return std::nullopt;
   }
 }
