@@ -2,6 +2,7 @@
 // output and exit status; files, temporary directories and source paths for every test.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <map>
 #include <string>
 
 namespace swarmplan::testing {
@@ -57,6 +59,18 @@ inline std::string tempDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+/// tempDir(prefix + "_" + the running test's name), made once per test and process: the tests of
+/// one file run as parallel processes under ctest, and a directory shared between them was
+/// emptied by one while another wrote in it ("cannot open the recording log").
+inline std::string testTempDir(const std::string& prefix) {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string key = prefix + "_" + (info != nullptr ? info->name() : "none");
+  static std::map<std::string, std::string> dirs;
+  auto it = dirs.find(key);
+  if (it == dirs.end()) it = dirs.emplace(key, tempDir(key)).first;
+  return it->second;
 }
 
 inline std::string sourcePath(const std::string& rel) {

@@ -30,7 +30,7 @@ struct LimitsGuard {
 };
 
 std::string tempFile(const std::string& name, const std::string& text) {
-  static const std::string dir = swarmplan::testing::tempDir("input_limits");
+  const std::string dir = swarmplan::testing::testTempDir("input_limits");
   const fs::path p = fs::path(dir) / name;
   std::ofstream(p, std::ios::binary) << text;
   return p.string();

@@ -16,7 +16,7 @@ namespace swarmplan::runtime {
 namespace {
 
 std::string logPath(const std::string& name) {
-  static const std::string dir = swarmplan::testing::tempDir("recording_log");
+  const std::string dir = swarmplan::testing::testTempDir("recording_log");
   return dir + "/" + name;
 }
 
