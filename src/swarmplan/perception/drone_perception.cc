@@ -82,15 +82,16 @@ std::optional<TimeS> DronePerception::firstUnsafeTime(const traj::UniformBspline
   const double from = std::max(t, trajectory.startTime());
   // From a point already closer than required, that point's clearance (less 1 cm) is required:
   // the committed trajectory was checked with the escape rule from its own start.
-  const auto ruleIn = [&](const map::DistanceField& f, double less_m) {
-    return optim::ClearanceRule{options_.required_clearance_m - less_m,
-                                options_.floor_clearance_m - less_m,
-                                f.distance(trajectory.position(from)), 0.0, from};
+  const auto ruleIn = [&](const map::DistanceField& f, double required_m, double floor_m) {
+    return optim::ClearanceRule{required_m, floor_m, f.distance(trajectory.position(from)), 0.0,
+                                from};
   };
-  const optim::ClearanceRule rule = ruleIn(clearance_, 0.0);
+  const optim::ClearanceRule rule =
+      ruleIn(clearance_, options_.required_clearance_m, options_.floor_clearance_m);
   const bool watch_known = options_.known_window_s > 0.0;
   const optim::ClearanceRule known_rule =
-      watch_known ? ruleIn(known_, options_.map_error_m) : rule;
+      watch_known ? ruleIn(known_, options_.known_clearance_m, options_.known_floor_clearance_m)
+                  : rule;
   for (double s = from;; s += options_.check_step_s) {
     const double at = std::min(s, end);
     const Vec3 p = trajectory.position(at);

@@ -48,10 +48,10 @@ struct DronePerceptionOptions {
   /// ... and over the first known_window_s from now also to the unobserved voxels (knownClearance()):
   /// the planner's PlannerOptions::known_window_s. 0: not watched.
   double known_window_s = 0.0;
-  /// The part of required_clearance_m and floor_clearance_m that covers the map's error (the
-  /// planner's map_error_m): the unobserved voxels count whole, so the window asks them for
-  /// that much less (PlannerOptions::knownClearanceM).
-  double map_error_m = 0.0;
+  /// The window's clearance and floor to the unobserved voxels: the planner's
+  /// PlannerOptions::knownClearanceM() and knownFloorClearanceM() (no map error: they count whole).
+  double known_clearance_m = 0.22;
+  double known_floor_clearance_m = 0.22;
   double check_step_s = 0.05;  ///< firstUnsafeTime() samples the trajectory this often
   std::uint64_t noise_seed = 1;
 };

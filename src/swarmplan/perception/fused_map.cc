@@ -206,8 +206,7 @@ void FusedMap::occludeColumn(const Vec3i& hit) {
   for (const int dz : {1, -1}) {
     for (Vec3i v(hit.x(), hit.y(), hit.z() + dz); grid.inside(v); v.z() += dz) {
       const std::size_t lin = grid.linear(v);
-      if ((flags_[lin] & kObserved) != 0 || (flags_[lin] & (kHit | kMiss)) != 0) break;
-      if ((flags_[lin] & kOccluded) != 0 || occ[lin] != 0) break;
+      if ((flags_[lin] & (kObserved | kFrameBits)) != 0 || occ[lin] != 0) break;
       markVoxel(lin, kOccluded);
     }
   }

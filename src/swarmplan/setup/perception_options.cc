@@ -21,7 +21,8 @@ perception::DronePerceptionOptions dronePerceptionOptions(const config::Scenario
   o.required_clearance_m = popt.requiredClearanceM();
   o.floor_clearance_m = popt.floorClearanceM();
   o.known_window_s = popt.known_window_s;
-  o.map_error_m = popt.map_error_m;
+  o.known_clearance_m = popt.knownClearanceM();
+  o.known_floor_clearance_m = popt.knownFloorClearanceM();
   o.noise_seed = (s.simulation.seed * 0x9E3779B97F4A7C15ULL) ^
                  (0xC0FFEEULL + 7919ULL * static_cast<std::uint64_t>(id));
   return o;
